@@ -1,0 +1,90 @@
+cmake_minimum_required(VERSION 3.25)
+project(seqsync VERSION 0.1.0 LANGUAGES CXX)
+
+# seqsync: learning sequential bimanual skills with synchronisation points.
+# One library target per pipeline stage; the CLI `seqsync` is a thin layer over them.
+
+option(SEQSYNC_BUILD_TESTS "Build the unit tests" ON)
+option(SEQSYNC_BUILD_CLI "Build the seqsync command-line tool" ON)
+option(SEQSYNC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# The CLI lands at build/seqsync.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
+find_library(LIBSVM_LIBRARY svm REQUIRED)
+find_path(LIBLINEAR_INCLUDE_DIR linear.h REQUIRED)
+find_library(LIBLINEAR_LIBRARY linear REQUIRED)
+
+add_library(seqsync_warnings INTERFACE)
+target_compile_options(seqsync_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# g++ 12 reports false -Wrestrict positives inside libstdc++'s string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(seqsync_warnings INTERFACE -Wno-restrict)
+endif()
+if(SEQSYNC_SANITIZE)
+  target_compile_options(seqsync_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(seqsync_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/seqsync/version.hpp @ONLY)
+
+# seqsync_add_stage(NAME SOURCES... DEPS ...): one library per pipeline stage.
+function(seqsync_add_stage name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(seqsync_${name} ${ARG_SOURCES})
+  add_library(seqsync::${name} ALIAS seqsync_${name})
+  target_include_directories(seqsync_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(seqsync_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:seqsync_warnings>)
+  set_target_properties(seqsync_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  install(TARGETS seqsync_${name} EXPORT seqsyncTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# Pipeline: data -> sequence -> sync -> learn -> execute; teach generates data.
+seqsync_add_stage(data SOURCES src/data/error.cpp src/data/demo_set.cpp src/data/csv.cpp src/data/task_json.cpp src/data/json_util.cpp src/data/atomic_output.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+seqsync_add_stage(sequence SOURCES src/sequence/sequence_graph.cpp DEPS seqsync::data)
+seqsync_add_stage(sync SOURCES src/sync/sync_points.cpp DEPS seqsync::sequence)
+seqsync_add_stage(learn SOURCES src/learn/classifier.cpp src/learn/decision.cpp src/learn/learner.cpp src/learn/skill_model.cpp src/learn/model_io.cpp
+  DEPS seqsync::sync PRIVATE_DEPS nlohmann_json::nlohmann_json ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY} Threads::Threads)
+target_include_directories(seqsync_learn PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
+seqsync_add_stage(execute SOURCES src/execute/executor.cpp DEPS seqsync::learn)
+seqsync_add_stage(teach SOURCES src/teach/kinematic_teacher.cpp DEPS seqsync::data)
+
+install(DIRECTORY include/seqsync DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_BINARY_DIR}/generated/seqsync/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/seqsync)
+install(EXPORT seqsyncTargets NAMESPACE seqsync:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seqsync)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/seqsyncConfig.cmake.in ${CMAKE_BINARY_DIR}/seqsyncConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seqsync)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/seqsyncConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/seqsyncConfig.cmake ${CMAKE_BINARY_DIR}/seqsyncConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seqsync)
+
+if(SEQSYNC_BUILD_CLI)
+  find_package(CLI11 REQUIRED)
+  add_executable(seqsync app/main.cpp app/cli_common.cpp app/cmd_sync_points.cpp app/cmd_learn.cpp
+    app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp)
+  target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
+  install(TARGETS seqsync RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+if(SEQSYNC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,51 @@
+#include "cli_common.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+#include "seqsync/data/error.hpp"
+
+namespace seqsync::cli {
+
+void log(const std::string& line) { std::cerr << "seqsync: " << line << "\n"; }
+
+std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task) {
+  std::vector<double> offsets(task.flows.size(), 0.0);
+  std::vector<bool> given(task.flows.size(), false);
+  for (const std::string& e : entries) {
+    const size_t eq = e.find('=');
+    if (eq == std::string::npos) throw InputError("--start", 0, "'" + e + "' is not FLOW=SECONDS");
+    const std::string flow = e.substr(0, eq);
+    const int c = task.flow_index(flow);
+    if (c < 0) throw InputError("--start", 0, "unknown flow '" + flow + "'");
+    if (given[c]) throw InputError("--start", 0, "flow '" + flow + "' given twice");
+    const std::string value = e.substr(eq + 1);
+    char* end = nullptr;
+    const double s = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(s) || s < 0.0)
+      throw InputError("--start", 0, "'" + value + "' is not a non-negative number of seconds");
+    offsets[c] = s;
+    given[c] = true;
+  }
+  return offsets;
+}
+
+nlohmann::json transition_json(const Task& task, const std::vector<std::vector<std::string>>& mp_names,
+                               const TransitionId& id) {
+  return nlohmann::json{{"flow", task.flows[id.flow].name},
+                        {"from", id.is_start() ? nlohmann::json(nullptr) : nlohmann::json(mp_names[id.flow][id.from])},
+                        {"to", mp_names[id.flow][id.to]},
+                        {"occurrence", id.occurrence}};
+}
+
+std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model) {
+  std::vector<std::vector<std::string>> names;
+  for (const auto& f : model.flows) {
+    names.emplace_back();
+    for (const auto& n : f.nodes) names.back().push_back(n.mp);
+  }
+  return names;
+}
+
+}  // namespace seqsync::cli

@@ -1,0 +1,34 @@
+// Shared pieces of the seqsync subcommands: logging, --start parsing, transition JSON.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "seqsync/learn/skill_model.hpp"
+#include "seqsync/sync/sync_points.hpp"
+
+namespace seqsync::cli {
+
+// A progress or log line on stderr ("seqsync: ...").
+void log(const std::string& line);
+
+// Parses FLOW=SECONDS entries into per-flow offsets (0 where not given). Throws InputError.
+std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task);
+
+// T = {"flow", "from" (null for a start), "to", "occurrence"} with names from mp_names.
+nlohmann::json transition_json(const Task& task, const std::vector<std::vector<std::string>>& mp_names,
+                               const TransitionId& id);
+// MP names per flow of a model, in node order.
+std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model);
+
+// Subcommands: each registers itself on `app` and returns the function that runs it.
+using Runner = std::function<void()>;
+Runner add_sync_points(CLI::App& app);
+Runner add_learn(CLI::App& app);
+Runner add_replay(CLI::App& app);
+Runner add_graph(CLI::App& app);
+Runner add_generate(CLI::App& app);
+
+}  // namespace seqsync::cli

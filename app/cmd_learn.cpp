@@ -1,0 +1,64 @@
+// seqsync learn DEMO_DIR -o MODEL.json [--approach ...] [--classifier ...] [thresholds] [--no-joint-gate] [--seed N] [--force]
+#include <chrono>
+#include <cstdio>
+
+#include "cli_common.hpp"
+#include "seqsync/data/atomic_output.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/learn/learner.hpp"
+
+namespace seqsync::cli {
+
+namespace {
+struct Options {
+  std::string dir, output, approach = "sync", classifier = "svm";
+  LearnerConfig config;
+  bool no_joint_gate = false, force = false;
+};
+}  // namespace
+
+Runner add_learn(CLI::App& app) {
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("learn", "Learn a skill model from a labelled demonstration set");
+  sub->add_option("DEMO_DIR", opt->dir, "Demonstration-set folder (task.json + labelled CSVs)")->required();
+  sub->add_option("-o,--output", opt->output, "Model file to write (JSON)")->required();
+  sub->add_option("--approach", opt->approach, "sync | implicit | local | mixed")
+      ->check(CLI::IsMember({"sync", "implicit", "local", "mixed"}))
+      ->capture_default_str();
+  sub->add_option("--classifier", opt->classifier, "svm (RBF SVM, libsvm) | sparse-lr (L1 logistic regression, liblinear)")
+      ->check(CLI::IsMember({"svm", "sparse-lr"}))
+      ->capture_default_str();
+  sub->add_option("--mean-threshold", opt->config.sync.mean_threshold, "Synchronisation points: |mean| below this (s)")
+      ->capture_default_str();
+  sub->add_option("--var-threshold", opt->config.sync.var_threshold, "Synchronisation points: variance below this (s^2)")
+      ->capture_default_str();
+  sub->add_flag("--no-joint-gate", opt->no_joint_gate,
+                "Do not force the members of a sync group to switch on one tick (the thesis's approach exactly)");
+  sub->add_option("--seed", opt->config.seed, "Seed of the cross-validation folds")->capture_default_str();
+  sub->add_option("--threads", opt->config.threads, "Classifiers trained in parallel (0: all cores)")->capture_default_str();
+  sub->add_flag("--force", opt->force, "Overwrite an existing model file");
+  return [opt]() {
+    parse_approach(opt->approach, opt->config.approach);
+    parse_classifier_type(opt->classifier, opt->config.classifier.type);
+    opt->config.joint_gate = !opt->no_joint_gate;
+    // Refuse an existing output before spending time learning.
+    if (std::filesystem::exists(opt->output) && !opt->force)
+      throw InputError(opt->output, 0, "output exists; use --force to overwrite it");
+    const auto start = std::chrono::steady_clock::now();
+    const DemoSet set = load_demo_set(opt->dir);
+    log("read " + std::to_string(set.demos.size()) + " demonstrations from " + opt->dir);
+    const SkillModel model = learn(set, opt->config, opt->dir);
+    write_file_atomically(opt->output, model_to_json(model), opt->force);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    int classifiers = 0;
+    for (const auto& f : model.flows)
+      for (const auto& n : f.nodes) classifiers += n.classifier.kind == ClassifierKind::svm || n.classifier.kind == ClassifierKind::sparse_lr;
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "learned %d classifiers, %zu sync groups (%s, %s) in %.2f s -> %s", classifiers,
+                  model.sync_groups.size(), to_string(model.approach), to_string(model.classifier.type), seconds,
+                  opt->output.c_str());
+    log(buf);
+  };
+}
+
+}  // namespace seqsync::cli

@@ -1,0 +1,70 @@
+// seqsync replay MODEL.json DEMO.csv [--start FLOW=SECONDS]... [--json]
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/execute/executor.hpp"
+
+namespace seqsync::cli {
+
+namespace {
+struct Options {
+  std::string model, csv;
+  std::vector<std::string> starts;
+  bool json = false;
+};
+}  // namespace
+
+Runner add_replay(CLI::App& app) {
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("replay", "Feed a recorded demonstration through the executor, open loop");
+  sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
+  sub->add_option("DEMO_CSV", opt->csv, "Demonstration CSV (the model's features; labels ignored)")->required();
+  sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS after the CSV's first t");
+  sub->add_flag("--json", opt->json, "Print one JSON object");
+  return [opt]() {
+    const SkillModel model = load_model(opt->model);
+    DemoSet set;
+    set.task = model.task;
+    const Demonstration demo = parse_demo_csv(read_file(opt->csv), opt->csv, set);
+    const std::vector<double> offsets = parse_start_offsets(opt->starts, model.task);
+    const auto names = model_mp_names(model);
+
+    ExecutorState state(model);
+    std::vector<double> starts(offsets.size());
+    for (size_t c = 0; c < offsets.size(); ++c) starts[c] = demo.t[0] + offsets[c];
+    reset(model, state, starts);
+
+    nlohmann::json flows = nlohmann::json::object();
+    for (const auto& f : model.flows) flows[f.name] = nlohmann::json::array();
+    nlohmann::json events = nlohmann::json::array();
+    for (int i = 0; i < demo.num_samples(); ++i) {
+      const double t = demo.t[i];
+      const StepResult r = step(model, state, t, demo.F.col(i).data(), static_cast<int>(demo.F.rows()));
+      if (r != StepResult::ok) throw InputError(opt->csv, i + 2, std::string("executor rejected the sample: ") + to_string(r));
+      for (size_t c = 0; c < model.flows.size(); ++c) {
+        if (state.flows[c].switched)
+          flows[model.flows[c].name].push_back({{"mp", model.flows[c].nodes[state.flows[c].node].mp}, {"start", t}});
+      }
+      for (int k = 0; k < state.num_fired; ++k) {
+        const int g = state.fired_groups[k];
+        nlohmann::json members = nlohmann::json::array();
+        for (const auto& id : model.sync_groups[g]) members.push_back(transition_json(model.task, names, id));
+        events.push_back({{"group", g}, {"time", t}, {"transitions", members}});
+      }
+    }
+    if (opt->json) {
+      std::cout << nlohmann::json{{"flows", flows}, {"sync_events", events}}.dump(2) << "\n";
+      return;
+    }
+    for (const auto& f : model.flows) {
+      std::printf("%s:", f.name.c_str());
+      for (const auto& e : flows[f.name]) std::printf("  %.3f %s", e["start"].get<double>(), e["mp"].get<std::string>().c_str());
+      std::printf("\n");
+    }
+    for (const auto& e : events) std::printf("sync group %d switched at %.3f s\n", e["group"].get<int>(), e["time"].get<double>());
+  };
+}
+
+}  // namespace seqsync::cli

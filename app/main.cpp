@@ -1,0 +1,44 @@
+// seqsync: the command-line tool, a thin layer over the library.
+// Exit codes: 0 success, 2 bad usage or bad input, 1 any other failure.
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/learn/classifier.hpp"
+#include "seqsync/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace seqsync;
+  seqsync::silence_libraries();
+  CLI::App app{"seqsync: learn sequential bimanual skills from demonstrations, with synchronisation points"};
+  app.set_version_flag("--version", std::string("seqsync ") + kVersion);
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, cli::Runner>> commands;
+  auto add = [&](cli::Runner (*register_fn)(CLI::App&)) {
+    const size_t before = app.get_subcommands({}).size();
+    cli::Runner run = register_fn(app);
+    commands.emplace_back(app.get_subcommands({})[before], std::move(run));
+  };
+  add(cli::add_sync_points);
+  add(cli::add_learn);
+  add(cli::add_replay);
+  add(cli::add_graph);
+  add(cli::add_generate);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    for (auto& [sub, run] : commands)
+      if (sub->parsed()) run();
+  } catch (const InputError& e) {
+    std::cerr << "seqsync: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "seqsync: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

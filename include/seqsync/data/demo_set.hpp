@@ -1,0 +1,95 @@
+// Demonstration sets: the task description (task.json) and the recorded demonstrations (one CSV
+// each), as read by every later stage. The on-disk format is documented in docs/formats.md.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace seqsync {
+
+// One flow: an independently sequenced control variable (an arm, a hand).
+struct FlowSpec {
+  std::string name;           // matches [A-Za-z0-9_]+
+  std::vector<int> controls;  // indices into Task::features: the features this flow moves
+  std::vector<int> contacts;  // indices into Task::features: its 0/1 contact or grasp signals
+};
+
+// What was demonstrated: feature names (the column order of every feature matrix) and flows.
+struct Task {
+  std::string name;
+  double rate_hz = 0.0;
+  std::vector<std::string> features;
+  std::vector<FlowSpec> flows;
+
+  // Index of a feature or flow by name, -1 if absent.
+  int feature_index(const std::string& feature) const;
+  int flow_index(const std::string& flow) const;
+};
+
+// One recorded demonstration: n samples of d features and, when labelled, one MP label per flow.
+struct Demonstration {
+  std::string name;    // file name, e.g. "demo_01.csv"
+  Eigen::VectorXd t;   // n sample times in seconds, strictly increasing
+  Eigen::MatrixXd F;   // d x n features, one column per sample, in Task::features order
+  // labels[c][i]: MP id (index into DemoSet::mp_names[c]) of flow c at sample i; empty if unlabelled.
+  std::vector<std::vector<int>> labels;
+
+  int num_samples() const { return static_cast<int>(t.size()); }
+  bool labelled() const { return !labels.empty(); }
+};
+
+// A task and its demonstrations, in byte-wise file-name order.
+struct DemoSet {
+  Task task;
+  // mp_names[c]: the MP names of flow c, ids in order of first appearance over the demonstrations.
+  std::vector<std::vector<std::string>> mp_names;
+  std::vector<Demonstration> demos;
+
+  bool labelled() const { return !demos.empty() && demos.front().labelled(); }
+  // Id of an MP of flow c, adding it to mp_names when absent.
+  int intern_mp(int flow, const std::string& mp);
+};
+
+// ---- reading (throws InputError naming file and line) ----
+
+// Parses task.json text. `file` names the source in error messages.
+Task parse_task_json(const std::string& text, const std::string& file);
+
+// Parses one demonstration CSV against a task: columns `t`, every feature exactly once in any
+// order, and either no label columns or `label:<flow>` for every flow. Label names are interned
+// into `set.mp_names`. Throws InputError(file, line, ...) on any defect.
+Demonstration parse_demo_csv(const std::string& text, const std::string& file, DemoSet& set);
+
+// Loads a demonstration-set folder: task.json and every *.csv in byte-wise name order.
+// All CSVs must agree on being labelled or not.
+DemoSet load_demo_set(const std::filesystem::path& dir);
+
+// Reads a whole file; throws InputError(path, 0, ...) when it cannot be read.
+std::string read_file(const std::filesystem::path& path);
+
+// ---- writing ----
+
+std::string task_to_json(const Task& task);
+// One CSV: header `t,<features...>[,label:<flow>...]`, one row per sample.
+std::string demo_to_csv(const DemoSet& set, const Demonstration& demo);
+// Writes the set as a folder (task.json + CSVs). Writes into a temporary sibling and renames,
+// so on failure nothing half-written is left; refuses a non-empty `dir` unless `force`.
+void save_demo_set(const DemoSet& set, const std::filesystem::path& dir, bool force);
+
+// ---- checks ----
+
+// Requires labels on every demonstration and at least `min_demos` of them; throws InputError.
+void require_labelled(const DemoSet& set, const std::string& where, int min_demos);
+
+// A stable 64-bit hash (FNV-1a) of the parsed content: task, times, features, labels.
+std::uint64_t content_hash(const DemoSet& set);
+
+// Valid names: flows [A-Za-z0-9_]+, MPs [A-Za-z0-9_-]+, features non-empty without , " or newline.
+bool valid_flow_name(const std::string& s);
+bool valid_mp_name(const std::string& s);
+bool valid_feature_name(const std::string& s);
+
+}  // namespace seqsync

@@ -1,0 +1,76 @@
+// The Executor: in real time, from the robot state, decides which MP each flow runs.
+// Like MuJoCo's mj_step(const mjModel*, mjData*): the learned SkillModel is immutable, the
+// ExecutorState holds everything that changes, preallocated, so step() never allocates.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "seqsync/learn/decision.hpp"
+#include "seqsync/learn/skill_model.hpp"
+
+namespace seqsync {
+
+enum class FlowStatus : std::uint8_t {
+  not_started,  // before its start time: no active MP
+  running,      // executing its active MP
+  waiting,      // its classifier chose a sync-group transition; waiting for the partners
+  rejected,     // this tick's input was rejected; the MP is held
+};
+const char* to_string(FlowStatus s);
+
+// Result of one step.
+enum class StepResult : std::uint8_t {
+  ok,
+  input_rejected,  // a non-finite feature or time: every flow keeps its MP
+  wrong_size,      // the feature vector does not have the model's size: nothing changed
+  time_not_increasing,  // t is not after the previous step's t: nothing changed
+};
+const char* to_string(StepResult r);
+
+struct FlowState {
+  int node = -1;                // active node (MP id), -1 before the start
+  FlowStatus status = FlowStatus::not_started;
+  double start_time = 0.0;      // when the flow starts
+  double entered_at = 0.0;      // when the active node became active
+  double time_in_node = 0.0;    // t - entered_at at the last step
+  int pending = -1;             // successor node latched while waiting for a sync group, else -1
+  bool switched = false;        // the flow changed node (or started) in the last step
+  int decided = kStay;          // the classifier's class in the last step (internal)
+};
+
+// Everything the executor changes while running, sized once for a model.
+struct ExecutorState {
+  std::vector<FlowState> flows;
+  // counts[c](from, to): how often flow c took edge from -> to since reset (occurrence index - 1).
+  std::vector<Eigen::MatrixXi> counts;
+  // Gate table: one entry per gated member transition, with its group.
+  struct GateEntry {
+    TransitionId id;
+    int group;
+  };
+  std::vector<GateEntry> gates;
+  std::vector<std::uint8_t> group_votes;  // per group: scratch for this tick
+  std::vector<int> fired_groups;          // groups that fired in the last step (first num_fired)
+  int num_fired = 0;
+  DecisionScratch scratch;
+  double last_t = 0.0;
+  bool has_last_t = false;
+
+  // Sizes everything for `model` and resets with every flow starting at time 0.
+  explicit ExecutorState(const SkillModel& model);
+  ExecutorState() = default;
+};
+
+// Restarts execution: flow c starts at start_times[c] (absolute time, same clock as step's t);
+// missing entries start at 0. Allocates nothing when the state was built for this model.
+void reset(const SkillModel& model, ExecutorState& state, const std::vector<double>& start_times = {});
+
+// One control tick. features: `size` values in the model's feature order (model.task.features).
+// Starts the flows whose start time has come, evaluates the classifier of every running flow,
+// switches the flows that decide to, and switches the members of a sync group together on one
+// tick (when the model's joint gate is on). No heap allocation, bounded time, never throws.
+StepResult step(const SkillModel& model, ExecutorState& state, double t, const double* features, int size);
+
+}  // namespace seqsync

@@ -1,0 +1,48 @@
+// The Learner (thesis Algorithm 3): trains one transition classifier per sequence-graph node.
+// With synchronisation points, the classifiers of the transitions in one sync group are trained
+// on the same data (the split taken at the latest member's time), so they switch together.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "seqsync/learn/skill_model.hpp"
+
+namespace seqsync {
+
+struct LearnerConfig {
+  Approach approach = Approach::sync;
+  ClassifierConfig classifier;
+  SyncConfig sync;
+  bool joint_gate = true;
+  std::uint64_t seed = 1;
+  int threads = 0;  // classifiers trained in parallel; 0 = hardware concurrency
+};
+
+std::string check(const LearnerConfig& config);
+
+// The training data of one node's classifier: samples (columns of the demonstrations' F) and
+// their classes (kStay or successor k >= 1).
+struct NodeTrainingData {
+  std::vector<SampleRange> ranges;  // sample ranges, each with one class
+  std::vector<int> classes;         // class of each range
+};
+
+// Builds the training data of node `node` of graph `g` (Algorithm 3's replacement step when
+// `analysis` is given: for every demonstration and sync group, each member's before/after data
+// are those of the member that switches last).
+NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std::vector<SequenceGraph>& graphs,
+                                    const SyncAnalysis* analysis);
+
+// The feature indices a node's classifier reads under an approach.
+std::vector<int> classifier_features(const Task& task, int flow, bool global);
+
+// Learns a model from a labelled demonstration set (at least two demonstrations).
+// `where` names the input in error messages. Throws InputError on bad input.
+SkillModel learn(const DemoSet& set, const LearnerConfig& config, const std::string& where = "");
+
+// The same, reusing graphs and a sync analysis already computed from `set`.
+SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis,
+                 const LearnerConfig& config);
+
+}  // namespace seqsync

@@ -1,0 +1,89 @@
+// The learned skill: what the Learner produces and the Executor runs. Immutable once learned;
+// saved as a versioned JSON model file (docs/formats.md), the contract between learning and
+// execution.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "seqsync/data/demo_set.hpp"
+#include "seqsync/learn/classifier.hpp"
+#include "seqsync/sequence/sequence_graph.hpp"
+#include "seqsync/sync/sync_points.hpp"
+
+namespace seqsync {
+
+// How transitions are learned (thesis 5 and 6.5):
+//   sync:     synchronisation points, classifiers on the global state (the thesis approach)
+//   implicit: no synchronisation points, classifiers on the global state (concurrent baseline)
+//   local:    no synchronisation points, each flow sees only its own controls and contacts
+//   mixed:    synchronisation-point classifiers on the global state, the others local
+enum class Approach { sync, implicit, local, mixed };
+
+const char* to_string(Approach a);
+const char* to_string(ClassifierType c);
+const char* to_string(ClassifierKind k);
+// Parse a name; return false when unknown.
+bool parse_approach(const std::string& s, Approach& out);
+bool parse_classifier_type(const std::string& s, ClassifierType& out);
+inline bool uses_sync_points(Approach a) { return a == Approach::sync || a == Approach::mixed; }
+
+struct ModelTransition {
+  TransitionId id;
+  int demonstrations = 0;  // how many demonstrations show it
+  double mean_time = 0.0;  // s, mean over those
+};
+
+// One node of a flow's sequence graph: its MP, goal, successors and classifier.
+struct ModelNode {
+  std::string mp;
+  Eigen::VectorXd goal;          // mean end point of its segments in the flow's controls (world frame)
+  int initial_count = 0;         // demonstrations starting in it
+  std::vector<int> successors;   // node indices; classifier class k >= 1 is successors[k-1]
+  TransitionClassifier classifier;
+};
+
+struct ModelFlow {
+  std::string name;
+  std::vector<ModelNode> nodes;  // node index = MP id
+  int initial_node = 0;          // the most frequent first MP (ties: lowest id)
+  std::vector<ModelTransition> transitions;  // as in the sequence graph
+  int node_index(const std::string& mp) const;
+};
+
+struct Provenance {
+  std::string seqsync_version;
+  std::string input_hash;   // hex content_hash() of the demonstration set
+  int demonstrations = 0;
+};
+
+struct SkillModel {
+  Task task;
+  Approach approach = Approach::sync;
+  ClassifierConfig classifier;
+  SyncConfig sync;
+  bool joint_gate = true;   // members of a sync group switch together on one tick
+  std::uint64_t seed = 1;
+  std::vector<ModelFlow> flows;                    // task order
+  std::vector<std::vector<TransitionId>> sync_groups;  // empty unless uses_sync_points(approach)
+  Provenance provenance;
+
+  // "flow: from -> to #k".
+  std::string describe(const TransitionId& id) const;
+};
+
+// ---- model file (JSON) ----
+
+// Serialises a model; the output depends only on the model (byte-identical for equal models).
+std::string model_to_json(const SkillModel& model);
+// Parses and checks a model file: format, version, every field, indices in range, shapes
+// consistent. Throws InputError naming `file` on any defect; unknown fields are errors.
+SkillModel parse_model_json(const std::string& text, const std::string& file);
+SkillModel load_model(const std::filesystem::path& path);
+
+// Checks that a caller's feature names match the model's, in order. Returns "" when they do.
+std::string check_feature_names(const SkillModel& model, const std::vector<std::string>& names);
+
+}  // namespace seqsync

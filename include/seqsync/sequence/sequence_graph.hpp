@@ -1,0 +1,79 @@
+// The Sequencer (thesis Algorithm 1): one sequence graph per flow, built from labelled
+// demonstrations. Nodes are the MPs of the flow; edges are observed changes of label; every
+// transition keeps, per demonstration, its time and the samples before and after it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "seqsync/data/demo_set.hpp"
+
+namespace seqsync {
+
+inline constexpr int kNoMp = -1;  // "from" of a flow's start
+
+// A transition: (flow, from MP, to MP, occurrence). A change from X to Y that happens twice in
+// one demonstration is two transitions (occurrence 1 and 2). A flow's start is the transition
+// (flow, kNoMp, first MP, 1).
+struct TransitionId {
+  int flow = 0;
+  int from = kNoMp;  // MP id in the flow, kNoMp for the start
+  int to = 0;
+  int occurrence = 1;  // from 1
+
+  bool is_start() const { return from == kNoMp; }
+  friend bool operator==(const TransitionId&, const TransitionId&) = default;
+  friend auto operator<=>(const TransitionId&, const TransitionId&) = default;
+};
+
+// Samples [begin, end) of one demonstration.
+struct SampleRange {
+  int demo = 0;
+  int begin = 0;
+  int end = 0;
+  int size() const { return end - begin; }
+};
+
+// One occurrence of a transition in one demonstration.
+struct TransitionOccurrence {
+  int demo = 0;
+  double time = 0.0;   // t of the first sample with the new label
+  int sample = 0;      // index of that sample
+  SampleRange before;  // the segment of the MP before (empty for a start)
+  SampleRange after;   // the segment of the MP after
+};
+
+struct Transition {
+  TransitionId id;
+  std::vector<TransitionOccurrence> occurrences;  // at most one per demonstration, by demo
+
+  // The occurrence in demonstration m, or nullptr.
+  const TransitionOccurrence* in_demo(int m) const;
+  double mean_time() const;
+};
+
+// A node: one MP of the flow, with every segment where it was active.
+struct SequenceNode {
+  int mp = 0;
+  int initial_count = 0;               // demonstrations that start in this MP
+  std::vector<int> successors;         // MP ids reachable by one observed change, by first sight
+  std::vector<SampleRange> segments;   // all segments of this MP, in demo then time order
+};
+
+struct SequenceGraph {
+  int flow = 0;
+  std::string flow_name;
+  std::vector<std::string> mp_names;   // MP id -> name (the DemoSet's)
+  std::vector<SequenceNode> nodes;     // indexed by MP id (only MPs that occur in labels)
+  // All transitions (flow starts included), ordered by mean time, then id.
+  std::vector<Transition> transitions;
+
+  const Transition* find(const TransitionId& id) const;
+  // Human-readable "flow: from -> to #k" (from "start" for a start).
+  std::string describe(const TransitionId& id) const;
+};
+
+// Builds one graph per flow (task order). Requires a labelled set (throws InputError otherwise).
+std::vector<SequenceGraph> build_sequence_graphs(const DemoSet& set);
+
+}  // namespace seqsync

@@ -1,0 +1,189 @@
+// Reader of demonstration CSV files (format: docs/formats.md).
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "seqsync/data/demo_set.hpp"
+#include "seqsync/data/error.hpp"
+
+namespace seqsync {
+
+namespace {
+
+// Splits one line on commas (fields hold no quotes or commas in this format).
+void split_fields(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
+  size_t begin = 0;
+  while (true) {
+    const size_t comma = line.find(',', begin);
+    if (comma == std::string_view::npos) {
+      out.push_back(line.substr(begin));
+      return;
+    }
+    out.push_back(line.substr(begin, comma - begin));
+    begin = comma + 1;
+  }
+}
+
+// Parses a finite number occupying the whole field. strtod needs a terminated buffer, and
+// std::from_chars for doubles is missing from libc++ 14 (the fuzzers' library).
+bool parse_number(std::string_view field, double& value) {
+  if (field.empty() || field.size() > 64) return false;
+  char buf[72];
+  field.copy(buf, field.size());
+  buf[field.size()] = '\0';
+  if (buf[0] == ' ' || buf[0] == '\t') return false;
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(buf, &end);
+  if (end != buf + field.size()) return false;
+  return std::isfinite(value);
+}
+
+std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+// Iterates over lines, tracking 1-based line numbers and stripping a trailing '\r'.
+class LineReader {
+ public:
+  explicit LineReader(const std::string& text) : text_(text) {}
+  // Returns false at the end of the text. A final empty line (text ending in '\n') is not a line.
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    size_t nl = text_.find('\n', pos_);
+    if (nl == std::string::npos) nl = text_.size();
+    line = std::string_view(text_).substr(pos_, nl - pos_);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos_ = nl + 1;
+    ++number_;
+    return true;
+  }
+  int number() const { return number_; }
+
+ private:
+  const std::string& text_;
+  size_t pos_ = 0;
+  int number_ = 0;
+};
+
+}  // namespace
+
+Demonstration parse_demo_csv(const std::string& text, const std::string& file, DemoSet& set) {
+  const Task& task = set.task;
+  const int d = static_cast<int>(task.features.size());
+  const int num_flows = static_cast<int>(task.flows.size());
+  if (set.mp_names.size() < task.flows.size()) set.mp_names.resize(task.flows.size());
+  if (text.find('\0') != std::string::npos) throw InputError(file, 0, "file contains a NUL byte");
+
+  LineReader reader(text);
+  std::string_view line;
+  if (!reader.next(line)) throw InputError(file, 1, "empty file: expected a header line");
+
+  // Header: map every column to a feature row, a flow's labels, or t.
+  std::vector<std::string_view> fields;
+  split_fields(line, fields);
+  const int num_columns = static_cast<int>(fields.size());
+  std::vector<int> feature_of_column(num_columns, -1);
+  std::vector<int> flow_of_column(num_columns, -1);
+  std::vector<int> column_of_feature(d, -1);
+  std::vector<int> column_of_flow(num_flows, -1);
+  if (fields[0] != "t") throw InputError(file, 1, "first column must be 't', found " + in_quotes(fields[0]));
+  for (int c = 1; c < num_columns; ++c) {
+    const std::string name(fields[c]);
+    if (name.rfind("label:", 0) == 0) {
+      const int flow = task.flow_index(name.substr(6));
+      if (flow < 0) throw InputError(file, 1, "unknown column " + in_quotes(name) + " (no such flow)");
+      if (column_of_flow[flow] >= 0) throw InputError(file, 1, "duplicate column " + in_quotes(name));
+      column_of_flow[flow] = c;
+      flow_of_column[c] = flow;
+      continue;
+    }
+    const int feature = task.feature_index(name);
+    if (feature < 0) {
+      if (name == "t") throw InputError(file, 1, "duplicate column 't'");
+      throw InputError(file, 1, "unknown column " + in_quotes(name));
+    }
+    if (column_of_feature[feature] >= 0) throw InputError(file, 1, "duplicate column " + in_quotes(name));
+    column_of_feature[feature] = c;
+    feature_of_column[c] = feature;
+  }
+  for (int f = 0; f < d; ++f) {
+    if (column_of_feature[f] < 0)
+      throw InputError(file, 1, "missing column " + in_quotes(task.features[f]));
+  }
+  int labelled_flows = 0;
+  for (int k = 0; k < num_flows; ++k) labelled_flows += column_of_flow[k] >= 0 ? 1 : 0;
+  if (labelled_flows != 0 && labelled_flows != num_flows) {
+    for (int k = 0; k < num_flows; ++k) {
+      if (column_of_flow[k] < 0)
+        throw InputError(file, 1, "labels for some flows but not others: missing column " +
+                                      in_quotes("label:" + task.flows[k].name));
+    }
+  }
+  const bool labelled = labelled_flows == num_flows && num_flows > 0;
+
+  // Rows: collected column-wise first, then packed into the d x n matrix.
+  std::vector<double> times;
+  std::vector<double> values;  // row-major n x d
+  std::vector<std::vector<int>> labels(labelled ? num_flows : 0);
+  while (reader.next(line)) {
+    const int line_no = reader.number();
+    if (line.empty()) {
+      // Only the very end of the file may hold an empty line ("\n\n" at the end is one empty row).
+      std::string_view rest;
+      if (!reader.next(rest)) {
+        if (text.size() >= 1 && text.back() == '\n') break;
+      }
+      throw InputError(file, line_no, "empty line");
+    }
+    split_fields(line, fields);
+    if (static_cast<int>(fields.size()) != num_columns) {
+      throw InputError(file, line_no, "expected " + std::to_string(num_columns) + " fields, found " +
+                                          std::to_string(fields.size()));
+    }
+    double t = 0.0;
+    if (!parse_number(fields[0], t))
+      throw InputError(file, line_no, "column 't': " + in_quotes(fields[0]) + " is not a finite number");
+    if (!times.empty() && !(t > times.back())) {
+      throw InputError(file, line_no, "t is not strictly increasing (" + std::string(fields[0]) +
+                                          " after " + std::to_string(times.back()) + ")");
+    }
+    times.push_back(t);
+    const size_t row = values.size();
+    values.resize(row + d);
+    for (int c = 1; c < num_columns; ++c) {
+      if (feature_of_column[c] >= 0) {
+        double v = 0.0;
+        if (!parse_number(fields[c], v)) {
+          throw InputError(file, line_no, "column " + in_quotes(task.features[feature_of_column[c]]) +
+                                              ": " + in_quotes(fields[c]) + " is not a finite number");
+        }
+        values[row + feature_of_column[c]] = v;
+      } else {
+        const int flow = flow_of_column[c];
+        const std::string mp(fields[c]);
+        if (mp.empty())
+          throw InputError(file, line_no, "empty label for flow " + in_quotes(task.flows[flow].name));
+        if (!valid_mp_name(mp)) {
+          throw InputError(file, line_no, "label " + in_quotes(mp) + " for flow " +
+                                              in_quotes(task.flows[flow].name) +
+                                              " is not a valid MP name ([A-Za-z0-9_-]+)");
+        }
+        labels[flow].push_back(set.intern_mp(flow, mp));
+      }
+    }
+  }
+  if (times.empty()) throw InputError(file, 2, "no samples: the file has a header only");
+
+  Demonstration demo;
+  demo.name = file;
+  const int n = static_cast<int>(times.size());
+  demo.t = Eigen::Map<const Eigen::VectorXd>(times.data(), n);
+  demo.F = Eigen::Map<const Eigen::MatrixXd>(values.data(), d, n);
+  demo.labels = std::move(labels);
+  return demo;
+}
+
+}  // namespace seqsync

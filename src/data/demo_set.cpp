@@ -1,0 +1,205 @@
+// Demonstration sets: loading a folder, writing one, validation helpers and the content hash.
+#include "seqsync/data/demo_set.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "seqsync/data/atomic_output.hpp"
+#include "seqsync/data/error.hpp"
+
+namespace seqsync {
+
+namespace fs = std::filesystem;
+
+int Task::feature_index(const std::string& feature) const {
+  for (size_t i = 0; i < features.size(); ++i)
+    if (features[i] == feature) return static_cast<int>(i);
+  return -1;
+}
+
+int Task::flow_index(const std::string& flow) const {
+  for (size_t i = 0; i < flows.size(); ++i)
+    if (flows[i].name == flow) return static_cast<int>(i);
+  return -1;
+}
+
+int DemoSet::intern_mp(int flow, const std::string& mp) {
+  if (mp_names.size() <= static_cast<size_t>(flow)) mp_names.resize(flow + 1);
+  auto& names = mp_names[flow];
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == mp) return static_cast<int>(i);
+  names.push_back(mp);
+  return static_cast<int>(names.size()) - 1;
+}
+
+bool valid_flow_name(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+    return std::isalnum(c) != 0 || c == '_';
+  });
+}
+
+bool valid_mp_name(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+    return (c < 128 && std::isalnum(c) != 0) || c == '_' || c == '-';
+  });
+}
+
+bool valid_feature_name(const std::string& s) {
+  return !s.empty() && s.find_first_of(",\"\n\r") == std::string::npos;
+}
+
+std::string read_file(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "is a folder, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path.string(), 0, "read error");
+  return ss.str();
+}
+
+DemoSet load_demo_set(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) throw InputError(dir.string(), 0, "no such demonstration-set folder");
+  if (!fs::is_directory(dir, ec)) throw InputError(dir.string(), 0, "not a folder (a demonstration set is a folder with task.json and CSV files)");
+  const fs::path task_path = dir / "task.json";
+  if (!fs::exists(task_path, ec)) throw InputError(task_path.string(), 0, "missing task.json");
+  DemoSet set;
+  set.task = parse_task_json(read_file(task_path), task_path.string());
+  set.mp_names.resize(set.task.flows.size());
+
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0 && entry.is_regular_file())
+      names.push_back(name);
+  }
+  if (ec) throw InputError(dir.string(), 0, "cannot list folder: " + ec.message());
+  std::sort(names.begin(), names.end());  // byte-wise order
+  if (names.empty()) throw InputError(dir.string(), 0, "no demonstrations (*.csv files) in the folder");
+  for (const auto& name : names) {
+    const fs::path path = dir / name;
+    Demonstration demo = parse_demo_csv(read_file(path), path.string(), set);
+    demo.name = name;
+    if (!set.demos.empty() && demo.labelled() != set.demos.front().labelled()) {
+      throw InputError(path.string(), 1, std::string("labels for some demonstrations but not others: this file ") +
+                                             (demo.labelled() ? "has" : "has no") + " label columns, " +
+                                             set.demos.front().name + (demo.labelled() ? " has none" : " has them"));
+    }
+    set.demos.push_back(std::move(demo));
+  }
+  return set;
+}
+
+void require_labelled(const DemoSet& set, const std::string& where, int min_demos) {
+  if (static_cast<int>(set.demos.size()) < min_demos) {
+    throw InputError(where, 0, "needs at least " + std::to_string(min_demos) +
+                                   " demonstrations for statistics, found " + std::to_string(set.demos.size()));
+  }
+  for (const auto& demo : set.demos) {
+    if (!demo.labelled())
+      throw InputError(where, 0, demo.name + ": no label columns (label:<flow>); segment the set first");
+  }
+}
+
+namespace {
+
+// Shortest text that reads back as the same double.
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  out.append(buf, r.ptr);
+}
+
+}  // namespace
+
+std::string demo_to_csv(const DemoSet& set, const Demonstration& demo) {
+  const Task& task = set.task;
+  std::string out = "t";
+  for (const auto& f : task.features) out += "," + f;
+  if (demo.labelled())
+    for (const auto& flow : task.flows) out += ",label:" + flow.name;
+  out += "\n";
+  const int d = static_cast<int>(task.features.size());
+  for (int i = 0; i < demo.num_samples(); ++i) {
+    append_number(out, demo.t[i]);
+    for (int f = 0; f < d; ++f) {
+      out += ',';
+      append_number(out, demo.F(f, i));
+    }
+    if (demo.labelled()) {
+      for (size_t c = 0; c < task.flows.size(); ++c) {
+        out += ',';
+        out += set.mp_names[c][demo.labels[c][i]];
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void save_demo_set(const DemoSet& set, const fs::path& dir, bool force) {
+  write_folder_atomically(dir, force, [&](const fs::path& tmp) {
+    auto write = [](const fs::path& path, const std::string& content) {
+      std::ofstream out(path, std::ios::binary);
+      out << content;
+      out.close();
+      if (!out) throw InputError(path.string(), 0, "cannot write");
+    };
+    write(tmp / "task.json", task_to_json(set.task));
+    for (const auto& demo : set.demos) write(tmp / demo.name, demo_to_csv(set, demo));
+  });
+}
+
+namespace {
+
+// FNV-1a, 64 bit: stable across platforms and runs.
+struct Fnv1a {
+  std::uint64_t h = 1469598103934665603ULL;
+  void bytes(const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) {
+      h ^= b[i];
+      h *= 1099511628211ULL;
+    }
+  }
+  void str(const std::string& s) {
+    const std::uint64_t n = s.size();
+    bytes(&n, sizeof(n));
+    bytes(s.data(), s.size());
+  }
+  void num(double v) {
+    if (v == 0.0) v = 0.0;  // one zero
+    bytes(&v, sizeof(v));
+  }
+};
+
+}  // namespace
+
+std::uint64_t content_hash(const DemoSet& set) {
+  Fnv1a h;
+  h.str(set.task.name);
+  h.num(set.task.rate_hz);
+  for (const auto& f : set.task.features) h.str(f);
+  for (const auto& flow : set.task.flows) {
+    h.str(flow.name);
+    for (int i : flow.controls) h.str(set.task.features[i]);
+    h.str("|");
+    for (int i : flow.contacts) h.str(set.task.features[i]);
+  }
+  for (const auto& demo : set.demos) {
+    h.str(demo.name);
+    for (int i = 0; i < demo.num_samples(); ++i) h.num(demo.t[i]);
+    for (Eigen::Index i = 0; i < demo.F.size(); ++i) h.num(demo.F.data()[i]);
+    for (size_t c = 0; c < demo.labels.size(); ++c)
+      for (int id : demo.labels[c]) h.str(set.mp_names[c][id]);
+  }
+  return h.h;
+}
+
+}  // namespace seqsync

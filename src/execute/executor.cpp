@@ -1,0 +1,171 @@
+// The real-time executor. Decisions of all flows are taken first, then applied, so no flow sees
+// another flow's switch of the same tick.
+#include "seqsync/execute/executor.hpp"
+
+#include <cmath>
+
+namespace seqsync {
+
+const char* to_string(FlowStatus s) {
+  switch (s) {
+    case FlowStatus::not_started: return "not_started";
+    case FlowStatus::running: return "running";
+    case FlowStatus::waiting: return "waiting";
+    case FlowStatus::rejected: return "rejected";
+  }
+  return "?";
+}
+
+const char* to_string(StepResult r) {
+  switch (r) {
+    case StepResult::ok: return "ok";
+    case StepResult::input_rejected: return "input_rejected";
+    case StepResult::wrong_size: return "wrong_size";
+    case StepResult::time_not_increasing: return "time_not_increasing";
+  }
+  return "?";
+}
+
+ExecutorState::ExecutorState(const SkillModel& model) {
+  flows.resize(model.flows.size());
+  for (const ModelFlow& f : model.flows) {
+    const auto n = static_cast<Eigen::Index>(f.nodes.size());
+    counts.push_back(Eigen::MatrixXi::Zero(n, n));
+    for (const ModelNode& node : f.nodes)
+      if (node.classifier.kind == ClassifierKind::svm || node.classifier.kind == ClassifierKind::sparse_lr)
+        scratch.reserve(node.classifier);
+  }
+  // Flow starts cannot be gated: a flow's start is set by reset(), not by a classifier.
+  if (model.joint_gate) {
+    for (size_t g = 0; g < model.sync_groups.size(); ++g)
+      for (const TransitionId& id : model.sync_groups[g])
+        if (!id.is_start()) gates.push_back({id, static_cast<int>(g)});
+  }
+  group_votes.resize(model.sync_groups.size());
+  fired_groups.resize(model.sync_groups.size());
+  reset(model, *this);
+}
+
+void reset(const SkillModel& model, ExecutorState& state, const std::vector<double>& start_times) {
+  for (size_t c = 0; c < state.flows.size(); ++c) {
+    FlowState& f = state.flows[c];
+    f = FlowState{};
+    f.start_time = c < start_times.size() ? start_times[c] : 0.0;
+    state.counts[c].setZero();
+  }
+  (void)model;
+  state.num_fired = 0;
+  state.has_last_t = false;
+}
+
+namespace {
+
+// The sync group gating edge from -> to of flow c at its next occurrence, or -1.
+int gate_of(const ExecutorState& state, int c, int from, int to) {
+  const int occurrence = state.counts[c](from, to) + 1;
+  for (const auto& e : state.gates) {
+    if (e.id.flow == c && e.id.from == from && e.id.to == to && e.id.occurrence == occurrence) return e.group;
+  }
+  return -1;
+}
+
+void enter(FlowState& f, int node, double t) {
+  f.node = node;
+  f.entered_at = t;
+  f.time_in_node = 0.0;
+  f.pending = -1;
+  f.status = FlowStatus::running;
+  f.switched = true;
+}
+
+void take_edge(ExecutorState& state, int c, int to, double t) {
+  FlowState& f = state.flows[c];
+  state.counts[c](f.node, to) += 1;
+  enter(f, to, t);
+}
+
+}  // namespace
+
+StepResult step(const SkillModel& model, ExecutorState& state, double t, const double* features, int size) {
+  const int num_flows = static_cast<int>(state.flows.size());
+  state.num_fired = 0;
+  for (FlowState& f : state.flows) f.switched = false;
+  if (size != static_cast<int>(model.task.features.size()) || features == nullptr) return StepResult::wrong_size;
+  bool finite = std::isfinite(t);
+  for (int i = 0; i < size && finite; ++i) finite = std::isfinite(features[i]);
+  if (!finite) {
+    for (FlowState& f : state.flows)
+      if (f.status != FlowStatus::not_started) f.status = FlowStatus::rejected;
+    return StepResult::input_rejected;
+  }
+  if (state.has_last_t && !(t > state.last_t)) return StepResult::time_not_increasing;
+  state.last_t = t;
+  state.has_last_t = true;
+
+  // 1. Decide, for every flow that was already running.
+  for (int c = 0; c < num_flows; ++c) {
+    FlowState& f = state.flows[c];
+    if (f.node < 0) continue;
+    if (f.status == FlowStatus::rejected) f.status = f.pending >= 0 ? FlowStatus::waiting : FlowStatus::running;
+    const ModelNode& node = model.flows[c].nodes[f.node];
+    f.decided = decide(node.classifier, features, state.scratch);
+  }
+  for (auto& v : state.group_votes) v = 1;
+
+  // 2. Free transitions switch now; gated ones latch and vote.
+  for (int c = 0; c < num_flows; ++c) {
+    FlowState& f = state.flows[c];
+    if (f.node < 0) continue;
+    const ModelNode& node = model.flows[c].nodes[f.node];
+    const int chosen = f.decided == kStay ? -1 : node.successors[f.decided - 1];
+    if (f.pending < 0 && chosen >= 0) {
+      if (gate_of(state, c, f.node, chosen) < 0) {
+        take_edge(state, c, chosen, t);
+        continue;
+      }
+      f.pending = chosen;
+      f.status = FlowStatus::waiting;
+    }
+  }
+  // 3. A group fires when every member flow is latched on its member transition and votes for it.
+  for (const auto& e : state.gates) {
+    const FlowState& f = state.flows[e.id.flow];
+    const bool ready = f.node == e.id.from && f.pending == e.id.to &&
+                       state.counts[e.id.flow](e.id.from, e.id.to) + 1 == e.id.occurrence &&
+                       f.decided != kStay && model.flows[e.id.flow].nodes[f.node].successors[f.decided - 1] == e.id.to;
+    if (!ready) state.group_votes[e.group] = 0;
+  }
+  for (int g = 0; g < static_cast<int>(state.group_votes.size()); ++g) {
+    bool has_member = false;
+    for (const auto& e : state.gates) has_member = has_member || e.group == g;
+    if (!has_member || state.group_votes[g] == 0) continue;
+    for (const auto& e : state.gates)
+      if (e.group == g) take_edge(state, e.id.flow, e.id.to, t);
+    state.fired_groups[state.num_fired++] = g;
+  }
+  // Without the gate, report a group whose members all switched on this tick.
+  if (!model.joint_gate) {
+    for (int g = 0; g < static_cast<int>(model.sync_groups.size()); ++g) {
+      bool all = true;
+      bool any = false;
+      for (const TransitionId& id : model.sync_groups[g]) {
+        if (id.is_start()) continue;
+        any = true;
+        const FlowState& f = state.flows[id.flow];
+        all = all && f.switched && f.node == id.to && state.counts[id.flow](id.from, id.to) == id.occurrence;
+      }
+      if (any && all) state.fired_groups[state.num_fired++] = g;
+    }
+  }
+
+  // 4. Start the flows whose time has come.
+  for (int c = 0; c < num_flows; ++c) {
+    FlowState& f = state.flows[c];
+    if (f.node < 0 && t >= f.start_time) enter(f, model.flows[c].initial_node, t);
+  }
+  for (FlowState& f : state.flows)
+    if (f.node >= 0) f.time_in_node = t - f.entered_at;
+  return StepResult::ok;
+}
+
+}  // namespace seqsync

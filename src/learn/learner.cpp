@@ -1,0 +1,226 @@
+// Algorithm 3 of the thesis: synchronised training of the transition classifiers.
+#include "seqsync/learn/learner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "seqsync/data/error.hpp"
+#include "seqsync/version.hpp"
+
+namespace seqsync {
+
+std::string check(const LearnerConfig& config) {
+  if (std::string s = check(config.classifier); !s.empty()) return s;
+  if (std::string s = check(config.sync); !s.empty()) return s;
+  if (config.threads < 0) return "threads must be >= 0";
+  return "";
+}
+
+std::vector<int> classifier_features(const Task& task, int flow, bool global) {
+  std::vector<int> f;
+  if (global) {
+    for (int i = 0; i < static_cast<int>(task.features.size()); ++i) f.push_back(i);
+    return f;
+  }
+  const FlowSpec& spec = task.flows[flow];
+  f = spec.controls;
+  f.insert(f.end(), spec.contacts.begin(), spec.contacts.end());
+  std::sort(f.begin(), f.end());
+  f.erase(std::unique(f.begin(), f.end()), f.end());
+  return f;
+}
+
+namespace {
+
+// The occurrence of the transition that leaves segment `s` of node `mp`, or nullptr for the last
+// segment of a demonstration.
+const Transition* leaving_transition(const SequenceGraph& g, int mp, const SampleRange& s,
+                                     const TransitionOccurrence** occurrence) {
+  for (const auto& t : g.transitions) {
+    if (t.id.from != mp) continue;
+    const TransitionOccurrence* o = t.in_demo(s.demo);
+    if (o != nullptr && o->before.begin == s.begin && o->before.end == s.end) {
+      *occurrence = o;
+      return &t;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std::vector<SequenceGraph>& graphs,
+                                    const SyncAnalysis* analysis) {
+  NodeTrainingData out;
+  const SequenceNode& n = g.nodes[node];
+  for (const SampleRange& segment : n.segments) {
+    const TransitionOccurrence* occ = nullptr;
+    const Transition* leaving = leaving_transition(g, node, segment, &occ);
+    if (leaving == nullptr) {
+      // The flow ends the demonstration in this MP: it stays.
+      out.ranges.push_back(segment);
+      out.classes.push_back(kStay);
+      continue;
+    }
+    const int k = 1 + static_cast<int>(std::find(n.successors.begin(), n.successors.end(), leaving->id.to) -
+                                       n.successors.begin());
+    SampleRange before = occ->before;
+    SampleRange after = occ->after;
+    const int group = analysis != nullptr ? analysis->group_of(leaving->id) : -1;
+    if (group >= 0) {
+      // Replace this transition's data by that of the member that switches last in this
+      // demonstration, so every member learns the same boundary from the same samples.
+      double latest = occ->time;
+      for (const TransitionId& member : analysis->groups[group]) {
+        const Transition* t = graphs[member.flow].find(member);
+        const TransitionOccurrence* o = t != nullptr ? t->in_demo(segment.demo) : nullptr;
+        if (o == nullptr || member.is_start()) continue;
+        if (o->time > latest) {
+          latest = o->time;
+          before = o->before;
+          after = o->after;
+        }
+      }
+    }
+    out.ranges.push_back(before);
+    out.classes.push_back(kStay);
+    out.ranges.push_back(after);
+    out.classes.push_back(k);
+  }
+  return out;
+}
+
+SkillModel learn(const DemoSet& set, const LearnerConfig& config, const std::string& where) {
+  if (const std::string s = check(config); !s.empty()) throw InputError(where, 0, s);
+  require_labelled(set, where, 2);
+  const auto graphs = build_sequence_graphs(set);
+  const SyncAnalysis analysis =
+      find_sync_points(graphs, static_cast<int>(set.demos.size()), config.sync, where);
+  return learn(set, graphs, analysis, config);
+}
+
+namespace {
+
+// A per-node seed: splitmix64 of (seed, flow, node), so each classifier's folds are independent
+// of training order and thread count.
+std::uint64_t node_seed(std::uint64_t seed, int flow, int node) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (1 + static_cast<std::uint64_t>(flow) * 1000003ULL +
+                                                     static_cast<std::uint64_t>(node));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+std::string hex64(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+}  // namespace
+
+SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis,
+                 const LearnerConfig& config) {
+  SkillModel model;
+  model.task = set.task;
+  model.approach = config.approach;
+  model.classifier = config.classifier;
+  model.sync = config.sync;
+  model.joint_gate = config.joint_gate;
+  model.seed = config.seed;
+  model.provenance.seqsync_version = kVersion;
+  model.provenance.input_hash = hex64(content_hash(set));
+  model.provenance.demonstrations = static_cast<int>(set.demos.size());
+  const bool with_sync = uses_sync_points(config.approach);
+  if (with_sync) model.sync_groups = analysis.groups;
+
+  // Graph structure and goals.
+  struct Job {
+    int flow, node;
+    bool global;
+  };
+  std::vector<Job> jobs;
+  for (const auto& g : graphs) {
+    ModelFlow flow;
+    flow.name = g.flow_name;
+    const std::vector<int>& controls = set.task.flows[g.flow].controls;
+    int best_initial = 0;
+    for (const auto& n : g.nodes) {
+      ModelNode node;
+      node.mp = g.mp_names[n.mp];
+      node.initial_count = n.initial_count;
+      node.successors = n.successors;
+      node.goal = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(controls.size()));
+      for (const auto& s : n.segments) {
+        const Demonstration& demo = set.demos[s.demo];
+        for (size_t j = 0; j < controls.size(); ++j) node.goal[j] += demo.F(controls[j], s.end - 1);
+      }
+      if (!n.segments.empty()) node.goal /= static_cast<double>(n.segments.size());
+      if (n.initial_count > g.nodes[best_initial].initial_count) best_initial = n.mp;
+      flow.nodes.push_back(std::move(node));
+      bool global = config.approach != Approach::local;
+      if (config.approach == Approach::mixed) {
+        global = false;
+        for (int succ : n.successors)
+          for (const auto& t : g.transitions)
+            if (t.id.from == n.mp && t.id.to == succ && analysis.group_of(t.id) >= 0) global = true;
+      }
+      jobs.push_back({g.flow, n.mp, global});
+    }
+    flow.initial_node = best_initial;
+    for (const auto& t : g.transitions)
+      flow.transitions.push_back({t.id, static_cast<int>(t.occurrences.size()), t.mean_time()});
+    model.flows.push_back(std::move(flow));
+  }
+
+  // Train every node's classifier; jobs are independent, results land in fixed slots.
+  std::atomic<size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&]() {
+    for (size_t j = next++; j < jobs.size(); j = next++) {
+      try {
+        const Job& job = jobs[j];
+        const SequenceGraph& g = graphs[job.flow];
+        ModelNode& node = model.flows[job.flow].nodes[job.node];
+        const std::vector<int> features = classifier_features(set.task, job.flow, job.global);
+        if (node.successors.empty()) {
+          node.classifier.kind = ClassifierKind::terminal;
+          node.classifier.features = features;
+          continue;
+        }
+        const NodeTrainingData data = node_training_data(g, job.node, graphs, with_sync ? &analysis : nullptr);
+        int n = 0;
+        for (const auto& r : data.ranges) n += r.size();
+        Eigen::MatrixXd X(set.task.features.size(), n);
+        std::vector<int> y;
+        y.reserve(n);
+        int col = 0;
+        for (size_t r = 0; r < data.ranges.size(); ++r) {
+          const SampleRange& range = data.ranges[r];
+          X.middleCols(col, range.size()) = set.demos[range.demo].F.middleCols(range.begin, range.size());
+          col += range.size();
+          y.insert(y.end(), range.size(), data.classes[r]);
+        }
+        node.classifier = train_classifier(X, y, features, config.classifier, node_seed(config.seed, job.flow, job.node));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  int threads = config.threads > 0 ? config.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return model;
+}
+
+}  // namespace seqsync

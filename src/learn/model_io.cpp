@@ -1,0 +1,439 @@
+// The model file: a versioned JSON document (format: docs/formats.md). The reader checks every
+// field, refuses unknown ones, and checks indices and shapes, so the executor can trust a model.
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "seqsync/data/error.hpp"
+#include "seqsync/data/json_util.hpp"
+#include "seqsync/learn/skill_model.hpp"
+
+namespace seqsync {
+
+using nlohmann::json;
+
+namespace {
+
+// ---------------------------------------------------------------- writing
+
+json vector_json(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json a = json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(vector_json(m.row(r).transpose()));
+  return a;
+}
+
+json mp_or_null(const ModelFlow& flow, int mp) { return mp == kNoMp ? json(nullptr) : json(flow.nodes[mp].mp); }
+
+json transition_json(const SkillModel& model, const TransitionId& id) {
+  const ModelFlow& flow = model.flows[id.flow];
+  return json{{"flow", flow.name}, {"from", mp_or_null(flow, id.from)}, {"to", flow.nodes[id.to].mp},
+              {"occurrence", id.occurrence}};
+}
+
+json classifier_json(const Task& task, const TransitionClassifier& c) {
+  json j;
+  j["kind"] = to_string(c.kind);
+  if (c.kind == ClassifierKind::terminal) return j;
+  json features = json::array();
+  for (int f : c.features) features.push_back(task.features[f]);
+  j["features"] = features;
+  if (c.kind == ClassifierKind::constant) {
+    j["class"] = c.constant_class;
+    return j;
+  }
+  j["mean"] = vector_json(c.mean);
+  j["scale"] = vector_json(c.scale);
+  j["labels"] = c.labels;
+  j["C"] = c.C;
+  j["cv_accuracy"] = c.cv_accuracy;
+  if (c.kind == ClassifierKind::svm) {
+    j["gamma"] = c.gamma;
+    j["n_sv"] = c.n_sv;
+    j["rho"] = vector_json(c.rho);
+    j["sv"] = matrix_json(c.sv);
+    j["sv_coef"] = matrix_json(c.sv_coef);
+  } else {
+    j["w"] = matrix_json(c.w);
+    j["bias"] = vector_json(c.bias_w);
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string model_to_json(const SkillModel& model) {
+  json j;
+  j["format"] = "seqsync-model";
+  j["version"] = 1;
+  j["task"] = task_to_json_value(model.task, false);
+  j["approach"] = to_string(model.approach);
+  const ClassifierConfig& cc = model.classifier;
+  j["options"] = json{{"classifier", to_string(cc.type)},
+                      {"joint_gate", model.joint_gate},
+                      {"mean_threshold", model.sync.mean_threshold},
+                      {"var_threshold", model.sync.var_threshold},
+                      {"seed", model.seed},
+                      {"max_samples_per_class", cc.max_samples_per_class},
+                      {"folds", cc.folds},
+                      {"svm_C", cc.svm_C},
+                      {"svm_gamma_scale", cc.svm_gamma_scale},
+                      {"lr_C", cc.lr_C},
+                      {"eps", cc.eps}};
+  j["provenance"] = json{{"seqsync_version", model.provenance.seqsync_version},
+                         {"input_hash", model.provenance.input_hash},
+                         {"demonstrations", model.provenance.demonstrations}};
+  json flows = json::array();
+  for (const ModelFlow& flow : model.flows) {
+    json f;
+    f["name"] = flow.name;
+    f["initial"] = flow.nodes[flow.initial_node].mp;
+    json nodes = json::array();
+    for (const ModelNode& node : flow.nodes) {
+      json n;
+      n["mp"] = node.mp;
+      n["goal"] = vector_json(node.goal);
+      n["initial_count"] = node.initial_count;
+      json succ = json::array();
+      for (int s : node.successors) succ.push_back(flow.nodes[s].mp);
+      n["successors"] = succ;
+      n["classifier"] = classifier_json(model.task, node.classifier);
+      nodes.push_back(n);
+    }
+    f["nodes"] = nodes;
+    json transitions = json::array();
+    for (const ModelTransition& t : flow.transitions) {
+      transitions.push_back(json{{"from", mp_or_null(flow, t.id.from)},
+                                 {"to", flow.nodes[t.id.to].mp},
+                                 {"occurrence", t.id.occurrence},
+                                 {"demonstrations", t.demonstrations},
+                                 {"mean_time", t.mean_time}});
+    }
+    f["transitions"] = transitions;
+    flows.push_back(f);
+  }
+  j["flows"] = flows;
+  json groups = json::array();
+  for (const auto& g : model.sync_groups) {
+    json members = json::array();
+    for (const auto& id : g) members.push_back(transition_json(model, id));
+    groups.push_back(members);
+  }
+  j["sync_groups"] = groups;
+  return j.dump(1) + "\n";
+}
+
+// ---------------------------------------------------------------- reading
+
+namespace {
+
+// Reading context: the file and the JSON path of the value, for error messages.
+struct Reader {
+  const std::string& file;
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw InputError(file, 0, where + ": " + what);
+  }
+
+  void keys(const json& j, const std::string& where, std::initializer_list<const char*> required,
+            std::initializer_list<const char*> optional = {}) const {
+    if (!j.is_object()) fail(where, "expected an object");
+    for (const char* k : required)
+      if (!j.contains(k)) fail(where, std::string("missing \"") + k + "\"");
+    for (const auto& item : j.items()) {
+      const bool known = std::any_of(required.begin(), required.end(), [&](const char* k) { return item.key() == k; }) ||
+                         std::any_of(optional.begin(), optional.end(), [&](const char* k) { return item.key() == k; });
+      if (!known) fail(where, "unknown field \"" + item.key() + "\"");
+    }
+  }
+
+  double number(const json& j, const std::string& where) const {
+    if (!j.is_number()) fail(where, "expected a number");
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) fail(where, "expected a finite number");
+    return v;
+  }
+
+  long long integer(const json& j, const std::string& where, long long lo, long long hi) const {
+    if (!j.is_number_integer() && !j.is_number_unsigned()) fail(where, "expected an integer");
+    if (j.is_number_unsigned() && j.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+      fail(where, "out of range");
+    const long long v = j.get<long long>();
+    if (v < lo || v > hi) fail(where, "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+
+  std::string string(const json& j, const std::string& where) const {
+    if (!j.is_string()) fail(where, "expected a string");
+    return j.get<std::string>();
+  }
+
+  bool boolean(const json& j, const std::string& where) const {
+    if (!j.is_boolean()) fail(where, "expected true or false");
+    return j.get<bool>();
+  }
+
+  const json& array(const json& j, const std::string& where) const {
+    if (!j.is_array()) fail(where, "expected an array");
+    return j;
+  }
+
+  Eigen::VectorXd vector(const json& j, const std::string& where, long long size = -1) const {
+    array(j, where);
+    if (size >= 0 && static_cast<long long>(j.size()) != size)
+      fail(where, "expected " + std::to_string(size) + " values, found " + std::to_string(j.size()));
+    Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
+    for (size_t i = 0; i < j.size(); ++i) v[static_cast<Eigen::Index>(i)] = number(j[i], where + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  std::vector<double> doubles(const json& j, const std::string& where) const {
+    const Eigen::VectorXd v = vector(j, where);
+    return {v.data(), v.data() + v.size()};
+  }
+
+  Eigen::MatrixXd matrix(const json& j, const std::string& where, long long rows, long long cols) const {
+    array(j, where);
+    if (static_cast<long long>(j.size()) != rows)
+      fail(where, "expected " + std::to_string(rows) + " rows, found " + std::to_string(j.size()));
+    Eigen::MatrixXd m(rows, cols);
+    for (long long r = 0; r < rows; ++r)
+      m.row(r) = vector(j[r], where + "[" + std::to_string(r) + "]", cols).transpose();
+    return m;
+  }
+
+  std::vector<int> ints(const json& j, const std::string& where, long long lo, long long hi) const {
+    array(j, where);
+    std::vector<int> v;
+    for (size_t i = 0; i < j.size(); ++i) v.push_back(static_cast<int>(integer(j[i], where + "[" + std::to_string(i) + "]", lo, hi)));
+    return v;
+  }
+};
+
+TransitionClassifier read_classifier(const Reader& rd, const json& j, const std::string& where, const Task& task,
+                                     int num_successors) {
+  TransitionClassifier c;
+  if (!j.is_object() || !j.contains("kind")) rd.fail(where, "missing \"kind\"");
+  const std::string kind = rd.string(j["kind"], where + ".kind");
+  auto read_features = [&]() {
+    rd.array(j["features"], where + ".features");
+    std::set<int> seen;
+    for (size_t i = 0; i < j["features"].size(); ++i) {
+      const std::string name = rd.string(j["features"][i], where + ".features[" + std::to_string(i) + "]");
+      const int f = task.feature_index(name);
+      if (f < 0) rd.fail(where + ".features", "unknown feature '" + name + "'");
+      if (!seen.insert(f).second) rd.fail(where + ".features", "feature '" + name + "' listed twice");
+      c.features.push_back(f);
+    }
+    if (c.features.empty()) rd.fail(where + ".features", "must not be empty");
+  };
+  if (kind == "terminal") {
+    rd.keys(j, where, {"kind"});
+    c.kind = ClassifierKind::terminal;
+    if (num_successors != 0) rd.fail(where, "a terminal classifier on a node with successors");
+    return c;
+  }
+  if (num_successors == 0) rd.fail(where, "a node without successors must have a terminal classifier");
+  if (kind == "constant") {
+    rd.keys(j, where, {"kind", "features", "class"});
+    c.kind = ClassifierKind::constant;
+    read_features();
+    c.constant_class = static_cast<int>(rd.integer(j["class"], where + ".class", 0, num_successors));
+    return c;
+  }
+  const long long p = j.contains("features") && j["features"].is_array() ? static_cast<long long>(j["features"].size()) : 0;
+  if (kind == "svm") {
+    rd.keys(j, where, {"kind", "features", "mean", "scale", "labels", "C", "cv_accuracy", "gamma", "n_sv", "rho", "sv", "sv_coef"});
+    c.kind = ClassifierKind::svm;
+  } else if (kind == "sparse-lr") {
+    rd.keys(j, where, {"kind", "features", "mean", "scale", "labels", "C", "cv_accuracy", "w", "bias"});
+    c.kind = ClassifierKind::sparse_lr;
+  } else {
+    rd.fail(where + ".kind", "unknown classifier kind '" + kind + "'");
+  }
+  read_features();
+  c.mean = rd.vector(j["mean"], where + ".mean", p);
+  c.scale = rd.vector(j["scale"], where + ".scale", p);
+  for (Eigen::Index i = 0; i < c.scale.size(); ++i)
+    if (!(c.scale[i] > 0.0)) rd.fail(where + ".scale", "scales must be positive");
+  c.labels = rd.ints(j["labels"], where + ".labels", 0, num_successors);
+  const long long k = static_cast<long long>(c.labels.size());
+  if (k < 2) rd.fail(where + ".labels", "a trained classifier needs at least two classes");
+  if (std::set<int>(c.labels.begin(), c.labels.end()).size() != c.labels.size())
+    rd.fail(where + ".labels", "labels must be distinct");
+  c.C = rd.number(j["C"], where + ".C");
+  c.cv_accuracy = rd.number(j["cv_accuracy"], where + ".cv_accuracy");
+  if (c.kind == ClassifierKind::svm) {
+    c.gamma = rd.number(j["gamma"], where + ".gamma");
+    if (!(c.gamma > 0.0)) rd.fail(where + ".gamma", "must be positive");
+    c.n_sv = rd.ints(j["n_sv"], where + ".n_sv", 0, 100000000);
+    if (static_cast<long long>(c.n_sv.size()) != k) rd.fail(where + ".n_sv", "expected one count per class");
+    long long l = 0;
+    for (int n : c.n_sv) l += n;
+    c.rho = rd.vector(j["rho"], where + ".rho", k * (k - 1) / 2);
+    c.sv = rd.matrix(j["sv"], where + ".sv", l, p);
+    c.sv_coef = rd.matrix(j["sv_coef"], where + ".sv_coef", k - 1, l);
+  } else {
+    const long long nr_w = k == 2 ? 1 : k;
+    c.w = rd.matrix(j["w"], where + ".w", nr_w, p);
+    c.bias_w = rd.vector(j["bias"], where + ".bias", nr_w);
+  }
+  return c;
+}
+
+}  // namespace
+
+SkillModel parse_model_json(const std::string& text, const std::string& file) {
+  const json j = parse_json_text(text, file);
+  const Reader rd{file};
+  if (!j.is_object()) rd.fail("model", "expected a JSON object");
+  check_format_and_version(j, file, "seqsync-model", /*required=*/true);
+  rd.keys(j, "model", {"format", "version", "task", "approach", "options", "provenance", "flows", "sync_groups"});
+
+  SkillModel model;
+  model.task = task_from_json(j["task"], file, "seqsync-demoset");
+  rd.keys(j["task"], "task", {"name", "rate_hz", "features", "flows"});
+  for (size_t i = 0; i < j["task"]["flows"].size(); ++i)
+    rd.keys(j["task"]["flows"][i], "task.flows[" + std::to_string(i) + "]", {"name", "controls"}, {"contacts"});
+  if (!parse_approach(rd.string(j["approach"], "approach"), model.approach))
+    rd.fail("approach", "unknown approach '" + j["approach"].get<std::string>() + "'");
+
+  const json& o = j["options"];
+  rd.keys(o, "options", {"classifier", "joint_gate", "mean_threshold", "var_threshold", "seed", "max_samples_per_class",
+                         "folds", "svm_C", "svm_gamma_scale", "lr_C", "eps"});
+  if (!parse_classifier_type(rd.string(o["classifier"], "options.classifier"), model.classifier.type))
+    rd.fail("options.classifier", "unknown classifier '" + o["classifier"].get<std::string>() + "'");
+  model.joint_gate = rd.boolean(o["joint_gate"], "options.joint_gate");
+  model.sync.mean_threshold = rd.number(o["mean_threshold"], "options.mean_threshold");
+  model.sync.var_threshold = rd.number(o["var_threshold"], "options.var_threshold");
+  if (!o["seed"].is_number_unsigned() && !(o["seed"].is_number_integer() && o["seed"].get<long long>() >= 0))
+    rd.fail("options.seed", "expected a non-negative integer");
+  model.seed = o["seed"].get<std::uint64_t>();
+  model.classifier.max_samples_per_class = static_cast<int>(rd.integer(o["max_samples_per_class"], "options.max_samples_per_class", 2, 1000000000));
+  model.classifier.folds = static_cast<int>(rd.integer(o["folds"], "options.folds", 2, 1000));
+  model.classifier.svm_C = rd.doubles(o["svm_C"], "options.svm_C");
+  model.classifier.svm_gamma_scale = rd.doubles(o["svm_gamma_scale"], "options.svm_gamma_scale");
+  model.classifier.lr_C = rd.doubles(o["lr_C"], "options.lr_C");
+  model.classifier.eps = rd.number(o["eps"], "options.eps");
+  if (const std::string s = check(model.classifier); !s.empty()) rd.fail("options", s);
+  if (const std::string s = check(model.sync); !s.empty()) rd.fail("options", s);
+
+  const json& pv = j["provenance"];
+  rd.keys(pv, "provenance", {"seqsync_version", "input_hash", "demonstrations"});
+  model.provenance.seqsync_version = rd.string(pv["seqsync_version"], "provenance.seqsync_version");
+  model.provenance.input_hash = rd.string(pv["input_hash"], "provenance.input_hash");
+  model.provenance.demonstrations = static_cast<int>(rd.integer(pv["demonstrations"], "provenance.demonstrations", 0, 100000000));
+
+  const json& flows = rd.array(j["flows"], "flows");
+  if (flows.size() != model.task.flows.size())
+    rd.fail("flows", "expected one entry per task flow (" + std::to_string(model.task.flows.size()) + ")");
+  for (size_t c = 0; c < flows.size(); ++c) {
+    const std::string where = "flows[" + std::to_string(c) + "]";
+    const json& f = flows[c];
+    rd.keys(f, where, {"name", "initial", "nodes", "transitions"});
+    ModelFlow flow;
+    flow.name = rd.string(f["name"], where + ".name");
+    if (flow.name != model.task.flows[c].name)
+      rd.fail(where + ".name", "'" + flow.name + "' does not match task flow '" + model.task.flows[c].name + "'");
+    const json& nodes = rd.array(f["nodes"], where + ".nodes");
+    if (nodes.empty()) rd.fail(where + ".nodes", "a flow needs at least one node");
+    // First pass: names, so successors can refer forward.
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      const std::string nw = where + ".nodes[" + std::to_string(i) + "]";
+      rd.keys(nodes[i], nw, {"mp", "goal", "initial_count", "successors", "classifier"});
+      ModelNode node;
+      node.mp = rd.string(nodes[i]["mp"], nw + ".mp");
+      if (!valid_mp_name(node.mp)) rd.fail(nw + ".mp", "invalid MP name '" + node.mp + "'");
+      if (flow.node_index(node.mp) >= 0) rd.fail(nw + ".mp", "MP '" + node.mp + "' listed twice");
+      flow.nodes.push_back(std::move(node));
+    }
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      const std::string nw = where + ".nodes[" + std::to_string(i) + "]";
+      ModelNode& node = flow.nodes[i];
+      node.goal = rd.vector(nodes[i]["goal"], nw + ".goal", static_cast<long long>(model.task.flows[c].controls.size()));
+      node.initial_count = static_cast<int>(rd.integer(nodes[i]["initial_count"], nw + ".initial_count", 0, 100000000));
+      const json& succ = rd.array(nodes[i]["successors"], nw + ".successors");
+      for (size_t s = 0; s < succ.size(); ++s) {
+        const std::string name = rd.string(succ[s], nw + ".successors[" + std::to_string(s) + "]");
+        const int idx = flow.node_index(name);
+        if (idx < 0) rd.fail(nw + ".successors", "unknown MP '" + name + "'");
+        if (std::find(node.successors.begin(), node.successors.end(), idx) != node.successors.end())
+          rd.fail(nw + ".successors", "MP '" + name + "' listed twice");
+        node.successors.push_back(idx);
+      }
+      node.classifier = read_classifier(rd, nodes[i]["classifier"], nw + ".classifier", model.task,
+                                        static_cast<int>(node.successors.size()));
+    }
+    const std::string initial = rd.string(f["initial"], where + ".initial");
+    flow.initial_node = flow.node_index(initial);
+    if (flow.initial_node < 0) rd.fail(where + ".initial", "unknown MP '" + initial + "'");
+    const json& transitions = rd.array(f["transitions"], where + ".transitions");
+    for (size_t i = 0; i < transitions.size(); ++i) {
+      const std::string tw = where + ".transitions[" + std::to_string(i) + "]";
+      const json& t = transitions[i];
+      rd.keys(t, tw, {"from", "to", "occurrence", "demonstrations", "mean_time"});
+      ModelTransition mt;
+      mt.id.flow = static_cast<int>(c);
+      if (t["from"].is_null()) {
+        mt.id.from = kNoMp;
+      } else {
+        mt.id.from = flow.node_index(rd.string(t["from"], tw + ".from"));
+        if (mt.id.from < 0) rd.fail(tw + ".from", "unknown MP");
+      }
+      mt.id.to = flow.node_index(rd.string(t["to"], tw + ".to"));
+      if (mt.id.to < 0) rd.fail(tw + ".to", "unknown MP");
+      mt.id.occurrence = static_cast<int>(rd.integer(t["occurrence"], tw + ".occurrence", 1, 100000000));
+      mt.demonstrations = static_cast<int>(rd.integer(t["demonstrations"], tw + ".demonstrations", 0, 100000000));
+      mt.mean_time = rd.number(t["mean_time"], tw + ".mean_time");
+      flow.transitions.push_back(mt);
+    }
+    model.flows.push_back(std::move(flow));
+  }
+
+  const json& groups = rd.array(j["sync_groups"], "sync_groups");
+  std::set<TransitionId> used;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const std::string gw = "sync_groups[" + std::to_string(g) + "]";
+    const json& members = rd.array(groups[g], gw);
+    if (members.size() < 2) rd.fail(gw, "a sync group needs at least two transitions");
+    std::vector<TransitionId> group;
+    std::set<int> flows_seen;
+    for (size_t i = 0; i < members.size(); ++i) {
+      const std::string mw = gw + "[" + std::to_string(i) + "]";
+      const json& m = members[i];
+      rd.keys(m, mw, {"flow", "from", "to", "occurrence"});
+      TransitionId id;
+      id.flow = model.task.flow_index(rd.string(m["flow"], mw + ".flow"));
+      if (id.flow < 0) rd.fail(mw + ".flow", "unknown flow");
+      const ModelFlow& flow = model.flows[id.flow];
+      id.from = m["from"].is_null() ? kNoMp : flow.node_index(rd.string(m["from"], mw + ".from"));
+      if (!m["from"].is_null() && id.from < 0) rd.fail(mw + ".from", "unknown MP");
+      id.to = flow.node_index(rd.string(m["to"], mw + ".to"));
+      if (id.to < 0) rd.fail(mw + ".to", "unknown MP");
+      id.occurrence = static_cast<int>(rd.integer(m["occurrence"], mw + ".occurrence", 1, 100000000));
+      if (id.from != kNoMp) {
+        const auto& succ = flow.nodes[id.from].successors;
+        if (std::find(succ.begin(), succ.end(), id.to) == succ.end())
+          rd.fail(mw, "no edge " + flow.nodes[id.from].mp + " -> " + flow.nodes[id.to].mp + " in flow " + flow.name);
+      }
+      if (!flows_seen.insert(id.flow).second) rd.fail(gw, "two transitions of flow " + flow.name);
+      if (!used.insert(id).second) rd.fail(mw, "transition is in two sync groups");
+      group.push_back(id);
+    }
+    model.sync_groups.push_back(std::move(group));
+  }
+  return model;
+}
+
+SkillModel load_model(const std::filesystem::path& path) {
+  return parse_model_json(read_file(path), path.string());
+}
+
+}  // namespace seqsync

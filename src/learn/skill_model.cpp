@@ -1,0 +1,74 @@
+#include "seqsync/learn/skill_model.hpp"
+
+namespace seqsync {
+
+const char* to_string(Approach a) {
+  switch (a) {
+    case Approach::sync: return "sync";
+    case Approach::implicit: return "implicit";
+    case Approach::local: return "local";
+    case Approach::mixed: return "mixed";
+  }
+  return "?";
+}
+
+const char* to_string(ClassifierType c) { return c == ClassifierType::svm ? "svm" : "sparse-lr"; }
+
+const char* to_string(ClassifierKind k) {
+  switch (k) {
+    case ClassifierKind::terminal: return "terminal";
+    case ClassifierKind::constant: return "constant";
+    case ClassifierKind::svm: return "svm";
+    case ClassifierKind::sparse_lr: return "sparse-lr";
+  }
+  return "?";
+}
+
+bool parse_approach(const std::string& s, Approach& out) {
+  for (Approach a : {Approach::sync, Approach::implicit, Approach::local, Approach::mixed}) {
+    if (s == to_string(a)) {
+      out = a;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool parse_classifier_type(const std::string& s, ClassifierType& out) {
+  for (ClassifierType c : {ClassifierType::svm, ClassifierType::sparse_lr}) {
+    if (s == to_string(c)) {
+      out = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+int ModelFlow::node_index(const std::string& mp) const {
+  for (size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].mp == mp) return static_cast<int>(i);
+  return -1;
+}
+
+std::string SkillModel::describe(const TransitionId& id) const {
+  const ModelFlow& f = flows[id.flow];
+  std::string s = f.name + ": " + (id.is_start() ? std::string("start") : f.nodes[id.from].mp) + " -> " +
+                  f.nodes[id.to].mp;
+  if (id.occurrence > 1) s += " #" + std::to_string(id.occurrence);
+  return s;
+}
+
+std::string check_feature_names(const SkillModel& model, const std::vector<std::string>& names) {
+  const auto& expected = model.task.features;
+  if (names.size() != expected.size()) {
+    return "the model expects " + std::to_string(expected.size()) + " features, got " + std::to_string(names.size());
+  }
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] != expected[i]) {
+      return "feature " + std::to_string(i) + " is '" + names[i] + "', the model expects '" + expected[i] + "'";
+    }
+  }
+  return "";
+}
+
+}  // namespace seqsync
