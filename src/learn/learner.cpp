@@ -74,16 +74,17 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
     if (group >= 0) {
       // Replace this transition's data by that of the member that switches last in this
       // demonstration, so every member learns the same boundary from the same samples.
-      double latest = occ->time;
+      // Ties go to the first member in group order, so every member picks the same one.
+      const TransitionOccurrence* latest = nullptr;
       for (const TransitionId& member : analysis->groups[group]) {
         const Transition* t = graphs[member.flow].find(member);
         const TransitionOccurrence* o = t != nullptr ? t->in_demo(segment.demo) : nullptr;
         if (o == nullptr || member.is_start()) continue;
-        if (o->time > latest) {
-          latest = o->time;
-          before = o->before;
-          after = o->after;
-        }
+        if (latest == nullptr || o->time > latest->time) latest = o;
+      }
+      if (latest != nullptr) {
+        before = latest->before;
+        after = latest->after;
       }
     }
     out.ranges.push_back(before);
@@ -108,7 +109,7 @@ namespace {
 // A per-node seed: splitmix64 of (seed, flow, node), so each classifier's folds are independent
 // of training order and thread count.
 std::uint64_t node_seed(std::uint64_t seed, int flow, int node) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (1 + static_cast<std::uint64_t>(flow) * 1000003ULL +
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (1 + static_cast<std::uint64_t>(flow + 1) * 1000003ULL +
                                                      static_cast<std::uint64_t>(node));
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
@@ -142,6 +143,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   struct Job {
     int flow, node;
     bool global;
+    std::uint64_t seed;
   };
   std::vector<Job> jobs;
   for (const auto& g : graphs) {
@@ -162,14 +164,18 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       if (!n.segments.empty()) node.goal /= static_cast<double>(n.segments.size());
       if (n.initial_count > g.nodes[best_initial].initial_count) best_initial = n.mp;
       flow.nodes.push_back(std::move(node));
-      bool global = config.approach != Approach::local;
-      if (config.approach == Approach::mixed) {
-        global = false;
-        for (int succ : n.successors)
-          for (const auto& t : g.transitions)
-            if (t.id.from == n.mp && t.id.to == succ && analysis.group_of(t.id) >= 0) global = true;
+      // A node leaving through a sync group trains with the group's seed: members with the same
+      // data then get the very same classifier, not just the same data.
+      int group = -1;
+      if (with_sync) {
+        for (const auto& t : g.transitions)
+          if (t.id.from == n.mp && group < 0) group = analysis.group_of(t.id);
       }
-      jobs.push_back({g.flow, n.mp, global});
+      const bool global = config.approach == Approach::sync || config.approach == Approach::implicit ||
+                          (config.approach == Approach::mixed && group >= 0);
+      const std::uint64_t seed =
+          group >= 0 ? node_seed(config.seed, -1, group) : node_seed(config.seed, g.flow, n.mp);
+      jobs.push_back({g.flow, n.mp, global, seed});
     }
     flow.initial_node = best_initial;
     for (const auto& t : g.transitions)
@@ -206,7 +212,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
           col += range.size();
           y.insert(y.end(), range.size(), data.classes[r]);
         }
-        node.classifier = train_classifier(X, y, features, config.classifier, node_seed(config.seed, job.flow, job.node));
+        node.classifier = train_classifier(X, y, features, config.classifier, job.seed);
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();

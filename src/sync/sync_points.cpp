@@ -103,6 +103,7 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
 
   // Chain SPs into groups; a group with two transitions of one flow cannot switch jointly.
   std::vector<bool> rejected_root(T, false);
+  std::vector<int> conflict_flow(T, -1);
   std::vector<std::vector<TransitionId>> group_of_root(T);
   for (int i = 0; i < T; ++i) {
     bool in_sp = false;
@@ -114,7 +115,10 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     if (g.empty()) continue;
     std::sort(g.begin(), g.end());
     for (size_t k = 1; k < g.size(); ++k) {
-      if (g[k].flow == g[k - 1].flow) rejected_root[r] = true;
+      if (g[k].flow == g[k - 1].flow && !rejected_root[r]) {
+        rejected_root[r] = true;
+        conflict_flow[r] = g[k].flow;
+      }
     }
   }
   for (int r = 0; r < T; ++r) {
@@ -123,7 +127,7 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
       for (const auto& id : group_of_root[r]) {
         out.skipped.push_back({id, num_demos,
                                "its synchronisation points chain into a group with two transitions of flow " +
-                                   graphs[id.flow].flow_name + ", which cannot switch as one"});
+                                   graphs[conflict_flow[r]].flow_name + ", which cannot switch as one"});
       }
     } else {
       out.groups.push_back(group_of_root[r]);

@@ -1,0 +1,359 @@
+#include "seqsync/execute/executor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+
+#include "seqsync/learn/learner.hpp"
+#include "seqsync/teach/kinematic_teacher.hpp"
+
+// ---- allocation counting: every malloc-family call in this process, while enabled ----
+// operator new and Eigen both allocate through malloc, so counting malloc catches both.
+// Sanitizers interpose malloc themselves; the counting test is skipped under them.
+#if defined(__SANITIZE_ADDRESS__)
+#define SEQSYNC_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SEQSYNC_COUNT_MALLOC 0
+#endif
+#endif
+#ifndef SEQSYNC_COUNT_MALLOC
+#define SEQSYNC_COUNT_MALLOC 1
+#endif
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#if SEQSYNC_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void* __libc_memalign(size_t, size_t);
+void* malloc(size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_malloc(n);
+}
+void* calloc(size_t n, size_t m) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_realloc(p, n);
+}
+void* memalign(size_t a, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** p, size_t a, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  *p = __libc_memalign(a, n);
+  return *p ? 0 : 12;
+}
+void* aligned_alloc(size_t a, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_memalign(a, n);
+}
+}
+#endif
+
+namespace seqsync {
+namespace {
+
+// A hand-made classifier over one feature: switch to successor 1 when x[feature] > 0.5.
+TransitionClassifier threshold_classifier(int feature) {
+  TransitionClassifier c;
+  c.kind = ClassifierKind::sparse_lr;
+  c.features = {feature};
+  c.mean = Eigen::VectorXd::Zero(1);
+  c.scale = Eigen::VectorXd::Ones(1);
+  c.labels = {1, kStay};
+  c.w = Eigen::MatrixXd::Ones(1, 1);
+  c.bias_w = Eigen::VectorXd::Constant(1, -0.5);
+  return c;
+}
+
+// Two flows a, b: X -> Y and P -> Q, each triggered by its own feature (a.go, b.go), in one
+// sync group. Y and Q are terminal.
+SkillModel two_flow_model(bool joint_gate) {
+  SkillModel m;
+  m.task.name = "gate";
+  m.task.rate_hz = 10;
+  m.task.features = {"a.go", "b.go"};
+  m.task.flows = {{"a", {0}, {}}, {"b", {1}, {}}};
+  m.joint_gate = joint_gate;
+  for (int c = 0; c < 2; ++c) {
+    ModelFlow f;
+    f.name = m.task.flows[c].name;
+    ModelNode from, to;
+    from.mp = c == 0 ? "X" : "P";
+    to.mp = c == 0 ? "Y" : "Q";
+    from.goal = to.goal = Eigen::VectorXd::Zero(1);
+    from.successors = {1};
+    from.classifier = threshold_classifier(c);
+    from.initial_count = 1;
+    f.nodes = {from, to};
+    m.flows.push_back(f);
+  }
+  m.sync_groups = {{{0, 0, 1, 1}, {1, 0, 1, 1}}};
+  return m;
+}
+
+struct Tick {
+  double t, a, b;
+};
+
+TEST(Executor, SyncGroupMembersSwitchTogether) {
+  const SkillModel m = two_flow_model(true);
+  ExecutorState s(m);
+  double x[2] = {0, 0};
+  ASSERT_EQ(step(m, s, 0.0, x, 2), StepResult::ok);  // both start
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[1].node, 0);
+  EXPECT_TRUE(s.flows[0].switched);
+  // a wants to switch, b does not: a waits.
+  x[0] = 1;
+  ASSERT_EQ(step(m, s, 0.1, x, 2), StepResult::ok);
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[0].status, FlowStatus::waiting);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::running);
+  EXPECT_EQ(s.num_fired, 0);
+  EXPECT_NEAR(s.flows[0].time_in_node, 0.1, 1e-12);
+  // Both want to: both switch on this tick, one sync event.
+  x[1] = 1;
+  ASSERT_EQ(step(m, s, 0.2, x, 2), StepResult::ok);
+  EXPECT_EQ(s.flows[0].node, 1);
+  EXPECT_EQ(s.flows[1].node, 1);
+  EXPECT_TRUE(s.flows[0].switched && s.flows[1].switched);
+  ASSERT_EQ(s.num_fired, 1);
+  EXPECT_EQ(s.fired_groups[0], 0);
+  EXPECT_EQ(s.flows[0].status, FlowStatus::running);
+}
+
+TEST(Executor, GroupFiresOnlyWhenAllMembersVoteOnTheSameTick) {
+  const SkillModel m = two_flow_model(true);
+  ExecutorState s(m);
+  const Tick ticks[] = {{0.0, 0, 0}, {0.1, 1, 0}, {0.2, 0, 1}, {0.3, 0, 0}};
+  for (const Tick& k : ticks) {
+    const double x[2] = {k.a, k.b};
+    step(m, s, k.t, x, 2);
+    EXPECT_EQ(s.flows[0].node, 0) << k.t;
+    EXPECT_EQ(s.flows[1].node, 0) << k.t;
+  }
+  // a stays latched on its gated transition while it waits.
+  EXPECT_EQ(s.flows[0].status, FlowStatus::waiting);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::waiting);
+}
+
+TEST(Executor, WithoutTheGateFlowsSwitchIndependently) {
+  const SkillModel m = two_flow_model(false);
+  ExecutorState s(m);
+  double x[2] = {0, 0};
+  step(m, s, 0.0, x, 2);
+  x[0] = 1;
+  step(m, s, 0.1, x, 2);
+  EXPECT_EQ(s.flows[0].node, 1);
+  EXPECT_EQ(s.flows[1].node, 0);
+  EXPECT_EQ(s.num_fired, 0);
+  x[1] = 1;
+  step(m, s, 0.2, x, 2);
+  EXPECT_EQ(s.flows[1].node, 1);
+  EXPECT_EQ(s.num_fired, 0);  // members switched on different ticks: no sync event
+}
+
+TEST(Executor, WithoutTheGateSimultaneousSwitchesAreReported) {
+  const SkillModel m = two_flow_model(false);
+  ExecutorState s(m);
+  double x[2] = {0, 0};
+  step(m, s, 0.0, x, 2);
+  x[0] = x[1] = 1;
+  step(m, s, 0.1, x, 2);
+  EXPECT_EQ(s.num_fired, 1);
+}
+
+TEST(Executor, WaitingFlowTakesNoOtherSuccessor) {
+  // a: X has two successors, Y (gated with b) and Z (free). Once a latched on Y it never takes Z.
+  SkillModel m = two_flow_model(true);
+  m.task.features = {"a.go", "b.go", "a.other"};
+  ModelNode z;
+  z.mp = "Z";
+  z.goal = Eigen::VectorXd::Zero(1);
+  m.flows[0].nodes.push_back(z);
+  // X's classifier: class 1 (Y) when a.go > 0.5, class 2 (Z) when a.other > 0.5 (3-class LR).
+  TransitionClassifier& c = m.flows[0].nodes[0].classifier;
+  c.features = {0, 2};
+  c.mean = Eigen::VectorXd::Zero(2);
+  c.scale = Eigen::VectorXd::Ones(2);
+  c.labels = {kStay, 1, 2};
+  c.w.resize(3, 2);
+  c.w << 0, 0, 1, 0, 0, 1;
+  c.bias_w = Eigen::Vector3d(0.5, 0.0, 0.0);
+  m.flows[0].nodes[0].successors = {1, 2};
+  ExecutorState s(m);
+  double x[3] = {0, 0, 0};
+  step(m, s, 0.0, x, 3);
+  x[0] = 1;  // -> Y, gated: wait
+  step(m, s, 0.1, x, 3);
+  EXPECT_EQ(s.flows[0].status, FlowStatus::waiting);
+  x[0] = 0;
+  x[2] = 2;  // now the classifier says Z
+  step(m, s, 0.2, x, 3);
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[0].status, FlowStatus::waiting);
+  // Without any latch, Z is free and taken at once.
+  reset(m, s);
+  x[0] = 0;
+  step(m, s, 0.0, x, 3);
+  step(m, s, 0.1, x, 3);
+  EXPECT_EQ(s.flows[0].node, 2);
+}
+
+TEST(Executor, FlowsStartAtTheirStartTimes) {
+  const SkillModel m = two_flow_model(true);
+  ExecutorState s(m);
+  reset(m, s, {0.0, 0.25});
+  const double x[2] = {0, 0};
+  step(m, s, 0.0, x, 2);
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[1].node, -1);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::not_started);
+  step(m, s, 0.2, x, 2);
+  EXPECT_EQ(s.flows[1].node, -1);
+  step(m, s, 0.3, x, 2);
+  EXPECT_EQ(s.flows[1].node, 0);
+  EXPECT_TRUE(s.flows[1].switched);
+  EXPECT_DOUBLE_EQ(s.flows[1].entered_at, 0.3);
+}
+
+TEST(Executor, NonFiniteInputIsRejectedAndMpsAreHeld) {
+  const SkillModel m = two_flow_model(false);
+  ExecutorState s(m);
+  double x[2] = {0, 0};
+  step(m, s, 0.0, x, 2);
+  x[0] = std::nan("");
+  x[1] = 1;
+  EXPECT_EQ(step(m, s, 0.1, x, 2), StepResult::input_rejected);
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[1].node, 0);
+  EXPECT_EQ(s.flows[0].status, FlowStatus::rejected);
+  x[0] = INFINITY;
+  EXPECT_EQ(step(m, s, 0.2, x, 2), StepResult::input_rejected);
+  EXPECT_EQ(step(m, s, NAN, x, 2), StepResult::input_rejected);
+  x[0] = 0;
+  EXPECT_EQ(step(m, s, 0.3, x, 2), StepResult::ok);
+  EXPECT_EQ(s.flows[0].status, FlowStatus::running);
+  EXPECT_EQ(s.flows[1].node, 1);
+  EXPECT_EQ(step(m, s, 0.4, x, 1), StepResult::wrong_size);
+  EXPECT_EQ(step(m, s, 0.4, nullptr, 2), StepResult::wrong_size);
+  EXPECT_EQ(step(m, s, 0.3, x, 2), StepResult::time_not_increasing);
+}
+
+// ---- learned models ----
+
+DemoSet box_set(int demos, std::uint64_t seed = 1) {
+  KinematicTeacherConfig config;
+  config.task = KinematicTask::box;
+  config.demonstrations = demos;
+  config.rate_hz = 50;
+  config.seed = seed;
+  return teach_kinematic(config);
+}
+
+// The MP sequence of flow c in a labelled demonstration.
+std::vector<int> label_sequence(const Demonstration& d, int c) {
+  std::vector<int> seq;
+  for (int id : d.labels[c])
+    if (seq.empty() || seq.back() != id) seq.push_back(id);
+  return seq;
+}
+
+// Replaying every training demonstration with the sync model reproduces its MP order in every
+// flow, and every sync event switches all its members on the same sample.
+void expect_replay_reproduces(const DemoSet& set, const SkillModel& model) {
+  for (const Demonstration& d : set.demos) {
+    ExecutorState s(model);
+    std::vector<std::vector<int>> seq(model.flows.size());
+    int events = 0;
+    for (int i = 0; i < d.num_samples(); ++i) {
+      ASSERT_EQ(step(model, s, d.t[i], d.F.col(i).data(), static_cast<int>(d.F.rows())), StepResult::ok);
+      for (size_t c = 0; c < model.flows.size(); ++c)
+        if (s.flows[c].switched) seq[c].push_back(s.flows[c].node);
+      for (int k = 0; k < s.num_fired; ++k) {
+        ++events;
+        for (const TransitionId& id : model.sync_groups[s.fired_groups[k]]) {
+          EXPECT_TRUE(s.flows[id.flow].switched) << d.name << " sample " << i;
+          EXPECT_EQ(s.flows[id.flow].node, id.to);
+        }
+      }
+    }
+    for (size_t c = 0; c < model.flows.size(); ++c)
+      EXPECT_EQ(seq[c], label_sequence(d, static_cast<int>(c))) << d.name << " flow " << model.flows[c].name;
+    EXPECT_EQ(events, static_cast<int>(model.sync_groups.size())) << d.name;
+  }
+}
+
+TEST(Executor, ReplayOfTrainingDemonstrationsReproducesTheirOrder) {
+  const DemoSet set = box_set(6);
+  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
+    LearnerConfig config;
+    config.classifier.type = type;
+    const SkillModel model = learn(set, config);
+    ASSERT_EQ(model.sync_groups.size(), 3u);
+    expect_replay_reproduces(set, model);
+  }
+}
+
+TEST(Executor, ReplayReproducesTheSimpleTask) {
+  KinematicTeacherConfig tc;
+  tc.task = KinematicTask::simple;
+  tc.demonstrations = 6;
+  tc.rate_hz = 50;
+  const DemoSet set = teach_kinematic(tc);
+  const SkillModel model = learn(set, LearnerConfig{});
+  ASSERT_EQ(model.sync_groups.size(), 1u);
+  expect_replay_reproduces(set, model);
+}
+
+TEST(Executor, StepAllocatesNothing) {
+#if !SEQSYNC_COUNT_MALLOC
+  GTEST_SKIP() << "malloc is interposed by the sanitizer";
+#else
+  const DemoSet set = box_set(6);
+  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
+    LearnerConfig config;
+    config.classifier.type = type;
+    const SkillModel model = learn(set, config);
+    ExecutorState s(model);
+    const std::vector<double> starts = {0.0, 0.5};
+    reset(model, s, starts);
+    // Sanity check of the counter itself.
+    g_allocations = 0;
+    g_counting = true;
+    void* volatile probe = std::malloc(16);
+    g_counting = false;
+    std::free(probe);
+    ASSERT_EQ(g_allocations.load(), 1);
+
+    const Demonstration& d = set.demos[0];
+    long switches = 0;
+    g_allocations = 0;
+    g_counting = true;
+    for (int i = 0; i < d.num_samples(); ++i) {
+      step(model, s, d.t[i], d.F.col(i).data(), static_cast<int>(d.F.rows()));
+      for (const auto& f : s.flows) switches += f.switched ? 1 : 0;
+    }
+    reset(model, s, starts);
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << to_string(type);
+    EXPECT_GE(switches, 9);  // the run did go through the task
+  }
+#endif
+}
+
+}  // namespace
+}  // namespace seqsync

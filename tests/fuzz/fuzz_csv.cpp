@@ -1,0 +1,92 @@
+// libFuzzer harness: the demonstration CSV reader against a fixed small task.
+//
+// Checks that parse_demo_csv either throws seqsync::InputError or returns a demonstration that
+// satisfies the reader's guarantees (shapes, finite strictly increasing times, label ids in
+// range), and that writing it back with demo_to_csv and reading that again gives the same
+// demonstration bit for bit. Anything else (another exception, a sanitizer report, an abort) is
+// a bug.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "seqsync/data/demo_set.hpp"
+#include "seqsync/data/error.hpp"
+
+namespace {
+
+// features a, b, c; flow f1 moves a and b, flow f2 moves c.
+seqsync::DemoSet make_set() {
+  seqsync::DemoSet set;
+  set.task.name = "fuzz";
+  set.task.rate_hz = 100.0;
+  set.task.features = {"a", "b", "c"};
+  set.task.flows = {seqsync::FlowSpec{"f1", {0, 1}, {}}, seqsync::FlowSpec{"f2", {2}, {}}};
+  set.mp_names.resize(set.task.flows.size());
+  return set;
+}
+
+[[noreturn]] void fail(const char* what) {
+  std::fprintf(stderr, "fuzz_csv: %s\n", what);
+  std::abort();
+}
+
+bool same_bits(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+
+void check_demo(const seqsync::DemoSet& set, const seqsync::Demonstration& demo) {
+  const int n = demo.num_samples();
+  const auto d = static_cast<Eigen::Index>(set.task.features.size());
+  if (n < 1) fail("a demonstration without samples was accepted");
+  if (demo.F.rows() != d || demo.F.cols() != n) fail("F has the wrong shape");
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(demo.t[i])) fail("non-finite time accepted");
+    if (i > 0 && !(demo.t[i] > demo.t[i - 1])) fail("times not strictly increasing");
+  }
+  if (!demo.F.allFinite()) fail("non-finite feature value accepted");
+  if (demo.labelled()) {
+    if (demo.labels.size() != set.task.flows.size()) fail("labels for the wrong number of flows");
+    for (size_t c = 0; c < demo.labels.size(); ++c) {
+      if (demo.labels[c].size() != static_cast<size_t>(n)) fail("label count differs from sample count");
+      for (int id : demo.labels[c]) {
+        if (id < 0 || static_cast<size_t>(id) >= set.mp_names[c].size()) fail("label id out of range");
+        if (!seqsync::valid_mp_name(set.mp_names[c][id])) fail("invalid MP name accepted");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const seqsync::DemoSet kTemplate = make_set();
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  seqsync::DemoSet set = kTemplate;
+  seqsync::Demonstration demo;
+  try {
+    demo = seqsync::parse_demo_csv(text, "fuzz.csv", set);
+  } catch (const seqsync::InputError&) {
+    return 0;  // refused with a proper error: fine
+  }
+  check_demo(set, demo);
+
+  // Round trip: the writer's output must read back as the same demonstration.
+  const std::string csv = seqsync::demo_to_csv(set, demo);
+  seqsync::Demonstration again;
+  try {
+    again = seqsync::parse_demo_csv(csv, "fuzz.csv", set);
+  } catch (const seqsync::InputError& e) {
+    std::fprintf(stderr, "fuzz_csv: demo_to_csv output does not read back: %s\n", e.what());
+    std::abort();
+  }
+  if (again.t.size() != demo.t.size() || again.F.rows() != demo.F.rows() || again.F.cols() != demo.F.cols())
+    fail("round trip changed the shape");
+  for (Eigen::Index i = 0; i < demo.t.size(); ++i)
+    if (!same_bits(again.t[i], demo.t[i])) fail("round trip changed a time");
+  for (Eigen::Index i = 0; i < demo.F.size(); ++i)
+    if (!same_bits(again.F.data()[i], demo.F.data()[i])) fail("round trip changed a feature value");
+  if (again.labels != demo.labels) fail("round trip changed the labels");
+  return 0;
+}

@@ -1,0 +1,166 @@
+#include "seqsync/learn/learner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "../test_util.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/teach/kinematic_teacher.hpp"
+
+namespace seqsync {
+namespace {
+
+DemoSet box_set(int demos = 6, double rate = 25.0) {
+  KinematicTeacherConfig config;
+  config.task = KinematicTask::box;
+  config.demonstrations = demos;
+  config.rate_hz = rate;
+  return teach_kinematic(config);
+}
+
+int mp(const DemoSet& set, int flow, const std::string& name) {
+  for (size_t i = 0; i < set.mp_names[flow].size(); ++i)
+    if (set.mp_names[flow][i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+// Algorithm 3: for every demonstration and sync group, each member's data are those of the
+// member that switches last. Here b always switches after a, so a learns from b's split.
+TEST(Learner, SynchronisedTrainingDataIsTakenAtTheLatestMember) {
+  std::vector<std::vector<std::string>> demos;
+  for (int m = 0; m < 3; ++m) {
+    const int s = 10 + 4 * m;
+    demos.push_back({test::switch_at('X', 'Y', s, 40), test::switch_at('P', 'Q', s + 2, 40)});
+  }
+  const DemoSet set = test::labelled_set({"a", "b"}, demos);
+  const auto graphs = build_sequence_graphs(set);
+  const SyncAnalysis an = find_sync_points(graphs, 3, {});
+  ASSERT_EQ(an.groups.size(), 1u);
+
+  const NodeTrainingData a_sync = node_training_data(graphs[0], 0, graphs, &an);
+  const NodeTrainingData b_sync = node_training_data(graphs[1], 0, graphs, &an);
+  ASSERT_EQ(a_sync.ranges.size(), 6u);  // per demonstration: stay range, switch range
+  for (size_t r = 0; r < a_sync.ranges.size(); ++r) {
+    EXPECT_EQ(a_sync.ranges[r].demo, b_sync.ranges[r].demo);
+    EXPECT_EQ(a_sync.ranges[r].begin, b_sync.ranges[r].begin);
+    EXPECT_EQ(a_sync.ranges[r].end, b_sync.ranges[r].end);
+    EXPECT_EQ(a_sync.classes[r], b_sync.classes[r]);
+  }
+  // The split is at b's (later) switch: sample s + 2.
+  EXPECT_EQ(a_sync.ranges[0].end, 12);
+  EXPECT_EQ(a_sync.ranges[1].begin, 12);
+  EXPECT_EQ(a_sync.classes[0], kStay);
+  EXPECT_EQ(a_sync.classes[1], 1);
+
+  // Without synchronisation points each flow keeps its own split.
+  const NodeTrainingData a_own = node_training_data(graphs[0], 0, graphs, nullptr);
+  EXPECT_EQ(a_own.ranges[0].end, 10);
+  EXPECT_EQ(a_own.ranges[1].begin, 10);
+}
+
+TEST(Learner, SyncMembersGetIdenticalClassifiers) {
+  const DemoSet set = box_set();
+  LearnerConfig config;
+  const SkillModel model = learn(set, config);
+  ASSERT_EQ(model.sync_groups.size(), 3u);
+  // wam Push -> Lift and schunk Init -> Lift: one data set, one seed, one classifier.
+  const TransitionClassifier& wam = model.flows[0].nodes[mp(set, 0, "Push")].classifier;
+  const TransitionClassifier& schunk = model.flows[1].nodes[mp(set, 1, "Init")].classifier;
+  ASSERT_EQ(wam.kind, ClassifierKind::svm);
+  ASSERT_EQ(schunk.kind, ClassifierKind::svm);
+  EXPECT_EQ(wam.sv, schunk.sv);
+  EXPECT_EQ(wam.sv_coef, schunk.sv_coef);
+  EXPECT_EQ(wam.rho, schunk.rho);
+  // Terminal nodes never switch, explicitly.
+  EXPECT_EQ(model.flows[0].nodes[mp(set, 0, "LetGo")].classifier.kind, ClassifierKind::terminal);
+  EXPECT_EQ(model.flows[1].nodes[mp(set, 1, "LetGo")].classifier.kind, ClassifierKind::terminal);
+}
+
+TEST(Learner, GoalsAreTheMeanSegmentEndPoints) {
+  const DemoSet set = box_set(4);
+  const SkillModel model = learn(set, LearnerConfig{});
+  const auto graphs = build_sequence_graphs(set);
+  for (size_t c = 0; c < graphs.size(); ++c) {
+    const auto& controls = set.task.flows[c].controls;
+    for (const auto& node : graphs[c].nodes) {
+      Eigen::VectorXd expected = Eigen::VectorXd::Zero(3);
+      for (const auto& s : node.segments)
+        for (int j = 0; j < 3; ++j) expected[j] += set.demos[s.demo].F(controls[j], s.end - 1) / node.segments.size();
+      EXPECT_TRUE(model.flows[c].nodes[node.mp].goal.isApprox(expected, 1e-12));
+    }
+  }
+}
+
+TEST(Learner, ApproachesChooseTheirFeatures) {
+  const DemoSet set = box_set(4);
+  const int all = static_cast<int>(set.task.features.size());
+  LearnerConfig config;
+  config.classifier.type = ClassifierType::sparse_lr;
+
+  config.approach = Approach::implicit;
+  const SkillModel implicit = learn(set, config);
+  EXPECT_TRUE(implicit.sync_groups.empty());
+  EXPECT_EQ(static_cast<int>(implicit.flows[0].nodes[0].classifier.features.size()), all);
+
+  config.approach = Approach::local;
+  const SkillModel local = learn(set, config);
+  // wam sees wam.x, wam.y, wam.z and wam.contact only.
+  EXPECT_EQ(local.flows[0].nodes[0].classifier.features, (std::vector<int>{0, 1, 2, 9}));
+  EXPECT_EQ(local.flows[1].nodes[0].classifier.features, (std::vector<int>{3, 4, 5, 10}));
+
+  config.approach = Approach::mixed;
+  const SkillModel mixed = learn(set, config);
+  EXPECT_EQ(mixed.sync_groups.size(), 3u);
+  // wam Init -> Push is not a sync transition: local; wam Push -> Lift is: global.
+  EXPECT_EQ(mixed.flows[0].nodes[mp(set, 0, "Init")].classifier.features, (std::vector<int>{0, 1, 2, 9}));
+  EXPECT_EQ(static_cast<int>(mixed.flows[0].nodes[mp(set, 0, "Push")].classifier.features.size()), all);
+}
+
+TEST(Learner, SameInputAndSeedGiveTheSameModelWhateverTheThreads) {
+  const DemoSet set = box_set(4);
+  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
+    LearnerConfig config;
+    config.classifier.type = type;
+    config.threads = 1;
+    const std::string one = model_to_json(learn(set, config));
+    config.threads = 2;
+    EXPECT_EQ(model_to_json(learn(set, config)), one);
+    config.threads = 4;
+    EXPECT_EQ(model_to_json(learn(set, config)), one);
+  }
+}
+
+TEST(Learner, ProvenanceRecordsVersionHashAndDemonstrations) {
+  const DemoSet set = box_set(3);
+  const SkillModel model = learn(set, LearnerConfig{});
+  EXPECT_EQ(model.provenance.demonstrations, 3);
+  EXPECT_EQ(model.provenance.input_hash.size(), 16u);
+  DemoSet changed = set;
+  changed.demos[1].F(0, 5) += 1e-9;
+  EXPECT_NE(learn(changed, LearnerConfig{}).provenance.input_hash, model.provenance.input_hash);
+}
+
+TEST(Learner, RefusesUnlabelledOrTooFewDemonstrations) {
+  DemoSet set = box_set(2);
+  DemoSet one = set;
+  one.demos.pop_back();
+  EXPECT_THROW(learn(one, LearnerConfig{}), InputError);
+  set.demos[0].labels.clear();
+  set.demos[1].labels.clear();
+  EXPECT_THROW(learn(set, LearnerConfig{}), InputError);
+  LearnerConfig bad;
+  bad.classifier.folds = 1;
+  EXPECT_THROW(learn(box_set(2), bad), InputError);
+}
+
+// Training data of a single class give an explicit constant classifier, not a silent
+// one-class libsvm model.
+TEST(Learner, SingleClassDataGiveAConstantClassifier) {
+  Eigen::MatrixXd X = Eigen::MatrixXd::Random(2, 10);
+  const std::vector<int> y(10, 1);
+  const TransitionClassifier c = train_classifier(X, y, {0, 1}, ClassifierConfig{}, 1);
+  EXPECT_EQ(c.kind, ClassifierKind::constant);
+  EXPECT_EQ(c.constant_class, 1);
+}
+
+}  // namespace
+}  // namespace seqsync

@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "seqsync/data/error.hpp"
+#include "seqsync/learn/learner.hpp"
+#include "seqsync/teach/kinematic_teacher.hpp"
+
+namespace seqsync {
+namespace {
+
+const SkillModel& box_model(ClassifierType type) {
+  static const auto make = [](ClassifierType t) {
+    KinematicTeacherConfig tc;
+    tc.demonstrations = 4;
+    tc.rate_hz = 25;
+    LearnerConfig lc;
+    lc.classifier.type = t;
+    return learn(teach_kinematic(tc), lc);
+  };
+  static const SkillModel svm = make(ClassifierType::svm);
+  static const SkillModel lr = make(ClassifierType::sparse_lr);
+  return type == ClassifierType::svm ? svm : lr;
+}
+
+std::string message_of(const std::string& text) {
+  try {
+    parse_model_json(text, "model.json");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "model.json");
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ModelFile, RoundTripIsByteIdentical) {
+  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
+    const std::string text = model_to_json(box_model(type));
+    const SkillModel back = parse_model_json(text, "model.json");
+    EXPECT_EQ(model_to_json(back), text);
+    // Numbers come back exactly (shortest round-trip formatting).
+    const auto& a = box_model(type).flows[0].nodes[0].classifier;
+    const auto& b = back.flows[0].nodes[0].classifier;
+    EXPECT_EQ(a.mean, b.mean);
+    EXPECT_EQ(a.scale, b.scale);
+    EXPECT_EQ(a.sv, b.sv);
+    EXPECT_EQ(a.w, b.w);
+    EXPECT_EQ(back.sync_groups, box_model(type).sync_groups);
+    EXPECT_EQ(back.approach, Approach::sync);
+    EXPECT_TRUE(back.joint_gate);
+  }
+}
+
+TEST(ModelFile, HeaderIsVersioned) {
+  const auto j = nlohmann::json::parse(model_to_json(box_model(ClassifierType::sparse_lr)));
+  EXPECT_EQ(j["format"], "seqsync-model");
+  EXPECT_EQ(j["version"], 1);
+  for (const char* key : {"task", "approach", "options", "provenance", "flows", "sync_groups"})
+    EXPECT_TRUE(j.contains(key)) << key;
+}
+
+// Each mutation of a valid model file must be refused with a message naming the problem.
+TEST(ModelFile, DefectsAreRefusedClearly) {
+  const auto good = nlohmann::json::parse(model_to_json(box_model(ClassifierType::svm)));
+  struct Case {
+    const char* what;
+    std::function<void(nlohmann::json&)> mutate;
+    const char* expected;
+  };
+  const std::vector<Case> cases = {
+      {"version", [](auto& j) { j["version"] = 2; }, "unsupported version 2"},
+      {"format", [](auto& j) { j["format"] = "seqsync-demoset"; }, "expected 'seqsync-model'"},
+      {"no format", [](auto& j) { j.erase("format"); }, "missing \"format\""},
+      {"unknown field", [](auto& j) { j["extra"] = 1; }, "unknown field \"extra\""},
+      {"unknown node field", [](auto& j) { j["flows"][0]["nodes"][0]["x"] = 1; }, "flows[0].nodes[0]: unknown field \"x\""},
+      {"approach", [](auto& j) { j["approach"] = "magic"; }, "unknown approach 'magic'"},
+      {"classifier", [](auto& j) { j["options"]["classifier"] = "tree"; }, "unknown classifier 'tree'"},
+      {"flow name", [](auto& j) { j["flows"][0]["name"] = "left"; }, "does not match task flow"},
+      {"successor", [](auto& j) { j["flows"][0]["nodes"][0]["successors"][0] = "Nope"; }, "unknown MP 'Nope'"},
+      {"goal size", [](auto& j) { j["flows"][0]["nodes"][0]["goal"].push_back(1.0); }, "goal: expected 3 values"},
+      {"sv shape", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["sv"][0].push_back(0.0); }, "expected 11 values"},
+      {"rho size", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["rho"].push_back(0.0); }, "rho: expected 1 values"},
+      {"n_sv", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["n_sv"][0] = 100000; }, "sv: expected"},
+      {"scale", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["scale"][0] = 0.0; }, "scales must be positive"},
+      {"feature", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["features"][0] = "nope"; }, "unknown feature 'nope'"},
+      {"label range", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["labels"][0] = 7; }, "out of range"},
+      {"terminal", [](auto& j) { j["flows"][0]["nodes"][4]["classifier"] = {{"kind", "svm"}}; }, ""},
+      {"group flow",
+       [](auto& j) {
+         j["sync_groups"][0][1] = {{"flow", "wam"}, {"from", "Init"}, {"to", "Push"}, {"occurrence", 1}};
+       },
+       "two transitions of flow wam"},
+      {"group edge", [](auto& j) { j["sync_groups"][0][0]["to"] = "LetGo"; }, "no edge Push -> LetGo"},
+      {"group twice", [](auto& j) { j["sync_groups"][1] = j["sync_groups"][0]; }, "in two sync groups"},
+      {"nan", [](auto& j) { j["options"]["eps"] = "nan"; }, "options.eps: expected a number"},
+      {"not json", [](auto& j) { j = "[1, 2"; }, ""},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = good;
+    c.mutate(j);
+    const std::string text = c.what == std::string("not json") ? std::string("{\"format\": [1, 2") : j.dump();
+    const std::string msg = message_of(text);
+    EXPECT_FALSE(msg.empty()) << c.what;
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << c.what << ": " << msg;
+  }
+}
+
+TEST(ModelFile, SyntaxErrorsNameTheLine) {
+  try {
+    parse_model_json("{\n  \"format\": \"seqsync-model\",\n  oops\n}", "m.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("m.json:3: invalid JSON"), std::string::npos);
+  }
+}
+
+TEST(ModelFile, FeatureNamesAreChecked) {
+  const SkillModel& m = box_model(ClassifierType::sparse_lr);
+  EXPECT_EQ(check_feature_names(m, m.task.features), "");
+  std::vector<std::string> swapped = m.task.features;
+  std::swap(swapped[0], swapped[1]);
+  EXPECT_NE(check_feature_names(m, swapped).find("feature 0 is 'wam.y'"), std::string::npos);
+  EXPECT_NE(check_feature_names(m, {"a"}), "");
+}
+
+}  // namespace
+}  // namespace seqsync
