@@ -7,6 +7,7 @@ project(seqsync VERSION 0.1.0 LANGUAGES CXX)
 option(SEQSYNC_BUILD_TESTS "Build the unit tests" ON)
 option(SEQSYNC_BUILD_CLI "Build the seqsync command-line tool" ON)
 option(SEQSYNC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SEQSYNC_BUILD_SIM "Build the MuJoCo simulation stage (needs libmujoco-dev)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -56,7 +57,7 @@ function(seqsync_add_stage name)
 endfunction()
 
 # Pipeline: data -> sequence -> sync -> learn -> execute; teach generates data.
-seqsync_add_stage(data SOURCES src/data/error.cpp src/data/demo_set.cpp src/data/csv.cpp src/data/task_json.cpp src/data/json_util.cpp src/data/atomic_output.cpp
+seqsync_add_stage(data SOURCES src/data/error.cpp src/data/demo_set.cpp src/data/csv.cpp src/data/task_json.cpp src/data/json_util.cpp src/data/atomic_output.cpp src/data/goals.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 seqsync_add_stage(sequence SOURCES src/sequence/sequence_graph.cpp DEPS seqsync::data)
 seqsync_add_stage(sync SOURCES src/sync/sync_points.cpp DEPS seqsync::sequence)
@@ -82,6 +83,13 @@ if(SEQSYNC_BUILD_CLI)
     app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp)
   target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
   install(TARGETS seqsync RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# Stages with their own CMakeLists.txt; each adds its library and, when the CLI is built, its
+# subcommands (target_sources(seqsync ...)).
+add_subdirectory(src/segment)
+if(SEQSYNC_BUILD_SIM)
+  add_subdirectory(src/sim)
 endif()
 
 if(SEQSYNC_BUILD_TESTS)

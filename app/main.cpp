@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(cli::add_replay);
   add(cli::add_graph);
   add(cli::add_generate);
+  // Subcommands of later stages register here.
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

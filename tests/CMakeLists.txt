@@ -30,3 +30,8 @@ seqsync_test(model_io_test learn/model_io_test.cpp seqsync::learn seqsync::teach
 seqsync_test(executor_test execute/executor_test.cpp seqsync::execute seqsync::teach)
 seqsync_test(kinematic_teacher_test teach/kinematic_teacher_test.cpp seqsync::teach seqsync::sync)
 seqsync_test(cli_test app/cli_test.cpp seqsync::data)
+
+add_subdirectory(segment)
+if(SEQSYNC_BUILD_SIM)
+  add_subdirectory(sim)
+endif()

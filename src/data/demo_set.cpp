@@ -93,6 +93,9 @@ DemoSet load_demo_set(const fs::path& dir) {
     }
     set.demos.push_back(std::move(demo));
   }
+  const fs::path goals_path = dir / "goals.json";
+  if (fs::exists(goals_path, ec))
+    set.goals = parse_goals_json(read_file(goals_path), goals_path.string(), &set.task);
   return set;
 }
 
@@ -153,6 +156,7 @@ void save_demo_set(const DemoSet& set, const fs::path& dir, bool force) {
     };
     write(tmp / "task.json", task_to_json(set.task));
     for (const auto& demo : set.demos) write(tmp / demo.name, demo_to_csv(set, demo));
+    if (set.goals) write(tmp / "goals.json", goals_to_json(*set.goals));
   });
 }
 

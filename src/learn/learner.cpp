@@ -162,6 +162,12 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
         for (size_t j = 0; j < controls.size(); ++j) node.goal[j] += demo.F(controls[j], s.end - 1);
       }
       if (!n.segments.empty()) node.goal /= static_cast<double>(n.segments.size());
+      if (set.goals) {
+        if (const MpGoal* learned = set.goals->find(g.flow_name, node.mp)) {
+          node.goal = learned->goal;
+          node.goal_frame = learned->frame;
+        }
+      }
       if (n.initial_count > g.nodes[best_initial].initial_count) best_initial = n.mp;
       flow.nodes.push_back(std::move(node));
       // A node leaving through a sync group trains with the group's seed: members with the same

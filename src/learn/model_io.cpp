@@ -100,6 +100,7 @@ std::string model_to_json(const SkillModel& model) {
       json n;
       n["mp"] = node.mp;
       n["goal"] = vector_json(node.goal);
+      n["goal_frame"] = node.goal_frame;
       n["initial_count"] = node.initial_count;
       json succ = json::array();
       for (int s : node.successors) succ.push_back(flow.nodes[s].mp);
@@ -347,7 +348,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
     // First pass: names, so successors can refer forward.
     for (size_t i = 0; i < nodes.size(); ++i) {
       const std::string nw = where + ".nodes[" + std::to_string(i) + "]";
-      rd.keys(nodes[i], nw, {"mp", "goal", "initial_count", "successors", "classifier"});
+      rd.keys(nodes[i], nw, {"mp", "goal", "goal_frame", "initial_count", "successors", "classifier"});
       ModelNode node;
       node.mp = rd.string(nodes[i]["mp"], nw + ".mp");
       if (!valid_mp_name(node.mp)) rd.fail(nw + ".mp", "invalid MP name '" + node.mp + "'");
@@ -358,6 +359,9 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
       const std::string nw = where + ".nodes[" + std::to_string(i) + "]";
       ModelNode& node = flow.nodes[i];
       node.goal = rd.vector(nodes[i]["goal"], nw + ".goal", static_cast<long long>(model.task.flows[c].controls.size()));
+      node.goal_frame = rd.string(nodes[i]["goal_frame"], nw + ".goal_frame");
+      if (!valid_goal_frame(model.task, node.goal_frame))
+        rd.fail(nw + ".goal_frame", "'" + node.goal_frame + "' is neither \"world\" nor an object of the task");
       node.initial_count = static_cast<int>(rd.integer(nodes[i]["initial_count"], nw + ".initial_count", 0, 100000000));
       const json& succ = rd.array(nodes[i]["successors"], nw + ".successors");
       for (size_t s = 0; s < succ.size(); ++s) {

@@ -5,8 +5,11 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "seqsync/data/goals.hpp"
 
 namespace seqsync {
 
@@ -47,6 +50,8 @@ struct DemoSet {
   // mp_names[c]: the MP names of flow c, ids in order of first appearance over the demonstrations.
   std::vector<std::vector<std::string>> mp_names;
   std::vector<Demonstration> demos;
+  // MP goals learned by the Segmenter (goals.json in the folder), when present.
+  std::optional<GoalSet> goals;
 
   bool labelled() const { return !demos.empty() && demos.front().labelled(); }
   // Id of an MP of flow c, adding it to mp_names when absent.
@@ -63,7 +68,8 @@ Task parse_task_json(const std::string& text, const std::string& file);
 // into `set.mp_names`. Throws InputError(file, line, ...) on any defect.
 Demonstration parse_demo_csv(const std::string& text, const std::string& file, DemoSet& set);
 
-// Loads a demonstration-set folder: task.json and every *.csv in byte-wise name order.
+// Loads a demonstration-set folder: task.json, every *.csv in byte-wise name order, and
+// goals.json when present.
 // All CSVs must agree on being labelled or not.
 DemoSet load_demo_set(const std::filesystem::path& dir);
 
@@ -75,7 +81,7 @@ std::string read_file(const std::filesystem::path& path);
 std::string task_to_json(const Task& task);
 // One CSV: header `t,<features...>[,label:<flow>...]`, one row per sample.
 std::string demo_to_csv(const DemoSet& set, const Demonstration& demo);
-// Writes the set as a folder (task.json + CSVs). Writes into a temporary sibling and renames,
+// Writes the set as a folder (task.json + CSVs + goals.json when the set has goals). Writes into a temporary sibling and renames,
 // so on failure nothing half-written is left; refuses a non-empty `dir` unless `force`.
 void save_demo_set(const DemoSet& set, const std::filesystem::path& dir, bool force);
 

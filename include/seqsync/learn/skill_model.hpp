@@ -39,7 +39,10 @@ struct ModelTransition {
 // One node of a flow's sequence graph: its MP, goal, successors and classifier.
 struct ModelNode {
   std::string mp;
-  Eigen::VectorXd goal;          // mean end point of its segments in the flow's controls (world frame)
+  // The MP's attractor goal in the flow's controls: from the set's goals.json when it has one,
+  // else the mean end point of the MP's segments in the world frame.
+  Eigen::VectorXd goal;
+  std::string goal_frame = "world";  // "world" or an object (feature prefix, e.g. "box")
   int initial_count = 0;         // demonstrations starting in it
   std::vector<int> successors;   // node indices; classifier class k >= 1 is successors[k-1]
   TransitionClassifier classifier;

@@ -1,0 +1,1 @@
+# Segmenter stage (issue 4): library seqsync_segment and its subcommands.
