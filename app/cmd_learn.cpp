@@ -22,8 +22,8 @@ Runner add_learn(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("learn", "Learn a skill model from a labelled demonstration set");
   sub->add_option("DEMO_DIR", opt->dir, "Demonstration-set folder (task.json + labelled CSVs)")->required();
   sub->add_option("-o,--output", opt->output, "Model file to write (JSON)")->required();
-  sub->add_option("--approach", opt->approach, "sync | implicit | local | mixed")
-      ->check(CLI::IsMember({"sync", "implicit", "local", "mixed"}))
+  sub->add_option("--approach", opt->approach, "sync | implicit | local | mixed | hierarchical")
+      ->check(CLI::IsMember({"sync", "implicit", "local", "mixed", "hierarchical"}))
       ->capture_default_str();
   sub->add_option("--classifier", opt->classifier, "svm (RBF SVM, libsvm) | sparse-lr (L1 logistic regression, liblinear)")
       ->check(CLI::IsMember({"svm", "sparse-lr"}))
@@ -51,8 +51,12 @@ Runner add_learn(CLI::App& app) {
     write_file_atomically(opt->output, model_to_json(model), opt->force);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     int classifiers = 0;
+    auto trained = [](const TransitionClassifier& c) {
+      return c.kind == ClassifierKind::svm || c.kind == ClassifierKind::sparse_lr ? 1 : 0;
+    };
     for (const auto& f : model.flows)
-      for (const auto& n : f.nodes) classifiers += n.classifier.kind == ClassifierKind::svm || n.classifier.kind == ClassifierKind::sparse_lr;
+      for (const auto& n : f.nodes) classifiers += trained(n.classifier);
+    for (const auto& h : model.hierarchy) classifiers += trained(h.classifier);
     char buf[256];
     std::snprintf(buf, sizeof(buf), "learned %d classifiers, %zu sync groups (%s, %s) in %.2f s -> %s", classifiers,
                   model.sync_groups.size(), to_string(model.approach), to_string(model.classifier.type), seconds,

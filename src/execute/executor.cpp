@@ -2,6 +2,7 @@
 // another flow's switch of the same tick.
 #include "seqsync/execute/executor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace seqsync {
@@ -35,6 +36,9 @@ ExecutorState::ExecutorState(const SkillModel& model) {
       if (node.classifier.kind == ClassifierKind::svm || node.classifier.kind == ClassifierKind::sparse_lr)
         scratch.reserve(node.classifier);
   }
+  for (const HierarchyNode& h : model.hierarchy)
+    if (h.classifier.kind == ClassifierKind::svm || h.classifier.kind == ClassifierKind::sparse_lr)
+      scratch.reserve(h.classifier);
   // Flow starts cannot be gated: a flow's start is set by reset(), not by a classifier.
   if (model.joint_gate) {
     for (size_t g = 0; g < model.sync_groups.size(); ++g)
@@ -53,7 +57,12 @@ void reset(const SkillModel& model, ExecutorState& state, const std::vector<doub
     f.start_time = c < start_times.size() ? start_times[c] : 0.0;
     state.counts[c].setZero();
   }
-  (void)model;
+  if (model.approach == Approach::hierarchical) {
+    double earliest = state.flows.empty() ? 0.0 : state.flows[0].start_time;
+    for (const FlowState& f : state.flows) earliest = std::min(earliest, f.start_time);
+    for (FlowState& f : state.flows) f.start_time = earliest;
+  }
+  state.combination = -1;
   state.num_fired = 0;
   state.has_last_t = false;
 }
@@ -84,6 +93,29 @@ void take_edge(ExecutorState& state, int c, int to, double t) {
   enter(f, to, t);
 }
 
+// The hierarchical approach: the higher-level classifier of the active combination decides, and a
+// change of combination switches every flow whose MP differs, on this tick.
+StepResult step_hierarchy(const SkillModel& model, ExecutorState& state, double t, const double* features) {
+  if (state.combination < 0) {
+    if (state.flows.empty() || t < state.flows[0].start_time) return StepResult::ok;
+    state.combination = model.hierarchy_initial;
+    const HierarchyNode& h = model.hierarchy[state.combination];
+    for (size_t c = 0; c < state.flows.size(); ++c) enter(state.flows[c], h.mps[c], t);
+  } else {
+    const HierarchyNode& h = model.hierarchy[state.combination];
+    const int decided = decide(h.classifier, features, state.scratch);
+    if (decided != kStay) {
+      state.combination = h.successors[decided - 1];
+      const HierarchyNode& next = model.hierarchy[state.combination];
+      for (size_t c = 0; c < state.flows.size(); ++c)
+        if (next.mps[c] != state.flows[c].node) take_edge(state, static_cast<int>(c), next.mps[c], t);
+    }
+  }
+  for (FlowState& f : state.flows)
+    if (f.node >= 0) f.time_in_node = t - f.entered_at;
+  return StepResult::ok;
+}
+
 }  // namespace
 
 StepResult step(const SkillModel& model, ExecutorState& state, double t, const double* features, int size) {
@@ -101,6 +133,7 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
   if (state.has_last_t && !(t > state.last_t)) return StepResult::time_not_increasing;
   state.last_t = t;
   state.has_last_t = true;
+  if (model.approach == Approach::hierarchical) return step_hierarchy(model, state, t, features);
 
   // 1. Decide, for every flow that was already running.
   for (int c = 0; c < num_flows; ++c) {

@@ -5,10 +5,12 @@
 #include <atomic>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/learn/hierarchy.hpp"
 #include "seqsync/version.hpp"
 
 namespace seqsync {
@@ -116,6 +118,49 @@ std::uint64_t node_seed(std::uint64_t seed, int flow, int node) {
   return z ^ (z >> 31);
 }
 
+// Gathers a node's training samples (whole feature vectors) and trains its classifier.
+TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
+                              const ClassifierConfig& config, std::uint64_t seed) {
+  int n = 0;
+  for (const auto& r : data.ranges) n += r.size();
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(set.task.features.size()), n);
+  std::vector<int> y;
+  y.reserve(n);
+  int col = 0;
+  for (size_t r = 0; r < data.ranges.size(); ++r) {
+    const SampleRange& range = data.ranges[r];
+    X.middleCols(col, range.size()) = set.demos[range.demo].F.middleCols(range.begin, range.size());
+    col += range.size();
+    y.insert(y.end(), range.size(), data.classes[r]);
+  }
+  return train_classifier(X, y, features, config, seed);
+}
+
+// Runs independent jobs on a pool of threads (0: hardware concurrency); each job writes its own
+// slot, so the result does not depend on the schedule. Rethrows the first failure.
+void run_parallel(const std::vector<std::function<void()>>& jobs, int threads) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&]() {
+    for (size_t j = next++; j < jobs.size(); j = next++) {
+      try {
+        jobs[j]();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 std::string hex64(std::uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
@@ -139,13 +184,9 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   const bool with_sync = uses_sync_points(config.approach);
   if (with_sync) model.sync_groups = analysis.groups;
 
-  // Graph structure and goals.
-  struct Job {
-    int flow, node;
-    bool global;
-    std::uint64_t seed;
-  };
-  std::vector<Job> jobs;
+  // Graph structure and goals; one training job per node that has successors.
+  std::vector<std::function<void()>> jobs;
+  const bool hierarchical = config.approach == Approach::hierarchical;
   for (const auto& g : graphs) {
     ModelFlow flow;
     flow.name = g.flow_name;
@@ -169,7 +210,6 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
         }
       }
       if (n.initial_count > g.nodes[best_initial].initial_count) best_initial = n.mp;
-      flow.nodes.push_back(std::move(node));
       // A node leaving through a sync group trains with the group's seed: members with the same
       // data then get the very same classifier, not just the same data.
       int group = -1;
@@ -177,11 +217,19 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
         for (const auto& t : g.transitions)
           if (t.id.from == n.mp && group < 0) group = analysis.group_of(t.id);
       }
-      const bool global = config.approach == Approach::sync || config.approach == Approach::implicit ||
-                          (config.approach == Approach::mixed && group >= 0);
+      const bool global = config.approach != Approach::local && (config.approach != Approach::mixed || group >= 0);
+      node.classifier.kind = ClassifierKind::terminal;
+      node.classifier.features = classifier_features(set.task, g.flow, global);
+      flow.nodes.push_back(std::move(node));
+      if (n.successors.empty() || hierarchical) continue;  // the higher level decides for hierarchical
       const std::uint64_t seed =
           group >= 0 ? node_seed(config.seed, -1, group) : node_seed(config.seed, g.flow, n.mp);
-      jobs.push_back({g.flow, n.mp, global, seed});
+      const int c = g.flow, mp = n.mp;
+      jobs.emplace_back([&, c, mp, seed]() {
+        TransitionClassifier& out = model.flows[c].nodes[mp].classifier;
+        const NodeTrainingData data = node_training_data(graphs[c], mp, graphs, with_sync ? &analysis : nullptr);
+        out = train_on(set, data, out.features, config.classifier, seed);
+      });
     }
     flow.initial_node = best_initial;
     for (const auto& t : g.transitions)
@@ -189,49 +237,33 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
     model.flows.push_back(std::move(flow));
   }
 
-  // Train every node's classifier; jobs are independent, results land in fixed slots.
-  std::atomic<size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&]() {
-    for (size_t j = next++; j < jobs.size(); j = next++) {
-      try {
-        const Job& job = jobs[j];
-        const SequenceGraph& g = graphs[job.flow];
-        ModelNode& node = model.flows[job.flow].nodes[job.node];
-        const std::vector<int> features = classifier_features(set.task, job.flow, job.global);
-        if (node.successors.empty()) {
-          node.classifier.kind = ClassifierKind::terminal;
-          node.classifier.features = features;
-          continue;
-        }
-        const NodeTrainingData data = node_training_data(g, job.node, graphs, with_sync ? &analysis : nullptr);
-        int n = 0;
-        for (const auto& r : data.ranges) n += r.size();
-        Eigen::MatrixXd X(set.task.features.size(), n);
-        std::vector<int> y;
-        y.reserve(n);
-        int col = 0;
-        for (size_t r = 0; r < data.ranges.size(); ++r) {
-          const SampleRange& range = data.ranges[r];
-          X.middleCols(col, range.size()) = set.demos[range.demo].F.middleCols(range.begin, range.size());
-          col += range.size();
-          y.insert(y.end(), range.size(), data.classes[r]);
-        }
-        node.classifier = train_classifier(X, y, features, config.classifier, job.seed);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
+  // The hierarchical baseline: one classifier per combination, on the global state.
+  if (hierarchical) {
+    const CombinationGraph cg = build_combination_graph(set);
+    const std::vector<int> global = classifier_features(set.task, 0, true);
+    for (size_t h = 0; h < cg.combinations.size(); ++h) {
+      HierarchyNode node;
+      node.mps = cg.combinations[h];
+      node.initial_count = cg.initial_count[h];
+      node.successors = cg.successors[h];
+      node.classifier.kind = ClassifierKind::terminal;
+      node.classifier.features = global;
+      model.hierarchy.push_back(std::move(node));
     }
-  };
-  int threads = config.threads > 0 ? config.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    for (size_t h = 0; h < cg.combinations.size(); ++h)
+      if (cg.initial_count[h] > cg.initial_count[model.hierarchy_initial]) model.hierarchy_initial = static_cast<int>(h);
+    for (size_t h = 0; h < cg.combinations.size(); ++h) {
+      if (cg.successors[h].empty()) continue;
+      const std::uint64_t seed = node_seed(config.seed, -2, static_cast<int>(h));
+      jobs.emplace_back([&, h, seed]() {
+        TransitionClassifier& out = model.hierarchy[h].classifier;
+        out = train_on(set, cg.training[h], out.features, config.classifier, seed);
+      });
+    }
+    run_parallel(jobs, config.threads);
+    return model;
+  }
+  run_parallel(jobs, config.threads);
   return model;
 }
 

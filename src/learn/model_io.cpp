@@ -128,6 +128,18 @@ std::string model_to_json(const SkillModel& model) {
     groups.push_back(members);
   }
   j["sync_groups"] = groups;
+  if (model.approach == Approach::hierarchical) {
+    json nodes = json::array();
+    for (const HierarchyNode& h : model.hierarchy) {
+      json mps = json::object();
+      for (size_t c = 0; c < model.flows.size(); ++c) mps[model.flows[c].name] = model.flows[c].nodes[h.mps[c]].mp;
+      nodes.push_back(json{{"mps", mps},
+                           {"initial_count", h.initial_count},
+                           {"successors", h.successors},
+                           {"classifier", classifier_json(model.task, h.classifier)}});
+    }
+    j["hierarchy"] = json{{"initial", model.hierarchy_initial}, {"nodes", nodes}};
+  }
   return j.dump(1) + "\n";
 }
 
@@ -296,7 +308,8 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
   const Reader rd{file};
   if (!j.is_object()) rd.fail("model", "expected a JSON object");
   check_format_and_version(j, file, "seqsync-model", /*required=*/true);
-  rd.keys(j, "model", {"format", "version", "task", "approach", "options", "provenance", "flows", "sync_groups"});
+  rd.keys(j, "model", {"format", "version", "task", "approach", "options", "provenance", "flows", "sync_groups"},
+          {"hierarchy"});
 
   SkillModel model;
   model.task = task_from_json(j["task"], file, "seqsync-demoset");
@@ -372,8 +385,10 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
           rd.fail(nw + ".successors", "MP '" + name + "' listed twice");
         node.successors.push_back(idx);
       }
+      // With the hierarchical approach the higher level decides: flow nodes are terminal.
+      const bool hierarchical = model.approach == Approach::hierarchical;
       node.classifier = read_classifier(rd, nodes[i]["classifier"], nw + ".classifier", model.task,
-                                        static_cast<int>(node.successors.size()));
+                                        hierarchical ? 0 : static_cast<int>(node.successors.size()));
     }
     const std::string initial = rd.string(f["initial"], where + ".initial");
     flow.initial_node = flow.node_index(initial);
@@ -432,6 +447,39 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
       group.push_back(id);
     }
     model.sync_groups.push_back(std::move(group));
+  }
+
+  if (model.approach == Approach::hierarchical) {
+    if (!j.contains("hierarchy")) rd.fail("model", "missing \"hierarchy\" (approach hierarchical)");
+    const json& h = j["hierarchy"];
+    rd.keys(h, "hierarchy", {"initial", "nodes"});
+    const json& nodes = rd.array(h["nodes"], "hierarchy.nodes");
+    if (nodes.empty()) rd.fail("hierarchy.nodes", "needs at least one node");
+    const long long count = static_cast<long long>(nodes.size());
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      const std::string hw = "hierarchy.nodes[" + std::to_string(i) + "]";
+      rd.keys(nodes[i], hw, {"mps", "initial_count", "successors", "classifier"});
+      HierarchyNode node;
+      const json& mps = nodes[i]["mps"];
+      if (!mps.is_object()) rd.fail(hw + ".mps", "expected an object {FLOW: MP}");
+      for (const ModelFlow& flow : model.flows) {
+        if (!mps.contains(flow.name)) rd.fail(hw + ".mps", "missing flow '" + flow.name + "'");
+        const int idx = flow.node_index(rd.string(mps[flow.name], hw + ".mps." + flow.name));
+        if (idx < 0) rd.fail(hw + ".mps." + flow.name, "unknown MP");
+        node.mps.push_back(idx);
+      }
+      if (mps.size() != model.flows.size()) rd.fail(hw + ".mps", "unknown flow");
+      node.initial_count = static_cast<int>(rd.integer(nodes[i]["initial_count"], hw + ".initial_count", 0, 100000000));
+      node.successors = rd.ints(nodes[i]["successors"], hw + ".successors", 0, count - 1);
+      if (std::set<int>(node.successors.begin(), node.successors.end()).size() != node.successors.size())
+        rd.fail(hw + ".successors", "successors must be distinct");
+      node.classifier = read_classifier(rd, nodes[i]["classifier"], hw + ".classifier", model.task,
+                                        static_cast<int>(node.successors.size()));
+      model.hierarchy.push_back(std::move(node));
+    }
+    model.hierarchy_initial = static_cast<int>(rd.integer(h["initial"], "hierarchy.initial", 0, count - 1));
+  } else if (j.contains("hierarchy")) {
+    rd.fail("hierarchy", "only a model of approach hierarchical has a hierarchy");
   }
   return model;
 }

@@ -8,6 +8,7 @@ const char* to_string(Approach a) {
     case Approach::implicit: return "implicit";
     case Approach::local: return "local";
     case Approach::mixed: return "mixed";
+    case Approach::hierarchical: return "hierarchical";
   }
   return "?";
 }
@@ -25,7 +26,7 @@ const char* to_string(ClassifierKind k) {
 }
 
 bool parse_approach(const std::string& s, Approach& out) {
-  for (Approach a : {Approach::sync, Approach::implicit, Approach::local, Approach::mixed}) {
+  for (Approach a : {Approach::sync, Approach::implicit, Approach::local, Approach::mixed, Approach::hierarchical}) {
     if (s == to_string(a)) {
       out = a;
       return true;

@@ -319,14 +319,34 @@ TEST(Executor, ReplayReproducesTheSimpleTask) {
   expect_replay_reproduces(set, model);
 }
 
+// The hierarchical baseline reproduces its training demonstrations too (it switches the flows of
+// one observed change of combination on one tick), and it starts all flows together.
+TEST(Executor, HierarchicalReplayReproducesTheOrder) {
+  const DemoSet set = box_set(6);
+  LearnerConfig config;
+  config.approach = Approach::hierarchical;
+  const SkillModel model = learn(set, config);
+  ASSERT_TRUE(model.sync_groups.empty());
+  ASSERT_GE(model.hierarchy.size(), 5u);
+  expect_replay_reproduces(set, model);
+  ExecutorState s(model);
+  reset(model, s, {0.0, 1.0});
+  const Demonstration& d = set.demos[0];
+  step(model, s, d.t[0], d.F.col(0).data(), static_cast<int>(d.F.rows()));
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[1].node, 0);  // started with flow 0 despite the requested offset
+}
+
 TEST(Executor, StepAllocatesNothing) {
 #if !SEQSYNC_COUNT_MALLOC
   GTEST_SKIP() << "malloc is interposed by the sanitizer";
 #else
   const DemoSet set = box_set(6);
+  for (Approach approach : {Approach::sync, Approach::hierarchical})
   for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
     LearnerConfig config;
     config.classifier.type = type;
+    config.approach = approach;
     const SkillModel model = learn(set, config);
     ExecutorState s(model);
     const std::vector<double> starts = {0.0, 0.5};
@@ -349,7 +369,7 @@ TEST(Executor, StepAllocatesNothing) {
     }
     reset(model, s, starts);
     g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << to_string(type);
+    EXPECT_EQ(g_allocations.load(), 0) << to_string(type) << " " << to_string(approach);
     EXPECT_GE(switches, 9);  // the run did go through the task
   }
 #endif

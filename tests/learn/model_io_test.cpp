@@ -51,6 +51,36 @@ TEST(ModelFile, RoundTripIsByteIdentical) {
   }
 }
 
+TEST(ModelFile, HierarchicalModelRoundTrips) {
+  KinematicTeacherConfig tc;
+  tc.demonstrations = 3;
+  tc.rate_hz = 20;
+  LearnerConfig lc;
+  lc.approach = Approach::hierarchical;
+  lc.classifier.type = ClassifierType::sparse_lr;
+  const SkillModel model = learn(teach_kinematic(tc), lc);
+  const std::string text = model_to_json(model);
+  const SkillModel back = parse_model_json(text, "h.json");
+  EXPECT_EQ(model_to_json(back), text);
+  ASSERT_EQ(back.hierarchy.size(), model.hierarchy.size());
+  for (size_t h = 0; h < model.hierarchy.size(); ++h) {
+    EXPECT_EQ(back.hierarchy[h].mps, model.hierarchy[h].mps);
+    EXPECT_EQ(back.hierarchy[h].successors, model.hierarchy[h].successors);
+  }
+  // A hierarchical model relabelled as sync has flows that cannot decide; a hierarchy on another
+  // approach, or none on a hierarchical model, is refused.
+  auto j = nlohmann::json::parse(text);
+  j["approach"] = "sync";
+  EXPECT_NE(message_of(j.dump()).find("terminal classifier on a node with successors"), std::string::npos);
+  const auto sync = nlohmann::json::parse(model_to_json(box_model(ClassifierType::sparse_lr)));
+  j = sync;
+  j["hierarchy"] = nlohmann::json::parse(text)["hierarchy"];
+  EXPECT_NE(message_of(j.dump()).find("only a model of approach hierarchical"), std::string::npos);
+  j = nlohmann::json::parse(text);
+  j.erase("hierarchy");
+  EXPECT_NE(message_of(j.dump()).find("missing \"hierarchy\""), std::string::npos);
+}
+
 TEST(ModelFile, HeaderIsVersioned) {
   const auto j = nlohmann::json::parse(model_to_json(box_model(ClassifierType::sparse_lr)));
   EXPECT_EQ(j["format"], "seqsync-model");

@@ -54,6 +54,7 @@ struct ExecutorState {
   std::vector<std::uint8_t> group_votes;  // per group: scratch for this tick
   std::vector<int> fired_groups;          // groups that fired in the last step (first num_fired)
   int num_fired = 0;
+  int combination = -1;                   // hierarchical approach: the active higher-level node
   DecisionScratch scratch;
   double last_t = 0.0;
   bool has_last_t = false;
@@ -64,7 +65,8 @@ struct ExecutorState {
 };
 
 // Restarts execution: flow c starts at start_times[c] (absolute time, same clock as step's t);
-// missing entries start at 0. Allocates nothing when the state was built for this model.
+// missing entries start at 0. The hierarchical approach cannot start flows independently: all
+// start together at the earliest start time. Allocates nothing when the state was built for this model.
 void reset(const SkillModel& model, ExecutorState& state, const std::vector<double>& start_times = {});
 
 // One control tick. features: `size` values in the model's feature order (model.task.features).

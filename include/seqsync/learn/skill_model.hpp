@@ -20,7 +20,9 @@ namespace seqsync {
 //   implicit: no synchronisation points, classifiers on the global state (concurrent baseline)
 //   local:    no synchronisation points, each flow sees only its own controls and contacts
 //   mixed:    synchronisation-point classifiers on the global state, the others local
-enum class Approach { sync, implicit, local, mixed };
+//   hierarchical: a higher-level graph over the combinations of MPs active together steers all
+//             flows (the thesis's second baseline, after Manschitz et al. 2017)
+enum class Approach { sync, implicit, local, mixed, hierarchical };
 
 const char* to_string(Approach a);
 const char* to_string(ClassifierType c);
@@ -56,6 +58,15 @@ struct ModelFlow {
   int node_index(const std::string& mp) const;
 };
 
+// A node of the hierarchical approach's higher-level graph: one combination of MPs active together
+// in the demonstrations. Its classifier (global state) picks stay or the next combination.
+struct HierarchyNode {
+  std::vector<int> mps;          // per flow: its node index
+  int initial_count = 0;         // demonstrations starting in this combination
+  std::vector<int> successors;   // hierarchy node indices; class k >= 1 is successors[k-1]
+  TransitionClassifier classifier;
+};
+
 struct Provenance {
   std::string seqsync_version;
   std::string input_hash;   // hex content_hash() of the demonstration set
@@ -71,6 +82,10 @@ struct SkillModel {
   std::uint64_t seed = 1;
   std::vector<ModelFlow> flows;                    // task order
   std::vector<std::vector<TransitionId>> sync_groups;  // empty unless uses_sync_points(approach)
+  // Only for Approach::hierarchical (then the flows' own node classifiers are terminal: the
+  // higher level decides).
+  std::vector<HierarchyNode> hierarchy;
+  int hierarchy_initial = 0;
   Provenance provenance;
 
   // "flow: from -> to #k".
