@@ -8,6 +8,7 @@ option(SEQSYNC_BUILD_TESTS "Build the unit tests" ON)
 option(SEQSYNC_BUILD_CLI "Build the seqsync command-line tool" ON)
 option(SEQSYNC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SEQSYNC_BUILD_SIM "Build the MuJoCo simulation stage (needs libmujoco-dev)" ON)
+option(SEQSYNC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -90,6 +91,10 @@ endif()
 add_subdirectory(src/segment)
 if(SEQSYNC_BUILD_SIM)
   add_subdirectory(src/sim)
+endif()
+
+if(SEQSYNC_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()
 
 if(SEQSYNC_BUILD_TESTS)

@@ -1,0 +1,11 @@
+# Google Benchmark programs (results are written down in docs/performance.md).
+find_package(benchmark REQUIRED)
+
+# seqsync_bench(NAME SOURCE LIBS...)
+function(seqsync_bench name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} benchmark::benchmark seqsync_warnings)
+endfunction()
+
+seqsync_bench(executor_bench executor_bench.cpp seqsync::execute seqsync::teach)
+seqsync_bench(learn_bench learn_bench.cpp seqsync::learn seqsync::teach)
