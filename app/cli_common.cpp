@@ -10,6 +10,28 @@ namespace seqsync::cli {
 
 void log(const std::string& line) { std::cerr << "seqsync: " << line << "\n"; }
 
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || !(v > 0.0))
+          return "must be a positive number, got '" + s + "'";
+        return "";
+      },
+      "POSITIVE");
+}
+
+CLI::Validator non_negative_integer() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string::npos)
+          return "must be a non-negative integer, got '" + s + "'";
+        return "";
+      },
+      "UINT");
+}
+
 std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task) {
   std::vector<double> offsets(task.flows.size(), 0.0);
   std::vector<bool> given(task.flows.size(), false);

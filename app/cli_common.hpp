@@ -14,6 +14,10 @@ namespace seqsync::cli {
 // A progress or log line on stderr ("seqsync: ...").
 void log(const std::string& line);
 
+// Option validators with seqsync's wording (CLI11's own range messages print 1.8e308).
+CLI::Validator positive_number();
+CLI::Validator non_negative_integer();
+
 // Parses FLOW=SECONDS entries into per-flow offsets (0 where not given). Throws InputError.
 std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task);
 
@@ -30,5 +34,9 @@ Runner add_learn(CLI::App& app);
 Runner add_replay(CLI::App& app);
 Runner add_graph(CLI::App& app);
 Runner add_generate(CLI::App& app);
+Runner add_teach(CLI::App& app);
+Runner add_segment(CLI::App& app);
+Runner add_segment_score(CLI::App& app);
+Runner add_import(CLI::App& app);
 
 }  // namespace seqsync::cli

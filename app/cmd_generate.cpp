@@ -24,7 +24,9 @@ Runner add_generate(CLI::App& app) {
   sub->add_option("--demos", opt->config.demonstrations, "Number of demonstrations")->capture_default_str();
   sub->add_option("--rate", opt->config.rate_hz, "Sample rate (Hz)")->capture_default_str();
   sub->add_option("--noise", opt->config.noise, "Gaussian position noise (m)")->capture_default_str();
-  sub->add_option("--seed", opt->config.seed, "Seed of the random timing and noise")->capture_default_str();
+  sub->add_option("--seed", opt->config.seed, "Seed of the random timing and noise")
+      ->check(non_negative_integer())
+      ->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
     opt->config.task = opt->task == "box" ? KinematicTask::box : KinematicTask::simple;

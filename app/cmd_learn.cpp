@@ -29,24 +29,31 @@ Runner add_learn(CLI::App& app) {
       ->check(CLI::IsMember({"svm", "sparse-lr"}))
       ->capture_default_str();
   sub->add_option("--mean-threshold", opt->config.sync.mean_threshold, "Synchronisation points: |mean| below this (s)")
+      ->check(positive_number())
       ->capture_default_str();
   sub->add_option("--var-threshold", opt->config.sync.var_threshold, "Synchronisation points: variance below this (s^2)")
+      ->check(positive_number())
       ->capture_default_str();
   sub->add_flag("--no-joint-gate", opt->no_joint_gate,
                 "Do not force the members of a sync group to switch on one tick (the thesis's approach exactly)");
-  sub->add_option("--seed", opt->config.seed, "Seed of the cross-validation folds")->capture_default_str();
-  sub->add_option("--threads", opt->config.threads, "Classifiers trained in parallel (0: all cores)")->capture_default_str();
+  sub->add_option("--seed", opt->config.seed, "Seed of the cross-validation folds")
+      ->check(non_negative_integer())
+      ->capture_default_str();
+  sub->add_option("--threads", opt->config.threads, "Classifiers trained in parallel (0: all cores)")
+      ->check(non_negative_integer())
+      ->capture_default_str();
   sub->add_flag("--force", opt->force, "Overwrite an existing model file");
   return [opt]() {
     parse_approach(opt->approach, opt->config.approach);
     parse_classifier_type(opt->classifier, opt->config.classifier.type);
     opt->config.joint_gate = !opt->no_joint_gate;
-    // Refuse an existing output before spending time learning.
+    // Refuse an output that cannot be written before spending time learning.
+    if (std::filesystem::is_directory(opt->output))
+      throw InputError(opt->output, 0, "output is a folder, expected a model file name");
     if (std::filesystem::exists(opt->output) && !opt->force)
       throw InputError(opt->output, 0, "output exists; use --force to overwrite it");
     const auto start = std::chrono::steady_clock::now();
     const DemoSet set = load_demo_set(opt->dir);
-    log("read " + std::to_string(set.demos.size()) + " demonstrations from " + opt->dir);
     const SkillModel model = learn(set, opt->config, opt->dir);
     write_file_atomically(opt->output, model_to_json(model), opt->force);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -58,8 +65,8 @@ Runner add_learn(CLI::App& app) {
       for (const auto& n : f.nodes) classifiers += trained(n.classifier);
     for (const auto& h : model.hierarchy) classifiers += trained(h.classifier);
     char buf[256];
-    std::snprintf(buf, sizeof(buf), "learned %d classifiers, %zu sync groups (%s, %s) in %.2f s -> %s", classifiers,
-                  model.sync_groups.size(), to_string(model.approach), to_string(model.classifier.type), seconds,
+    std::snprintf(buf, sizeof(buf), "learned %d classifiers, %zu sync groups from %zu demonstrations (%s, %s) in %.2f s -> %s",
+                  classifiers, model.sync_groups.size(), set.demos.size(), to_string(model.approach), to_string(model.classifier.type), seconds,
                   opt->output.c_str());
     log(buf);
   };

@@ -59,8 +59,10 @@ Runner add_sync_points(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("sync-points", "Find the synchronisation points of a labelled demonstration set");
   sub->add_option("DEMO_DIR", opt->dir, "Demonstration-set folder (task.json + labelled CSVs)")->required();
   sub->add_option("--mean-threshold", opt->sync.mean_threshold, "Accept pairs with |mean| below this (s)")
+      ->check(positive_number())
       ->capture_default_str();
   sub->add_option("--var-threshold", opt->sync.var_threshold, "Accept pairs with variance below this (s^2)")
+      ->check(positive_number())
       ->capture_default_str();
   sub->add_flag("--json", opt->json, "Print one JSON object instead of tables");
   return [opt]() {

@@ -25,11 +25,19 @@ int main(int argc, char** argv) {
   add(cli::add_graph);
   add(cli::add_generate);
   // Subcommands of later stages register here.
+#ifdef SEQSYNC_WITH_SIM
+  add(cli::add_teach);
+#endif
+  add(cli::add_segment);
+  add(cli::add_segment_score);
+  add(cli::add_import);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line, like every other error; a CLI11 validator message names its option first.
+    std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
+    return 2;
   }
   try {
     for (auto& [sub, run] : commands)

@@ -3,9 +3,6 @@ include(GoogleTest)
 
 # seqsync_test(NAME SOURCE LIBS...): one test program per source file.
 function(seqsync_test name source)
-  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})  # TEMP-GUARD
-    return()  # TEMP-GUARD
-  endif()  # TEMP-GUARD
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main seqsync_warnings)
   target_compile_definitions(${name} PRIVATE

@@ -23,6 +23,12 @@ fs::path temporary_sibling(const fs::path& target) {
                    std::to_string(counter++));
 }
 
+// "out/" names the folder "out": drop a trailing separator so filename() is the folder's name.
+fs::path without_trailing_separator(fs::path p) {
+  while (!p.has_filename() && p.has_parent_path() && p != p.root_path()) p = p.parent_path();
+  return p;
+}
+
 bool non_empty_folder(const fs::path& p) {
   std::error_code ec;
   return fs::is_directory(p, ec) && !fs::is_empty(p, ec);
@@ -30,7 +36,8 @@ bool non_empty_folder(const fs::path& p) {
 
 }  // namespace
 
-void write_file_atomically(const fs::path& path, const std::string& content, bool force) {
+void write_file_atomically(const fs::path& given, const std::string& content, bool force) {
+  const fs::path path = without_trailing_separator(given);
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "output is a folder, expected a file name");
   if (fs::exists(path, ec) && !force)
@@ -55,8 +62,9 @@ void write_file_atomically(const fs::path& path, const std::string& content, boo
   }
 }
 
-void write_folder_atomically(const fs::path& dir, bool force,
+void write_folder_atomically(const fs::path& given, bool force,
                              const std::function<void(const fs::path&)>& fill) {
+  const fs::path dir = without_trailing_separator(given);
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError(dir.string(), 0, "output exists and is not a folder");

@@ -1,5 +1,7 @@
 // Reader of demonstration CSV files (format: docs/formats.md).
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -30,17 +32,33 @@ void split_fields(std::string_view line, std::vector<std::string_view>& out) {
 
 // Parses a finite number occupying the whole field. strtod needs a terminated buffer, and
 // std::from_chars for doubles is missing from libc++ 14 (the fuzzers' library).
+// Only decimal notation: no leading space, no hexadecimal floats, no inf/nan (not finite).
 bool parse_number(std::string_view field, double& value) {
-  if (field.empty() || field.size() > 64) return false;
-  char buf[72];
-  field.copy(buf, field.size());
-  buf[field.size()] = '\0';
-  if (buf[0] == ' ' || buf[0] == '\t') return false;
+  if (field.empty()) return false;
+  if (std::isspace(static_cast<unsigned char>(field[0])) != 0) return false;
+  if (field.find_first_of("xX") != std::string_view::npos) return false;
+  char small[128];
+  std::string large;
+  char* buf = small;
+  if (field.size() >= sizeof(small)) {
+    large.assign(field);
+    buf = large.data();
+  } else {
+    field.copy(small, field.size());
+    small[field.size()] = '\0';
+  }
   char* end = nullptr;
   errno = 0;
   value = std::strtod(buf, &end);
   if (end != buf + field.size()) return false;
   return std::isfinite(value);
+}
+
+// Shortest text that reads back as the same double (for messages).
+std::string number_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
 }
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
@@ -53,6 +71,7 @@ class LineReader {
   bool next(std::string_view& line) {
     if (pos_ >= text_.size()) return false;
     size_t nl = text_.find('\n', pos_);
+    terminated_ = nl != std::string::npos;
     if (nl == std::string::npos) nl = text_.size();
     line = std::string_view(text_).substr(pos_, nl - pos_);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
@@ -61,11 +80,15 @@ class LineReader {
     return true;
   }
   int number() const { return number_; }
+  // Whether the last line read ended with a newline.
+  bool terminated() const { return terminated_; }
+  void skip(size_t bytes) { pos_ += bytes; }
 
  private:
   const std::string& text_;
   size_t pos_ = 0;
   int number_ = 0;
+  bool terminated_ = true;
 };
 
 }  // namespace
@@ -78,6 +101,17 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
   if (text.find('\0') != std::string::npos) throw InputError(file, 0, "file contains a NUL byte");
 
   LineReader reader(text);
+  // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first column's name.
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) reader.skip(3);
+  // Labels are interned into a copy, so a file that fails leaves the set unchanged.
+  std::vector<std::vector<std::string>> mp_names = set.mp_names;
+  auto intern = [&mp_names](int flow, const std::string& mp) {
+    auto& names = mp_names[flow];
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == mp) return static_cast<int>(i);
+    names.push_back(mp);
+    return static_cast<int>(names.size()) - 1;
+  };
   std::string_view line;
   if (!reader.next(line)) throw InputError(file, 1, "empty file: expected a header line");
 
@@ -130,6 +164,8 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
   std::vector<std::vector<int>> labels(labelled ? num_flows : 0);
   while (reader.next(line)) {
     const int line_no = reader.number();
+    if (!reader.terminated())
+      throw InputError(file, line_no, "the last line has no newline (truncated file?)");
     if (line.empty()) {
       // Only the very end of the file may hold an empty line ("\n\n" at the end is one empty row).
       std::string_view rest;
@@ -148,7 +184,7 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
       throw InputError(file, line_no, "column 't': " + in_quotes(fields[0]) + " is not a finite number");
     if (!times.empty() && !(t > times.back())) {
       throw InputError(file, line_no, "t is not strictly increasing (" + std::string(fields[0]) +
-                                          " after " + std::to_string(times.back()) + ")");
+                                          " after " + number_text(times.back()) + ")");
     }
     times.push_back(t);
     const size_t row = values.size();
@@ -171,7 +207,7 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
                                               in_quotes(task.flows[flow].name) +
                                               " is not a valid MP name ([A-Za-z0-9_-]+)");
         }
-        labels[flow].push_back(set.intern_mp(flow, mp));
+        labels[flow].push_back(intern(flow, mp));
       }
     }
   }
@@ -183,6 +219,7 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
   demo.t = Eigen::Map<const Eigen::VectorXd>(times.data(), n);
   demo.F = Eigen::Map<const Eigen::MatrixXd>(values.data(), d, n);
   demo.labels = std::move(labels);
+  set.mp_names = std::move(mp_names);
   return demo;
 }
 

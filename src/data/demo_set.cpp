@@ -105,8 +105,10 @@ void require_labelled(const DemoSet& set, const std::string& where, int min_demo
                                    " demonstrations for statistics, found " + std::to_string(set.demos.size()));
   }
   for (const auto& demo : set.demos) {
-    if (!demo.labelled())
-      throw InputError(where, 0, demo.name + ": no label columns (label:<flow>); segment the set first");
+    if (!demo.labelled()) {
+      const std::string file = where.empty() ? demo.name : (fs::path(where) / demo.name).string();
+      throw InputError(file, 1, "no label columns (label:<flow>); segment the set first");
+    }
   }
 }
 
@@ -147,6 +149,18 @@ std::string demo_to_csv(const DemoSet& set, const Demonstration& demo) {
 }
 
 void save_demo_set(const DemoSet& set, const fs::path& dir, bool force) {
+  // Names are plain, distinct *.csv file names: nothing may escape the folder or overwrite task.json.
+  std::vector<std::string> names;
+  for (const auto& demo : set.demos) {
+    const std::string& n = demo.name;
+    if (n.size() <= 4 || n.compare(n.size() - 4, 4, ".csv") != 0 || n.find('/') != std::string::npos ||
+        n.find('\\') != std::string::npos || n[0] == '.')
+      throw InputError(dir.string(), 0, "invalid demonstration file name '" + n + "' (a plain name ending in .csv)");
+    names.push_back(n);
+  }
+  std::sort(names.begin(), names.end());
+  if (std::adjacent_find(names.begin(), names.end()) != names.end())
+    throw InputError(dir.string(), 0, "two demonstrations are named '" + *std::adjacent_find(names.begin(), names.end()) + "'");
   write_folder_atomically(dir, force, [&](const fs::path& tmp) {
     auto write = [](const fs::path& path, const std::string& content) {
       std::ofstream out(path, std::ios::binary);
@@ -172,6 +186,10 @@ struct Fnv1a {
       h *= 1099511628211ULL;
     }
   }
+  void count(size_t n) {
+    const std::uint64_t v = n;
+    bytes(&v, sizeof(v));
+  }
   void str(const std::string& s) {
     const std::uint64_t n = s.size();
     bytes(&n, sizeof(n));
@@ -186,22 +204,43 @@ struct Fnv1a {
 }  // namespace
 
 std::uint64_t content_hash(const DemoSet& set) {
+  // Every list is preceded by its length, so no two different sets serialise alike.
   Fnv1a h;
   h.str(set.task.name);
   h.num(set.task.rate_hz);
+  h.count(set.task.features.size());
   for (const auto& f : set.task.features) h.str(f);
+  h.count(set.task.flows.size());
   for (const auto& flow : set.task.flows) {
     h.str(flow.name);
+    h.count(flow.controls.size());
     for (int i : flow.controls) h.str(set.task.features[i]);
-    h.str("|");
+    h.count(flow.contacts.size());
     for (int i : flow.contacts) h.str(set.task.features[i]);
   }
+  h.count(set.demos.size());
   for (const auto& demo : set.demos) {
     h.str(demo.name);
+    h.count(static_cast<size_t>(demo.num_samples()));
     for (int i = 0; i < demo.num_samples(); ++i) h.num(demo.t[i]);
     for (Eigen::Index i = 0; i < demo.F.size(); ++i) h.num(demo.F.data()[i]);
+    h.count(demo.labels.size());
     for (size_t c = 0; c < demo.labels.size(); ++c)
       for (int id : demo.labels[c]) h.str(set.mp_names[c][id]);
+  }
+  // The Segmenter's goals feed the model too.
+  h.count(set.goals ? 1 : 0);
+  if (set.goals) {
+    for (const auto& [flow, mps] : set.goals->flows) {
+      h.str(flow);
+      h.count(mps.size());
+      for (const auto& [mp, g] : mps) {
+        h.str(mp);
+        h.str(g.frame);
+        h.count(static_cast<size_t>(g.goal.size()));
+        for (Eigen::Index i = 0; i < g.goal.size(); ++i) h.num(g.goal[i]);
+      }
+    }
   }
   return h.h;
 }

@@ -135,7 +135,7 @@ TEST(CsvTest, CrlfLineEndings) {
 }
 
 TEST(CsvTest, FinalEmptyLineAllowed) {
-  for (const std::string text : {H + "0,1,2,X,Y\n0.1,1,2,X,Y\n\n", std::string("t,a,b c\r\n0,1,2\r\n0.1,1,2\r\n\r\n")}) {
+  for (const std::string& text : {H + "0,1,2,X,Y\n0.1,1,2,X,Y\n\n", std::string("t,a,b c\r\n0,1,2\r\n0.1,1,2\r\n\r\n")}) {
     DemoSet set = make_set();
     const Demonstration d = parse_demo_csv(text, "d.csv", set);
     EXPECT_EQ(d.num_samples(), 2) << text;

@@ -1,0 +1,116 @@
+// seqsync segment DEMO_DIR -o OUT_DIR [--seed N] [--num-mps FLOW=K]... [cut and HMM options] [--force]
+#include <cstdio>
+#include <cstdlib>
+
+#include "cli_common.hpp"
+#include "seqsync/data/atomic_output.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/segment/segmenter.hpp"
+
+namespace seqsync::cli {
+
+namespace {
+
+struct Options {
+  std::string dir, output;
+  std::vector<std::string> num_mps;
+  SegmenterConfig config;
+  bool force = false;
+};
+
+// FLOW=K entries of --num-mps.
+std::map<std::string, int> parse_num_mps(const std::vector<std::string>& entries, const Task& task) {
+  std::map<std::string, int> out;
+  for (const std::string& e : entries) {
+    const size_t eq = e.find('=');
+    if (eq == std::string::npos) throw InputError("--num-mps", 0, "'" + e + "' is not FLOW=K");
+    const std::string flow = e.substr(0, eq), value = e.substr(eq + 1);
+    if (task.flow_index(flow) < 0) throw InputError("--num-mps", 0, "unknown flow '" + flow + "'");
+    if (out.count(flow) != 0) throw InputError("--num-mps", 0, "flow '" + flow + "' given twice");
+    char* end = nullptr;
+    const long k = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || end != value.c_str() + value.size() || k < 1 || k > 100)
+      throw InputError("--num-mps", 0, "'" + value + "' is not a number of MPs in [1, 100]");
+    out[flow] = static_cast<int>(k);
+  }
+  return out;
+}
+
+}  // namespace
+
+Runner add_segment(CLI::App& app) {
+  auto opt = std::make_shared<Options>();
+  CutConfig& cuts = opt->config.cuts;
+  GoalHmmConfig& hmm = opt->config.hmm;
+  CLI::App* sub = app.add_subcommand(
+      "segment", "Label a demonstration set with MPs: cut candidates, HMM assignment, learned goals (goals.json)");
+  sub->add_option("DEMO_DIR", opt->dir, "Demonstration-set folder (labels, if any, are ignored)")->required();
+  sub->add_option("-o,--output", opt->output, "Folder to write: the same set with label:<flow> columns and goals.json")
+      ->required();
+  sub->add_option("--seed", hmm.seed, "Seed of the HMM's initialisations")->check(non_negative_integer())->capture_default_str();
+  sub->add_option("--num-mps", opt->num_mps, "FLOW=K: fit K MPs for FLOW instead of choosing by BIC (repeatable)");
+  sub->add_option("--min-mps", hmm.min_mps, "Smallest number of MPs BIC considers")->check(CLI::Range(1, 100))->capture_default_str();
+  sub->add_option("--max-mps", hmm.max_mps, "Largest number of MPs BIC considers")->check(CLI::Range(1, 100))->capture_default_str();
+  sub->add_option("--restarts", hmm.restarts, "Seeded HMM initialisations per number of MPs")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  sub->add_option("--smoothing", cuts.smoothing_s, "Half-width of the velocity estimate's window (s)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  sub->add_option("--rest-fraction", cuts.rest_fraction, "Rest: speed below this fraction of the flow's speed scale")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--peak-fraction", cuts.peak_fraction, "A movement's speed peaks above this fraction of the scale")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--dip-fraction", cuts.dip_fraction, "Speed minima below this fraction of the scale cut movements")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--min-segment", cuts.min_segment_s, "Shortest segment between two cuts (s)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  sub->add_option("--covariance-floor", hmm.covariance_floor,
+                  "SD added to the MPs' goal covariances, as a fraction of the end points' RMS spread")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
+  return [opt]() {
+    if (std::string s = check(opt->config); !s.empty()) throw InputError("", 0, s);
+    const DemoSet set = load_demo_set(opt->dir);
+    opt->config.num_mps = parse_num_mps(opt->num_mps, set.task);
+    const Segmentation seg = segment(set, opt->config);
+    const DemoSet labelled = apply_segmentation(set, seg);
+    save_demo_set(labelled, opt->output, opt->force);
+    // task.json byte for byte (annotations and formatting kept); save_demo_set wrote the same
+    // content in canonical form.
+    const std::filesystem::path out_task = std::filesystem::path(opt->output) / "task.json";
+    write_file_atomically(out_task, read_file(std::filesystem::path(opt->dir) / "task.json"), /*force=*/true);
+
+    for (const FlowSegmentation& f : seg.flows) {
+      int segments = 0, candidates = 0;
+      for (size_t m = 0; m < f.labels.size(); ++m) {
+        candidates += static_cast<int>(f.candidates[m].size());
+        segments += 1;
+        for (size_t i = 1; i < f.labels[m].size(); ++i) segments += f.labels[m][i] != f.labels[m][i - 1] ? 1 : 0;
+      }
+      std::printf("%s: %zu MPs (%s), %d segments (%d before merging); speed scale %.3g/s, rest below %.3g/s\n",
+                  f.flow.c_str(), f.mp_names.size(),
+                  f.bic.empty() ? "given" : ("BIC over " + std::to_string(opt->config.hmm.min_mps) + ".." +
+                                             std::to_string(opt->config.hmm.min_mps + static_cast<int>(f.bic.size()) - 1))
+                                                .c_str(),
+                  segments, candidates + static_cast<int>(f.labels.size()), f.thresholds.scale, f.thresholds.rest);
+      for (size_t k = 0; k < f.mp_names.size(); ++k) {
+        std::string goal;
+        for (Eigen::Index j = 0; j < f.goals[k].goal.size(); ++j) {
+          char v[32];
+          std::snprintf(v, sizeof(v), "%s%.4g", j == 0 ? "" : ", ", f.goals[k].goal[j]);
+          goal += v;
+        }
+        std::printf("  %-14s frame %-10s goal [%s]\n", f.mp_names[k].c_str(), f.goals[k].frame.c_str(), goal.c_str());
+      }
+    }
+    log("segmented " + std::to_string(set.demos.size()) + " demonstrations; wrote " + opt->output);
+  };
+}
+
+}  // namespace seqsync::cli

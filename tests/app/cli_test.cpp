@@ -1,0 +1,607 @@
+// The seqsync binary, run as a user would: exit codes, "seqsync: error: FILE:LINE: ..." on
+// stderr, outputs refused or written whole, and the JSON/DOT outputs other tools parse.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "seqsync/version.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string cli_path() {
+  if (const char* env = std::getenv("SEQSYNC_CLI"); env != nullptr && *env != '\0') return env;
+  return SEQSYNC_CLI;
+}
+
+// Single-quoted for /bin/sh.
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void write(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << path;
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+// A tiny labelled set that sync-points and learn accept: two flows, three demonstrations.
+constexpr const char* kTask =
+    R"({"name": "tiny", "rate_hz": 10, "features": ["l x", "r.x"],
+        "flows": [{"name": "l", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"], "contacts": []}]})";
+constexpr const char* kHeader = "t,l x,r.x,label:l,label:r\n";
+const std::map<std::string, std::string> kGoodSet = {
+    {"task.json", kTask},
+    {"a.csv", std::string(kHeader) + "0,0,0,A,A\n0.1,0,0,A,A\n0.2,1,1,B,B\n0.3,1,1,B,B\n"},
+    {"b.csv", std::string(kHeader) + "0,0,0,A,A\n0.1,0,0,A,A\n0.2,0,0,A,A\n0.3,1,1,B,B\n0.4,1,1,B,B\n"},
+    {"c.csv", std::string(kHeader) + "0,0,0,A,A\n0.1,1,1,B,B\n0.2,1,1,B,B\n"},
+};
+
+class CliTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    // Parameterised test names hold '/': flatten them into one folder name.
+    std::string name = testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    root_ = fs::temp_directory_path() / ("seqsync_cli_test-" + std::to_string(::getpid()) + "-" + name);
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "io");
+    fs::create_directories(root_ / "out");
+    ASSERT_TRUE(fs::is_regular_file(cli_path())) << cli_path();
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // Runs `seqsync ARGS` (ARGS already shell-quoted), capturing both streams.
+  Result run(const std::string& args) {
+    const fs::path out = root_ / "io" / "stdout", err = root_ / "io" / "stderr";
+    const std::string command = quote(cli_path()) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
+    const int status = std::system(command.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = read(out);
+    r.err = read(err);
+    return r;
+  }
+
+  // Writes `files` (name -> content) as the folder `name` under root_.
+  fs::path make_set(const std::map<std::string, std::string>& files, const std::string& name = "set") {
+    const fs::path dir = root_ / name;
+    fs::create_directories(dir);
+    for (const auto& [file, text] : files) write(dir / file, text);
+    return dir;
+  }
+
+  // Generates a box set with the real generator; small to keep the test fast.
+  fs::path generate_box(int demos, const std::string& name = "box") {
+    const fs::path dir = root_ / name;
+    const Result r = run("generate " + quote(dir.string()) + " --task box --demos " + std::to_string(demos) + " --rate 20");
+    EXPECT_EQ(r.code, 0) << r.err;
+    return dir;
+  }
+
+  // Learns a model of `set` into out/NAME.
+  fs::path learn(const fs::path& set, const std::string& name = "model.json") {
+    const fs::path model = root_ / "out" / name;
+    const Result r = run("learn " + quote(set.string()) + " -o " + quote(model.string()));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return model;
+  }
+
+  fs::path root_;
+};
+
+// The one error line: the last line of stderr; earlier lines may only be progress lines.
+void expect_error(const Result& r, const std::string& prefix, const std::string& message) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  const auto ls = lines(r.err);
+  ASSERT_FALSE(ls.empty()) << "nothing on stderr";
+  EXPECT_EQ(ls.back().rfind(prefix, 0), 0u) << "expected prefix: " << prefix << "\nstderr: " << r.err;
+  EXPECT_NE(ls.back().find(message), std::string::npos) << "expected: " << message << "\nstderr: " << r.err;
+  for (size_t i = 0; i + 1 < ls.size(); ++i) {
+    EXPECT_EQ(ls[i].rfind("seqsync: ", 0), 0u) << ls[i];
+    EXPECT_NE(ls[i].rfind("seqsync: error: ", 0), 0u) << "two error lines: " << r.err;
+  }
+  EXPECT_TRUE(r.err.ends_with("\n")) << r.err;
+}
+
+TEST_F(CliTest, Version) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, std::string("seqsync ") + seqsync::kVersion + "\n");
+  EXPECT_EQ(std::string(seqsync::kVersion), SEQSYNC_VERSION);
+}
+
+TEST_F(CliTest, HelpForEveryCommand) {
+  const std::map<std::string, std::string> option_of = {{"", "sync-points"},         {"sync-points", "--var-threshold"},
+                                                        {"learn", "--approach"},     {"replay", "--start"},
+                                                        {"graph", "--flow"},         {"generate", "--demos"}};
+  for (const auto& [command, option] : option_of) {
+    const Result r = run(command + " --help");
+    EXPECT_EQ(r.code, 0) << command << ": " << r.err;
+    EXPECT_NE(r.out.find("Usage:"), std::string::npos) << command << ": " << r.out;
+    EXPECT_NE(r.out.find(option), std::string::npos) << command << ": " << r.out;
+  }
+}
+
+TEST_F(CliTest, UsageErrorsExit2) {
+  const fs::path set = make_set(kGoodSet);
+  const std::string s = quote(set.string());
+  const std::string model = quote((root_ / "out" / "model.json").string());
+  for (const std::string& args : {
+           std::string(),                                 // no subcommand
+           "sync-points " + s + " --bogus",               // unknown option
+           std::string("sync-points"),                    // missing DEMO_DIR
+           "sync-points " + s + " --mean-threshold abc",  // not a number
+           "learn " + s,                                  // missing -o
+           "learn " + s + " -o " + model + " --approach bogus",
+           "learn " + s + " -o " + model + " --classifier bogus",
+           "generate " + quote((root_ / "gen").string()) + " --task bogus",
+           "generate " + quote((root_ / "gen").string()) + " --demos many",
+           "replay " + model,  // missing DEMO_CSV
+       }) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+  EXPECT_TRUE(fs::is_empty(root_ / "out"));
+  EXPECT_FALSE(fs::exists(root_ / "gen"));
+}
+
+// DISABLED: fails; CLI11 2.1 converts "-3" to an unsigned seed by wrapping (the model gets
+// seed 18446744073709551613) instead of refusing it. See the report.
+TEST_F(CliTest, NegativeSeedRefused) {
+  const fs::path set = make_set(kGoodSet);
+  const Result l = run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()) + " --seed -3");
+  EXPECT_EQ(l.code, 2) << l.err;
+  EXPECT_TRUE(fs::is_empty(root_ / "out"));
+  const Result g = run("generate " + quote((root_ / "gen").string()) + " --demos 2 --rate 20 --seed -1");
+  EXPECT_EQ(g.code, 2) << g.err;
+  EXPECT_FALSE(fs::exists(root_ / "gen"));
+}
+
+TEST_F(CliTest, BadParameterValuesExit2) {
+  const fs::path set = make_set(kGoodSet);
+  const std::string s = quote(set.string());
+  const Result r = run("sync-points " + s + " --mean-threshold -1");
+  expect_error(r, "seqsync: error: --mean-threshold: ", "must be a positive number");
+  const Result l = run("learn " + s + " -o " + quote((root_ / "out" / "m.json").string()) + " --var-threshold 0");
+  expect_error(l, "seqsync: error: --var-threshold: ", "must be a positive number");
+  EXPECT_TRUE(fs::is_empty(root_ / "out"));
+  const Result g = run("generate " + quote((root_ / "gen").string()) + " --demos 0");
+  EXPECT_EQ(g.code, 2) << g.err;
+  EXPECT_EQ(g.err.rfind("seqsync: error: ", 0), 0u) << g.err;
+  EXPECT_FALSE(fs::exists(root_ / "gen"));
+}
+
+TEST_F(CliTest, GoodTinySetSucceeds) {
+  const fs::path set = make_set(kGoodSet);
+  const Result r = run("sync-points " + quote(set.string()));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 demonstrations"), std::string::npos) << r.out;
+  const fs::path model = learn(set);
+  EXPECT_EQ(listing(root_ / "out"), (std::set<std::string>{"model.json"}));
+  const json j = json::parse(read(model));
+  EXPECT_EQ(j.at("format"), "seqsync-model");
+  EXPECT_EQ(j.at("version"), 1);
+}
+
+// ---- every bad input, via sync-points and learn
+
+struct BadSet {
+  const char* name;
+  std::map<std::string, std::optional<std::string>> changes;  // nullopt: remove the file
+  std::string where;  // "b.csv:3", "task.json", or "" for the folder itself
+  const char* message;
+};
+
+class CliBadSetTest : public CliTest, public testing::WithParamInterface<BadSet> {};
+
+TEST_P(CliBadSetTest, RefusedWithFileAndLine) {
+  const BadSet& c = GetParam();
+  std::map<std::string, std::string> files = kGoodSet;
+  for (const auto& [name, text] : c.changes) {
+    if (text) {
+      files[name] = *text;
+    } else {
+      files.erase(name);
+    }
+  }
+  const fs::path set = make_set(files);
+  const std::string prefix = "seqsync: error: " + (c.where.empty() ? set.string() : (set / c.where).string()) + ": ";
+
+  const Result sp = run("sync-points " + quote(set.string()) + " --json");
+  expect_error(sp, prefix, c.message);
+  EXPECT_EQ(sp.out, "");
+
+  const Result lr = run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "model.json").string()));
+  expect_error(lr, prefix, c.message);
+  // No model and no temporary beside it.
+  EXPECT_TRUE(fs::is_empty(root_ / "out")) << listing(root_ / "out").size() << " files left";
+  // The input folder is not touched either.
+  std::set<std::string> names;
+  for (const auto& [name, text] : files) names.insert(name);
+  EXPECT_EQ(listing(set), names);
+}
+
+const std::string H = kHeader;
+const std::string kTaskPrefix = R"({"name": "tiny", "rate_hz": 10, "features": ["l x", "r.x"], )";
+
+INSTANTIATE_TEST_SUITE_P(
+    Inputs, CliBadSetTest,
+    testing::Values(
+        BadSet{"MissingColumn", {{"b.csv", "t,l x,label:l,label:r\n0,0,A,A\n"}}, "b.csv:1", "missing column 'r.x'"},
+        BadSet{"UnknownColumn", {{"b.csv", "t,l x,r.x,z\n0,0,0,0\n"}}, "b.csv:1", "unknown column 'z'"},
+        BadSet{"UnknownLabelColumn", {{"b.csv", "t,l x,r.x,label:l,label:q\n0,0,0,A,A\n"}}, "b.csv:1",
+               "unknown column 'label:q'"},
+        BadSet{"WrongFieldCount", {{"b.csv", H + "0,0,0,A,A\n0.1,0,0,A\n"}}, "b.csv:3", "expected 5 fields, found 4"},
+        BadSet{"NotFinite", {{"c.csv", H + "0,0,0,A,A\n0.1,inf,0,A,A\n"}}, "c.csv:3", "is not a finite number"},
+        BadSet{"NotANumber", {{"a.csv", H + "0,zero,0,A,A\n"}}, "a.csv:2", "is not a finite number"},
+        BadSet{"TimeNotIncreasing", {{"b.csv", H + "0,0,0,A,A\n0.2,0,0,A,A\n0.1,0,0,B,B\n"}}, "b.csv:4",
+               "t is not strictly increasing"},
+        BadSet{"EmptyLabel", {{"b.csv", H + "0,0,0,A,A\n0.1,0,0,,B\n"}}, "b.csv:3", "empty label for flow 'l'"},
+        BadSet{"InvalidLabel", {{"b.csv", H + "0,0,0,A,A\n0.1,0,0,B.1,B\n"}}, "b.csv:3", "not a valid MP name"},
+        BadSet{"LabelsForSomeFlows", {{"b.csv", "t,l x,r.x,label:l\n0,0,0,A\n"}}, "b.csv:1",
+               "labels for some flows but not others"},
+        BadSet{"LabelsForSomeDemonstrations", {{"b.csv", "t,l x,r.x\n0,0,0\n0.1,1,1\n"}}, "b.csv:1",
+               "labels for some demonstrations but not others"},
+        BadSet{"EmptyLineInside", {{"b.csv", H + "0,0,0,A,A\n\n0.1,0,0,A,A\n"}}, "b.csv:3", "empty line"},
+        BadSet{"HeaderOnly", {{"b.csv", H}}, "b.csv:2", "no samples"},
+        BadSet{"OneDemonstration", {{"b.csv", std::nullopt}, {"c.csv", std::nullopt}}, "", "at least 2 demonstrations"},
+        BadSet{"Unlabelled", {{"a.csv", "t,l x,r.x\n0,0,0\n"}, {"b.csv", "t,r.x,l x\n0,0,0\n"}, {"c.csv", std::nullopt}},
+               "a.csv:1", "no label columns"},
+        BadSet{"NoDemonstrations", {{"a.csv", std::nullopt}, {"b.csv", std::nullopt}, {"c.csv", std::nullopt}}, "",
+               "no demonstrations"},
+        BadSet{"MissingTaskJson", {{"task.json", std::nullopt}}, "task.json", "missing task.json"},
+        BadSet{"ControlsUnknownFeature",
+               {{"task.json", kTaskPrefix + R"("flows": [{"name": "l", "controls": ["lx"]}, {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json", "controls names unknown feature 'lx'"},
+        BadSet{"ContactsUnknownFeature",
+               {{"task.json", kTaskPrefix + R"("flows": [{"name": "l", "controls": ["l x"], "contacts": ["grip"]},
+                                                        {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json", "contacts names unknown feature 'grip'"},
+        BadSet{"UnsupportedVersion",
+               {{"task.json", R"({"format": "seqsync-demoset", "version": 2, )" + kTaskPrefix.substr(1) +
+                                  R"("flows": [{"name": "l", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json", "unsupported version 2"},
+        BadSet{"WrongFormat",
+               {{"task.json", R"({"format": "seqsync-model", )" + kTaskPrefix.substr(1) +
+                                  R"("flows": [{"name": "l", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json", "\"format\" is 'seqsync-model'"},
+        BadSet{"InvalidFlowName",
+               {{"task.json", kTaskPrefix + R"("flows": [{"name": "l-arm", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json", "invalid flow name 'l-arm'"},
+        BadSet{"JsonSyntax", {{"task.json", "{\n  \"name\": \"tiny\"\n  \"rate_hz\": 10\n}\n"}}, "task.json:3", "invalid JSON"}),
+    [](const testing::TestParamInfo<BadSet>& info) { return std::string(info.param.name); });
+
+TEST_F(CliTest, MissingSetFolder) {
+  const fs::path missing = root_ / "nope";
+  expect_error(run("sync-points " + quote(missing.string())), "seqsync: error: " + missing.string() + ": ",
+               "no such demonstration-set folder");
+  expect_error(run("learn " + quote(missing.string()) + " -o " + quote((root_ / "out" / "m.json").string())),
+               "seqsync: error: " + missing.string() + ": ", "no such demonstration-set folder");
+  EXPECT_TRUE(fs::is_empty(root_ / "out"));
+}
+
+// ---- outputs: refused unless --force, written whole
+
+TEST_F(CliTest, LearnRefusesExistingModelUnlessForced) {
+  const fs::path set = make_set(kGoodSet);
+  const fs::path model = root_ / "out" / "model.json";
+  write(model, "old");
+  const std::string args = "learn " + quote(set.string()) + " -o " + quote(model.string());
+  const Result r = run(args);
+  expect_error(r, "seqsync: error: " + model.string() + ": ", "--force");
+  EXPECT_EQ(read(model), "old");
+  EXPECT_EQ(listing(root_ / "out"), (std::set<std::string>{"model.json"}));
+
+  const Result f = run(args + " --force");
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_EQ(json::parse(read(model)).at("format"), "seqsync-model");
+  EXPECT_EQ(listing(root_ / "out"), (std::set<std::string>{"model.json"}));
+}
+
+TEST_F(CliTest, LearnIntoMissingFolderFails) {
+  const fs::path set = make_set(kGoodSet);
+  const fs::path model = root_ / "out" / "sub" / "model.json";
+  const Result r = run("learn " + quote(set.string()) + " -o " + quote(model.string()));
+  expect_error(r, "seqsync: error: " + model.string() + ": ", "does not exist");
+  EXPECT_TRUE(fs::is_empty(root_ / "out"));
+}
+
+TEST_F(CliTest, GenerateRefusesNonEmptyFolderUnlessForced) {
+  const fs::path dir = generate_box(4);
+  const std::set<std::string> four = {"task.json", "demo_01.csv", "demo_02.csv", "demo_03.csv", "demo_04.csv"};
+  EXPECT_EQ(listing(dir), four);
+  const std::string first = read(dir / "demo_01.csv");
+
+  const std::string args = "generate " + quote(dir.string()) + " --task box --demos 2 --rate 20 --seed 7";
+  const Result r = run(args);
+  expect_error(r, "seqsync: error: " + dir.string() + ": ", "--force");
+  EXPECT_EQ(listing(dir), four);
+  EXPECT_EQ(read(dir / "demo_01.csv"), first);
+
+  // Forced: the folder is replaced, not merged.
+  const Result f = run(args + " --force");
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"task.json", "demo_01.csv", "demo_02.csv"}));
+  EXPECT_NE(read(dir / "demo_01.csv"), first);
+  // No temporaries beside the output.
+  EXPECT_EQ(listing(root_), (std::set<std::string>{"box", "io", "out"}));
+}
+
+TEST_F(CliTest, GenerateRefusesFolderWithOtherFiles) {
+  const fs::path dir = root_ / "gen";
+  fs::create_directory(dir);
+  write(dir / "notes.txt", "mine");
+  const Result r = run("generate " + quote(dir.string()) + " --demos 2 --rate 20");
+  expect_error(r, "seqsync: error: " + dir.string() + ": ", "--force");
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"notes.txt"}));
+  EXPECT_EQ(read(dir / "notes.txt"), "mine");
+}
+
+TEST_F(CliTest, GenerateIsDeterministicAndLoadable) {
+  const fs::path a = generate_box(2, "a");
+  const fs::path b = generate_box(2, "b");
+  EXPECT_EQ(read(a / "demo_02.csv"), read(b / "demo_02.csv"));
+  EXPECT_EQ(json::parse(read(a / "task.json")).at("format"), "seqsync-demoset");
+  EXPECT_EQ(json::parse(read(a / "task.json")).at("version"), 1);
+  const Result r = run("generate " + quote((root_ / "s").string()) + " --task simple --demos 2 --rate 20");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(listing(root_ / "s"), (std::set<std::string>{"task.json", "demo_01.csv", "demo_02.csv"}));
+}
+
+// DISABLED: fails; "generate DIR/" exits 2 ("cannot replace output folder: Invalid argument") and
+// leaves an empty DIR behind (write_folder_atomically with a trailing slash; see the report).
+TEST_F(CliTest, GenerateWithTrailingSlash) {
+  const fs::path dir = root_ / "gen";
+  const Result r = run("generate " + quote(dir.string() + "/") + " --demos 2 --rate 20");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"task.json", "demo_01.csv", "demo_02.csv"}));
+  EXPECT_EQ(listing(root_), (std::set<std::string>{"gen", "io", "out"}));
+}
+
+// ---- sync-points --json
+
+json transition(const std::string& flow, const json& from, const std::string& to) {
+  return json{{"flow", flow}, {"from", from}, {"to", to}, {"occurrence", 1}};
+}
+
+void expect_transition_object(const json& t) {
+  ASSERT_TRUE(t.is_object()) << t;
+  EXPECT_EQ(t.size(), 4u) << t;
+  EXPECT_TRUE(t.at("flow").is_string()) << t;
+  EXPECT_TRUE(t.at("from").is_string() || t.at("from").is_null()) << t;
+  EXPECT_TRUE(t.at("to").is_string()) << t;
+  EXPECT_TRUE(t.at("occurrence").is_number_integer()) << t;
+}
+
+TEST_F(CliTest, SyncPointsJsonOnBoxSet) {
+  const fs::path dir = generate_box(6);
+  const Result r = run("sync-points " + quote(dir.string()) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  std::set<std::string> keys;
+  for (const auto& item : j.items()) keys.insert(item.key());
+  EXPECT_EQ(keys, (std::set<std::string>{"flows", "demonstrations", "thresholds", "pairs", "sync_points", "groups",
+                                         "skipped"}));
+  EXPECT_EQ(j.at("flows"), json({"wam", "schunk"}));
+  EXPECT_EQ(j.at("demonstrations"), 6);
+  EXPECT_EQ(j.at("thresholds").size(), 2u);
+  EXPECT_TRUE(j.at("thresholds").at("mean").is_number());
+  EXPECT_TRUE(j.at("thresholds").at("variance").is_number());
+
+  // Pairs: every wam transition against every schunk one (5 x 4 here), each T object complete.
+  ASSERT_TRUE(j.at("pairs").is_array());
+  EXPECT_EQ(j.at("pairs").size(), 20u);
+  std::set<std::string> sync_pairs;
+  bool start_pair_seen = false;
+  for (const json& p : j.at("pairs")) {
+    expect_transition_object(p.at("a"));
+    expect_transition_object(p.at("b"));
+    EXPECT_TRUE(p.at("mean").is_number());
+    EXPECT_TRUE(p.at("variance").is_number());
+    if (p.at("sync").get<bool>()) sync_pairs.insert(p.at("a").dump() + p.at("b").dump());
+    if (p.at("a") == transition("wam", nullptr, "Init") && p.at("b") == transition("schunk", nullptr, "Init")) {
+      start_pair_seen = true;
+      // Both start at t = 0 in every demonstration, yet starts are not synchronisation points.
+      EXPECT_FALSE(p.at("sync").get<bool>()) << p;
+    }
+  }
+  EXPECT_TRUE(start_pair_seen);
+  // Documented order: a's flow first, a's transitions by time, then b's by time.
+  const std::vector<std::string> wam = {"Init", "Push", "Lift", "MoveLeft", "LetGo"};
+  const std::vector<std::string> schunk = {"Init", "Lift", "MoveLeft", "LetGo"};
+  for (size_t i = 0; i < j.at("pairs").size() && i < 20; ++i) {
+    const json& p = j.at("pairs")[i];
+    EXPECT_EQ(p.at("a").at("flow"), "wam") << i;
+    EXPECT_EQ(p.at("a").at("to"), wam[i / 4]) << i;
+    EXPECT_EQ(p.at("b").at("flow"), "schunk") << i;
+    EXPECT_EQ(p.at("b").at("to"), schunk[i % 4]) << i;
+  }
+
+  const std::set<std::string> expected = {
+      transition("wam", "Push", "Lift").dump() + transition("schunk", "Init", "Lift").dump(),
+      transition("wam", "Lift", "MoveLeft").dump() + transition("schunk", "Lift", "MoveLeft").dump(),
+      transition("wam", "MoveLeft", "LetGo").dump() + transition("schunk", "MoveLeft", "LetGo").dump(),
+  };
+  ASSERT_EQ(j.at("sync_points").size(), 3u) << j.at("sync_points").dump(1);
+  std::set<std::string> reported;
+  for (const json& sp : j.at("sync_points")) {
+    EXPECT_EQ(sp.size(), 2u);
+    reported.insert(sp.at("a").dump() + sp.at("b").dump());
+  }
+  EXPECT_EQ(reported, expected);
+  EXPECT_EQ(sync_pairs, expected);  // the pairs' flags agree with the list
+
+  ASSERT_EQ(j.at("groups").size(), 3u);
+  for (const json& g : j.at("groups")) {
+    ASSERT_EQ(g.size(), 2u) << g;
+    expect_transition_object(g[0]);
+    expect_transition_object(g[1]);
+    // Members in flow order.
+    EXPECT_EQ(g[0].at("flow"), "wam");
+    EXPECT_EQ(g[1].at("flow"), "schunk");
+    EXPECT_EQ(g[0].at("to"), g[1].at("to"));
+  }
+  EXPECT_TRUE(j.at("skipped").is_array());
+  EXPECT_TRUE(j.at("skipped").empty()) << j.at("skipped");  // every transition occurs in every demonstration
+}
+
+TEST_F(CliTest, SyncPointsJsonReportsThresholds) {
+  const fs::path dir = generate_box(4);
+  const Result r = run("sync-points " + quote(dir.string()) + " --json --mean-threshold 0.25 --var-threshold 0.125");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("thresholds").at("mean"), 0.25);
+  EXPECT_EQ(j.at("thresholds").at("variance"), 0.125);
+  EXPECT_EQ(j.at("demonstrations"), 4);
+}
+
+// ---- replay and graph on a learned box model
+
+class CliModelTest : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    set_ = generate_box(4);
+    model_ = learn(set_);
+  }
+  fs::path set_, model_;
+};
+
+TEST_F(CliModelTest, ReplayJson) {
+  const Result r = run("replay " + quote(model_.string()) + " " + quote((set_ / "demo_02.csv").string()) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  std::set<std::string> keys;
+  for (const auto& item : j.items()) keys.insert(item.key());
+  EXPECT_EQ(keys, (std::set<std::string>{"flows", "sync_events"}));
+  ASSERT_TRUE(j.at("flows").is_object());
+  EXPECT_EQ(j.at("flows").size(), 2u);
+  // Replaying a training demonstration walks each flow through its MPs in order.
+  const std::map<std::string, std::vector<std::string>> expected = {
+      {"wam", {"Init", "Push", "Lift", "MoveLeft", "LetGo"}}, {"schunk", {"Init", "Lift", "MoveLeft", "LetGo"}}};
+  for (const auto& [flow, mps] : expected) {
+    std::vector<std::string> seen;
+    double last = -1.0;
+    for (const json& e : j.at("flows").at(flow)) {
+      seen.push_back(e.at("mp").get<std::string>());
+      EXPECT_GT(e.at("start").get<double>(), last) << e;
+      last = e.at("start").get<double>();
+    }
+    EXPECT_EQ(seen, mps) << flow;
+  }
+  ASSERT_TRUE(j.at("sync_events").is_array());
+  std::vector<int> groups;
+  for (const json& e : j.at("sync_events")) {
+    groups.push_back(e.at("group").get<int>());
+    EXPECT_TRUE(e.at("time").is_number());
+    ASSERT_EQ(e.at("transitions").size(), 2u) << e;
+    for (const json& t : e.at("transitions")) expect_transition_object(t);
+  }
+  EXPECT_EQ(groups, (std::vector<int>{0, 1, 2}));
+}
+
+TEST_F(CliModelTest, ReplayStartOffsets) {
+  const std::string base = "replay " + quote(model_.string()) + " " + quote((set_ / "demo_01.csv").string());
+  const Result ok = run(base + " --start schunk=0.5");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(ok.out.rfind("wam:", 0), 0u) << ok.out;
+  // A flow's first entry is its initial MP at its start, counted from the first t (0 here).
+  const Result js = run(base + " --start schunk=0.5 --json");
+  ASSERT_EQ(js.code, 0) << js.err;
+  const json j = json::parse(js.out);
+  EXPECT_EQ(j.at("flows").at("schunk").at(0), json({{"mp", "Init"}, {"start", 0.5}}));
+  EXPECT_EQ(j.at("flows").at("wam").at(0), json({{"mp", "Init"}, {"start", 0.0}}));
+
+  expect_error(run(base + " --start bogus=1"), "seqsync: error: --start: ", "unknown flow 'bogus'");
+  expect_error(run(base + " --start wam"), "seqsync: error: --start: ", "is not FLOW=SECONDS");
+  expect_error(run(base + " --start wam=-1"), "seqsync: error: --start: ", "is not a non-negative number");
+  expect_error(run(base + " --start wam=x"), "seqsync: error: --start: ", "is not a non-negative number");
+  expect_error(run(base + " --start wam=1 --start wam=2"), "seqsync: error: --start: ", "given twice");
+}
+
+TEST_F(CliModelTest, ReplayBadCsvNamesFileAndLine) {
+  const fs::path csv = root_ / "bad.csv";
+  std::string text = read(set_ / "demo_01.csv");
+  // Break the third line's first field.
+  const size_t second = text.find('\n', text.find('\n') + 1);
+  text.insert(second + 1, "x");
+  write(csv, text);
+  expect_error(run("replay " + quote(model_.string()) + " " + quote(csv.string())),
+               "seqsync: error: " + csv.string() + ":3: ", "column 't'");
+}
+
+TEST_F(CliModelTest, Graph) {
+  const Result r = run("graph " + quote(model_.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("digraph", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("cluster_wam"), std::string::npos);
+  EXPECT_NE(r.out.find("cluster_schunk"), std::string::npos);
+  EXPECT_TRUE(r.out.ends_with("}\n"));
+
+  const Result one = run("graph " + quote(model_.string()) + " --flow schunk");
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_EQ(one.out.rfind("digraph", 0), 0u);
+  EXPECT_EQ(one.out.find("cluster_wam"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("cluster_schunk"), std::string::npos);
+
+  expect_error(run("graph " + quote(model_.string()) + " --flow bogus"), "seqsync: error: --flow: ", "unknown flow");
+}
+
+TEST_F(CliTest, GraphAndReplayRefuseBadModels) {
+  const fs::path missing = root_ / "none.json";
+  expect_error(run("graph " + quote(missing.string())), "seqsync: error: " + missing.string() + ": ", "cannot open");
+  // A task.json is not a model.
+  const fs::path set = make_set(kGoodSet);
+  const fs::path task = set / "task.json";
+  expect_error(run("graph " + quote(task.string())), "seqsync: error: " + task.string() + ": ", "format");
+  expect_error(run("replay " + quote(task.string()) + " " + quote((set / "a.csv").string())),
+               "seqsync: error: " + task.string() + ": ", "format");
+  const fs::path broken = root_ / "broken.json";
+  write(broken, "{\n\"format\": \"seqsync-model\",\n");
+  expect_error(run("graph " + quote(broken.string())), "seqsync: error: " + broken.string() + ":", "invalid JSON");
+}
+
+}  // namespace

@@ -1,0 +1,209 @@
+// Atomic outputs: existing outputs refused unless forced, and no half-written output or
+// temporary sibling left behind, also when filling the output fails.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "seqsync/data/atomic_output.hpp"
+#include "seqsync/data/error.hpp"
+
+namespace seqsync {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << path;
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+class AtomicOutputTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("seqsync_atomic_output_test-" + std::to_string(::getpid()) + "-" +
+            testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(AtomicOutputTest, WritesNewFile) {
+  write_file_atomically(dir_ / "m.json", "content\n", false);
+  EXPECT_EQ(read(dir_ / "m.json"), "content\n");
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"m.json"}));
+}
+
+TEST_F(AtomicOutputTest, RefusesExistingFileUnlessForced) {
+  const fs::path path = dir_ / "m.json";
+  write(path, "old");
+  try {
+    write_file_atomically(path, "new", false);
+    ADD_FAILURE() << "overwrote without force";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(e.message().find("--force"), std::string::npos) << e.message();
+  }
+  EXPECT_EQ(read(path), "old");
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"m.json"}));
+
+  write_file_atomically(path, "new", true);
+  EXPECT_EQ(read(path), "new");
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"m.json"}));
+}
+
+TEST_F(AtomicOutputTest, EmptyContent) {
+  write_file_atomically(dir_ / "empty", "", false);
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "empty"));
+  EXPECT_EQ(fs::file_size(dir_ / "empty"), 0u);
+}
+
+TEST_F(AtomicOutputTest, FileRefusesFolderAndMissingParent) {
+  fs::create_directory(dir_ / "sub");
+  EXPECT_THROW(write_file_atomically(dir_ / "sub", "x", true), InputError);
+  EXPECT_TRUE(fs::is_directory(dir_ / "sub"));
+  try {
+    write_file_atomically(dir_ / "nope" / "m.json", "x", false);
+    ADD_FAILURE() << "wrote into a missing folder";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), (dir_ / "nope" / "m.json").string());
+    EXPECT_NE(e.message().find("does not exist"), std::string::npos) << e.message();
+  }
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"sub"}));
+  EXPECT_TRUE(fs::is_empty(dir_ / "sub"));
+}
+
+TEST_F(AtomicOutputTest, FolderAppearsOnlyComplete) {
+  const fs::path out = dir_ / "out";
+  fs::path seen;
+  write_folder_atomically(out, false, [&](const fs::path& tmp) {
+    seen = tmp;
+    // Filled beside the target (same file system, so the rename is atomic), not in it.
+    EXPECT_EQ(tmp.parent_path(), out.parent_path());
+    EXPECT_NE(tmp.filename(), out.filename());
+    EXPECT_TRUE(fs::is_directory(tmp));
+    EXPECT_TRUE(fs::is_empty(tmp));
+    EXPECT_FALSE(fs::exists(out));
+    write(tmp / "a.txt", "A");
+  });
+  EXPECT_FALSE(seen.empty());
+  EXPECT_EQ(read(out / "a.txt"), "A");
+  EXPECT_EQ(listing(out), (std::set<std::string>{"a.txt"}));
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"out"}));
+}
+
+TEST_F(AtomicOutputTest, FolderRefusesNonEmptyUnlessForced) {
+  const fs::path out = dir_ / "out";
+  fs::create_directory(out);
+  write(out / "old.txt", "old");
+  bool called = false;
+  try {
+    write_folder_atomically(out, false, [&](const fs::path&) { called = true; });
+    ADD_FAILURE() << "replaced without force";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), out.string());
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(e.message().find("--force"), std::string::npos) << e.message();
+  }
+  EXPECT_FALSE(called);  // refused before any work
+  EXPECT_EQ(listing(out), (std::set<std::string>{"old.txt"}));
+
+  // Forced: replaced, not merged.
+  write_folder_atomically(out, true, [](const fs::path& tmp) { write(tmp / "new.txt", "new"); });
+  EXPECT_EQ(listing(out), (std::set<std::string>{"new.txt"}));
+  EXPECT_EQ(read(out / "new.txt"), "new");
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"out"}));
+}
+
+TEST_F(AtomicOutputTest, FolderAcceptsEmptyExistingFolder) {
+  const fs::path out = dir_ / "out";
+  fs::create_directory(out);
+  write_folder_atomically(out, false, [](const fs::path& tmp) { write(tmp / "a.txt", "A"); });
+  EXPECT_EQ(listing(out), (std::set<std::string>{"a.txt"}));
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"out"}));
+}
+
+TEST_F(AtomicOutputTest, FolderRefusesExistingFileEvenForced) {
+  const fs::path out = dir_ / "out";
+  write(out, "a file");
+  EXPECT_THROW(write_folder_atomically(out, true, [](const fs::path&) {}), InputError);
+  EXPECT_EQ(read(out), "a file");
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"out"}));
+}
+
+TEST_F(AtomicOutputTest, FailingFillLeavesAbsentTargetAbsent) {
+  const fs::path out = dir_ / "out";
+  EXPECT_THROW(write_folder_atomically(out, false,
+                                       [](const fs::path& tmp) {
+                                         write(tmp / "half.txt", "half");
+                                         throw std::runtime_error("fill failed");
+                                       }),
+               std::runtime_error);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::is_empty(dir_)) << "temporaries left: " << listing(dir_).size();
+}
+
+TEST_F(AtomicOutputTest, FailingFillLeavesOldContentIntact) {
+  const fs::path out = dir_ / "out";
+  fs::create_directory(out);
+  write(out / "old.txt", "old");
+  try {
+    write_folder_atomically(out, true, [](const fs::path& tmp) {
+      write(tmp / "half.txt", "half");
+      throw InputError("x.csv", 7, "bad");
+    });
+    ADD_FAILURE() << "no exception";
+  } catch (const InputError& e) {
+    // The fill's own error, unchanged.
+    EXPECT_EQ(e.file(), "x.csv");
+    EXPECT_EQ(e.line(), 7);
+  }
+  EXPECT_EQ(listing(out), (std::set<std::string>{"old.txt"}));
+  EXPECT_EQ(read(out / "old.txt"), "old");
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"out"}));
+}
+
+TEST_F(AtomicOutputTest, FolderCreatesMissingParents) {
+  const fs::path out = dir_ / "a" / "b" / "out";
+  write_folder_atomically(out, false, [](const fs::path& tmp) { write(tmp / "x", "x"); });
+  EXPECT_EQ(read(out / "x"), "x");
+  EXPECT_EQ(listing(dir_ / "a" / "b"), (std::set<std::string>{"out"}));
+}
+
+// "out/" names the folder "out", as in a shell with tab completion.
+// DISABLED: fails; write_folder_atomically derives the temporary sibling from filename(), which
+// is empty for a trailing slash, so the temporary lands inside the target and the final rename
+// fails with EINVAL (and leaves an empty "out" behind). See the report.
+TEST_F(AtomicOutputTest, FolderWithTrailingSlash) {
+  const fs::path out = dir_ / "out" / "";
+  write_folder_atomically(out, false, [](const fs::path& tmp) { write(tmp / "x", "x"); });
+  EXPECT_EQ(read(dir_ / "out" / "x"), "x");
+  EXPECT_EQ(listing(dir_ / "out"), (std::set<std::string>{"x"}));
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"out"}));
+}
+
+}  // namespace
+}  // namespace seqsync

@@ -1,0 +1,170 @@
+// task.json reader and writer: accepted forms, every refused defect (file named, no line except
+// for JSON syntax errors), and the writer's round trip.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "seqsync/data/demo_set.hpp"
+#include "seqsync/data/error.hpp"
+
+namespace seqsync {
+namespace {
+
+// A valid task with `extra` spliced in front of the other members, e.g. "\"version\": 2, ".
+std::string task_text(const std::string& extra = "",
+                      const std::string& flows = R"([{"name": "L", "controls": ["a"]}])",
+                      const std::string& features = R"(["a", "b c"])") {
+  return "{" + extra + R"("name": "n", "rate_hz": 10, "features": )" + features + R"(, "flows": )" + flows + "}";
+}
+
+std::optional<InputError> parse_error(const std::string& text) {
+  try {
+    parse_task_json(text, "set/task.json");
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return std::nullopt;
+}
+
+TEST(TaskJsonTest, FullTask) {
+  const Task task = parse_task_json(R"({"format": "seqsync-demoset", "version": 1, "name": "box picking",
+    "rate_hz": 12.5, "features": ["arm x", "arm.y", "hand", "grip"],
+    "flows": [{"name": "arm_1", "controls": ["arm.y", "arm x"], "contacts": ["grip"]},
+              {"name": "Hand2", "controls": ["hand"]}]})",
+                                    "task.json");
+  EXPECT_EQ(task.name, "box picking");
+  EXPECT_EQ(task.rate_hz, 12.5);
+  EXPECT_EQ(task.features, (std::vector<std::string>{"arm x", "arm.y", "hand", "grip"}));
+  ASSERT_EQ(task.flows.size(), 2u);
+  EXPECT_EQ(task.flows[0].name, "arm_1");
+  // Indices into features, in the order listed.
+  EXPECT_EQ(task.flows[0].controls, (std::vector<int>{1, 0}));
+  EXPECT_EQ(task.flows[0].contacts, (std::vector<int>{3}));
+  EXPECT_EQ(task.flows[1].name, "Hand2");
+  EXPECT_EQ(task.flows[1].controls, (std::vector<int>{2}));
+  EXPECT_TRUE(task.flows[1].contacts.empty());  // contacts are optional
+  EXPECT_EQ(task.feature_index("grip"), 3);
+  EXPECT_EQ(task.feature_index("nope"), -1);
+  EXPECT_EQ(task.flow_index("Hand2"), 1);
+  EXPECT_EQ(task.flow_index("hand2"), -1);
+}
+
+TEST(TaskJsonTest, FormatAndVersionMayBeAbsent) {
+  for (const std::string extra : {"", R"("version": 1, )", R"("format": "seqsync-demoset", )"}) {
+    const Task task = parse_task_json(task_text(extra), "task.json");
+    EXPECT_EQ(task.name, "n") << extra;
+    EXPECT_EQ(task.features.size(), 2u) << extra;
+  }
+}
+
+TEST(TaskJsonTest, WriterRoundTripsAndWritesFormatAndVersion) {
+  Task task;
+  task.name = "round \"trip\"";
+  task.rate_hz = 1.0 / 3.0;
+  task.features = {"p q", "r", "s"};
+  task.flows = {{"A", {2, 0}, {1}}, {"B", {1}, {}}};
+  const std::string text = task_to_json(task);
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j.at("format"), "seqsync-demoset");
+  EXPECT_EQ(j.at("version"), 1);
+  EXPECT_TRUE(j.at("version").is_number_integer());
+  const Task back = parse_task_json(text, "task.json");
+  EXPECT_EQ(back.name, task.name);
+  EXPECT_EQ(back.rate_hz, task.rate_hz);  // exactly
+  EXPECT_EQ(back.features, task.features);
+  ASSERT_EQ(back.flows.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.flows[i].name, task.flows[i].name);
+    EXPECT_EQ(back.flows[i].controls, task.flows[i].controls);
+    EXPECT_EQ(back.flows[i].contacts, task.flows[i].contacts);
+  }
+}
+
+struct BadTask {
+  const char* name;
+  std::string text;
+  const char* message;
+};
+
+class BadTaskTest : public testing::TestWithParam<BadTask> {};
+
+// Semantic errors have no line: the CLI prints "FILE: message".
+TEST_P(BadTaskTest, NamesFileWithoutLine) {
+  const auto e = parse_error(GetParam().text);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->file(), "set/task.json");
+  EXPECT_EQ(e->line(), 0);
+  EXPECT_NE(e->message().find(GetParam().message), std::string::npos) << e->message();
+  EXPECT_EQ(std::string(e->what()), "set/task.json: " + e->message());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Defects, BadTaskTest,
+    testing::Values(
+        BadTask{"Version2", task_text(R"("format": "seqsync-demoset", "version": 2, )"), "unsupported version 2"},
+        BadTask{"Version0", task_text(R"("version": 0, )"), "unsupported version 0"},
+        BadTask{"VersionString", task_text(R"("version": "1", )"), "\"version\" must be an integer"},
+        BadTask{"WrongFormat", task_text(R"("format": "seqsync-model", "version": 1, )"),
+                "\"format\" is 'seqsync-model', expected 'seqsync-demoset'"},
+        BadTask{"FormatNotString", task_text(R"("format": 1, )"), "\"format\" must be a string"},
+        BadTask{"ControlsUnknownFeature", task_text("", R"([{"name": "L", "controls": ["a", "zz"]}])"),
+                "flow 'L': controls names unknown feature 'zz'"},
+        BadTask{"ContactsUnknownFeature", task_text("", R"([{"name": "L", "controls": ["a"], "contacts": ["b"]}])"),
+                "flow 'L': contacts names unknown feature 'b'"},
+        BadTask{"ControlsMissing", task_text("", R"([{"name": "L"}])"), "flow 'L': missing \"controls\""},
+        BadTask{"ControlsNotArray", task_text("", R"([{"name": "L", "controls": "a"}])"), "must be an array"},
+        BadTask{"ControlsTwice", task_text("", R"([{"name": "L", "controls": ["a", "a"]}])"), "names feature 'a' twice"},
+        BadTask{"FlowNameHyphen", task_text("", R"([{"name": "left-arm", "controls": ["a"]}])"), "invalid flow name 'left-arm'"},
+        BadTask{"FlowNameSpace", task_text("", R"([{"name": "left arm", "controls": ["a"]}])"), "invalid flow name"},
+        BadTask{"FlowNameEmpty", task_text("", R"([{"name": "", "controls": ["a"]}])"), "invalid flow name"},
+        BadTask{"FlowTwice", task_text("", R"([{"name": "L", "controls": ["a"]}, {"name": "L", "controls": ["b c"]}])"),
+                "flow 'L' is listed twice"},
+        BadTask{"NoFlows", task_text("", "[]"), "\"flows\""},
+        BadTask{"FeatureComma", task_text("", R"([{"name": "L", "controls": ["a"]}])", R"(["a", "b,c"])"),
+                "invalid feature name 'b,c'"},
+        BadTask{"FeatureQuote", task_text("", R"([{"name": "L", "controls": ["a"]}])", R"(["a", "b\"c"])"),
+                "invalid feature name"},
+        BadTask{"FeatureNewline", task_text("", R"([{"name": "L", "controls": ["a"]}])", R"(["a", "b\nc"])"),
+                "invalid feature name"},
+        BadTask{"FeatureEmpty", task_text("", R"([{"name": "L", "controls": ["a"]}])", R"(["a", ""])"),
+                "invalid feature name"},
+        BadTask{"FeatureTwice", task_text("", R"([{"name": "L", "controls": ["a"]}])", R"(["a", "a"])"),
+                "feature 'a' is listed twice"},
+        // 't' and 'label:*' would be ambiguous CSV columns.
+        BadTask{"FeatureT", task_text("", R"([{"name": "L", "controls": ["a"]}])", R"(["a", "t"])"), "reserved"},
+        BadTask{"FeatureLabel", task_text("", R"([{"name": "L", "controls": ["a"]}])", R"(["a", "label:L"])"),
+                "reserved"},
+        BadTask{"NoFeatures", task_text("", R"([{"name": "L", "controls": []}])", "[]"), "\"features\""},
+        BadTask{"NameMissing", R"({"rate_hz": 10, "features": ["a"], "flows": [{"name": "L", "controls": ["a"]}]})",
+                "missing \"name\""},
+        BadTask{"RateMissing", R"({"name": "n", "features": ["a"], "flows": [{"name": "L", "controls": ["a"]}]})",
+                "missing \"rate_hz\""},
+        BadTask{"RateString", R"({"name": "n", "rate_hz": "10", "features": ["a"], "flows": [{"name": "L", "controls": ["a"]}]})",
+                "\"rate_hz\" must be a number"},
+        BadTask{"RateZero", R"({"name": "n", "rate_hz": 0, "features": ["a"], "flows": [{"name": "L", "controls": ["a"]}]})",
+                "\"rate_hz\" must be a positive number"},
+        BadTask{"NotAnObject", "[1, 2]", "expected a JSON object"}),
+    [](const testing::TestParamInfo<BadTask>& info) { return std::string(info.param.name); });
+
+TEST(TaskJsonTest, SyntaxErrorNamesLine) {
+  const auto e = parse_error("{\n  \"name\": \"n\",\n  \"rate_hz\": 10,\n  oops\n}\n");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->file(), "set/task.json");
+  EXPECT_EQ(e->line(), 4);
+  EXPECT_NE(e->message().find("invalid JSON"), std::string::npos) << e->message();
+  EXPECT_EQ(std::string(e->what()).rfind("set/task.json:4: invalid JSON", 0), 0u) << e->what();
+}
+
+TEST(TaskJsonTest, EmptyTextIsASyntaxError) {
+  const auto e = parse_error("");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->file(), "set/task.json");
+  EXPECT_EQ(e->line(), 1);
+  EXPECT_NE(e->message().find("invalid JSON"), std::string::npos) << e->message();
+}
+
+}  // namespace
+}  // namespace seqsync
