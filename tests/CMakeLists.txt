@@ -33,3 +33,8 @@ add_subdirectory(segment)
 if(SEQSYNC_BUILD_SIM)
   add_subdirectory(sim)
 endif()
+
+# The installed package works from another project (find_package(seqsync)).
+add_test(NAME InstallTest.ConsumerProjectBuildsAndRuns
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(InstallTest.ConsumerProjectBuildsAndRuns PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
