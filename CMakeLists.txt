@@ -91,6 +91,7 @@ endif()
 add_subdirectory(src/segment)
 if(SEQSYNC_BUILD_SIM)
   add_subdirectory(src/sim)
+  add_subdirectory(src/eval)
 endif()
 
 if(SEQSYNC_BUILD_BENCH)

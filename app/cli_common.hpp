@@ -38,5 +38,7 @@ Runner add_teach(CLI::App& app);
 Runner add_segment(CLI::App& app);
 Runner add_segment_score(CLI::App& app);
 Runner add_import(CLI::App& app);
+Runner add_reproduce(CLI::App& app);
+Runner add_eval(CLI::App& app);
 
 }  // namespace seqsync::cli

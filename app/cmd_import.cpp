@@ -17,7 +17,8 @@ struct Options {
 // NAME=MARKER[,MARKER]... (marker names may hold spaces, never commas).
 QualisysFlow parse_flow(const std::string& entry) {
   const size_t eq = entry.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--flow", 0, "'" + entry + "' is not NAME=MARKER[,MARKER]...");
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--flow", 0, "'" + entry + "' is not NAME=MARKER[,MARKER]...");
   QualisysFlow flow;
   flow.name = entry.substr(0, eq);
   size_t begin = eq + 1;
@@ -42,8 +43,10 @@ Runner add_import(CLI::App& app) {
       "qualisys", "Qualisys motion-capture TSV exports: one CSV per TSV; markers become <marker>.x/.y/.z in metres");
   qualisys->add_option("FILE", opt->files, "TSV files (FILE.tsv ...)")->required();
   qualisys->add_option("-o,--output", opt->dir, "Folder to write (task.json + CSVs)")->required();
-  qualisys->add_option("--flow", opt->flows,
-                       "NAME=MARKER[,MARKER]...: a flow whose controls NAME.x/.y/.z are the mean of the markers (repeatable)")
+  qualisys
+      ->add_option(
+          "--flow", opt->flows,
+          "NAME=MARKER[,MARKER]...: a flow whose controls NAME.x/.y/.z are the mean of the markers (repeatable)")
       ->required();
   qualisys->add_flag("--segmentation", opt->config.segmentation,
                      "Label every flow from <stem>_manually_segmented.json beside each TSV (vMCI style; frames outside "
@@ -59,7 +62,8 @@ Runner add_import(CLI::App& app) {
     const DemoSet set = import_qualisys(files, opt->config);
     save_demo_set(set, opt->dir, opt->force);
     log("imported " + std::to_string(set.demos.size()) + " recordings (" + std::to_string(set.task.features.size()) +
-        " features, " + (set.labelled() ? "labelled from the manual segmentations" : "unlabelled") + ") to " + opt->dir);
+        " features, " + (set.labelled() ? "labelled from the manual segmentations" : "unlabelled") + ") to " +
+        opt->dir);
   };
 }
 

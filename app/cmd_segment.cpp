@@ -47,10 +47,16 @@ Runner add_segment(CLI::App& app) {
   sub->add_option("DEMO_DIR", opt->dir, "Demonstration-set folder (labels, if any, are ignored)")->required();
   sub->add_option("-o,--output", opt->output, "Folder to write: the same set with label:<flow> columns and goals.json")
       ->required();
-  sub->add_option("--seed", hmm.seed, "Seed of the HMM's initialisations")->check(non_negative_integer())->capture_default_str();
+  sub->add_option("--seed", hmm.seed, "Seed of the HMM's initialisations")
+      ->check(non_negative_integer())
+      ->capture_default_str();
   sub->add_option("--num-mps", opt->num_mps, "FLOW=K: fit K MPs for FLOW instead of choosing by BIC (repeatable)");
-  sub->add_option("--min-mps", hmm.min_mps, "Smallest number of MPs BIC considers")->check(CLI::Range(1, 100))->capture_default_str();
-  sub->add_option("--max-mps", hmm.max_mps, "Largest number of MPs BIC considers")->check(CLI::Range(1, 100))->capture_default_str();
+  sub->add_option("--min-mps", hmm.min_mps, "Smallest number of MPs BIC considers")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  sub->add_option("--max-mps", hmm.max_mps, "Largest number of MPs BIC considers")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   sub->add_option("--restarts", hmm.restarts, "Seeded HMM initialisations per number of MPs")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
@@ -77,14 +83,15 @@ Runner add_segment(CLI::App& app) {
   return [opt]() {
     if (std::string s = check(opt->config); !s.empty()) throw InputError("", 0, s);
     const DemoSet set = load_demo_set(opt->dir);
+    // task.json is copied byte for byte (annotations and formatting kept); read it before the
+    // output, which may replace the input folder, is written.
+    const std::string task_json = read_file(std::filesystem::path(opt->dir) / "task.json");
     opt->config.num_mps = parse_num_mps(opt->num_mps, set.task);
     const Segmentation seg = segment(set, opt->config);
     const DemoSet labelled = apply_segmentation(set, seg);
     save_demo_set(labelled, opt->output, opt->force);
-    // task.json byte for byte (annotations and formatting kept); save_demo_set wrote the same
-    // content in canonical form.
-    const std::filesystem::path out_task = std::filesystem::path(opt->output) / "task.json";
-    write_file_atomically(out_task, read_file(std::filesystem::path(opt->dir) / "task.json"), /*force=*/true);
+    // save_demo_set wrote the same content in canonical form.
+    write_file_atomically(std::filesystem::path(opt->output) / "task.json", task_json, /*force=*/true);
 
     for (const FlowSegmentation& f : seg.flows) {
       int segments = 0, candidates = 0;
@@ -95,9 +102,10 @@ Runner add_segment(CLI::App& app) {
       }
       std::printf("%s: %zu MPs (%s), %d segments (%d before merging); speed scale %.3g/s, rest below %.3g/s\n",
                   f.flow.c_str(), f.mp_names.size(),
-                  f.bic.empty() ? "given" : ("BIC over " + std::to_string(opt->config.hmm.min_mps) + ".." +
-                                             std::to_string(opt->config.hmm.min_mps + static_cast<int>(f.bic.size()) - 1))
-                                                .c_str(),
+                  f.bic.empty() ? "given"
+                                : ("BIC over " + std::to_string(opt->config.hmm.min_mps) + ".." +
+                                   std::to_string(opt->config.hmm.min_mps + static_cast<int>(f.bic.size()) - 1))
+                                      .c_str(),
                   segments, candidates + static_cast<int>(f.labels.size()), f.thresholds.scale, f.thresholds.rest);
       for (size_t k = 0; k < f.mp_names.size(); ++k) {
         std::string goal;

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   // Subcommands of later stages register here.
 #ifdef SEQSYNC_WITH_SIM
   add(cli::add_teach);
+  add(cli::add_reproduce);
+  add(cli::add_eval);
 #endif
   add(cli::add_segment);
   add(cli::add_segment_score);

@@ -9,3 +9,8 @@ endfunction()
 
 seqsync_bench(executor_bench executor_bench.cpp seqsync::execute seqsync::teach)
 seqsync_bench(learn_bench learn_bench.cpp seqsync::learn seqsync::teach)
+
+# The simulation stage (MuJoCo): simulated seconds per wall second (docs/simulation.md).
+if(TARGET seqsync_sim)
+  seqsync_bench(sim_bench sim_bench.cpp seqsync::sim)
+endif()

@@ -32,6 +32,7 @@ seqsync_test(cli_test app/cli_test.cpp seqsync::data)
 add_subdirectory(segment)
 if(SEQSYNC_BUILD_SIM)
   add_subdirectory(sim)
+  add_subdirectory(eval)
 endif()
 
 # The installed package works from another project (find_package(seqsync)).

@@ -527,9 +527,26 @@ void silence_libraries() {
   });
 }
 
+FeatureScaling fit_feature_scaling(const Eigen::MatrixXd& X) {
+  FeatureScaling s;
+  const Eigen::Index P = X.rows(), n = X.cols();
+  s.mean = Eigen::VectorXd::Zero(P);
+  s.scale = Eigen::VectorXd::Ones(P);
+  if (n == 0) return s;
+  for (Eigen::Index f = 0; f < P; ++f) {
+    const double mu = X.row(f).mean();
+    const double var = (X.row(f).array() - mu).square().sum() / static_cast<double>(n);
+    const double sd = std::sqrt(var);
+    s.mean[f] = mu;
+    s.scale[f] = sd < kMinScale ? 1.0 : sd;
+  }
+  return s;
+}
+
 TransitionClassifier train_classifier(const Eigen::MatrixXd& X, const std::vector<int>& y,
                                       const std::vector<int>& features,
-                                      const ClassifierConfig& config, std::uint64_t seed) {
+                                      const ClassifierConfig& config, std::uint64_t seed,
+                                      const FeatureScaling* scaling) {
   if (const std::string problem = check(config); !problem.empty()) {
     throw std::invalid_argument("train_classifier: invalid config: " + problem);
   }
@@ -539,7 +556,19 @@ TransitionClassifier train_classifier(const Eigen::MatrixXd& X, const std::vecto
   TransitionClassifier c;
   c.features = features;
   const std::vector<int> kept = subsample(y, config.max_samples_per_class);
-  fit_standardisation(X, features, kept, c.mean, c.scale);
+  if (scaling != nullptr) {
+    c.mean.resize(static_cast<Eigen::Index>(features.size()));
+    c.scale.resize(static_cast<Eigen::Index>(features.size()));
+    for (size_t j = 0; j < features.size(); ++j) {
+      if (features[j] >= scaling->mean.size() || features[j] >= scaling->scale.size() ||
+          !(scaling->scale[features[j]] > 0.0))
+        throw std::invalid_argument("train_classifier: scaling does not cover feature " + std::to_string(features[j]));
+      c.mean[static_cast<Eigen::Index>(j)] = scaling->mean[features[j]];
+      c.scale[static_cast<Eigen::Index>(j)] = scaling->scale[features[j]];
+    }
+  } else {
+    fit_standardisation(X, features, kept, c.mean, c.scale);
+  }
 
   const std::vector<int> classes = distinct_classes(y);
   if (classes.size() == 1) {

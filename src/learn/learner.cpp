@@ -2,6 +2,7 @@
 #include "seqsync/learn/learner.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <cstdio>
 #include <exception>
@@ -19,6 +20,7 @@ std::string check(const LearnerConfig& config) {
   if (std::string s = check(config.classifier); !s.empty()) return s;
   if (std::string s = check(config.sync); !s.empty()) return s;
   if (config.threads < 0) return "threads must be >= 0";
+  if (!(config.quiet_tolerance >= 0.0) || config.quiet_tolerance > 10.0) return "quiet tolerance must be in [0, 10]";
   return "";
 }
 
@@ -76,16 +78,20 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
     if (group >= 0) {
       // Replace this transition's data by that of the member that switches last in this
       // demonstration, so every member learns the same boundary from the same samples.
-      // Ties go to the first member in group order, so every member picks the same one.
+      // Ties go to the first member in group order, so every member picks the same one. The stay
+      // data reach back to the earliest start of any member's pre-MP: all of it precedes the joint
+      // switch, and it covers the states where a partner is still on its way.
       const TransitionOccurrence* latest = nullptr;
+      int earliest_begin = before.begin;
       for (const TransitionId& member : analysis->groups[group]) {
         const Transition* t = graphs[member.flow].find(member);
         const TransitionOccurrence* o = t != nullptr ? t->in_demo(segment.demo) : nullptr;
         if (o == nullptr || member.is_start()) continue;
         if (latest == nullptr || o->time > latest->time) latest = o;
+        earliest_begin = std::min(earliest_begin, o->before.begin);
       }
       if (latest != nullptr) {
-        before = latest->before;
+        before = {segment.demo, earliest_begin, latest->before.end};
         after = latest->after;
       }
     }
@@ -118,9 +124,10 @@ std::uint64_t node_seed(std::uint64_t seed, int flow, int node) {
   return z ^ (z >> 31);
 }
 
-// Gathers a node's training samples (whole feature vectors) and trains its classifier.
-TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
-                              const ClassifierConfig& config, std::uint64_t seed) {
+}  // namespace
+
+LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
+                             const LearnerConfig& lc, const FeatureScaling& spread) {
   int n = 0;
   for (const auto& r : data.ranges) n += r.size();
   Eigen::MatrixXd X(static_cast<Eigen::Index>(set.task.features.size()), n);
@@ -129,11 +136,93 @@ TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, 
   int col = 0;
   for (size_t r = 0; r < data.ranges.size(); ++r) {
     const SampleRange& range = data.ranges[r];
-    X.middleCols(col, range.size()) = set.demos[range.demo].F.middleCols(range.begin, range.size());
-    col += range.size();
+    const Eigen::MatrixXd& F = set.demos[range.demo].F;
+    X.middleCols(col, range.size()) = F.middleCols(range.begin, range.size());
     y.insert(y.end(), range.size(), data.classes[r]);
+    const bool switch_follows = r + 1 < data.ranges.size() && data.classes[r] == kStay &&
+                                data.classes[r + 1] != kStay && data.ranges[r + 1].demo == range.demo &&
+                                data.ranges[r + 1].begin == range.end;
+    if (switch_follows && lc.quiet_tolerance > 0.0) {
+      const int at = range.end;  // the first sample of the new MP
+      for (int i = range.end - 1; i > range.begin; --i) {
+        bool quiet = true;
+        for (int f : features)
+          quiet = quiet && std::abs(F(f, i) - F(f, at)) <= lc.quiet_tolerance * spread.scale[f];
+        if (!quiet) break;
+        y[static_cast<size_t>(col + (i - range.begin))] = data.classes[r + 1];
+      }
+    }
+    col += range.size();
   }
-  return train_classifier(X, y, features, config, seed);
+  if (lc.quiet_tolerance <= 0.0) return {std::move(X), std::move(y)};
+
+  // A state from which the flow switched in one demonstration (a quiet tail) is a state where
+  // switching was demonstrated; stay samples indistinguishable from it (another demonstration
+  // waited there, e.g. for the other hand to go first) are dropped, so the classifier can switch.
+  std::vector<int> tail;
+  for (int i = 0; i < n; ++i)
+    if (y[static_cast<size_t>(i)] != kStay) tail.push_back(i);
+  std::vector<int> owner(static_cast<size_t>(n));  // which range a column came from
+  for (size_t r = 0, c = 0; r < data.ranges.size(); ++r)
+    for (int k = 0; k < data.ranges[r].size(); ++k) owner[c++] = static_cast<int>(r);
+  std::vector<int> quiet_switch;  // relabelled columns: their range's class was stay
+  for (int i : tail)
+    if (data.classes[static_cast<size_t>(owner[static_cast<size_t>(i)])] == kStay) quiet_switch.push_back(i);
+  if (quiet_switch.empty()) return {std::move(X), std::move(y)};
+  // At most 200 reference states, evenly spaced, bound the cost.
+  std::vector<int> refs;
+  const size_t stride = std::max<size_t>(1, quiet_switch.size() / 200);
+  for (size_t k = 0; k < quiet_switch.size(); k += stride) refs.push_back(quiet_switch[k]);
+  std::vector<int> keep;
+  keep.reserve(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    bool drop = false;
+    if (y[static_cast<size_t>(i)] == kStay) {
+      for (int j : refs) {
+        if (owner[static_cast<size_t>(j)] == owner[static_cast<size_t>(i)]) continue;
+        bool close = true;
+        for (int f : features) close = close && std::abs(X(f, i) - X(f, j)) <= lc.quiet_tolerance * spread.scale[f];
+        if (close) {
+          drop = true;
+          break;
+        }
+      }
+    }
+    if (!drop) keep.push_back(i);
+  }
+  if (static_cast<int>(keep.size()) == n) return {std::move(X), std::move(y)};
+  Eigen::MatrixXd Xk(X.rows(), static_cast<Eigen::Index>(keep.size()));
+  std::vector<int> yk;
+  yk.reserve(keep.size());
+  for (size_t k = 0; k < keep.size(); ++k) {
+    Xk.col(static_cast<Eigen::Index>(k)) = X.col(keep[k]);
+    yk.push_back(y[static_cast<size_t>(keep[k])]);
+  }
+  return {std::move(Xk), std::move(yk)};
+}
+
+namespace {
+
+TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
+                              const LearnerConfig& lc, std::uint64_t seed, const FeatureScaling& spread,
+                              const FeatureScaling* scaling) {
+  const LabelledSamples s = node_samples(set, data, features, lc, spread);
+  return train_classifier(s.X, s.y, features, lc.classifier, seed, scaling);
+}
+
+
+
+// The mean and spread of every feature over all samples of the set.
+FeatureScaling set_scaling(const DemoSet& set) {
+  Eigen::Index n = 0;
+  for (const auto& d : set.demos) n += d.F.cols();
+  Eigen::MatrixXd all(static_cast<Eigen::Index>(set.task.features.size()), n);
+  Eigen::Index col = 0;
+  for (const auto& d : set.demos) {
+    all.middleCols(col, d.F.cols()) = d.F;
+    col += d.F.cols();
+  }
+  return fit_feature_scaling(all);
 }
 
 // Runs independent jobs on a pool of threads (0: hardware concurrency); each job writes its own
@@ -177,12 +266,16 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   model.classifier = config.classifier;
   model.sync = config.sync;
   model.joint_gate = config.joint_gate;
+  model.quiet_tolerance = config.quiet_tolerance;
   model.seed = config.seed;
   model.provenance.seqsync_version = kVersion;
   model.provenance.input_hash = hex64(content_hash(set));
   model.provenance.demonstrations = static_cast<int>(set.demos.size());
   const bool with_sync = uses_sync_points(config.approach);
   if (with_sync) model.sync_groups = analysis.groups;
+
+  const FeatureScaling scaling = set_scaling(set);
+  const FeatureScaling* fixed = config.classifier.set_scaling ? &scaling : nullptr;
 
   // Graph structure and goals; one training job per node that has successors.
   std::vector<std::function<void()>> jobs;
@@ -228,7 +321,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       jobs.emplace_back([&, c, mp, seed]() {
         TransitionClassifier& out = model.flows[c].nodes[mp].classifier;
         const NodeTrainingData data = node_training_data(graphs[c], mp, graphs, with_sync ? &analysis : nullptr);
-        out = train_on(set, data, out.features, config.classifier, seed);
+        out = train_on(set, data, out.features, config, seed, scaling, fixed);
       });
     }
     flow.initial_node = best_initial;
@@ -257,7 +350,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       const std::uint64_t seed = node_seed(config.seed, -2, static_cast<int>(h));
       jobs.emplace_back([&, h, seed]() {
         TransitionClassifier& out = model.hierarchy[h].classifier;
-        out = train_on(set, cg.training[h], out.features, config.classifier, seed);
+        out = train_on(set, cg.training[h], out.features, config, seed, scaling, fixed);
       });
     }
     run_parallel(jobs, config.threads);

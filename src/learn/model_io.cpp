@@ -86,7 +86,9 @@ std::string model_to_json(const SkillModel& model) {
                       {"svm_C", cc.svm_C},
                       {"svm_gamma_scale", cc.svm_gamma_scale},
                       {"lr_C", cc.lr_C},
-                      {"eps", cc.eps}};
+                      {"eps", cc.eps},
+                      {"scaling", cc.set_scaling ? "set" : "node"},
+                      {"quiet_tolerance", model.quiet_tolerance}};
   j["provenance"] = json{{"seqsync_version", model.provenance.seqsync_version},
                          {"input_hash", model.provenance.input_hash},
                          {"demonstrations", model.provenance.demonstrations}};
@@ -321,7 +323,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
 
   const json& o = j["options"];
   rd.keys(o, "options", {"classifier", "joint_gate", "mean_threshold", "var_threshold", "seed", "max_samples_per_class",
-                         "folds", "svm_C", "svm_gamma_scale", "lr_C", "eps"});
+                         "folds", "svm_C", "svm_gamma_scale", "lr_C", "eps", "scaling", "quiet_tolerance"});
   if (!parse_classifier_type(rd.string(o["classifier"], "options.classifier"), model.classifier.type))
     rd.fail("options.classifier", "unknown classifier '" + o["classifier"].get<std::string>() + "'");
   model.joint_gate = rd.boolean(o["joint_gate"], "options.joint_gate");
@@ -336,6 +338,10 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
   model.classifier.svm_gamma_scale = rd.doubles(o["svm_gamma_scale"], "options.svm_gamma_scale");
   model.classifier.lr_C = rd.doubles(o["lr_C"], "options.lr_C");
   model.classifier.eps = rd.number(o["eps"], "options.eps");
+  const std::string scaling = rd.string(o["scaling"], "options.scaling");
+  if (scaling != "set" && scaling != "node") rd.fail("options.scaling", "expected \"set\" or \"node\"");
+  model.classifier.set_scaling = scaling == "set";
+  model.quiet_tolerance = rd.number(o["quiet_tolerance"], "options.quiet_tolerance");
   if (const std::string s = check(model.classifier); !s.empty()) rd.fail("options", s);
   if (const std::string s = check(model.sync); !s.empty()) rd.fail("options", s);
 

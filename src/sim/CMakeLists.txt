@@ -1,1 +1,26 @@
-# Simulation stage (issue 3): library seqsync_sim (MuJoCo) and its subcommands.
+# Simulation stage (issue 3): library seqsync_sim (MuJoCo scenes, MPs, task-space control, simulated
+# teachers) and its subcommand `teach`. MuJoCo is a private dependency: nothing outside this stage
+# includes its headers, so the learning core builds and runs without it.
+include(${CMAKE_CURRENT_LIST_DIR}/mujoco.cmake)
+
+seqsync_add_stage(sim
+  SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/scene.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/primitive.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/controller.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/outcome.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/simulation.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/teacher.cpp
+  DEPS seqsync::execute
+  PRIVATE_DEPS mujoco::mujoco)
+# Build-tree lookup of the scenes; installed ones are found relative to the executable.
+target_compile_definitions(seqsync_sim PRIVATE SEQSYNC_MODELS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/models")
+
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsync/models
+  FILES_MATCHING PATTERN "*.xml")
+
+if(TARGET seqsync)
+  target_sources(seqsync PRIVATE ${PROJECT_SOURCE_DIR}/app/cmd_teach.cpp)
+  target_link_libraries(seqsync PRIVATE seqsync::sim)
+  target_compile_definitions(seqsync PRIVATE SEQSYNC_WITH_SIM=1)
+endif()

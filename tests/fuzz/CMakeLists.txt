@@ -1,4 +1,5 @@
-# libFuzzer harnesses for seqsync's input parsers (demonstration CSV, task.json, model files).
+# libFuzzer harnesses for seqsync's input parsers: demonstration CSV, task.json, model files,
+# goals.json and VMCI segmentations, Qualisys TSV exports.
 #
 # A standalone project, separate from the main build: libFuzzer needs clang, and clang 14 cannot
 # compile libstdc++ 12's <ranges>, so everything here is built with clang 14 against libc++ 14.
@@ -53,7 +54,9 @@ add_link_options(-stdlib=libc++)
 # The code under test, instrumented for coverage (fuzzer-no-link) and the sanitizers.
 # model_io.cpp needs check(ClassifierConfig) from classifier.cpp (hence libsvm/liblinear, C
 # libraries that link fine with libc++) and check(SyncConfig) from sync_points.cpp (which in turn
-# uses the sequence graph). decision.cpp evaluates parsed classifiers in fuzz_model.
+# uses the sequence graph). decision.cpp evaluates parsed classifiers in fuzz_model. qualisys.cpp
+# (Qualisys TSV and VMCI segmentation readers; depends on the data layer only) is for fuzz_tsv and
+# fuzz_goals.
 file(GLOB SEQSYNC_DATA_SOURCES CONFIGURE_DEPENDS ${SEQSYNC_ROOT}/src/data/*.cpp)
 add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_DATA_SOURCES}
@@ -62,14 +65,18 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_ROOT}/src/learn/classifier.cpp
   ${SEQSYNC_ROOT}/src/learn/decision.cpp
   ${SEQSYNC_ROOT}/src/sync/sync_points.cpp
-  ${SEQSYNC_ROOT}/src/sequence/sequence_graph.cpp)
+  ${SEQSYNC_ROOT}/src/sequence/sequence_graph.cpp
+  ${SEQSYNC_ROOT}/src/segment/qualisys.cpp)
 target_include_directories(seqsync_fuzz_core PUBLIC ${SEQSYNC_ROOT}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(seqsync_fuzz_core PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
 target_compile_options(seqsync_fuzz_core PRIVATE -fsanitize=fuzzer-no-link,${SEQSYNC_FUZZ_SANITIZERS})
 target_link_libraries(seqsync_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY})
 
-foreach(harness fuzz_csv fuzz_task_json fuzz_model)
+# One executable per harness: fuzz_NAME.cpp defines LLVMFuzzerTestOneInput; its seed corpus is
+# corpus/fuzz_NAME/ (scripts/run_fuzzers.sh runs them all).
+set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv)
+foreach(harness IN LISTS SEQSYNC_FUZZERS)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE seqsync_fuzz_core)
   target_compile_options(${harness} PRIVATE -fsanitize=fuzzer,${SEQSYNC_FUZZ_SANITIZERS} -Wall -Wextra)

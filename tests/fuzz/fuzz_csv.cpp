@@ -1,10 +1,11 @@
 // libFuzzer harness: the demonstration CSV reader against a fixed small task.
 //
-// Checks that parse_demo_csv either throws seqsync::InputError or returns a demonstration that
-// satisfies the reader's guarantees (shapes, finite strictly increasing times, label ids in
-// range), and that writing it back with demo_to_csv and reading that again gives the same
-// demonstration bit for bit. Anything else (another exception, a sanitizer report, an abort) is
-// a bug.
+// parse_demo_csv must either throw seqsync::InputError, leaving the set's MP names unchanged, or
+// return a demonstration that satisfies the reader's guarantees (shapes, finite and strictly
+// increasing times, label ids in range, known MP ids kept), and writing it back with demo_to_csv
+// and reading that again must give the same demonstration bit for bit. Anything else (another
+// exception, a sanitizer report, an abort) is a bug.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -18,14 +19,27 @@
 
 namespace {
 
+// SEQSYNC_FUZZ_VERBOSE=1 prints whether each input was accepted (for checking seed corpora:
+// build-fuzz/fuzz_csv corpus/fuzz_csv/*).
+bool verbose() {
+  static const bool on = std::getenv("SEQSYNC_FUZZ_VERBOSE") != nullptr;
+  return on;
+}
+
 // features a, b, c; flow f1 moves a and b, flow f2 moves c.
-seqsync::DemoSet make_set() {
+seqsync::DemoSet make_set_template() {
   seqsync::DemoSet set;
   set.task.name = "fuzz";
   set.task.rate_hz = 100.0;
   set.task.features = {"a", "b", "c"};
   set.task.flows = {seqsync::FlowSpec{"f1", {0, 1}, {}}, seqsync::FlowSpec{"f2", {2}, {}}};
-  set.mp_names.resize(set.task.flows.size());
+  // MPs known from earlier files of the set: new labels are appended, known ones reused.
+  set.mp_names = {{"Reach", "Grasp"}, {"Wait"}};
+  return set;
+}
+
+const seqsync::DemoSet& set_template() {
+  static const seqsync::DemoSet set = make_set_template();
   return set;
 }
 
@@ -46,6 +60,11 @@ void check_demo(const seqsync::DemoSet& set, const seqsync::Demonstration& demo)
     if (i > 0 && !(demo.t[i] > demo.t[i - 1])) fail("times not strictly increasing");
   }
   if (!demo.F.allFinite()) fail("non-finite feature value accepted");
+  for (size_t c = 0; c < set.mp_names.size(); ++c) {
+    const auto& before = set_template().mp_names[c];
+    if (set.mp_names[c].size() < before.size() || !std::equal(before.begin(), before.end(), set.mp_names[c].begin()))
+      fail("known MP ids were renumbered");
+  }
   if (demo.labelled()) {
     if (demo.labels.size() != set.task.flows.size()) fail("labels for the wrong number of flows");
     for (size_t c = 0; c < demo.labels.size(); ++c) {
@@ -61,14 +80,16 @@ void check_demo(const seqsync::DemoSet& set, const seqsync::Demonstration& demo)
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const seqsync::DemoSet kTemplate = make_set();
   const std::string text(reinterpret_cast<const char*>(data), size);
-  seqsync::DemoSet set = kTemplate;
+  seqsync::DemoSet set = set_template();
   seqsync::Demonstration demo;
   try {
     demo = seqsync::parse_demo_csv(text, "fuzz.csv", set);
-  } catch (const seqsync::InputError&) {
-    return 0;  // refused with a proper error: fine
+  } catch (const seqsync::InputError& e) {
+    if (verbose()) std::fprintf(stderr, "fuzz_csv: refused: %s\n", e.what());
+    // Refused with a proper error: fine, but a refused file must leave the set unchanged.
+    if (set.mp_names != set_template().mp_names) fail("a refused file changed the set's MP names");
+    return 0;
   }
   check_demo(set, demo);
 
@@ -88,5 +109,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (Eigen::Index i = 0; i < demo.F.size(); ++i)
     if (!same_bits(again.F.data()[i], demo.F.data()[i])) fail("round trip changed a feature value");
   if (again.labels != demo.labels) fail("round trip changed the labels");
+  if (verbose()) std::fprintf(stderr, "fuzz_csv: accepted\n");
   return 0;
 }

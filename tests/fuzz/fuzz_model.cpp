@@ -6,7 +6,8 @@
 //    field), and
 //  - can be evaluated: the reader promises the executor a consistent model, so every node's
 //    classifier is run once through the allocation-free decide() on a feature vector derived
-//    from the input, and its answer must be kStay or one of the node's successor classes.
+//    from the input, and its answer must be kStay or one of the node's successor classes
+//    (flow nodes and, for the hierarchical approach, the higher-level nodes).
 // Anything else (another exception, a sanitizer report, an Eigen assertion) is a bug.
 #include <cstddef>
 #include <cstdint>
@@ -20,23 +21,40 @@
 
 namespace {
 
+// SEQSYNC_FUZZ_VERBOSE=1 prints whether each input was accepted (for checking seed corpora:
+// build-fuzz/fuzz_model corpus/fuzz_model/*).
+bool verbose() {
+  static const bool on = std::getenv("SEQSYNC_FUZZ_VERBOSE") != nullptr;
+  return on;
+}
+
+[[noreturn]] void bad_class(int k, size_t successors, const char* where) {
+  std::fprintf(stderr, "fuzz_model: decide() returned class %d for a %s with %zu successors\n", k, where, successors);
+  std::abort();
+}
+
 void check_decisions(const seqsync::SkillModel& model, const std::string& text) {
   const auto d = static_cast<Eigen::Index>(model.task.features.size());
   Eigen::VectorXd x(d);
-  for (Eigen::Index i = 0; i < d; ++i)
-    x[i] = text.empty() ? 0.0 : (static_cast<unsigned char>(text[static_cast<size_t>(i) % text.size()]) - 128) / 32.0;
+  for (Eigen::Index i = 0; i < d; ++i) {
+    const auto byte = text.empty() ? 128 : static_cast<unsigned char>(text[static_cast<size_t>(i) % text.size()]);
+    x[i] = (byte - 128) / 32.0;
+  }
   seqsync::DecisionScratch scratch;
   for (const auto& flow : model.flows)
     for (const auto& node : flow.nodes) scratch.reserve(node.classifier);
+  for (const auto& node : model.hierarchy) scratch.reserve(node.classifier);
   for (const auto& flow : model.flows) {
     for (const auto& node : flow.nodes) {
       const int k = seqsync::decide(node.classifier, x.data(), scratch);
-      if (k < seqsync::kStay || k > static_cast<int>(node.successors.size())) {
-        std::fprintf(stderr, "fuzz_model: decide() returned class %d for a node with %zu successors\n", k,
-                     node.successors.size());
-        std::abort();
-      }
+      if (k < seqsync::kStay || k > static_cast<int>(node.successors.size()))
+        bad_class(k, node.successors.size(), "flow node");
     }
+  }
+  for (const auto& node : model.hierarchy) {
+    const int k = seqsync::decide(node.classifier, x.data(), scratch);
+    if (k < seqsync::kStay || k > static_cast<int>(node.successors.size()))
+      bad_class(k, node.successors.size(), "hierarchy node");
   }
 }
 
@@ -47,7 +65,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   seqsync::SkillModel model;
   try {
     model = seqsync::parse_model_json(text, "model.json");
-  } catch (const seqsync::InputError&) {
+  } catch (const seqsync::InputError& e) {
+    if (verbose()) std::fprintf(stderr, "fuzz_model: refused: %s\n", e.what());
     return 0;  // refused with a proper error: fine
   }
 
@@ -65,5 +84,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::abort();
   }
   if (!model.flows.empty()) check_decisions(model, text);
+  if (verbose()) std::fprintf(stderr, "fuzz_model: accepted\n");
   return 0;
 }

@@ -14,6 +14,13 @@
 
 namespace {
 
+// SEQSYNC_FUZZ_VERBOSE=1 prints whether each input was accepted (for checking seed corpora:
+// build-fuzz/fuzz_task_json corpus/fuzz_task_json/*).
+bool verbose() {
+  static const bool on = std::getenv("SEQSYNC_FUZZ_VERBOSE") != nullptr;
+  return on;
+}
+
 [[noreturn]] void fail(const char* what) {
   std::fprintf(stderr, "fuzz_task_json: %s\n", what);
   std::abort();
@@ -43,7 +50,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   seqsync::Task task;
   try {
     task = seqsync::parse_task_json(text, "task.json");
-  } catch (const seqsync::InputError&) {
+  } catch (const seqsync::InputError& e) {
+    if (verbose()) std::fprintf(stderr, "fuzz_task_json: refused: %s\n", e.what());
     return 0;  // refused with a proper error: fine
   }
   check_task(task);
@@ -57,9 +65,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::abort();
   }
   if (first != second) {
-    std::fprintf(stderr, "fuzz_task_json: round trip changed the task:\n--- first\n%s--- second\n%s",
-                 first.c_str(), second.c_str());
+    std::fprintf(stderr, "fuzz_task_json: round trip changed the task:\n--- first\n%s--- second\n%s", first.c_str(),
+                 second.c_str());
     std::abort();
   }
+  if (verbose()) std::fprintf(stderr, "fuzz_task_json: accepted\n");
   return 0;
 }

@@ -164,3 +164,60 @@ TEST(Learner, SingleClassDataGiveAConstantClassifier) {
 
 }  // namespace
 }  // namespace seqsync
+
+namespace seqsync {
+namespace {
+
+// One flow, one feature: X ramps 0 -> 1 over samples 0..9, rests at 1 (10..19), then Y starts
+// (its first sample still at rest: the motion onset) and ramps up. The resting samples are
+// indistinguishable from the switch state: labelled switch.
+TEST(Learner, QuietTailBeforeASwitchIsLabelledSwitch) {
+  DemoSet set = test::labelled_set({"a"}, {{test::switch_at('X', 'Y', 20, 30)}, {test::switch_at('X', 'Y', 20, 30)}});
+  for (auto& d : set.demos)
+    for (int i = 0; i < 30; ++i) d.F(0, i) = i < 10 ? i / 10.0 : i < 20 ? 1.0 : 1.0 + (i - 20) / 10.0;
+  const auto graphs = build_sequence_graphs(set);
+  const NodeTrainingData data = node_training_data(graphs[0], 0, graphs, nullptr);
+  FeatureScaling spread;
+  spread.mean = Eigen::VectorXd::Zero(1);
+  spread.scale = Eigen::VectorXd::Ones(1);
+  LearnerConfig config;
+  config.quiet_tolerance = 0.05;
+  const LabelledSamples s = node_samples(set, data, {0}, config, spread);
+  ASSERT_EQ(s.y.size(), 60u);
+  // Demo 0: samples 0..9 stay (moving), 10..19 switch (at rest where it switches; sample 10 is
+  // exactly 1.0), 20..29 switch (the next MP).
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(s.y[i], kStay) << i;
+  for (int i = 10; i < 30; ++i) EXPECT_EQ(s.y[i], 1) << i;
+  // Off: the thesis's labelling.
+  config.quiet_tolerance = 0.0;
+  const LabelledSamples plain = node_samples(set, data, {0}, config, spread);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(plain.y[i], kStay) << i;
+}
+
+// Variable order: demo 0 switches from the start state after resting there; demo 1 rests in the
+// same state and only switches later, elsewhere. Demo 1's stay samples at the start state are
+// dropped: switching there was demonstrated.
+TEST(Learner, StaySamplesWhereAnotherDemonstrationSwitchedAreDropped) {
+  DemoSet set = test::labelled_set({"a"}, {{test::switch_at('X', 'Y', 10, 20)}, {test::switch_at('X', 'Y', 15, 25)}});
+  for (int i = 0; i < 20; ++i) set.demos[0].F(0, i) = i < 10 ? 0.0 : (i - 10) / 10.0;                // rest at 0, then Y moves
+  for (int i = 0; i < 25; ++i) set.demos[1].F(0, i) = i < 10 ? 0.0 : i < 15 ? -(i - 9) / 10.0 : -0.5;  // rest at 0, drift, Y
+  const auto graphs = build_sequence_graphs(set);
+  const NodeTrainingData data = node_training_data(graphs[0], 0, graphs, nullptr);
+  FeatureScaling spread;
+  spread.mean = Eigen::VectorXd::Zero(1);
+  spread.scale = Eigen::VectorXd::Ones(1);
+  LearnerConfig config;
+  const LabelledSamples s = node_samples(set, data, {0}, config, spread);
+  // Demo 0 keeps all 20 samples (0..9 now switch); demo 1 loses its 10 resting samples at 0.
+  EXPECT_EQ(s.y.size(), 20u + 15u);
+  int stay_at_zero = 0;
+  for (size_t i = 0; i < s.y.size(); ++i)
+    if (s.y[i] == kStay && s.X(0, static_cast<Eigen::Index>(i)) == 0.0) ++stay_at_zero;
+  // Only demo 0's first sample: a segment's first sample always stays (entering an MP is not a
+  // reason to leave it at once), and a demonstration's own quiet tail does not drop its samples.
+  EXPECT_EQ(stay_at_zero, 1);
+  EXPECT_EQ(s.y[0], kStay);
+}
+
+}  // namespace
+}  // namespace seqsync

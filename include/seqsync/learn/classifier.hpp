@@ -66,7 +66,21 @@ struct ClassifierConfig {
   std::vector<double> svm_gamma_scale = {0.3, 1.0, 3.0};  // gamma = scale / p (p = #features)
   std::vector<double> lr_C = {0.1, 1.0, 10.0};
   double eps = 1e-3;                                   // solver tolerance (libsvm and liblinear)
+  // Standardise with the whole demonstration set's mean and spread (true) rather than the node's
+  // own training data (false). A feature that barely moves in one node's data (a hand resting at
+  // its goal) would otherwise get a tiny scale, and millimetres of difference in closed loop would
+  // flip the decision.
+  bool set_scaling = true;
 };
+
+// A fixed standardisation of the whole feature vector: z_f = (x_f - mean[f]) / scale[f].
+struct FeatureScaling {
+  Eigen::VectorXd mean, scale;
+};
+
+// The mean and population standard deviation of every row of X (P x n); a (near) constant row
+// gets scale 1.
+FeatureScaling fit_feature_scaling(const Eigen::MatrixXd& X);
 
 // Checks a config; returns an empty string when valid, otherwise what is wrong.
 std::string check(const ClassifierConfig& config);
@@ -76,9 +90,12 @@ std::string check(const ClassifierConfig& config);
 // classifier uses. Deterministic: the result depends only on the inputs and `seed`, also when
 // several threads train at once (liblinear's rand() calls are serialised under a lock and seeded).
 // Returns kind == constant when y holds one class only.
+// `scaling`, when given, fixes the standardisation (its entries for `features` are used) instead of
+// fitting it to the (subsampled) training data.
 TransitionClassifier train_classifier(const Eigen::MatrixXd& X, const std::vector<int>& y,
                                       const std::vector<int>& features,
-                                      const ClassifierConfig& config, std::uint64_t seed);
+                                      const ClassifierConfig& config, std::uint64_t seed,
+                                      const FeatureScaling* scaling = nullptr);
 
 // Silences libsvm's and liblinear's printing to stdout (idempotent, thread-safe).
 void silence_libraries();

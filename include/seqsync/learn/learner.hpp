@@ -17,6 +17,12 @@ struct LearnerConfig {
   bool joint_gate = true;
   std::uint64_t seed = 1;
   int threads = 0;  // classifiers trained in parallel; 0 = hardware concurrency
+  // The quiet tail before a switch: the last samples before a transition whose state (the
+  // classifier's features) stays within this many set standard deviations of the state at the
+  // transition are labelled *switch*, not *stay*. A teacher that waits a random time at a goal
+  // produces the same state for stay and switch; labelling that wait "switch" says "switch once
+  // here", which a closed loop can act on (0: off, the thesis's labelling).
+  double quiet_tolerance = 0.05;
 };
 
 std::string check(const LearnerConfig& config);
@@ -33,6 +39,19 @@ struct NodeTrainingData {
 // are those of the member that switches last).
 NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std::vector<SequenceGraph>& graphs,
                                     const SyncAnalysis* analysis);
+
+// A node's training samples (whole feature vectors, one column each) and their classes, after the
+// quiet-tail rule (LearnerConfig::quiet_tolerance): the last samples before a switch that are
+// within the tolerance (in units of `spread`, the set's standard deviations, over `features`) of
+// the state at the switch are labelled with the switch's class; and stay samples of another
+// demonstration indistinguishable from such a quiet switch state are dropped (switching there
+// was demonstrated).
+struct LabelledSamples {
+  Eigen::MatrixXd X;
+  std::vector<int> y;
+};
+LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
+                             const LearnerConfig& config, const FeatureScaling& spread);
 
 // The feature indices a node's classifier reads under an approach.
 std::vector<int> classifier_features(const Task& task, int flow, bool global);

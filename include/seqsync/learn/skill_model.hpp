@@ -79,6 +79,7 @@ struct SkillModel {
   ClassifierConfig classifier;
   SyncConfig sync;
   bool joint_gate = true;   // members of a sync group switch together on one tick
+  double quiet_tolerance = 0.0;  // the learner's (LearnerConfig::quiet_tolerance), for provenance
   std::uint64_t seed = 1;
   std::vector<ModelFlow> flows;                    // task order
   std::vector<std::vector<TransitionId>> sync_groups;  // empty unless uses_sync_points(approach)

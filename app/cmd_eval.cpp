@@ -1,0 +1,134 @@
+// seqsync eval --scene box|simple --trials N [--approaches LIST] [--labels truth|segmented] [--demos K]
+//              [--threads T] [--seed S] [--json] [-o DIR] [--force]
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "seqsync/data/atomic_output.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/eval/evaluate.hpp"
+
+namespace seqsync::cli {
+
+namespace {
+struct Options {
+  std::string scene = "box", approaches = "sync,sync-nogate,implicit,local,hierarchical", labels = "truth", output;
+  eval::EvalConfig config;
+  bool json = false, force = false;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+}  // namespace
+
+nlohmann::json eval_json(const eval::EvalResult& r) {
+  nlohmann::json approaches = nlohmann::json::object();
+  for (const auto& [name, s] : r.approaches) {
+    const auto [lo, hi] = eval::wilson95(s.successes, s.trials);
+    nlohmann::json failures = nlohmann::json::object();
+    for (const auto& [reason, n] : s.failures) failures[reason] = n;
+    const auto& e = s.error_cases;
+    approaches[name] = {{"successes", s.successes},
+                        {"trials", s.trials},
+                        {"rate", s.rate()},
+                        {"wilson95", {lo, hi}},
+                        {"failures", failures},
+                        {"error_cases",
+                         {{"early", e.early}, {"late", e.late}, {"wrong_successor", e.wrong_successor},
+                          {"async_sync_point", e.async_sync_point}, {"stuck", e.stuck}}},
+                        {"sync_gap_ticks",
+                         {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}}};
+  }
+  return {{"scene", sim::to_string(r.config.scene)},
+          {"trials", r.config.trials},
+          {"labels", r.config.segmented ? "segmented" : "truth"},
+          {"seed", r.config.seed},
+          {"approaches", approaches}};
+}
+
+std::string eval_table(const eval::EvalResult& r) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%-14s %9s %17s  %5s %4s %5s %5s %5s  %s\n", "approach", "success", "wilson95", "early",
+                "late", "wrong", "async", "stuck", "failures");
+  out += buf;
+  for (const auto& name : r.config.approaches) {
+    const auto& s = r.approaches.at(name);
+    const auto [lo, hi] = eval::wilson95(s.successes, s.trials);
+    std::string failures;
+    for (const auto& [reason, n] : s.failures) failures += reason + "=" + std::to_string(n) + " ";
+    std::snprintf(buf, sizeof(buf), "%-14s %4d/%-4d [%5.1f%%, %5.1f%%]  %5d %4d %5d %5d %5d  %s\n", name.c_str(), s.successes,
+                  s.trials, 100 * lo, 100 * hi, s.error_cases.early, s.error_cases.late, s.error_cases.wrong_successor,
+                  s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
+    out += buf;
+  }
+  return out;
+}
+
+Runner add_eval(CLI::App& app) {
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("eval", "Compare the approaches over many closed-loop trials in a scene");
+  sub->add_option("--scene", opt->scene, "box | simple")->check(CLI::IsMember({"box", "simple"}))->capture_default_str();
+  sub->add_option("--trials", opt->config.trials, "Number of trials")->required();
+  sub->add_option("--approaches", opt->approaches, "Comma-separated: sync,sync-nogate,implicit,local,hierarchical,mixed")
+      ->capture_default_str();
+  sub->add_option("--labels", opt->labels, "Learn from the teacher's labels (truth) or the Segmenter's (segmented)")
+      ->check(CLI::IsMember({"truth", "segmented"}))
+      ->capture_default_str();
+  sub->add_option("--demos", opt->config.demos, "Demonstrations per trial")->capture_default_str();
+  sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")
+      ->check(non_negative_integer())
+      ->capture_default_str();
+  sub->add_option("--seed", opt->config.seed, "Seed of the whole evaluation")->check(non_negative_integer())->capture_default_str();
+  sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->add_option("-o,--output", opt->output, "Also write results.json and trials.csv to this folder");
+  sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
+  return [opt]() {
+    sim::parse_scene_kind(opt->scene, opt->config.scene);
+    opt->config.approaches = split(opt->approaches);
+    opt->config.segmented = opt->labels == "segmented";
+    if (const std::string s = eval::check(opt->config); !s.empty()) throw InputError("", 0, s);
+    if (!opt->output.empty() && std::filesystem::exists(opt->output) && !std::filesystem::is_empty(opt->output) && !opt->force)
+      throw InputError(opt->output, 0, "output folder exists and is not empty; use --force to replace it");
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    opt->config.progress = [tty](int done, int total) {
+      if (tty) {
+        const int width = 30, filled = width * done / total;
+        std::fprintf(stderr, "\rseqsync: eval [%s%s] %d/%d", std::string(filled, '#').c_str(),
+                     std::string(width - filled, '.').c_str(), done, total);
+        if (done == total) std::fprintf(stderr, "\n");
+      } else {
+        std::fprintf(stderr, "seqsync: eval: trial %d/%d done\n", done, total);
+      }
+    };
+    const eval::EvalResult result = eval::evaluate(opt->config);
+    const nlohmann::json j = eval_json(result);
+    if (!opt->output.empty()) {
+      write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
+        std::ofstream(dir / "results.json") << j.dump(2) << "\n";
+        std::ofstream csv(dir / "trials.csv");
+        csv << "trial,approach,outcome,reason,time,early,late,wrong_successor,async_sync_point,stuck\n";
+        for (const auto& r : result.runs) {
+          csv << r.trial << "," << r.approach << "," << (r.success ? "success" : "failure") << "," << r.reason << ","
+              << r.time << "," << r.error_cases.early << "," << r.error_cases.late << "," << r.error_cases.wrong_successor
+              << "," << r.error_cases.async_sync_point << "," << r.error_cases.stuck << "\n";
+        }
+        if (!csv) throw InputError((dir / "trials.csv").string(), 0, "cannot write");
+      });
+    }
+    if (opt->json) std::cout << j.dump(2) << "\n";
+    else std::cout << eval_table(result);
+  };
+}
+
+}  // namespace seqsync::cli

@@ -1,0 +1,120 @@
+// seqsync reproduce MODEL.json --scene box|simple [--start FLOW=SECONDS]... [--seed N] [--noise SIGMA] -o RUN_DIR
+#include <fstream>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "seqsync/data/atomic_output.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/eval/activation_chart.hpp"
+#include "seqsync/eval/reproduce.hpp"
+
+namespace seqsync::cli {
+
+namespace {
+struct Options {
+  std::string model, scene, output;
+  std::vector<std::string> starts;
+  std::uint64_t seed = 1;
+  double noise = 0.0;
+  bool force = false;
+};
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw InputError(path.string(), 0, "cannot write");
+}
+}  // namespace
+
+// The JSON of a reproduction (result.json), shared by reproduce and the report.
+nlohmann::json run_json(const SkillModel& model, const eval::ReproduceRun& run) {
+  nlohmann::json switches = nlohmann::json::array();
+  for (const auto& s : run.switches) {
+    if (s.from < 0) continue;  // starts are not switches
+    const ModelFlow& f = model.flows[s.flow];
+    switches.push_back({{"flow", f.name}, {"from", f.nodes[s.from].mp}, {"to", f.nodes[s.to].mp}, {"time", s.time}});
+  }
+  nlohmann::json gaps = nlohmann::json::array();
+  for (size_t g = 0; g < run.sync_gaps.size(); ++g)
+    gaps.push_back({{"group", g}, {"gap_ticks", run.sync_gaps[g] ? nlohmann::json(*run.sync_gaps[g]) : nlohmann::json(nullptr)}});
+  const auto& e = run.error_cases;
+  return {{"outcome", run.outcome.success() ? "success" : "failure"},
+          {"reason", run.outcome.success() ? nlohmann::json(nullptr) : nlohmann::json(sim::to_string(run.outcome.reason))},
+          {"detail", run.outcome.detail},
+          {"time", run.outcome.time},
+          {"switches", switches},
+          {"sync_gaps", gaps},
+          {"error_cases",
+           {{"early", e.early}, {"late", e.late}, {"wrong_successor", e.wrong_successor},
+            {"async_sync_point", e.async_sync_point}, {"stuck", e.stuck}}},
+          {"error_notes", run.error_notes},
+          {"rejected_steps", run.rejected_steps}};
+}
+
+std::vector<eval::ActivationRow> activation_rows(const SkillModel& model, const eval::ReproduceRun& run) {
+  std::vector<eval::ActivationRow> rows;
+  for (size_t c = 0; c < model.flows.size(); ++c) {
+    eval::ActivationRow row;
+    row.flow = model.flows[c].name;
+    for (const auto& n : model.flows[c].nodes) row.mps.push_back(n.mp);
+    row.nodes = run.nodes[c];
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Runner add_reproduce(CLI::App& app) {
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("reproduce", "Run a model in closed loop with a simulated scene");
+  sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
+  sub->add_option("--scene", opt->scene, "box | simple")->required()->check(CLI::IsMember({"box", "simple"}));
+  sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS");
+  sub->add_option("--seed", opt->seed, "Seed of the sensor noise")->check(non_negative_integer())->capture_default_str();
+  sub->add_option("--noise", opt->noise, "Gaussian noise (m) on the position features the executor sees")
+      ->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "Run folder to write")->required();
+  sub->add_flag("--force", opt->force, "Replace an existing non-empty run folder");
+  return [opt]() {
+    if (!(opt->noise >= 0.0)) throw InputError("--noise", 0, "must be a non-negative number of metres");
+    const SkillModel model = load_model(opt->model);
+    sim::SceneKind kind;
+    sim::parse_scene_kind(opt->scene, kind);
+    eval::ReproduceConfig config;
+    config.start_offsets = parse_start_offsets(opt->starts, model.task);
+    config.seed = opt->seed;
+    config.noise = opt->noise;
+    sim::Simulation simulation(sim::SceneModel::load(kind));
+    if (const std::string s = check_feature_names(model, simulation.task().features); !s.empty())
+      throw InputError(opt->model, 0, "the model does not fit the " + opt->scene + " scene: " + s);
+    const eval::ReproduceRun run = eval::reproduce(model, simulation, config);
+
+    const nlohmann::json result = run_json(model, run);
+    write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
+      std::string csv = "t";
+      for (const auto& f : model.flows) csv += "," + f.name;
+      csv += "\n";
+      for (size_t i = 0; i < run.t.size(); ++i) {
+        csv += std::to_string(run.t[i]);
+        for (size_t c = 0; c < model.flows.size(); ++c) {
+          csv += ",";
+          if (run.nodes[c][i] >= 0) csv += model.flows[c].nodes[run.nodes[c][i]].mp;
+        }
+        csv += "\n";
+      }
+      write_text(dir / "activations.csv", csv);
+      DemoSet recorded;
+      recorded.task = model.task;
+      recorded.mp_names = model_mp_names(model);
+      write_text(dir / "features.csv", demo_to_csv(recorded, run.features));
+      write_text(dir / "activations.svg", eval::activation_svg(run.t, activation_rows(model, run),
+                                                               std::string(to_string(model.approach)) + " on " + opt->scene));
+      write_text(dir / "result.json", result.dump(2) + "\n");
+    });
+    log(std::string("reproduced ") + (run.outcome.success() ? "successfully" : "with failure") + " in " +
+        std::to_string(run.outcome.time) + " s -> " + opt->output);
+    std::cout << result.dump(2) << "\n";
+  };
+}
+
+}  // namespace seqsync::cli

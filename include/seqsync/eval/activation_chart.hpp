@@ -1,0 +1,21 @@
+// Activation charts (thesis figures 5.3, 5.10): one row per flow, a coloured bar per active MP over
+// time, as a self-contained SVG.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace seqsync::eval {
+
+struct ActivationRow {
+  std::string flow;
+  std::vector<std::string> mps;  // names of the row's MPs (the values in `nodes`)
+  std::vector<int> nodes;        // per tick: index into mps, -1 = not started
+};
+
+// t: tick times (s), one per entry of every row's nodes. title: a heading ("" for none).
+// MPs with the same name get the same colour in every row.
+std::string activation_svg(const std::vector<double>& t, const std::vector<ActivationRow>& rows,
+                           const std::string& title = "");
+
+}  // namespace seqsync::eval

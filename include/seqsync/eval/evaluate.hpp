@@ -1,0 +1,81 @@
+// The evaluation harness (thesis 5, with many trials instead of one): each trial teaches a fresh
+// demonstration set, learns every approach from the same data, reproduces each in closed loop with
+// a random start offset and sensor noise, and judges the runs against the scene's ground truth.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "seqsync/eval/reproduce.hpp"
+#include "seqsync/learn/learner.hpp"
+#include "seqsync/sim/teacher.hpp"
+
+namespace seqsync::eval {
+
+// The approaches compared: the thesis's (sync), the same without the joint gate (sync-nogate),
+// and the baselines implicit, local, hierarchical, mixed.
+const std::vector<std::string>& approach_names();
+// The learner config of an approach name; false when unknown.
+bool approach_config(const std::string& name, LearnerConfig& out);
+
+struct EvalConfig {
+  sim::SceneKind scene = sim::SceneKind::box;
+  int trials = 10;
+  std::vector<std::string> approaches = {"sync", "sync-nogate", "implicit", "local", "hierarchical"};
+  bool segmented = false;            // learn from the Segmenter's labels instead of the teacher's
+  int demos = 10;                    // demonstrations per trial
+  int threads = 0;                   // trials in parallel (0: hardware concurrency)
+  std::uint64_t seed = 1;
+  double noise = 0.002;              // m: sensor noise on the executor's position features
+  double max_start_offset = 2.0;     // s: one flow starts uniformly within [0, this] later
+  ClassifierType classifier = ClassifierType::svm;
+  // Called after every finished trial (from worker threads, serialised): done, total.
+  std::function<void(int, int)> progress;
+};
+
+std::string check(const EvalConfig& config);
+
+// One reproduction of one approach in one trial.
+struct TrialRun {
+  int trial = 0;
+  std::string approach;
+  std::vector<double> start_offsets;
+  bool success = false;
+  std::string reason;  // failure reason identifier, "" on success
+  double time = 0.0;
+  ErrorCases error_cases;
+  std::vector<std::optional<long>> sync_gaps;
+};
+
+struct ApproachSummary {
+  int successes = 0;
+  int trials = 0;
+  std::map<std::string, int> failures;  // reason -> count
+  ErrorCases error_cases;
+  long sync_gap_max = 0;                // ticks, over every measured gap
+  double sync_gap_mean = 0.0;
+  int sync_gaps_measured = 0;
+  int sync_gaps_missing = 0;            // a member never switched
+  double rate() const { return trials > 0 ? static_cast<double>(successes) / trials : 0.0; }
+};
+
+struct EvalResult {
+  EvalConfig config;
+  std::map<std::string, ApproachSummary> approaches;
+  std::vector<TrialRun> runs;  // by trial, then approach order
+};
+
+// Runs the evaluation. Trials run in parallel and the result depends only on the config (and
+// not on the number of threads). Throws InputError on an invalid config.
+EvalResult evaluate(const EvalConfig& config);
+
+// The 95% Wilson score interval of k successes in n trials.
+std::pair<double, double> wilson95(int k, int n);
+
+// The seed of trial `trial` (its teacher, segmenter, learner folds and noise).
+std::uint64_t trial_seed(std::uint64_t seed, int trial);
+
+}  // namespace seqsync::eval

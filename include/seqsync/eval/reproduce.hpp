@@ -1,0 +1,62 @@
+// Closed-loop reproduction (thesis 5.1.3, 5.2.3): each control tick the scene's features go to the
+// executor, and the MPs it activates drive the arms. The run is judged against the scene's ground
+// truth: outcome, switches, synchronisation gaps and the thesis's error cases.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "seqsync/eval/ground_truth.hpp"
+#include "seqsync/execute/executor.hpp"
+#include "seqsync/sim/simulation.hpp"
+
+namespace seqsync::eval {
+
+struct ReproduceConfig {
+  std::vector<double> start_offsets;  // s, per flow (missing: 0); the hierarchical approach ignores them
+  double noise = 0.0;                 // m: Gaussian noise on the position features the executor sees
+  std::uint64_t seed = 1;             // of the noise
+  // Robustness experiments: from this time (s) on, feature `nan_feature` reads NaN (-1: never).
+  double nan_from = -1.0;
+  int nan_feature = 0;
+  // Knock the box away at this time (s; -1: never) with this velocity (m/s).
+  double knock_at = -1.0;
+  Eigen::Vector3d knock_velocity = Eigen::Vector3d(0.0, 1.5, 0.5);
+};
+
+std::string check(const ReproduceConfig& config, const SkillModel& model);
+
+struct SwitchRecord {
+  int flow = 0;
+  int from = -1;  // model node; -1 for the start
+  int to = 0;
+  double time = 0.0;
+  long tick = 0;
+};
+
+struct ReproduceRun {
+  sim::Outcome outcome;
+  double duration = 0.0;             // s simulated
+  long ticks = 0;
+  std::vector<SwitchRecord> switches;  // starts included (from = -1)
+  // Activations: per tick, its time and the node of every flow (-1 before its start).
+  std::vector<double> t;
+  std::vector<std::vector<int>> nodes;  // nodes[c][tick]
+  Demonstration features;             // true features per tick, labelled with the active MPs
+  ErrorCases error_cases;
+  std::vector<std::string> error_notes;  // what each counted error case was
+  std::vector<std::optional<long>> sync_gaps;  // per ground-truth SP
+  int rejected_steps = 0;             // ticks whose input the executor rejected (non-finite)
+};
+
+// Runs `model` in `sim` (reset first) until the outcome is decided or the simulation's timeout.
+// The model's features must be the scene's (throws InputError otherwise). Never throws on bad
+// simulation states: a MuJoCo warning ends the run with outcome sim_error.
+ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const ReproduceConfig& config);
+
+// The MP a model node stands for in the simulation (goal and frame from the model).
+sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node);
+
+}  // namespace seqsync::eval

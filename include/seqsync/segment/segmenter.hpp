@@ -1,0 +1,54 @@
+// The Segmenter (thesis 4.2.1): from raw demonstrations to MP labels. Per flow, cut candidates
+// (speed minima of the controls, contact changes) split every demonstration into segments; a
+// goal HMM fitted over all demonstrations assigns each segment to an MP; consecutive segments of
+// the same MP merge. Output: per-sample labels `<flow>_mp<k>` and each MP's learned goal.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "seqsync/data/demo_set.hpp"
+#include "seqsync/data/goals.hpp"
+#include "seqsync/segment/cut_candidates.hpp"
+#include "seqsync/segment/goal_hmm.hpp"
+
+namespace seqsync {
+
+struct SegmenterConfig {
+  CutConfig cuts;
+  GoalHmmConfig hmm;                   // hmm.seed seeds the HMM's initialisations
+  std::map<std::string, int> num_mps;  // flow -> number of MPs; flows not listed use BIC
+};
+
+// Returns an empty string when valid, otherwise what is wrong.
+std::string check(const SegmenterConfig& config);
+
+struct FlowSegmentation {
+  std::string flow;
+  std::vector<std::string> mp_names;         // "<flow>_mp<k>", k from 0 by first appearance
+  std::vector<MpGoal> goals;                 // per MP: frame and goal (one value per control)
+  std::vector<std::vector<int>> labels;      // [demo][sample]: MP id
+  std::vector<std::vector<int>> candidates;  // [demo]: the cut candidates (first samples of segments)
+  SpeedThresholds thresholds;
+  int num_states = 0;           // HMM states fitted (some may end up unused)
+  std::vector<double> bic;      // BIC of each number of MPs tried, from hmm.min_mps up; empty when given
+  double log_likelihood = 0.0;  // of the chosen HMM
+};
+
+struct Segmentation {
+  std::vector<FlowSegmentation> flows;  // in task order
+};
+
+// Segments every flow of `set` (labels it may have are ignored). Throws InputError when the set
+// has no demonstrations or config.num_mps names an unknown flow.
+Segmentation segment(const DemoSet& set, const SegmenterConfig& config);
+
+// `set` labelled by `segmentation` (replacing any labels), with its goals as set.goals.
+DemoSet apply_segmentation(const DemoSet& set, const Segmentation& segmentation);
+
+// The object frames a flow's goals may use: prefixes P with P.x/P.y/P.z features that are no
+// flow's controls (valid_goal_frame), when the flow has three controls; otherwise none.
+std::vector<std::string> object_frames(const Task& task, int flow);
+
+}  // namespace seqsync

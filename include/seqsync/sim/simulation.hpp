@@ -1,0 +1,146 @@
+// A running simulation of a scene (thesis 4.1: the learner activates MPs, the control layer turns
+// them into joint targets, the simulator executes them). Each control tick: every flow's MP
+// attractor advances its reference, the task-space controller turns it into joint targets, and the
+// physics runs one control period at 500 Hz with the scene's position servos (plus gravity
+// compensation, as on the real arms). features() gives the state in the task's feature order, for
+// recording demonstrations or for the Executor.
+//
+// Like the Executor, the real-time calls (set_primitive, control_tick, features) never throw and
+// return a status (a fatal MuJoCo error, too, becomes physics_warning); they allocate nothing
+// after construction (except once, when the outcome is decided, for its detail text).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "seqsync/data/demo_set.hpp"
+#include "seqsync/sim/controller.hpp"
+#include "seqsync/sim/outcome.hpp"
+#include "seqsync/sim/primitive.hpp"
+#include "seqsync/sim/scene.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace seqsync::sim {
+
+struct SimConfig {
+  double control_rate_hz = 100.0;  // executor, MPs and IK; must divide the physics rate (500 Hz)
+  AttractorConfig attractor;
+  IkConfig ik;
+  bool gravity_compensation = true;  // the arms' servos get their own gravity (and Coriolis) torques
+  Eigen::Vector3d box_offset = Eigen::Vector3d::Zero();  // m: box start relative to the scene file's
+  double timeout = 60.0;                                 // s: an undecided run fails with `timeout` at this time
+  BoxOutcomeConfig box_outcome;
+  SimpleOutcomeConfig simple_outcome;
+};
+
+// Returns "" when valid, otherwise what is wrong (for the given scene's physics timestep).
+std::string check(const SimConfig& config, double physics_timestep = 0.002);
+
+enum class SimStatus : std::uint8_t {
+  ok,
+  bad_flow,         // no such flow
+  bad_primitive,    // non-finite goal or settings, or unknown frame: the flow keeps its MP
+  bad_target,       // the controller produced (or was given) non-finite joint targets: stopped
+  physics_warning,  // MuJoCo flagged the state (NaN/unstable qpos, qvel, qacc, ctrl; full contact
+                    // buffer): the simulation stopped; error() says which
+  stopped,          // an earlier tick stopped the simulation; reset() to go on
+};
+const char* to_string(SimStatus s);
+
+class Simulation {
+ public:
+  // Throws InputError when the config is invalid for the scene.
+  explicit Simulation(std::shared_ptr<const SceneModel> scene, const SimConfig& config = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Back to time 0: the arms at rest with the hands at their start positions (scene spec), the
+  // box at its start (plus config.box_offset), every flow without an MP (holding its hand still).
+  void reset();
+  void reset(const SimConfig& config);  // with a new config (throws InputError when invalid)
+
+  const SceneModel& scene() const { return *scene_; }
+  const SimConfig& config() const { return config_; }
+  const Task& task() const { return task_; }
+  int num_flows() const { return static_cast<int>(flows_.size()); }
+  double time() const;  // s, simulated
+  double control_period() const { return 1.0 / config_.control_rate_hz; }
+  long ticks() const { return ticks_; }
+
+  // The state in task().features order: `size` must be task().features.size(). The values are
+  // those of the latest physics step.
+  bool features(double* out, int size) const;  // false (nothing written) on a wrong size
+  Eigen::VectorXd features() const;            // allocating convenience
+
+  // Activates `mp` in `flow`: from the next tick the flow's reference is attracted to its goal
+  // (resolved to the world frame now, relative to the frame object's current position).
+  SimStatus set_primitive(int flow, const MovementPrimitive& mp);
+  // Bypasses the MP layer: holds these joint targets (num_joints values, rad) until the next
+  // set_primitive; the reference follows the hand.
+  SimStatus command_joints(int flow, const Eigen::Ref<const Eigen::VectorXd>& q);
+  // One control period: MPs -> references -> IK -> joint targets -> physics steps, then the outcome
+  // rules. After a non-ok status the simulation is stopped (error() says why).
+  SimStatus control_tick();
+
+  const Outcome& outcome() const { return outcome_; }
+  const std::string& error() const { return error_; }
+
+  // ---- inspection (world frame, m) ----
+  const MovementPrimitive* active_primitive(int flow) const;  // nullptr before the first
+  Eigen::Vector3d goal(int flow) const;                       // world goal of the active MP (hand if none)
+  Eigen::Vector3d hand_position(int flow) const;              // measured
+  Eigen::Vector3d hand_velocity(int flow) const;
+  Eigen::Vector3d commanded_hand(int flow) const;  // forward kinematics of the joint targets
+  const Attractor& reference(int flow) const { return flows_[flow].attractor; }
+  Eigen::VectorXd joint_positions(int flow) const;  // measured (rad)
+  const Eigen::VectorXd& joint_targets(int flow) const { return flows_[flow].q_target; }
+  bool hand_touches_box(int flow) const;
+  Eigen::Vector3d box_position() const;
+  Eigen::Vector3d box_velocity() const;
+  // Whether the flow's reference has converged on its goal (within tol) and the hand is slow.
+  bool settled(int flow, double tol = 0.003, double hand_speed = 0.03) const;
+
+  // The raw MuJoCo model and data (for tests, viewers and extensions).
+  const mjModel_* mujoco_model() const;
+  mjData_* mujoco_data() { return data_; }
+  const mjData_* mujoco_data() const { return data_; }
+
+ private:
+  struct Flow {
+    TaskSpaceController controller;
+    Attractor attractor;
+    Eigen::VectorXd q_target;
+    MovementPrimitive mp;
+    SimpleMp simple = SimpleMp::Init;  // mp as a simple-task MP (simple scene)
+    bool has_mp = false;
+    bool joint_mode = false;
+    Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // world
+  };
+  SimStatus stop(SimStatus s, const std::string& why);
+  bool physics_step();
+  void observe();
+  void contacts(bool& floor, bool& table, bool& drawer, bool& held) const;
+
+  std::shared_ptr<const SceneModel> scene_;
+  SimConfig config_;
+  Task task_;
+  mjData_* data_ = nullptr;
+  std::vector<Flow> flows_;
+  int steps_per_tick_ = 5;
+  long ticks_ = 0;
+  bool stopped_ = false;
+  std::vector<int> warning_counts_;
+  std::vector<Eigen::VectorXd> start_postures_;  // solved once per IK config
+  std::string error_;
+  Outcome outcome_;
+  BoxOutcomeRules box_rules_;
+  SimpleOutcomeRules simple_rules_;
+};
+
+}  // namespace seqsync::sim

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installs the Debian bookworm packages seqsync needs to build, test and fuzz:
+# apt-get update, then apt-get install -y --no-install-recommends of the list below.
+# Runs apt through sudo when not root. When every package is already installed it does nothing
+# (set SEQSYNC_FORCE_APT=1 to run apt anyway); SEQSYNC_SKIP_DEPS=1 skips the step entirely.
+set -euo pipefail
+
+packages=(
+  # C++ toolchain (g++ 12 for the main build, clang 14 + libc++ 14 + libFuzzer for the fuzzers)
+  build-essential cmake g++
+  clang-14 libc++-14-dev libc++abi-14-dev libclang-rt-14-dev
+  # libraries
+  libeigen3-dev libsvm-dev liblinear-dev nlohmann-json3-dev libcli11-dev libmujoco-dev
+  # bookworm's libmujoco-dev CMake target names /usr/include/libqhull_r/ without depending on it
+  libqhull-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # Python bindings and their tests
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-sklearn
+)
+
+if [[ "${SEQSYNC_SKIP_DEPS:-0}" == 1 ]]; then
+  echo "install_deps: skipped (SEQSYNC_SKIP_DEPS=1)" >&2
+  exit 0
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if [[ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)" != "install ok installed" ]]; then
+    missing+=("$p")
+  fi
+done
+if [[ ${#missing[@]} -eq 0 && "${SEQSYNC_FORCE_APT:-0}" != 1 ]]; then
+  echo "install_deps: all ${#packages[@]} packages are installed" >&2
+  exit 0
+fi
+
+sudo=()
+if [[ "$(id -u)" -ne 0 ]]; then
+  if ! command -v sudo >/dev/null 2>&1; then
+    echo "install_deps: not root and sudo is not available; install as root: ${missing[*]}" >&2
+    exit 1
+  fi
+  sudo=(sudo)
+fi
+
+echo "install_deps: installing ${missing[*]:-(forced)}" >&2
+export DEBIAN_FRONTEND=noninteractive
+"${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
+"${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${packages[@]}"

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Everything CI checks, in order, stopping at the first failure (make test runs this after
+# installing the dependencies; .ci/run runs make test):
+#   release  Release build in build/, ctest
+#   asan     ASan + UBSan build in build-asan/, ctest with leak detection and abort on error
+#   fuzz     the libFuzzer harnesses, FUZZ_SECONDS (default 30) each (scripts/run_fuzzers.sh)
+#   python   (reserved) the Python tests
+# Each stage is timed; a summary line per stage goes to stderr.
+#
+#   scripts/test.sh [STAGE...]    default: all stages, in the order above
+#
+# Environment: JOBS (default 2), FUZZ_SECONDS (default 30).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+jobs="${JOBS:-2}"
+fuzz_seconds="${FUZZ_SECONDS:-30}"
+all_stages=(release asan fuzz python)
+
+stage_release() {
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+  cmake --build build -j"$jobs"
+  ctest --test-dir build --output-on-failure -j"$jobs"
+}
+
+stage_asan() {
+  cmake -S . -B build-asan -DSEQSYNC_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  cmake --build build-asan -j"$jobs"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+}
+
+stage_fuzz() {
+  scripts/run_fuzzers.sh "$fuzz_seconds"
+}
+
+stage_python() {
+  # ---- Python tests: to be added with the Python bindings. ----
+  # Build the bindings and run pytest here, e.g.
+  #   python3 -m pytest -q python/tests
+  # Until then this stage does nothing.
+  echo "test: no Python tests yet" >&2
+}
+
+# Internal: run one stage in its own shell, so `set -e` applies inside it.
+if [[ "${1:-}" == --run-stage ]]; then
+  "stage_$2"
+  exit 0
+fi
+
+stages=("$@")
+if [[ ${#stages[@]} -eq 0 ]]; then stages=("${all_stages[@]}"); fi
+for s in "${stages[@]}"; do
+  if ! declare -F "stage_$s" >/dev/null; then
+    echo "test: unknown stage '$s' (stages: ${all_stages[*]})" >&2
+    exit 2
+  fi
+done
+
+summary=()
+print_summary() {
+  echo "==== test summary" >&2
+  for line in "${summary[@]}"; do echo "  $line" >&2; done
+}
+
+total_start=$(date +%s)
+for s in "${stages[@]}"; do
+  echo "==== test: stage $s" >&2
+  start=$(date +%s)
+  status=0
+  "$root/scripts/test.sh" --run-stage "$s" || status=$?
+  elapsed=$(($(date +%s) - start))
+  if [[ $status -ne 0 ]]; then
+    summary+=("$(printf '%-8s FAILED (exit %d) after %ds' "$s" "$status" "$elapsed")")
+    print_summary
+    echo "test: stage $s failed" >&2
+    exit 1
+  fi
+  summary+=("$(printf '%-8s ok  %4ds' "$s" "$elapsed")")
+done
+summary+=("$(printf '%-8s ok  %4ds' total $(($(date +%s) - total_start)))")
+print_summary

@@ -1,0 +1,173 @@
+#include "seqsync/eval/evaluate.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "seqsync/data/error.hpp"
+#include "seqsync/segment/segmenter.hpp"
+
+namespace seqsync::eval {
+
+const std::vector<std::string>& approach_names() {
+  static const std::vector<std::string> names = {"sync", "sync-nogate", "implicit", "local", "hierarchical", "mixed"};
+  return names;
+}
+
+bool approach_config(const std::string& name, LearnerConfig& out) {
+  if (name == "sync-nogate") {
+    out.approach = Approach::sync;
+    out.joint_gate = false;
+    return true;
+  }
+  out.joint_gate = true;
+  return parse_approach(name, out.approach);
+}
+
+std::string check(const EvalConfig& config) {
+  if (config.trials < 1 || config.trials > 100000) return "trials must be in [1, 100000]";
+  if (config.demos < 2 || config.demos > 1000) return "demos must be in [2, 1000]";
+  if (config.threads < 0) return "threads must be >= 0";
+  if (config.approaches.empty()) return "no approaches to evaluate";
+  for (const auto& a : config.approaches) {
+    LearnerConfig lc;
+    if (!approach_config(a, lc)) return "unknown approach '" + a + "'";
+  }
+  if (!(config.noise >= 0.0) || !std::isfinite(config.noise)) return "noise must be a non-negative number";
+  if (!(config.max_start_offset >= 0.0) || !std::isfinite(config.max_start_offset))
+    return "the start offset bound must be non-negative";
+  return "";
+}
+
+std::uint64_t trial_seed(std::uint64_t seed, int trial) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(trial) + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return (z ^ (z >> 31)) & 0x7FFFFFFFFFFFULL;  // keeps seeds readable in reports
+}
+
+std::pair<double, double> wilson95(int k, int n) {
+  if (n <= 0) return {0.0, 1.0};
+  const double z = 1.959963984540054;
+  const double p = static_cast<double>(k) / n;
+  const double denom = 1.0 + z * z / n;
+  const double centre = (p + z * z / (2.0 * n)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+namespace {
+
+// One trial: teach, (segment,) learn every approach, reproduce each.
+std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
+                                const std::shared_ptr<const sim::SceneModel>& scene) {
+  const std::uint64_t seed = trial_seed(config.seed, trial);
+  sim::TeacherConfig tc;
+  tc.scene = config.scene;
+  tc.demonstrations = config.demos;
+  tc.seed = seed;
+  DemoSet set = sim::teach(tc).set;
+  if (config.segmented) {
+    SegmenterConfig sc;
+    sc.hmm.seed = seed;
+    set = apply_segmentation(set, segment(set, sc));
+  }
+  // The start offset: one flow (box: drawn at random; simple: alternating, so each start order
+  // gets half the trials) starts up to max_start_offset later.
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, config.max_start_offset);
+  const int late_flow = config.scene == sim::SceneKind::simple ? trial % 2 : static_cast<int>(rng() % 2);
+  std::vector<double> offsets(set.task.flows.size(), 0.0);
+  offsets[late_flow] = u(rng);
+
+  const auto graphs = build_sequence_graphs(set);
+  std::vector<TrialRun> runs;
+  sim::Simulation simulation(scene);
+  for (const std::string& name : config.approaches) {
+    LearnerConfig lc;
+    approach_config(name, lc);
+    lc.classifier.type = config.classifier;
+    lc.seed = seed;
+    lc.threads = 1;  // trials are the parallel unit
+    const SyncAnalysis analysis = find_sync_points(graphs, static_cast<int>(set.demos.size()), lc.sync);
+    const SkillModel model = learn(set, graphs, analysis, lc);
+    ReproduceConfig rc;
+    rc.noise = config.noise;
+    rc.seed = seed;
+    if (lc.approach != Approach::hierarchical) rc.start_offsets = offsets;
+    const ReproduceRun r = reproduce(model, simulation, rc);
+    TrialRun out;
+    out.trial = trial;
+    out.approach = name;
+    out.start_offsets = rc.start_offsets;
+    out.success = r.outcome.success();
+    out.reason = out.success ? "" : sim::to_string(r.outcome.reason);
+    out.time = r.outcome.time;
+    out.error_cases = r.error_cases;
+    out.sync_gaps = r.sync_gaps;
+    runs.push_back(std::move(out));
+  }
+  return runs;
+}
+
+}  // namespace
+
+EvalResult evaluate(const EvalConfig& config) {
+  if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
+  const auto scene = sim::SceneModel::load(config.scene);
+  std::vector<std::vector<TrialRun>> per_trial(config.trials);
+  std::atomic<int> next{0}, done{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto worker = [&]() {
+    for (int t = next++; t < config.trials; t = next++) {
+      try {
+        per_trial[t] = run_trial(config, t, scene);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      if (config.progress) config.progress(done, config.trials);
+    }
+  };
+  int threads = config.threads > 0 ? config.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min(threads, config.trials));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
+
+  EvalResult result;
+  result.config = config;
+  for (const auto& name : config.approaches) result.approaches[name];
+  for (auto& runs : per_trial) {
+    for (TrialRun& r : runs) {
+      ApproachSummary& s = result.approaches[r.approach];
+      ++s.trials;
+      if (r.success) ++s.successes;
+      else ++s.failures[r.reason];
+      s.error_cases += r.error_cases;
+      for (const auto& g : r.sync_gaps) {
+        if (!g) {
+          ++s.sync_gaps_missing;
+          continue;
+        }
+        s.sync_gap_max = std::max(s.sync_gap_max, *g);
+        s.sync_gap_mean += static_cast<double>(*g);
+        ++s.sync_gaps_measured;
+      }
+      result.runs.push_back(std::move(r));
+    }
+  }
+  for (auto& [name, s] : result.approaches)
+    if (s.sync_gaps_measured > 0) s.sync_gap_mean /= s.sync_gaps_measured;
+  return result;
+}
+
+}  // namespace seqsync::eval

@@ -1,0 +1,125 @@
+#include "seqsync/eval/reproduce.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <random>
+
+#include "seqsync/data/error.hpp"
+
+namespace seqsync::eval {
+
+std::string check(const ReproduceConfig& config, const SkillModel& model) {
+  if (config.start_offsets.size() > model.flows.size()) return "more start offsets than flows";
+  for (double s : config.start_offsets)
+    if (!std::isfinite(s) || s < 0.0) return "start offsets must be finite and non-negative";
+  if (!std::isfinite(config.noise) || config.noise < 0.0) return "noise must be a non-negative number of metres";
+  if (config.nan_feature < 0 || config.nan_feature >= static_cast<int>(model.task.features.size()))
+    return "nan_feature out of range";
+  return "";
+}
+
+sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node) {
+  const ModelNode& n = model.flows[flow].nodes[node];
+  sim::MovementPrimitive mp;
+  mp.name = n.mp;
+  mp.frame = n.goal_frame;
+  for (int a = 0; a < 3 && a < n.goal.size(); ++a) mp.goal[a] = n.goal[a];
+  return mp;
+}
+
+namespace {
+
+// Gives the box a sudden velocity (a knock), through MuJoCo's state.
+void knock_box(sim::Simulation& sim, const Eigen::Vector3d& velocity) {
+  const int dof = sim.scene().box().dof;
+  if (dof < 0) return;
+  mjData* d = sim.mujoco_data();
+  for (int a = 0; a < 3; ++a) d->qvel[dof + a] = velocity[a];
+}
+
+}  // namespace
+
+ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const ReproduceConfig& config) {
+  if (const std::string s = check(config, model); !s.empty()) throw InputError("", 0, s);
+  if (const std::string s = check_feature_names(model, sim.task().features); !s.empty())
+    throw InputError("", 0, "the model does not fit the " + std::string(sim::to_string(sim.scene().kind())) +
+                                " scene: " + s);
+  for (const ModelFlow& f : model.flows)
+    for (const ModelNode& n : f.nodes)
+      if (n.goal.size() != 3) throw InputError("", 0, "flow " + f.name + ": MP goals must be 3-D hand positions");
+
+  sim.reset();
+  ExecutorState state(model);
+  std::vector<double> starts(model.flows.size(), 0.0);
+  for (size_t c = 0; c < config.start_offsets.size(); ++c) starts[c] = config.start_offsets[c];
+  reset(model, state, starts);
+
+  const GroundTruth& truth = ground_truth(sim.scene().kind());
+  ErrorJudge judge(truth, map_to_truth(model, truth), sim.control_period());
+
+  // Position features get noise; contacts do not.
+  const int d = static_cast<int>(model.task.features.size());
+  std::vector<bool> noisy(d, true);
+  for (const FlowSpec& f : model.task.flows)
+    for (int i : f.contacts) noisy[i] = false;
+  std::mt19937_64 rng(config.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+
+  ReproduceRun run;
+  run.nodes.resize(model.flows.size());
+  run.features.name = "features.csv";
+  std::vector<double> truth_x(d), seen(d);
+  std::vector<std::vector<double>> columns;
+  std::vector<int> nodes(model.flows.size(), -1);
+  const double timeout = sim.config().timeout;
+  while (!sim.outcome().decided() && sim.time() < timeout + 1e-9) {
+    const double t = sim.time();
+    sim.features(truth_x.data(), d);
+    for (int i = 0; i < d; ++i) seen[i] = truth_x[i] + (noisy[i] && config.noise > 0.0 ? config.noise * gauss(rng) : 0.0);
+    if (config.nan_from >= 0.0 && t >= config.nan_from) seen[config.nan_feature] = std::nan("");
+    const StepResult r = step(model, state, t, seen.data(), d);
+    if (r == StepResult::input_rejected) ++run.rejected_steps;
+    for (size_t c = 0; c < model.flows.size(); ++c) {
+      const FlowState& f = state.flows[c];
+      if (f.switched) {
+        run.switches.push_back({static_cast<int>(c), nodes[c], f.node, t, run.ticks});
+        sim.set_primitive(static_cast<int>(c), primitive_of(model, static_cast<int>(c), f.node));
+      }
+      nodes[c] = f.node;
+      run.nodes[c].push_back(f.node);
+    }
+    run.t.push_back(t);
+    columns.push_back(truth_x);
+    judge.observe(run.ticks, sim, nodes);
+    if (config.knock_at >= 0.0 && t >= config.knock_at && t < config.knock_at + sim.control_period() / 2)
+      knock_box(sim, config.knock_velocity);
+    ++run.ticks;
+    if (sim.control_tick() != sim::SimStatus::ok) break;
+  }
+  run.outcome = sim.outcome();
+  if (!run.outcome.decided()) {
+    run.outcome.status = sim::OutcomeStatus::failure;
+    run.outcome.reason = sim.error().empty() ? sim::FailureReason::timeout : sim::FailureReason::sim_error;
+    run.outcome.time = sim.time();
+    run.outcome.detail = sim.error().empty() ? "not finished within the time limit" : sim.error();
+  }
+  run.duration = sim.time();
+  judge.finish(run.outcome.success());
+  run.error_cases = judge.cases();
+  run.error_notes = judge.notes();
+  run.sync_gaps = judge.sync_gaps();
+
+  // The recorded features, labelled with the active MPs (a flow not yet started: its initial MP).
+  const int n = static_cast<int>(columns.size());
+  run.features.t = Eigen::Map<const Eigen::VectorXd>(run.t.data(), n);
+  run.features.F.resize(d, n);
+  for (int i = 0; i < n; ++i) run.features.F.col(i) = Eigen::Map<const Eigen::VectorXd>(columns[i].data(), d);
+  run.features.labels.resize(model.flows.size());
+  for (size_t c = 0; c < model.flows.size(); ++c)
+    for (int i = 0; i < n; ++i)
+      run.features.labels[c].push_back(run.nodes[c][i] >= 0 ? run.nodes[c][i] : model.flows[c].initial_node);
+  return run;
+}
+
+}  // namespace seqsync::eval

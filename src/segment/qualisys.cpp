@@ -1,0 +1,422 @@
+// Qualisys TSV reader, vMCI manual-segmentation reader, and the import into a demonstration set.
+#include "seqsync/segment/qualisys.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string_view>
+
+#include "seqsync/data/error.hpp"
+#include "seqsync/data/json_util.hpp"
+
+namespace seqsync {
+
+namespace {
+
+std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+void split_tabs(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
+  size_t begin = 0;
+  while (true) {
+    const size_t tab = line.find('\t', begin);
+    if (tab == std::string_view::npos) {
+      out.push_back(line.substr(begin));
+      return;
+    }
+    out.push_back(line.substr(begin, tab - begin));
+    begin = tab + 1;
+  }
+}
+
+// A finite decimal number filling the whole field (strtod needs a terminated buffer; libc++ 14,
+// used by the fuzzers, lacks std::from_chars for doubles).
+bool parse_double(std::string_view field, double& value) {
+  if (field.empty() || field.size() > 64 || field.front() == ' ' || field.front() == '\t') return false;
+  char buf[72];
+  field.copy(buf, field.size());
+  buf[field.size()] = '\0';
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(buf, &end);
+  return end == buf + field.size() && std::isfinite(value);
+}
+
+// Qualisys writes occluded samples as "nan" (or leaves the field empty, or writes 0 0 0).
+bool is_nan_text(std::string_view f) {
+  return f.size() == 3 && (f[0] == 'n' || f[0] == 'N') && (f[1] == 'a' || f[1] == 'A') && (f[2] == 'n' || f[2] == 'N');
+}
+
+bool parse_int(std::string_view field, int& value) {
+  if (field.empty() || field.size() > 11) return false;
+  char buf[16];
+  field.copy(buf, field.size());
+  buf[field.size()] = '\0';
+  if (!(buf[0] == '-' || (buf[0] >= '0' && buf[0] <= '9'))) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(buf, &end, 10);
+  if (end != buf + field.size() || errno != 0 || v < INT_MIN || v > INT_MAX) return false;
+  value = static_cast<int>(v);
+  return true;
+}
+
+// Lines with 1-based numbers; a trailing '\r' is dropped; text ending in '\n' has no extra line.
+class Lines {
+ public:
+  explicit Lines(const std::string& text) : text_(text) {}
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    size_t nl = text_.find('\n', pos_);
+    if (nl == std::string::npos) nl = text_.size();
+    line = std::string_view(text_).substr(pos_, nl - pos_);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos_ = nl + 1;
+    ++number_;
+    return true;
+  }
+  int number() const { return number_; }
+
+ private:
+  const std::string& text_;
+  size_t pos_ = 0;
+  int number_ = 0;
+};
+
+// Drops empty fields at the end of a row (exporters end the column row with a tab).
+void trim_trailing_empty(std::vector<std::string_view>& fields) {
+  while (fields.size() > 1 && fields.back().empty()) fields.pop_back();
+}
+
+}  // namespace
+
+QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string& file, bool fill_gaps) {
+  if (text.find('\0') != std::string::npos) throw InputError(file, 0, "file contains a NUL byte");
+  Lines lines(text);
+  std::string_view line;
+  std::vector<std::string_view> fields;
+  QualisysRecording rec;
+  bool have_frequency = false;
+  std::vector<std::string> marker_names_key;  // from MARKER_NAMES, when given
+  int marker_names_line = 0;
+  int no_of_markers = -1, no_of_markers_line = 0;
+
+  // Header block, up to the column row.
+  while (true) {
+    if (!lines.next(line))
+      throw InputError(file, lines.number(), "no 'Frame<TAB>Time<TAB>...' column row: not a Qualisys TSV export");
+    if (line.empty()) continue;
+    split_tabs(line, fields);
+    if (fields[0] == "Frame") break;
+    if (fields.size() < 2 || fields[0].empty())
+      throw InputError(file, lines.number(),
+                       "expected a header line KEY<TAB>value, found " + in_quotes(line.substr(0, 40)));
+    if (fields[0] == "FREQUENCY") {
+      if (fields.size() != 2 || !parse_double(fields[1], rec.frequency) || !(rec.frequency > 0.0))
+        throw InputError(file, lines.number(), "FREQUENCY must be one positive number");
+      have_frequency = true;
+    } else if (fields[0] == "MARKER_NAMES") {
+      trim_trailing_empty(fields);
+      marker_names_key.assign(fields.begin() + 1, fields.end());
+      marker_names_line = lines.number();
+    } else if (fields[0] == "NO_OF_MARKERS") {
+      if (fields.size() != 2 || !parse_int(fields[1], no_of_markers) || no_of_markers < 0)
+        throw InputError(file, lines.number(), "NO_OF_MARKERS must be one non-negative integer");
+      no_of_markers_line = lines.number();
+    }
+    // Every other key (NO_OF_FRAMES included) is informational.
+  }
+  const int column_line = lines.number();
+  if (!have_frequency) throw InputError(file, column_line, "no FREQUENCY line before the column row");
+
+  // Column row: Frame, Time, then X/Y/Z of every marker.
+  trim_trailing_empty(fields);
+  if (fields.size() < 2 || fields[1] != "Time")
+    throw InputError(file, column_line, "the column row must start with 'Frame<TAB>Time'");
+  if ((fields.size() - 2) % 3 != 0)
+    throw InputError(
+        file, column_line,
+        "expected three columns (X, Y, Z) per marker after Frame and Time, found " + std::to_string(fields.size() - 2));
+  for (size_t c = 2; c < fields.size(); c += 3) {
+    const std::string_view x = fields[c];
+    if (x.size() < 3 || x.substr(x.size() - 2) != " X")
+      throw InputError(file, column_line,
+                       "column " + std::to_string(c + 1) + ": expected '<marker> X', found " + in_quotes(x));
+    const std::string name(x.substr(0, x.size() - 2));
+    if (fields[c + 1] != name + " Y" || fields[c + 2] != name + " Z")
+      throw InputError(file, column_line,
+                       "columns " + std::to_string(c + 2) + "-" + std::to_string(c + 3) + ": expected " +
+                           in_quotes(name + " Y") + " and " + in_quotes(name + " Z"));
+    if (!valid_feature_name(name + ".x") || name.rfind("label:", 0) == 0)
+      throw InputError(file, column_line, "marker name " + in_quotes(name) + " cannot be a feature name");
+    if (std::find(rec.markers.begin(), rec.markers.end(), name) != rec.markers.end())
+      throw InputError(file, column_line, "duplicate marker " + in_quotes(name));
+    rec.markers.push_back(name);
+  }
+  const auto M = static_cast<int>(rec.markers.size());
+  if (M == 0) throw InputError(file, column_line, "no marker columns");
+  if (!marker_names_key.empty() && marker_names_key != rec.markers)
+    throw InputError(file, marker_names_line,
+                     "MARKER_NAMES does not match the marker columns of line " + std::to_string(column_line));
+  if (no_of_markers >= 0 && no_of_markers != M)
+    throw InputError(file, no_of_markers_line,
+                     "NO_OF_MARKERS is " + std::to_string(no_of_markers) + " but there are " + std::to_string(M) +
+                         " marker columns");
+
+  // Rows.
+  std::vector<double> times, values;  // values: row-major n x 3M, mm
+  std::vector<char> missing;          // n x M
+  while (lines.next(line)) {
+    const int line_no = lines.number();
+    if (line.empty()) {
+      std::string_view rest;
+      if (!lines.next(rest) && !text.empty() && text.back() == '\n') break;  // one empty line at the very end
+      throw InputError(file, line_no, "empty line");
+    }
+    split_tabs(line, fields);
+    if (fields.size() == static_cast<size_t>(3 * M + 3) && fields.back().empty()) fields.pop_back();
+    if (fields.size() != static_cast<size_t>(3 * M + 2))
+      throw InputError(file, line_no,
+                       "expected " + std::to_string(3 * M + 2) + " fields, found " + std::to_string(fields.size()));
+    int frame = 0;
+    double t = 0.0;
+    if (!parse_int(fields[0], frame))
+      throw InputError(file, line_no, "Frame " + in_quotes(fields[0]) + " is not an integer");
+    if (!rec.frames.empty() && frame <= rec.frames.back())
+      throw InputError(
+          file, line_no,
+          "Frame " + std::to_string(frame) + " does not increase (after " + std::to_string(rec.frames.back()) + ")");
+    if (!parse_double(fields[1], t))
+      throw InputError(file, line_no, "Time " + in_quotes(fields[1]) + " is not a finite number");
+    if (!times.empty() && !(t > times.back()))
+      throw InputError(file, line_no, "Time " + std::string(fields[1]) + " does not increase");
+    rec.frames.push_back(frame);
+    times.push_back(t);
+    rec.lines.push_back(line_no);
+    for (int j = 0; j < M; ++j) {
+      double xyz[3] = {0, 0, 0};
+      bool empty = false;
+      for (int a = 0; a < 3; ++a) {
+        const std::string_view f = fields[static_cast<size_t>(2 + 3 * j + a)];
+        if (f.empty() || is_nan_text(f)) {
+          empty = true;
+        } else if (!parse_double(f, xyz[a])) {
+          static const char* const kAxis[] = {"X", "Y", "Z"};
+          throw InputError(file, line_no,
+                           "marker " + in_quotes(rec.markers[static_cast<size_t>(j)]) + " " + kAxis[a] + ": " +
+                               in_quotes(f) + " is not a finite number");
+        }
+      }
+      const bool gap = empty || (xyz[0] == 0.0 && xyz[1] == 0.0 && xyz[2] == 0.0);
+      if (gap && !fill_gaps)
+        throw InputError(file, line_no,
+                         "marker " + in_quotes(rec.markers[static_cast<size_t>(j)]) + " is missing at frame " +
+                             std::to_string(frame) + " (" + (empty ? "empty or nan field" : "0 0 0, an occlusion") +
+                             "); --fill-gaps interpolates such gaps");
+      missing.push_back(gap ? 1 : 0);
+      for (double v : xyz) values.push_back(v);
+    }
+  }
+  const auto n = static_cast<int>(times.size());
+  if (n == 0) throw InputError(file, column_line + 1, "no frames after the column row");
+  rec.time = Eigen::Map<const Eigen::VectorXd>(times.data(), n);
+  rec.positions = Eigen::Map<const Eigen::MatrixXd>(values.data(), 3 * M, n) / 1000.0;
+
+  // Gaps: linear in time between the neighbouring samples of the marker.
+  for (int j = 0; j < M; ++j) {
+    int previous = -1;  // last valid sample
+    for (int i = 0; i <= n; ++i) {
+      if (i < n && missing[static_cast<size_t>(i) * M + j] != 0) continue;
+      if (i == n && previous < 0)
+        throw InputError(file, column_line,
+                         "marker " + in_quotes(rec.markers[static_cast<size_t>(j)]) + " has no valid sample");
+      for (int g = previous + 1; g < i; ++g) {
+        Eigen::Vector3d v;
+        if (previous < 0) {
+          v = rec.positions.block<3, 1>(3 * j, i);
+        } else if (i == n) {
+          v = rec.positions.block<3, 1>(3 * j, previous);
+        } else {
+          const double w = (rec.time[g] - rec.time[previous]) / (rec.time[i] - rec.time[previous]);
+          v = (1.0 - w) * rec.positions.block<3, 1>(3 * j, previous) + w * rec.positions.block<3, 1>(3 * j, i);
+        }
+        rec.positions.block<3, 1>(3 * j, g) = v;
+      }
+      previous = i;
+    }
+  }
+  return rec;
+}
+
+std::vector<ManualSegment> parse_vmci_segmentation(const std::string& text, const std::string& file) {
+  const nlohmann::json j = parse_json_text(text, file);
+  if (!j.is_array()) throw InputError(file, 0, "expected a JSON list of {\"start index\", \"end index\", \"label\"}");
+  std::vector<ManualSegment> out;
+  for (size_t e = 0; e < j.size(); ++e) {
+    const std::string where = "entry " + std::to_string(e);
+    const nlohmann::json& item = j[e];
+    if (!item.is_object())
+      throw InputError(file, 0, where + ": expected an object {\"start index\", \"end index\", \"label\"}");
+    auto index = [&](const char* key) {
+      if (!item.contains(key)) throw InputError(file, 0, where + ": missing \"" + key + "\"");
+      const nlohmann::json& v = item.at(key);
+      const bool fits =
+          (v.is_number_unsigned() && v.get<unsigned long long>() <= static_cast<unsigned long long>(INT_MAX)) ||
+          (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() >= INT_MIN &&
+           v.get<long long>() <= INT_MAX);
+      if (!fits) throw InputError(file, 0, where + ": \"" + key + "\" must be an integer frame number");
+      return static_cast<int>(v.get<long long>());
+    };
+    ManualSegment s;
+    s.start = index("start index");
+    s.end = index("end index");
+    if (!item.contains("label") || !item.at("label").is_string())
+      throw InputError(file, 0, where + ": \"label\" must be a string");
+    s.label = item.at("label").get<std::string>();
+    if (!valid_mp_name(s.label))
+      throw InputError(file, 0, where + ": label " + in_quotes(s.label) + " is not a valid MP name ([A-Za-z0-9_-]+)");
+    if (!(s.start < s.end))
+      throw InputError(file, 0,
+                       where + " (" + s.label + "): start index " + std::to_string(s.start) +
+                           " is not before end index " + std::to_string(s.end));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::vector<ManualSegment> movement_segments(const std::vector<ManualSegment>& segments, const std::string& file) {
+  std::vector<ManualSegment> out;
+  for (const auto& s : segments) {
+    const bool part = s.label.size() >= 5 && s.label.compare(s.label.size() - 5, 5, "_part") == 0;
+    if (!part) out.push_back(s);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const ManualSegment& a, const ManualSegment& b) { return a.start < b.start; });
+  for (size_t k = 1; k < out.size(); ++k) {
+    if (out[k].start < out[k - 1].end)
+      throw InputError(file, 0,
+                       "segments " + in_quotes(out[k - 1].label) + " [" + std::to_string(out[k - 1].start) + ", " +
+                           std::to_string(out[k - 1].end) + ") and " + in_quotes(out[k].label) + " [" +
+                           std::to_string(out[k].start) + ", " + std::to_string(out[k].end) + ") overlap");
+  }
+  return out;
+}
+
+std::vector<std::string> segment_labels(const std::vector<ManualSegment>& movement, const std::vector<int>& frames) {
+  std::vector<std::string> labels(frames.size(), "rest");
+  for (size_t i = 0; i < frames.size(); ++i)
+    for (const auto& s : movement)
+      if (frames[i] >= s.start && frames[i] < s.end) labels[i] = s.label;
+  return labels;
+}
+
+std::string check(const QualisysImportConfig& config) {
+  if (config.flows.empty()) return "at least one flow (--flow NAME=MARKER[,MARKER]...) is needed";
+  std::set<std::string> names;
+  for (const auto& f : config.flows) {
+    if (!valid_flow_name(f.name)) return "flow name '" + f.name + "' must match [A-Za-z0-9_]+";
+    if (!names.insert(f.name).second) return "flow '" + f.name + "' given twice";
+    if (f.markers.empty()) return "flow '" + f.name + "' has no markers";
+  }
+  return "";
+}
+
+DemoSet import_qualisys(const std::vector<std::filesystem::path>& files, const QualisysImportConfig& config) {
+  if (std::string s = check(config); !s.empty()) throw InputError("", 0, s);
+  if (files.empty()) throw InputError("", 0, "no TSV files to import");
+  std::vector<std::filesystem::path> sorted = files;
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.stem().string() + ".csv" < b.stem().string() + ".csv"; });
+  for (size_t k = 1; k < sorted.size(); ++k)
+    if (sorted[k].stem() == sorted[k - 1].stem())
+      throw InputError(
+          sorted[k].string(), 0,
+          "same name as " + sorted[k - 1].string() + ": both would become " + sorted[k].stem().string() + ".csv");
+
+  DemoSet set;
+  Task& task = set.task;
+  task.name = "qualisys";
+  std::vector<std::string> markers;
+  for (const auto& path : sorted) {
+    const std::string file = path.string();
+    const QualisysRecording rec = parse_qualisys_tsv(read_file(path), file, config.fill_gaps);
+    if (markers.empty()) {
+      // The task: every marker's x/y/z, then every flow's.
+      markers = rec.markers;
+      task.rate_hz = rec.frequency;
+      for (const auto& m : markers)
+        for (const char* axis : {".x", ".y", ".z"}) task.features.push_back(m + axis);
+      for (const auto& f : config.flows) {
+        FlowSpec spec;
+        spec.name = f.name;
+        for (const char* axis : {".x", ".y", ".z"}) {
+          if (task.feature_index(f.name + axis) >= 0)
+            throw InputError(
+                file, 0, "flow '" + f.name + "' would add feature '" + f.name + axis + "', which a marker already has");
+          spec.controls.push_back(static_cast<int>(task.features.size()));
+          task.features.push_back(f.name + axis);
+        }
+        for (const auto& m : f.markers)
+          if (std::find(markers.begin(), markers.end(), m) == markers.end())
+            throw InputError(
+                file, 0, "flow '" + f.name + "': no marker '" + m + "' (markers: " + [&] {
+                  std::string list;
+                  for (const auto& x : markers) list += (list.empty() ? "" : ", ") + x;
+                  return list;
+                }() + ")");
+        task.flows.push_back(spec);
+      }
+      set.mp_names.resize(task.flows.size());
+    }
+    if (rec.frequency != task.rate_hz) {
+      char what[96];
+      std::snprintf(what, sizeof(what), "FREQUENCY %g differs from %g of ", rec.frequency, task.rate_hz);
+      throw InputError(file, 0, what + sorted.front().string());
+    }
+    // This file's rows of every marker, in the task's marker order.
+    std::vector<int> row_of(markers.size(), -1);
+    if (rec.markers.size() != markers.size())
+      throw InputError(file, 0,
+                       std::to_string(rec.markers.size()) + " markers, but " + sorted.front().string() + " has " +
+                           std::to_string(markers.size()));
+    for (size_t j = 0; j < markers.size(); ++j) {
+      const auto it = std::find(rec.markers.begin(), rec.markers.end(), markers[j]);
+      if (it == rec.markers.end())
+        throw InputError(file, 0, "no marker '" + markers[j] + "' (" + sorted.front().string() + " has it)");
+      row_of[j] = 3 * static_cast<int>(it - rec.markers.begin());
+    }
+    Demonstration demo;
+    demo.name = path.stem().string() + ".csv";
+    demo.t = rec.time;
+    const auto n = static_cast<Eigen::Index>(rec.frames.size());
+    demo.F.resize(static_cast<Eigen::Index>(task.features.size()), n);
+    for (size_t j = 0; j < markers.size(); ++j)
+      demo.F.middleRows(static_cast<Eigen::Index>(3 * j), 3) = rec.positions.middleRows(row_of[j], 3);
+    for (size_t c = 0; c < config.flows.size(); ++c) {
+      Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(3, n);
+      for (const auto& m : config.flows[c].markers)
+        mean += demo.F.middleRows(3 * (std::find(markers.begin(), markers.end(), m) - markers.begin()), 3);
+      demo.F.middleRows(task.flows[c].controls[0], 3) = mean / static_cast<double>(config.flows[c].markers.size());
+    }
+    if (config.segmentation) {
+      const std::filesystem::path json_path = path.parent_path() / (path.stem().string() + "_manually_segmented.json");
+      const std::string json_file = json_path.string();
+      const std::vector<std::string> labels = segment_labels(
+          movement_segments(parse_vmci_segmentation(read_file(json_path), json_file), json_file), rec.frames);
+      for (size_t c = 0; c < task.flows.size(); ++c) {
+        demo.labels.emplace_back();
+        for (const auto& l : labels) demo.labels.back().push_back(set.intern_mp(static_cast<int>(c), l));
+      }
+    }
+    set.demos.push_back(std::move(demo));
+  }
+  return set;
+}
+
+}  // namespace seqsync

@@ -1,0 +1,84 @@
+#include "seqsync/eval/evaluate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "seqsync/data/error.hpp"
+
+namespace seqsync::eval {
+namespace {
+
+#ifdef SEQSYNC_SANITIZED
+constexpr int kTrials = 2;
+#else
+constexpr int kTrials = 10;
+#endif
+
+// The thesis's claim on the box scene: sync reproduces the task; over 10 trials the 95% Wilson
+// interval must reach 95% (9 or more successes), and no SP ever switches on two ticks.
+TEST(Evaluate, SyncSucceedsOnTheBoxSceneAndKeepsItsSyncPoints) {
+  EvalConfig config;
+  config.trials = kTrials;
+  config.approaches = {"sync", "implicit"};
+  config.seed = 11;
+  const EvalResult r = evaluate(config);
+  const ApproachSummary& sync = r.approaches.at("sync");
+  EXPECT_EQ(sync.trials, kTrials);
+  EXPECT_GE(wilson95(sync.successes, sync.trials).second, 0.95) << sync.successes << "/" << sync.trials;
+  EXPECT_EQ(sync.error_cases.async_sync_point, 0);
+  for (const TrialRun& run : r.runs) {
+    if (run.approach != "sync") continue;
+    EXPECT_EQ(run.error_cases.async_sync_point, 0) << "trial " << run.trial;
+    for (const auto& g : run.sync_gaps)
+      if (g) {
+        EXPECT_EQ(*g, 0) << "trial " << run.trial;
+      }
+  }
+  EXPECT_EQ(r.approaches.at("implicit").trials, kTrials);
+}
+
+TEST(Evaluate, SimpleSceneKeepsAboveHeadOnOneTickInBothStartOrders) {
+  EvalConfig config;
+  config.scene = sim::SceneKind::simple;
+  config.trials = kTrials >= 4 ? 4 : 2;
+  config.approaches = {"sync"};
+  const EvalResult r = evaluate(config);
+  std::set<int> late_flows;
+  for (const TrialRun& run : r.runs) {
+    ASSERT_EQ(run.sync_gaps.size(), 1u);
+    ASSERT_TRUE(run.sync_gaps[0].has_value()) << "trial " << run.trial;
+    EXPECT_EQ(*run.sync_gaps[0], 0);
+    late_flows.insert(run.start_offsets[0] > 0.0 ? 0 : 1);
+  }
+  EXPECT_EQ(late_flows.size(), 2u);  // both start orders
+}
+
+TEST(Evaluate, ResultDependsOnlyOnTheSeed) {
+  EvalConfig config;
+  config.trials = 2;
+  config.approaches = {"sync", "local"};
+  config.threads = 1;
+  const EvalResult a = evaluate(config);
+  config.threads = 2;
+  const EvalResult b = evaluate(config);
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_EQ(a.runs[i].success, b.runs[i].success);
+    EXPECT_EQ(a.runs[i].time, b.runs[i].time);
+    EXPECT_EQ(a.runs[i].start_offsets, b.runs[i].start_offsets);
+  }
+}
+
+TEST(Evaluate, ConfigIsChecked) {
+  EvalConfig config;
+  config.approaches = {"sync", "magic"};
+  EXPECT_NE(check(config).find("unknown approach 'magic'"), std::string::npos);
+  EXPECT_THROW(evaluate(config), InputError);
+  config = EvalConfig{};
+  config.trials = 0;
+  EXPECT_NE(check(config), "");
+}
+
+}  // namespace
+}  // namespace seqsync::eval

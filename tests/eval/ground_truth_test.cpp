@@ -1,0 +1,65 @@
+#include "seqsync/eval/ground_truth.hpp"
+
+#include <gtest/gtest.h>
+
+#include "seqsync/eval/evaluate.hpp"
+
+namespace seqsync::eval {
+namespace {
+
+SkillModel chain_model(const std::vector<std::string>& names) {
+  SkillModel m;
+  ModelFlow f;
+  f.name = "wam";
+  for (const auto& n : names) {
+    ModelNode node;
+    node.mp = n;
+    f.nodes.push_back(node);
+  }
+  m.flows.push_back(f);
+  m.flows.push_back(f);
+  m.flows[1].name = "schunk";
+  return m;
+}
+
+TEST(GroundTruth, ScenesHaveTheThesisOrderAndSyncPoints) {
+  const GroundTruth& box = ground_truth(sim::SceneKind::box);
+  EXPECT_EQ(box.order[0], (std::vector<std::string>{"Init", "Push", "Lift", "MoveLeft", "LetGo"}));
+  EXPECT_EQ(box.order[1], (std::vector<std::string>{"Init", "Lift", "MoveLeft", "LetGo"}));
+  ASSERT_EQ(box.sync_points.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    const auto& [a, b] = box.sync_points[k];
+    EXPECT_EQ(box.order[a.flow][a.from + 1], box.order[b.flow][b.from + 1]);
+  }
+  const GroundTruth& simple = ground_truth(sim::SceneKind::simple);
+  ASSERT_EQ(simple.sync_points.size(), 1u);
+  EXPECT_EQ(simple.order[0][simple.sync_points[0].first.from + 1], "AboveHead");
+}
+
+TEST(GroundTruth, NodesMapByNameOrByPath) {
+  const GroundTruth& box = ground_truth(sim::SceneKind::box);
+  // Named like the scene: by name, whatever the node order.
+  SkillModel named = chain_model({"Lift", "Init", "Bogus"});
+  EXPECT_EQ(map_to_truth(named, box)[0], (std::vector<int>{2, 0, -1}));
+  // Generated names: along the most frequent path from the initial node.
+  SkillModel generated = chain_model({"wam_mp0", "wam_mp1", "wam_mp2"});
+  generated.flows[0].initial_node = 0;
+  generated.flows[0].transitions = {{{0, 0, 2, 1}, 5, 1.0}, {{0, 0, 1, 1}, 2, 1.0}, {{0, 2, 1, 1}, 5, 2.0}};
+  EXPECT_EQ(map_to_truth(generated, box)[0], (std::vector<int>{0, 2, 1}));
+}
+
+TEST(Wilson, MatchesPublishedIntervals) {
+  // 8/10: [0.490, 0.943]; 0/6: [0, 0.390]; 6/6: [0.610, 1] (Wilson 1927; e.g. Newcombe 1998, table I).
+  auto [lo, hi] = wilson95(8, 10);
+  EXPECT_NEAR(lo, 0.4902, 1e-4);
+  EXPECT_NEAR(hi, 0.9433, 1e-4);
+  std::tie(lo, hi) = wilson95(0, 6);
+  EXPECT_NEAR(lo, 0.0, 1e-12);
+  EXPECT_NEAR(hi, 0.3903, 1e-4);
+  std::tie(lo, hi) = wilson95(6, 6);
+  EXPECT_NEAR(lo, 0.6097, 1e-4);
+  EXPECT_NEAR(hi, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace seqsync::eval

@@ -1,0 +1,123 @@
+#include "seqsync/eval/reproduce.hpp"
+
+#include <gtest/gtest.h>
+
+#include "seqsync/data/error.hpp"
+#include "seqsync/learn/learner.hpp"
+#include "seqsync/sim/teacher.hpp"
+
+namespace seqsync::eval {
+namespace {
+
+const DemoSet& teach_set(sim::SceneKind scene) {
+  static const auto make = [](sim::SceneKind s) {
+    sim::TeacherConfig tc;
+    tc.scene = s;
+    tc.demonstrations = 10;
+    tc.seed = 7;
+    return sim::teach(tc).set;
+  };
+  static const DemoSet box = make(sim::SceneKind::box);
+  static const DemoSet simple = make(sim::SceneKind::simple);
+  return scene == sim::SceneKind::box ? box : simple;
+}
+
+const SkillModel& sync_model(sim::SceneKind scene) {
+  static const SkillModel box = learn(teach_set(sim::SceneKind::box), LearnerConfig{});
+  static const SkillModel simple = learn(teach_set(sim::SceneKind::simple), LearnerConfig{});
+  return scene == sim::SceneKind::box ? box : simple;
+}
+
+ReproduceRun run(sim::SceneKind scene, const ReproduceConfig& config, const SkillModel* model = nullptr) {
+  sim::Simulation simulation(sim::SceneModel::load(scene));
+  return reproduce(model != nullptr ? *model : sync_model(scene), simulation, config);
+}
+
+// Every tick at which some flow switched, per group member: members of a sync group switch on one tick.
+void expect_members_switch_together(const SkillModel& model, const ReproduceRun& r) {
+  for (const auto& group : model.sync_groups) {
+    std::vector<long> ticks;
+    for (const TransitionId& id : group) {
+      for (const SwitchRecord& s : r.switches)
+        if (s.flow == id.flow && s.from == id.from && s.to == id.to) ticks.push_back(s.tick);
+    }
+    if (!ticks.empty()) {
+      EXPECT_EQ(ticks.size(), group.size());
+      for (long t : ticks) EXPECT_EQ(t, ticks.front());
+    }
+  }
+}
+
+TEST(Reproduce, SyncModelSolvesTheBoxTaskWithEitherArmStartingLate) {
+  for (const std::vector<double>& offsets : {std::vector<double>{0.0, 0.0}, {1.5, 0.0}, {0.0, 1.0}}) {
+    ReproduceConfig config;
+    config.start_offsets = offsets;
+    config.noise = 0.002;
+    const ReproduceRun r = run(sim::SceneKind::box, config);
+    EXPECT_TRUE(r.outcome.success()) << offsets[0] << "/" << offsets[1] << ": " << r.outcome.detail;
+    EXPECT_EQ(r.error_cases.async_sync_point, 0);
+    for (const auto& gap : r.sync_gaps) {
+      ASSERT_TRUE(gap.has_value());
+      EXPECT_EQ(*gap, 0);
+    }
+    expect_members_switch_together(sync_model(sim::SceneKind::box), r);
+    // The recorded run is a valid demonstration of the model's task.
+    EXPECT_EQ(r.features.num_samples(), static_cast<int>(r.ticks));
+    EXPECT_EQ(r.features.labels.size(), 2u);
+  }
+}
+
+TEST(Reproduce, SimpleTaskKeepsAboveHeadOnOneTickInBothStartOrders) {
+  for (int late : {0, 1}) {
+    ReproduceConfig config;
+    config.start_offsets = {late == 0 ? 1.0 : 0.0, late == 1 ? 1.0 : 0.0};
+    config.noise = 0.002;
+    const ReproduceRun r = run(sim::SceneKind::simple, config);
+    ASSERT_EQ(r.sync_gaps.size(), 1u);
+    ASSERT_TRUE(r.sync_gaps[0].has_value()) << r.outcome.detail;
+    EXPECT_EQ(*r.sync_gaps[0], 0);
+    EXPECT_TRUE(r.outcome.success()) << r.outcome.detail;
+  }
+}
+
+// Bad conditions end with a clear outcome, never a crash.
+TEST(Reproduce, NanFeatureIsRejectedAndTheRunEnds) {
+  ReproduceConfig config;
+  config.nan_from = 1.0;
+  config.nan_feature = 0;
+  const ReproduceRun r = run(sim::SceneKind::box, config);
+  EXPECT_TRUE(r.outcome.decided());
+  EXPECT_GT(r.rejected_steps, 0);
+  EXPECT_FALSE(r.outcome.success());  // the executor held its MPs: the wam never pushed
+}
+
+TEST(Reproduce, VeryLateFlowEndsWithAnOutcome) {
+  ReproduceConfig config;
+  config.start_offsets = {0.0, 50.0};
+  const ReproduceRun r = run(sim::SceneKind::box, config);
+  EXPECT_TRUE(r.outcome.decided());
+  // The wam waits for its partner at the Lift sync group; nothing switched alone.
+  expect_members_switch_together(sync_model(sim::SceneKind::box), r);
+}
+
+TEST(Reproduce, BoxKnockedAwayIsAFailureWithAReason) {
+  ReproduceConfig config;
+  config.knock_at = 1.0;
+  config.knock_velocity = Eigen::Vector3d(0.0, -2.5, 1.5);
+  const ReproduceRun r = run(sim::SceneKind::box, config);
+  EXPECT_TRUE(r.outcome.decided());
+  EXPECT_FALSE(r.outcome.success());
+  EXPECT_NE(r.outcome.reason, sim::FailureReason::none);
+  EXPECT_FALSE(r.outcome.detail.empty());
+}
+
+TEST(Reproduce, ModelOfAnotherSceneIsRefused) {
+  sim::Simulation simulation(sim::SceneModel::load(sim::SceneKind::box));
+  EXPECT_THROW(reproduce(sync_model(sim::SceneKind::simple), simulation, ReproduceConfig{}), InputError);
+  ReproduceConfig bad;
+  bad.noise = -1.0;
+  EXPECT_THROW(reproduce(sync_model(sim::SceneKind::box), simulation, bad), InputError);
+}
+
+}  // namespace
+}  // namespace seqsync::eval

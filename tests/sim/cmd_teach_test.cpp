@@ -1,0 +1,106 @@
+// `seqsync teach`, run as a user would, and the acceptance check: `seqsync sync-points`
+// on its output finds exactly the thesis's synchronisation points.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "sim_test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string cli_path() {
+  if (const char* env = std::getenv("SEQSYNC_CLI"); env != nullptr && *env != '\0') return env;
+  return SEQSYNC_CLI;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result run(const fs::path& scratch, const std::string& args) {
+  const fs::path out = scratch / "stdout", err = scratch / "stderr";
+  const std::string cmd = "'" + cli_path() + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(out), read(err)};
+}
+
+std::set<std::string> cli_sync_points(const fs::path& scratch, const fs::path& set) {
+  const Result r = run(scratch, "sync-points '" + set.string() + "' --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::set<std::string> names;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const auto& sp : j.at("sync_points"))
+    names.insert(sp["a"]["to"].get<std::string>() + "-" + sp["b"]["to"].get<std::string>());
+  return names;
+}
+
+TEST(TeachCommand, WritesTheDemonstrationSetDeterministically) {
+  seqsync::sim::test::ScratchDir dir;
+  const fs::path a = dir.path() / "a", b = dir.path() / "b";
+  Result r = run(dir.path(), "teach box --demos 2 --seed 4 -o '" + a.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("wrote 2 demonstrations of the box scene"), std::string::npos) << r.err;
+  r = run(dir.path(), "teach box --demos 2 --seed 4 -o '" + b.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"task.json", "demo_000.csv", "demo_001.csv"}) {
+    ASSERT_TRUE(fs::is_regular_file(a / f)) << f;
+    EXPECT_EQ(read(a / f), read(b / f)) << f;  // byte for byte
+  }
+  EXPECT_FALSE(fs::exists(a / "demo_002.csv"));
+  const std::string csv = read(a / "demo_000.csv");
+  EXPECT_EQ(csv.rfind("t,wam.x,wam.y,wam.z,schunk.x,schunk.y,schunk.z,box.x,box.y,box.z,wam.contact,schunk.contact,"
+                      "label:wam,label:schunk\n",
+                      0),
+            0u)
+      << csv.substr(0, 200);
+  // A non-empty output folder is refused unless forced.
+  r = run(dir.path(), "teach box --demos 1 --seed 4 -o '" + a.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run(dir.path(), "teach box --demos 1 --seed 4 -o '" + a.string() + "' --force");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(a / "demo_001.csv"));
+  // No MuJoCo log file in the working directory.
+  EXPECT_FALSE(fs::exists(dir.path() / "MUJOCO_LOG.TXT"));
+}
+
+TEST(TeachCommand, UsageErrors) {
+  seqsync::sim::test::ScratchDir dir;
+  EXPECT_EQ(run(dir.path(), "teach cube -o '" + (dir.path() / "x").string() + "'").code, 2);
+  EXPECT_EQ(run(dir.path(), "teach box").code, 2);
+  const Result r = run(dir.path(), "teach box --demos 0 -o '" + (dir.path() / "x").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("seqsync: error:"), std::string::npos) << r.err;
+}
+
+TEST(TeachCommand, SyncPointsOfTenBoxDemonstrations) {
+  seqsync::sim::test::ScratchDir dir;
+  const fs::path set = dir.path() / "box";
+  const Result r = run(dir.path(), "teach box --demos 10 -o '" + set.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(cli_sync_points(dir.path(), set), (std::set<std::string>{"Lift-Lift", "MoveLeft-MoveLeft", "LetGo-LetGo"}));
+}
+
+TEST(TeachCommand, SyncPointsOfTenSimpleDemonstrations) {
+  seqsync::sim::test::ScratchDir dir;
+  const fs::path set = dir.path() / "simple";
+  const Result r = run(dir.path(), "teach simple --demos 10 -o '" + set.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(cli_sync_points(dir.path(), set), (std::set<std::string>{"AboveHead-AboveHead"}));
+}
+
+}  // namespace

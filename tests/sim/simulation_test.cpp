@@ -1,0 +1,235 @@
+#include "seqsync/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+
+#include "seqsync/data/error.hpp"
+#include "seqsync/sim/teacher.hpp"
+#include "sim_test_util.hpp"
+
+// ---- allocation counting (as in tests/execute/executor_test.cpp): every malloc-family call in
+// this process while enabled; operator new, Eigen and MuJoCo all allocate through malloc.
+// Sanitizers interpose malloc themselves; the counting test is skipped under them.
+#if defined(__SANITIZE_ADDRESS__) || defined(SEQSYNC_SIM_SANITIZED)
+#define SEQSYNC_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SEQSYNC_COUNT_MALLOC 0
+#endif
+#endif
+#ifndef SEQSYNC_COUNT_MALLOC
+#define SEQSYNC_COUNT_MALLOC 1
+#endif
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#if SEQSYNC_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void* __libc_memalign(size_t, size_t);
+void* malloc(size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_malloc(n);
+}
+void* calloc(size_t n, size_t m) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_realloc(p, n);
+}
+void* memalign(size_t a, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** p, size_t a, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  *p = __libc_memalign(a, n);
+  return *p ? 0 : 12;
+}
+void* aligned_alloc(size_t a, size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_memalign(a, n);
+}
+}
+#endif
+
+namespace seqsync::sim {
+namespace {
+
+MovementPrimitive mp(const std::string& name, const Eigen::Vector3d& goal, const std::string& frame = kWorldFrame) {
+  MovementPrimitive p;
+  p.name = name;
+  p.goal = goal;
+  p.frame = frame;
+  return p;
+}
+
+TEST(Simulation, FeaturesFollowTheTaskOrder) {
+  const auto scene = load_scene(SceneKind::box);
+  Simulation sim(scene);
+  const Eigen::VectorXd f = sim.features();
+  ASSERT_EQ(f.size(), 11);
+  EXPECT_LT((f.segment<3>(0) - scene->spec().arms[0].start).norm(), 1e-6);
+  EXPECT_LT((f.segment<3>(3) - scene->spec().arms[1].start).norm(), 1e-6);
+  EXPECT_LT((f.segment<3>(6) - Eigen::Vector3d(0.0, -0.02, 0.80)).norm(), 1e-6);
+  EXPECT_EQ(f[9], 0.0);
+  EXPECT_EQ(f[10], 0.0);
+  double small[3];
+  EXPECT_FALSE(sim.features(small, 3));
+  EXPECT_EQ(sim.task().features, scene_task(SceneKind::box, 100.0).features);
+}
+
+TEST(Simulation, ArmsHoldStillWithoutPrimitives) {
+  // Gravity compensation and the servos keep the start posture.
+  for (SceneKind kind : {SceneKind::box, SceneKind::simple}) {
+    Simulation sim(load_scene(kind));
+    const Eigen::VectorXd start = sim.features();
+    for (int k = 0; k < 200; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok);
+    EXPECT_LT((sim.features() - start).cwiseAbs().maxCoeff(), 1e-3) << to_string(kind);
+    EXPECT_NEAR(sim.time(), 2.0, 1e-9);
+    EXPECT_EQ(sim.ticks(), 200);
+  }
+}
+
+TEST(Simulation, BoxFrameGoalsAreRelativeToTheBoxAtActivation) {
+  SimConfig config;
+  config.box_offset = Eigen::Vector3d(0.01, -0.01, 0.0);
+  Simulation sim(load_scene(SceneKind::box), config);
+  const Eigen::Vector3d box = sim.box_position();
+  EXPECT_LT((box - Eigen::Vector3d(0.01, -0.03, 0.80)).norm(), 1e-6);
+  ASSERT_EQ(sim.set_primitive(0, mp("Init", {0.0, -0.13, 0.0}, kBoxFrame)), SimStatus::ok);
+  EXPECT_LT((sim.goal(0) - (box + Eigen::Vector3d(0.0, -0.13, 0.0))).norm(), 1e-12);
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok);
+  EXPECT_LT((sim.hand_position(0) - sim.goal(0)).norm(), 0.005);
+  EXPECT_TRUE(sim.settled(0));
+  EXPECT_EQ(sim.active_primitive(0)->name, "Init");
+  EXPECT_EQ(sim.active_primitive(1), nullptr);
+}
+
+TEST(Simulation, BadPrimitivesAreRejectedAndTheFlowKeepsItsMp) {
+  Simulation sim(load_scene(SceneKind::simple));
+  ASSERT_EQ(sim.set_primitive(0, mp("Init", {0.03, 0.13, 0.19})), SimStatus::ok);
+  EXPECT_EQ(sim.set_primitive(0, mp("Bad", {std::nan(""), 0, 0})), SimStatus::bad_primitive);
+  EXPECT_EQ(sim.set_primitive(0, mp("Bad", {0, 0, 0}, kBoxFrame)), SimStatus::bad_primitive);  // no box here
+  EXPECT_EQ(sim.set_primitive(0, mp("Bad", {0, 0, 0}, "table")), SimStatus::bad_primitive);
+  MovementPrimitive fast = mp("Bad", {0, 0, 0});
+  fast.max_speed = -1.0;
+  EXPECT_EQ(sim.set_primitive(0, fast), SimStatus::bad_primitive);
+  EXPECT_EQ(sim.set_primitive(2, mp("Init", {0, 0, 0})), SimStatus::bad_flow);
+  EXPECT_EQ(sim.active_primitive(0)->name, "Init");
+  EXPECT_EQ(sim.control_tick(), SimStatus::ok);
+}
+
+TEST(Simulation, NonFiniteJointTargetsStopTheSimulation) {
+  Simulation sim(load_scene(SceneKind::box));
+  Eigen::VectorXd q = sim.joint_targets(1);
+  q[2] = std::nan("");
+  EXPECT_EQ(sim.command_joints(1, q), SimStatus::bad_target);
+  EXPECT_NE(sim.error().find("schunk"), std::string::npos) << sim.error();
+  EXPECT_EQ(sim.control_tick(), SimStatus::stopped);
+  EXPECT_EQ(sim.outcome().reason, FailureReason::sim_error);
+  sim.reset();
+  EXPECT_EQ(sim.control_tick(), SimStatus::ok);
+  EXPECT_EQ(sim.command_joints(0, Eigen::VectorXd::Zero(3)), SimStatus::bad_target);  // wrong size
+}
+
+TEST(Simulation, JointCommandsAreTracked) {
+  Simulation sim(load_scene(SceneKind::simple));
+  Eigen::VectorXd q(3);
+  q << -0.8, 0.3, -0.5;
+  ASSERT_EQ(sim.command_joints(0, q), SimStatus::ok);
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok);
+  EXPECT_LT((sim.joint_positions(0) - q).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_LT((sim.commanded_hand(0) - sim.hand_position(0)).norm(), 1e-3);
+}
+
+TEST(Simulation, MujocoWarningsStopWithAClearErrorAndNoLogFile) {
+  // MuJoCo resets an unstable state silently; the simulation must stop instead. Its log file
+  // must not appear in the working directory.
+  test::ScratchDir dir;
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  Simulation sim(load_scene(SceneKind::box));
+  ASSERT_EQ(sim.control_tick(), SimStatus::ok);
+  mjData* d = sim.mujoco_data();
+  d->qvel[sim.scene().box().dof] = std::nan("");
+  EXPECT_EQ(sim.control_tick(), SimStatus::physics_warning);
+  EXPECT_NE(sim.error().find("MuJoCo: bad number"), std::string::npos) << sim.error();
+  EXPECT_EQ(sim.outcome().reason, FailureReason::sim_error);
+  EXPECT_EQ(sim.control_tick(), SimStatus::stopped);
+  // A huge velocity makes the state blow up: MuJoCo's bad-qacc check.
+  sim.reset();
+  ASSERT_EQ(sim.control_tick(), SimStatus::ok);
+  d->qvel[sim.scene().box().dof + 2] = 1e20;
+  EXPECT_EQ(sim.control_tick(), SimStatus::physics_warning);
+  EXPECT_NE(sim.error().find("bad number"), std::string::npos) << sim.error();
+  sim.reset();
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "MUJOCO_LOG.TXT"));
+  std::filesystem::current_path(cwd);
+}
+
+TEST(Simulation, ResetReproducesTheRunExactly) {
+  auto run = [](Simulation& sim) {
+    const auto plan = scripted_primitives(SceneKind::box);
+    sim.set_primitive(0, plan[0][0]);
+    sim.set_primitive(1, plan[1][0]);
+    for (int k = 0; k < 150; ++k) sim.control_tick();
+    return sim.features();
+  };
+  Simulation sim(load_scene(SceneKind::box));
+  const Eigen::VectorXd a = run(sim);
+  sim.reset();
+  const Eigen::VectorXd b = run(sim);
+  EXPECT_EQ(a, b);  // bit for bit
+}
+
+TEST(Simulation, ControlRateIsConfigurable) {
+  SimConfig config;
+  config.control_rate_hz = 50.0;
+  Simulation sim(load_scene(SceneKind::simple), config);
+  for (int k = 0; k < 25; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok);
+  EXPECT_NEAR(sim.time(), 0.5, 1e-9);
+  config.control_rate_hz = 300.0;  // not a whole number of 2 ms physics steps
+  EXPECT_NE(check(config), "");
+  EXPECT_THROW(Simulation(load_scene(SceneKind::simple), config), InputError);
+  config.control_rate_hz = 1000.0;
+  EXPECT_NE(check(config), "");
+  EXPECT_EQ(check(SimConfig{}), "");
+}
+
+TEST(Simulation, ControlTickDoesNotAllocate) {
+#if !SEQSYNC_COUNT_MALLOC
+  GTEST_SKIP() << "allocation counting is off under sanitizers";
+#else
+  Simulation sim(load_scene(SceneKind::box));
+  const auto plan = scripted_primitives(SceneKind::box);
+  double features[11];
+  sim.set_primitive(0, plan[0][0]);
+  sim.set_primitive(1, plan[1][0]);
+  for (int k = 0; k < 10; ++k) sim.control_tick();
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 300; ++k) {
+    sim.features(features, 11);
+    sim.control_tick();
+    if (k == 100) sim.set_primitive(0, plan[0][1]);  // MP names fit the short-string buffer
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+#endif
+}
+
+}  // namespace
+}  // namespace seqsync::sim

@@ -1,0 +1,247 @@
+#include "seqsync/sim/teacher.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "seqsync/data/error.hpp"
+#include "seqsync/sequence/sequence_graph.hpp"
+#include "seqsync/sync/sync_points.hpp"
+#include "sim_test_util.hpp"
+
+namespace seqsync::sim {
+namespace {
+
+std::vector<std::string> mp_order(const DemoSet& set, const Demonstration& d, int c) {
+  std::vector<std::string> seq;
+  for (int id : d.labels[c])
+    if (seq.empty() || seq.back() != set.mp_names[c][id]) seq.push_back(set.mp_names[c][id]);
+  return seq;
+}
+
+// The onset time of `mp` in flow c of demonstration d (-1 if absent).
+double onset(const DemoSet& set, const Demonstration& d, int c, const std::string& mp) {
+  for (int i = 0; i < d.num_samples(); ++i)
+    if (set.mp_names[c][d.labels[c][i]] == mp) return d.t[i];
+  return -1.0;
+}
+
+TeacherConfig config(SceneKind scene, int demos, std::uint64_t seed) {
+  TeacherConfig c;
+  c.scene = scene;
+  c.demonstrations = demos;
+  c.seed = seed;
+  return c;
+}
+
+// "Flow: From -> To" of every synchronisation point.
+std::set<std::string> sync_point_names(const DemoSet& set) {
+  const auto graphs = build_sequence_graphs(set);
+  const SyncAnalysis an = find_sync_points(graphs, static_cast<int>(set.demos.size()), SyncConfig{});
+  std::set<std::string> names;
+  for (const auto& [a, b] : an.sync_points)
+    names.insert(graphs[a.flow].mp_names[a.to] + "-" + graphs[b.flow].mp_names[b.to]);
+  // Every other pair fails a threshold.
+  for (const auto& p : an.pairs)
+    if (!p.sync && !(p.a.is_start() && p.b.is_start())) {
+      EXPECT_TRUE(std::abs(p.mean) >= 0.5 || p.variance >= 0.3)
+          << graphs[p.a.flow].describe(p.a) << " / " << graphs[p.b.flow].describe(p.b);
+    }
+  return names;
+}
+
+TEST(BoxTeacher, EveryScriptedDemonstrationSucceedsOver20Seeds) {
+  const int seeds = test::trials(20, 6);
+  int successes = 0;
+  for (int s = 1; s <= seeds; ++s) {
+    const TeacherRun run = teach(config(SceneKind::box, 1, static_cast<std::uint64_t>(s)));
+    const Outcome& o = run.outcomes[0];
+    EXPECT_TRUE(o.success()) << "seed " << s << ": " << to_string(o.reason) << " " << o.detail;
+    successes += o.success();
+    const Demonstration& d = run.set.demos[0];
+    EXPECT_LE(d.t[d.num_samples() - 1], 30.0);
+  }
+  EXPECT_EQ(successes, seeds);
+}
+
+TEST(BoxTeacher, DemonstrationsFollowTheThesisScript) {
+  const TeacherRun run = teach(config(SceneKind::box, 3, 7));
+  const DemoSet& set = run.set;
+  ASSERT_EQ(set.demos.size(), 3u);
+  EXPECT_EQ(set.demos[0].name, "demo_000.csv");
+  EXPECT_EQ(set.demos[2].name, "demo_002.csv");
+  EXPECT_EQ(set.task.rate_hz, 100.0);
+  for (const auto& d : set.demos) {
+    EXPECT_EQ(mp_order(set, d, 0), (std::vector<std::string>{"Init", "Push", "Lift", "MoveLeft", "LetGo"}));
+    EXPECT_EQ(mp_order(set, d, 1), (std::vector<std::string>{"Init", "Lift", "MoveLeft", "LetGo"}));
+    // Recorded at the control rate.
+    for (int i = 1; i < d.num_samples(); ++i) ASSERT_NEAR(d.t[i] - d.t[i - 1], 0.01, 1e-12);
+    // Lift, MoveLeft and LetGo switch on the same tick in both arms.
+    for (const char* mp : {"Lift", "MoveLeft", "LetGo"}) EXPECT_EQ(onset(set, d, 0, mp), onset(set, d, 1, mp)) << mp;
+    // Contacts are 0/1; the wam touches the box while pushing, both while carrying.
+    const int wam_c = 9, schunk_c = 10;
+    for (int i = 0; i < d.num_samples(); ++i) {
+      ASSERT_TRUE(d.F(wam_c, i) == 0.0 || d.F(wam_c, i) == 1.0);
+      ASSERT_TRUE(d.F(schunk_c, i) == 0.0 || d.F(schunk_c, i) == 1.0);
+    }
+    const int mid_lift = static_cast<int>(std::lround((onset(set, d, 0, "MoveLeft") - 0.05) * 100.0));
+    EXPECT_EQ(d.F(wam_c, mid_lift), 1.0);
+    EXPECT_EQ(d.F(schunk_c, mid_lift), 1.0);
+    EXPECT_EQ(d.F(wam_c, 0), 0.0);
+    // The box ends in the drawer, below and to the left of its start.
+    EXPECT_LT(d.F(6, d.num_samples() - 1), -0.35);
+    EXPECT_LT(d.F(8, d.num_samples() - 1), 0.6);
+  }
+  for (const auto& o : run.outcomes) EXPECT_TRUE(o.success());
+}
+
+TEST(BoxTeacher, SyncPointsAreExactlyLiftMoveLeftLetGo) {
+  const TeacherRun run = teach(config(SceneKind::box, 10, 1));
+  EXPECT_EQ(sync_point_names(run.set), (std::set<std::string>{"Lift-Lift", "MoveLeft-MoveLeft", "LetGo-LetGo"}));
+}
+
+TEST(BoxTeacher, DesynchronisedMoveLeftDropsTheBoxInMostTrials) {
+  // Thesis figs 5.9 and 5.11: one arm moves left, the other does not follow.
+  const int n = test::trials(10, 3);
+  for (int early : {0, 1}) {
+    int failures = 0, drops = 0;
+    for (int m = 0; m < n; ++m) {
+      const Outcome o = run_box_trial(config(SceneKind::box, n, 21), m, {"MoveLeft", early, 0.5});
+      failures += !o.success();
+      drops += o.reason == FailureReason::dropped_on_floor || o.reason == FailureReason::left_on_table ||
+               o.reason == FailureReason::outside_drawer;
+    }
+    EXPECT_GE(failures, (7 * n + 9) / 10) << (early == 0 ? "wam" : "schunk") << " early";
+    EXPECT_EQ(drops, failures);  // the box falls, the arms do not jam
+  }
+  // The same trials in sync succeed.
+  for (int m = 0; m < n; ++m) EXPECT_TRUE(run_box_trial(config(SceneKind::box, n, 21), m, {}).success());
+}
+
+TEST(BoxTeacher, LiftToleranceIsAsMeasured) {
+  // docs/simulation.md: the grasp survives the wam lifting 0.3 s early, not 0.5 s; the schunk
+  // lifting early (the box rides on its palm) survives 1 s.
+  const int n = test::trials(6, 2);
+  auto failures = [&](int early, double lead) {
+    int f = 0;
+    for (int m = 0; m < n; ++m) f += !run_box_trial(config(SceneKind::box, n, 33), m, {"Lift", early, lead}).success();
+    return f;
+  };
+  EXPECT_EQ(failures(0, 0.3), 0);
+  EXPECT_GE(failures(0, 0.5), n - n / 6);
+  EXPECT_EQ(failures(1, 1.0), 0);
+}
+
+TEST(BoxTeacher, PerturbationsAreChecked) {
+  EXPECT_THROW(run_box_trial(config(SceneKind::box, 1, 1), 0, {"Push", 0, 0.5}), InputError);
+  EXPECT_THROW(run_box_trial(config(SceneKind::box, 1, 1), 0, {"Lift", 2, 0.5}), InputError);
+  EXPECT_THROW(run_box_trial(config(SceneKind::simple, 1, 1), 0, {}), InputError);
+}
+
+TEST(SimpleTeacher, TwoVariationsInTheThesisOrder) {
+  const TeacherRun run = teach(config(SceneKind::simple, 4, 3));
+  const DemoSet& set = run.set;
+  for (size_t m = 0; m < set.demos.size(); ++m) {
+    const auto& d = set.demos[m];
+    EXPECT_TRUE(run.outcomes[m].success()) << run.outcomes[m].detail;
+    EXPECT_LE(d.t[d.num_samples() - 1], 20.0);
+    for (int c = 0; c < 2; ++c)
+      EXPECT_EQ(mp_order(set, d, c), (std::vector<std::string>{"Init", "FrontOfChest", "AboveHead", "Sideways"}));
+    const double left_chest = onset(set, d, 0, "FrontOfChest"), right_chest = onset(set, d, 1, "FrontOfChest");
+    EXPECT_EQ(left_chest < right_chest, m % 2 == 0) << "even demonstrations start with the left hand";
+    EXPECT_GT(std::abs(left_chest - right_chest), 1.0);  // the first hand waits for the second
+    EXPECT_LE(std::abs(onset(set, d, 0, "AboveHead") - onset(set, d, 1, "AboveHead")), 0.0101);
+    EXPECT_GT(onset(set, d, 0, "Sideways"), onset(set, d, 1, "Sideways") + 1.0);
+  }
+}
+
+TEST(SimpleTeacher, SyncPointIsExactlyAboveHead) {
+  const TeacherRun run = teach(config(SceneKind::simple, 10, 1));
+  for (const auto& o : run.outcomes) EXPECT_TRUE(o.success()) << o.detail;
+  EXPECT_EQ(sync_point_names(run.set), (std::set<std::string>{"AboveHead-AboveHead"}));
+}
+
+TEST(SimpleTeacher, HumanLikeScatterAndTiming) {
+  // Goals scatter by millimetres and the movements differ between demonstrations.
+  const TeacherRun run = teach(config(SceneKind::simple, 2, 9));
+  const auto& a = run.set.demos[0];
+  const auto& b = run.set.demos[1];
+  const Eigen::Vector3d end_a = a.F.col(a.num_samples() - 1).head<3>(), end_b = b.F.col(b.num_samples() - 1).head<3>();
+  const double scatter = (end_a - end_b).norm();
+  EXPECT_GT(scatter, 1e-4);
+  EXPECT_LT(scatter, 0.02);
+  EXPECT_NE(a.num_samples(), b.num_samples());
+}
+
+TEST(Teacher, SameSeedSameFilesDifferentSeedDifferentFiles) {
+  for (SceneKind kind : {SceneKind::box, SceneKind::simple}) {
+    const TeacherRun a = teach(config(kind, 2, 5));
+    const TeacherRun b = teach(config(kind, 2, 5));
+    ASSERT_EQ(a.set.demos.size(), b.set.demos.size());
+    EXPECT_EQ(task_to_json(a.set.task), task_to_json(b.set.task));
+    for (size_t m = 0; m < a.set.demos.size(); ++m)
+      EXPECT_EQ(demo_to_csv(a.set, a.set.demos[m]), demo_to_csv(b.set, b.set.demos[m]));
+    const TeacherRun c = teach(config(kind, 2, 6));
+    EXPECT_NE(demo_to_csv(a.set, a.set.demos[0]), demo_to_csv(c.set, c.set.demos[0]));
+    // Demonstration m depends on (seed, m) only: a longer run starts with the same ones.
+    const TeacherRun longer = teach(config(kind, 3, 5));
+    EXPECT_EQ(demo_to_csv(a.set, a.set.demos[1]), demo_to_csv(longer.set, longer.set.demos[1]));
+  }
+}
+
+TEST(Teacher, ScriptedPrimitivesNameTheTasksMps) {
+  const auto box = scripted_primitives(SceneKind::box);
+  ASSERT_EQ(box.size(), 2u);
+  std::vector<std::string> wam, schunk;
+  for (const auto& p : box[0]) wam.push_back(p.name);
+  for (const auto& p : box[1]) schunk.push_back(p.name);
+  EXPECT_EQ(wam, (std::vector<std::string>{"Init", "Push", "Lift", "MoveLeft", "LetGo"}));
+  EXPECT_EQ(schunk, (std::vector<std::string>{"Init", "Lift", "MoveLeft", "LetGo"}));
+  EXPECT_EQ(box[0][0].frame, kBoxFrame);
+  EXPECT_EQ(box[0][2].frame, kWorldFrame);
+  // LetGo: the wam moves up, the schunk sideways.
+  EXPECT_GT(box[0][4].goal.z(), box[0][3].goal.z() + 0.1);
+  EXPECT_GT(box[1][3].goal.x(), box[1][2].goal.x() + 0.1);
+  const auto simple = scripted_primitives(SceneKind::simple);
+  for (int c = 0; c < 2; ++c) {
+    ASSERT_EQ(simple[c].size(), 4u);
+    EXPECT_EQ(simple[c][2].name, "AboveHead");
+  }
+  // Mirror images.
+  EXPECT_DOUBLE_EQ(simple[0][3].goal.y(), -simple[1][3].goal.y());
+}
+
+TEST(Teacher, ScriptedGoalsAreAValidGoalSetOfTheTask) {
+  for (SceneKind kind : {SceneKind::box, SceneKind::simple}) {
+    const GoalSet goals = scripted_goals(kind);
+    const Task task = scene_task(kind, 100.0);
+    // The core's own parser accepts them for the task (flows, sizes, frames).
+    const GoalSet parsed = parse_goals_json(goals_to_json(goals), "goals.json", &task);
+    const auto plan = scripted_primitives(kind);
+    for (size_t c = 0; c < plan.size(); ++c)
+      for (const auto& mp : plan[c]) {
+        const MpGoal* g = parsed.find(task.flows[c].name, mp.name);
+        ASSERT_NE(g, nullptr) << mp.name;
+        EXPECT_EQ(g->frame, mp.frame);
+        EXPECT_LT((g->goal - mp.goal).norm(), 1e-12);
+      }
+  }
+}
+
+TEST(Teacher, ConfigIsChecked) {
+  TeacherConfig c;
+  EXPECT_EQ(check(c), "");
+  c.demonstrations = 0;
+  EXPECT_NE(check(c), "");
+  EXPECT_THROW(teach(c), InputError);
+  c = TeacherConfig{};
+  c.control_rate_hz = 1000.0;
+  EXPECT_NE(check(c), "");
+  c = TeacherConfig{};
+  c.box_jitter = 0.5;
+  EXPECT_NE(check(c), "");
+}
+
+}  // namespace
+}  // namespace seqsync::sim
