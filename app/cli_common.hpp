@@ -40,5 +40,6 @@ Runner add_segment_score(CLI::App& app);
 Runner add_import(CLI::App& app);
 Runner add_reproduce(CLI::App& app);
 Runner add_eval(CLI::App& app);
+Runner add_demo(CLI::App& app);
 
 }  // namespace seqsync::cli

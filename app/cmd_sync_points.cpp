@@ -15,36 +15,23 @@ struct Options {
   bool json = false;
 };
 
-std::string entered(const SequenceGraph& g, const TransitionId& id) {
-  std::string s = g.mp_names[id.to];
-  if (!id.is_start() && id.occurrence > 1) s += "#" + std::to_string(id.occurrence);
-  return s;
-}
-
-// The thesis's tables 5.1/5.2 for one pair of flows: rows are the transitions of flow a (by the
-// MP entered), columns those of flow b; one matrix of means, one of variances; '*' marks SPs.
+// The thesis's tables 5.1/5.2 for one pair of flows; '*' marks SPs.
 void print_tables(const std::vector<SequenceGraph>& graphs, const SyncAnalysis& an, int fa, int fb) {
-  std::vector<TransitionId> rows, cols;
-  for (const auto& p : an.pairs) {
-    if (p.a.flow != fa || p.b.flow != fb) continue;
-    if (std::find(rows.begin(), rows.end(), p.a) == rows.end()) rows.push_back(p.a);
-    if (std::find(cols.begin(), cols.end(), p.b) == cols.end()) cols.push_back(p.b);
-  }
-  if (rows.empty()) return;
+  const SyncMatrix m = sync_matrix(an, fa, fb);
+  if (m.rows.empty()) return;
   for (int which = 0; which < 2; ++which) {
     std::printf("\n%s (rows: %s enters, columns: %s enters)\n", which == 0 ? "mean of t_a - t_b in s" : "variance in s^2",
                 graphs[fa].flow_name.c_str(), graphs[fb].flow_name.c_str());
     std::printf("%-16s", "");
-    for (const auto& c : cols) std::printf(" %14s", entered(graphs[fb], c).c_str());
+    for (const auto& c : m.cols) std::printf(" %14s", entered_label(graphs[fb], c).c_str());
     std::printf("\n");
-    for (const auto& r : rows) {
-      std::printf("%-16s", entered(graphs[fa], r).c_str());
-      for (const auto& c : cols) {
-        const TransitionPair* p = nullptr;
-        for (const auto& q : an.pairs)
-          if (q.a == r && q.b == c) p = &q;
+    for (size_t r = 0; r < m.rows.size(); ++r) {
+      std::printf("%-16s", entered_label(graphs[fa], m.rows[r]).c_str());
+      for (size_t c = 0; c < m.cols.size(); ++c) {
+        const TransitionPair* p = m.cell(r, c);
         char cell[32];
-        std::snprintf(cell, sizeof(cell), "%.3f%s", which == 0 ? p->mean : p->variance, p->sync ? "*" : " ");
+        if (p == nullptr) std::snprintf(cell, sizeof(cell), "-");
+        else std::snprintf(cell, sizeof(cell), "%.3f%s", which == 0 ? p->mean : p->variance, p->sync ? "*" : " ");
         std::printf(" %14s", cell);
       }
       std::printf("\n");

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add(cli::add_teach);
   add(cli::add_reproduce);
   add(cli::add_eval);
+  add(cli::add_demo);
 #endif
   add(cli::add_segment);
   add(cli::add_segment_score);

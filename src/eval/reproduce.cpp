@@ -80,8 +80,13 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
     if (config.nan_from >= 0.0 && t >= config.nan_from) seen[config.nan_feature] = std::nan("");
     const StepResult r = step(model, state, t, seen.data(), d);
     if (r == StepResult::input_rejected) ++run.rejected_steps;
+    std::string switched;
     for (size_t c = 0; c < model.flows.size(); ++c) {
       const FlowState& f = state.flows[c];
+      if (f.switched && nodes[c] >= 0 && config.on_switch) {
+        switched += (switched.empty() ? "" : ", ") + model.flows[c].name + ": " + model.flows[c].nodes[nodes[c]].mp +
+                    " -> " + model.flows[c].nodes[f.node].mp;
+      }
       if (f.switched) {
         run.switches.push_back({static_cast<int>(c), nodes[c], f.node, t, run.ticks});
         sim.set_primitive(static_cast<int>(c), primitive_of(model, static_cast<int>(c), f.node));
@@ -89,6 +94,7 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
       nodes[c] = f.node;
       run.nodes[c].push_back(f.node);
     }
+    if (!switched.empty()) config.on_switch(sim, switched);
     run.t.push_back(t);
     columns.push_back(truth_x);
     judge.observe(run.ticks, sim, nodes);

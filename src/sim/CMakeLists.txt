@@ -2,6 +2,11 @@
 # teachers) and its subcommand `teach`. MuJoCo is a private dependency: nothing outside this stage
 # includes its headers, so the learning core builds and runs without it.
 include(${CMAKE_CURRENT_LIST_DIR}/mujoco.cmake)
+# Off-screen pictures (render.cpp): software OpenGL (OSMesa) and libpng. Linked by full path, so the
+# installed package needs no find modules for them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED osmesa)
+find_package(PNG REQUIRED)
 
 seqsync_add_stage(sim
   SOURCES
@@ -11,8 +16,10 @@ seqsync_add_stage(sim
     ${CMAKE_CURRENT_SOURCE_DIR}/outcome.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/simulation.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/teacher.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
   DEPS seqsync::execute
-  PRIVATE_DEPS mujoco::mujoco)
+  PRIVATE_DEPS mujoco::mujoco ${OSMESA_LINK_LIBRARIES} ${PNG_LIBRARIES})
+target_include_directories(seqsync_sim PRIVATE ${OSMESA_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
 # Build-tree lookup of the scenes; installed ones are found relative to the executable.
 target_compile_definitions(seqsync_sim PRIVATE SEQSYNC_MODELS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/models")
 

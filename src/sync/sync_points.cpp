@@ -18,6 +18,29 @@ std::string check(const SyncConfig& config) {
   return "";
 }
 
+SyncMatrix sync_matrix(const SyncAnalysis& an, int fa, int fb) {
+  SyncMatrix m;
+  for (const auto& p : an.pairs) {
+    if (p.a.flow != fa || p.b.flow != fb) continue;
+    if (std::find(m.rows.begin(), m.rows.end(), p.a) == m.rows.end()) m.rows.push_back(p.a);
+    if (std::find(m.cols.begin(), m.cols.end(), p.b) == m.cols.end()) m.cols.push_back(p.b);
+  }
+  m.cells.assign(m.rows.size() * m.cols.size(), nullptr);
+  for (const auto& p : an.pairs) {
+    if (p.a.flow != fa || p.b.flow != fb) continue;
+    const size_t r = static_cast<size_t>(std::find(m.rows.begin(), m.rows.end(), p.a) - m.rows.begin());
+    const size_t c = static_cast<size_t>(std::find(m.cols.begin(), m.cols.end(), p.b) - m.cols.begin());
+    m.cells[r * m.cols.size() + c] = &p;
+  }
+  return m;
+}
+
+std::string entered_label(const SequenceGraph& g, const TransitionId& id) {
+  std::string s = g.mp_names[id.to];
+  if (!id.is_start() && id.occurrence > 1) s += "#" + std::to_string(id.occurrence);
+  return s;
+}
+
 int SyncAnalysis::group_of(const TransitionId& t) const {
   for (size_t g = 0; g < groups.size(); ++g)
     if (std::find(groups[g].begin(), groups[g].end(), t) != groups[g].end()) return static_cast<int>(g);

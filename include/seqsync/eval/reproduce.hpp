@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ struct ReproduceConfig {
   // Knock the box away at this time (s; -1: never) with this velocity (m/s).
   double knock_at = -1.0;
   Eigen::Vector3d knock_velocity = Eigen::Vector3d(0.0, 1.5, 0.5);
+  // Called after every tick on which a flow switched (not for starts), with the simulation and a
+  // description ("wam: Push -> Lift"), e.g. to take pictures.
+  std::function<void(const sim::Simulation&, const std::string&)> on_switch;
 };
 
 std::string check(const ReproduceConfig& config, const SkillModel& model);

@@ -45,6 +45,17 @@ struct SyncAnalysis {
   int group_of(const TransitionId& t) const;
 };
 
+// The thesis's tables 5.1/5.2 for flows fa < fb: rows are fa's transitions (by the MP entered),
+// columns fb's; cell(r, c) is the compared pair, nullptr where none.
+struct SyncMatrix {
+  std::vector<TransitionId> rows, cols;
+  std::vector<const TransitionPair*> cells;  // rows.size() x cols.size(), row-major
+  const TransitionPair* cell(size_t r, size_t c) const { return cells[r * cols.size() + c]; }
+};
+SyncMatrix sync_matrix(const SyncAnalysis& analysis, int fa, int fb);
+// A row or column heading: the MP entered, with "#k" for a repeated occurrence.
+std::string entered_label(const SequenceGraph& g, const TransitionId& id);
+
 // Compares every pair of transitions of different flows that occur in every demonstration.
 // Needs at least two demonstrations (throws InputError otherwise; `where` names the input).
 SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_demos,

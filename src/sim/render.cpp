@@ -1,0 +1,181 @@
+// Off-screen rendering: an OSMesa (software OpenGL) context, MuJoCo's renderer drawing into its
+// off-screen framebuffer, and libpng encoding the pixels read back.
+#include "seqsync/sim/render.hpp"
+
+#include <GL/osmesa.h>
+#include <mujoco/mujoco.h>
+#include <png.h>
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "seqsync/data/error.hpp"
+
+namespace seqsync::sim {
+
+namespace {
+constexpr int kMaxSize = 4096;  // pixels per side: far beyond any report picture, and bounds the memory
+constexpr int kMaxGeoms = 2000;  // abstract geoms of the visual scene (the box scene has about 60)
+}  // namespace
+
+std::string check(const RenderConfig& config) {
+  if (config.width < 1 || config.width > kMaxSize || config.height < 1 || config.height > kMaxSize)
+    return "render size must be in [1, " + std::to_string(kMaxSize) + "] pixels per side";
+  if (!std::isfinite(config.azimuth)) return "camera azimuth must be finite";
+  if (!(config.elevation >= -90.0 && config.elevation <= 90.0)) return "camera elevation must be in [-90, 90] degrees";
+  if (!(config.distance >= 0.0 && config.distance < 1e6)) return "camera distance must be in [0, 1e6) m (0: automatic)";
+  if (!config.lookat.allFinite() && !config.lookat.array().isNaN().all())
+    return "camera lookat must be finite, or all NaN for the model's centre";
+  return "";
+}
+
+std::vector<unsigned char> encode_png(const Image& image) {
+  if (image.width < 1 || image.height < 1 ||
+      image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
+    throw InputError("", 0, "image of " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                                " pixels has " + std::to_string(image.rgb.size()) + " bytes of RGB");
+  // libpng's simplified API: no setjmp/longjmp through C++ frames. One pass into a buffer of the
+  // worst-case size (stored blocks), shrunk afterwards.
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(image.width);
+  png.height = static_cast<png_uint_32>(image.height);
+  png.format = PNG_FORMAT_RGB;
+  std::vector<unsigned char> out(PNG_IMAGE_PNG_SIZE_MAX(png));
+  png_alloc_size_t size = out.size();
+  const int ok = png_image_write_to_memory(&png, out.data(), &size, 0, image.rgb.data(), 0, nullptr);
+  const std::string message = png.message;
+  png_image_free(&png);
+  if (!ok) throw InputError("", 0, "PNG encoding failed: " + message);
+  out.resize(size);
+  return out;
+}
+
+struct Renderer::Impl {
+  const mjModel* model = nullptr;
+  OSMesaContext gl = nullptr;
+  // OSMesa needs a default framebuffer to make the context current; MuJoCo draws into its own
+  // off-screen framebuffer object, so this one stays tiny.
+  unsigned char window[4 * 4 * 4] = {};
+  mjvScene scene;
+  mjrContext context;
+  mjvOption option;
+  mjvPerturb perturb;
+  bool scene_made = false, context_made = false;
+  int off_width = 0, off_height = 0;  // size of MuJoCo's off-screen framebuffer
+  mjData* scratch = nullptr;          // a copy of the rendered state (mjv_updateScene writes to mjData)
+  std::vector<unsigned char> pixels;  // as read back: rows from the bottom
+
+  ~Impl() {
+    if (gl) {
+      make_current();  // deleting GL objects needs the context current
+      if (context_made) mjr_freeContext(&context);
+      OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+      OSMesaDestroyContext(gl);
+    }
+    if (scene_made) mjv_freeScene(&scene);
+    if (scratch) mj_deleteData(scratch);
+  }
+
+  bool make_current() { return OSMesaMakeCurrent(gl, window, GL_UNSIGNED_BYTE, 4, 4) == GL_TRUE; }
+
+  // (Re)makes MuJoCo's rendering context with an off-screen framebuffer of at least width x height.
+  // The framebuffer's size comes from the model (visual/global offwidth, offheight): MuJoCo 2.2
+  // cannot resize it, so a larger picture gets a new context made from a shallow copy of the model
+  // with larger sizes (mjr_makeContext only reads the model and keeps no pointer to it).
+  void make_context(int width, int height) {
+    if (context_made) {
+      mjr_freeContext(&context);
+      context_made = false;
+    }
+    mjModel sized = *model;
+    sized.vis.global.offwidth = std::max(width, model->vis.global.offwidth);
+    sized.vis.global.offheight = std::max(height, model->vis.global.offheight);
+    mjr_defaultContext(&context);
+    try {
+      // install_mujoco_handlers() turns mju_error (no GL functions, incomplete framebuffer) into
+      // std::runtime_error.
+      mjr_makeContext(&sized, &context, mjFONTSCALE_150);
+    } catch (const std::exception& e) {
+      mjr_freeContext(&context);
+      throw InputError("", 0, std::string("MuJoCo cannot render with the off-screen OpenGL context: ") + e.what());
+    }
+    context_made = true;
+    off_width = context.offWidth;
+    off_height = context.offHeight;
+  }
+};
+
+Renderer::Renderer(const SceneModel& scene) : scene_(&scene), impl_(std::make_unique<Impl>()) {
+  install_mujoco_handlers();
+  Impl& r = *impl_;
+  r.model = scene.mujoco_model();
+  // RGBA, 24-bit depth and 8-bit stencil (MuJoCo's shadows and reflections use the stencil).
+  r.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (!r.gl) throw InputError("", 0, "cannot create an off-screen OpenGL context (OSMesaCreateContextExt failed)");
+  if (!r.make_current()) throw InputError("", 0, "cannot make the off-screen OpenGL context current (OSMesa)");
+  mjv_defaultScene(&r.scene);
+  mjv_makeScene(r.model, &r.scene, kMaxGeoms);
+  r.scene_made = true;
+  mjv_defaultOption(&r.option);
+  mjv_defaultPerturb(&r.perturb);
+  const RenderConfig defaults;
+  r.make_context(defaults.width, defaults.height);
+  r.scratch = mj_makeData(r.model);
+}
+
+Renderer::~Renderer() = default;
+
+Image Renderer::render(const Simulation& sim, const RenderConfig& config) {
+  if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
+  if (&sim.scene() != scene_)
+    throw InputError("", 0, "the simulation's scene is not the one this renderer was made for");
+  Impl& r = *impl_;
+  if (!r.make_current()) throw InputError("", 0, "cannot make the off-screen OpenGL context current (OSMesa)");
+  if (config.width > r.off_width || config.height > r.off_height) r.make_context(config.width, config.height);
+
+  // mjv_updateScene takes a mutable mjData (it uses its stack as scratch): render a copy, so the
+  // Simulation stays untouched and const.
+  mj_copyData(r.scratch, r.model, sim.mujoco_data());
+  mjvCamera camera;
+  mjv_defaultFreeCamera(r.model, &camera);  // lookat: model centre; distance: 1.5 x extent
+  camera.azimuth = config.azimuth;
+  camera.elevation = config.elevation;
+  if (config.distance > 0.0) camera.distance = config.distance;
+  if (config.lookat.allFinite())
+    for (int i = 0; i < 3; ++i) camera.lookat[i] = config.lookat[i];
+  mjv_updateScene(r.model, r.scratch, &r.option, &r.perturb, &camera, mjCAT_ALL, &r.scene);
+
+  mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
+  const mjrRect viewport = {0, 0, config.width, config.height};
+  mjr_render(viewport, &r.scene, &r.context);
+  const std::size_t row = 3 * static_cast<std::size_t>(config.width);
+  r.pixels.resize(row * static_cast<std::size_t>(config.height));
+  mjr_readPixels(r.pixels.data(), nullptr, viewport, &r.context);
+  if (const int error = mjr_getError(); error != 0)
+    throw InputError("", 0, "OpenGL error " + std::to_string(error) + " while rendering");
+
+  // OpenGL's rows start at the bottom; images' at the top.
+  Image image;
+  image.width = config.width;
+  image.height = config.height;
+  image.rgb.resize(r.pixels.size());
+  for (int y = 0; y < config.height; ++y)
+    std::memcpy(image.rgb.data() + static_cast<std::size_t>(y) * row,
+                r.pixels.data() + static_cast<std::size_t>(config.height - 1 - y) * row, row);
+  return image;
+}
+
+std::vector<unsigned char> Renderer::render_png(const Simulation& sim, const RenderConfig& config) {
+  return encode_png(render(sim, config));
+}
+
+std::vector<unsigned char> render_png(const Simulation& sim, const RenderConfig& config) {
+  if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
+  Renderer renderer(sim.scene());
+  return renderer.render_png(sim, config);
+}
+
+}  // namespace seqsync::sim
