@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # The README's demo (make demo runs it after installing the dependencies and building build/):
-# generate a labelled box-picking demonstration set, find its synchronisation points, learn a
-# model and replay one demonstration through the executor. Outputs go to build/demo/.
+# `seqsync demo`, the whole pipeline on both MuJoCo scenes; the report is build/demo/report.html.
 #
 # Environment: SEQSYNC (default build/seqsync), DEMO_DIR (default build/demo).
 set -euo pipefail
@@ -15,15 +14,11 @@ if [[ ! -x "$seqsync" ]]; then
   echo "demo: $seqsync not found; build first (make build)" >&2
   exit 1
 fi
-mkdir -p "$out"
 
 run() {
   echo "+ $*" >&2
   "$@"
 }
 
-# When `seqsync demo` lands, the steps below become:  run "$seqsync" demo "$out" --force
-run "$seqsync" generate "$out/demos" --task box --demos 8 --force
-run "$seqsync" sync-points "$out/demos"
-run "$seqsync" learn "$out/demos" -o "$out/model.json" --force
-run "$seqsync" replay "$out/model.json" "$out/demos/demo_01.csv"
+# The main job: both MuJoCo scenes, every approach, an HTML report.
+run "$seqsync" demo -o "$out" --force

@@ -46,7 +46,8 @@ cmake --build "$build" -j"$jobs"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:abort_on_error=1}"
 if [[ -z "${ASAN_SYMBOLIZER_PATH:-}" ]] && command -v llvm-symbolizer-14 >/dev/null 2>&1; then
-  export ASAN_SYMBOLIZER_PATH="$(command -v llvm-symbolizer-14)"
+  ASAN_SYMBOLIZER_PATH="$(command -v llvm-symbolizer-14)"
+  export ASAN_SYMBOLIZER_PATH
 fi
 
 mkdir -p "$build/corpus" "$build/artifacts" "$build/logs"
@@ -84,7 +85,7 @@ for name in $fuzzers; do
     echo "---- $name: last lines of $log" >&2
     tail -n 60 "$log" >&2
   else
-    summary+=("$name: ok, ${runs:-?} runs in ${elapsed}s, corpus $(ls "$corpus" | wc -l) files")
+    summary+=("$name: ok, ${runs:-?} runs in ${elapsed}s, corpus $(find "$corpus" -type f | wc -l) files")
   fi
 done
 

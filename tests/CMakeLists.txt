@@ -35,7 +35,10 @@ if(SEQSYNC_BUILD_SIM)
   add_subdirectory(eval)
 endif()
 
-# The installed package works from another project (find_package(seqsync)).
+# The installed package works from another project (find_package(seqsync)). Not in the sanitizer
+# build: the consumer would link sanitized static libraries without the sanitizer runtime.
+if(NOT SEQSYNC_SANITIZE)
 add_test(NAME InstallTest.ConsumerProjectBuildsAndRuns
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(InstallTest.ConsumerProjectBuildsAndRuns PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()

@@ -17,6 +17,11 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file)
     std::string what = e.what();
     const size_t colon = what.find("syntax error");
     throw InputError(file, line, "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon)));
+  } catch (const nlohmann::json::exception& e) {
+    // E.g. a number literal that overflows a double (1e400): out_of_range.406.
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    throw InputError(file, 0, "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
 }
 

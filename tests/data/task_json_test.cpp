@@ -168,3 +168,15 @@ TEST(TaskJsonTest, EmptyTextIsASyntaxError) {
 
 }  // namespace
 }  // namespace seqsync
+
+// A number literal beyond double range is bad input (not an internal error), naming the file.
+TEST(TaskJsonOverflow, NumberOverflowIsAnInputError) {
+  try {
+    seqsync::parse_task_json(R"({"name":"t","rate_hz":1e400,"features":["a"],"flows":[{"name":"f1","controls":["a"]}]})",
+                             "task.json");
+    FAIL() << "accepted";
+  } catch (const seqsync::InputError& e) {
+    EXPECT_EQ(e.file(), "task.json");
+    EXPECT_NE(e.message().find("invalid JSON"), std::string::npos) << e.message();
+  }
+}

@@ -9,58 +9,7 @@
 #include "seqsync/learn/learner.hpp"
 #include "seqsync/teach/kinematic_teacher.hpp"
 
-// ---- allocation counting: every malloc-family call in this process, while enabled ----
-// operator new and Eigen both allocate through malloc, so counting malloc catches both.
-// Sanitizers interpose malloc themselves; the counting test is skipped under them.
-#if defined(__SANITIZE_ADDRESS__)
-#define SEQSYNC_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SEQSYNC_COUNT_MALLOC 0
-#endif
-#endif
-#ifndef SEQSYNC_COUNT_MALLOC
-#define SEQSYNC_COUNT_MALLOC 1
-#endif
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-#if SEQSYNC_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void* malloc(size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t m) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_realloc(p, n);
-}
-void* memalign(size_t a, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** p, size_t a, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  *p = __libc_memalign(a, n);
-  return *p ? 0 : 12;
-}
-void* aligned_alloc(size_t a, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_memalign(a, n);
-}
-}
-#endif
+#include "../malloc_counter.hpp"
 
 namespace seqsync {
 namespace {
@@ -352,24 +301,24 @@ TEST(Executor, StepAllocatesNothing) {
     const std::vector<double> starts = {0.0, 0.5};
     reset(model, s, starts);
     // Sanity check of the counter itself.
-    g_allocations = 0;
-    g_counting = true;
+    seqsync::test::g_allocations = 0;
+    seqsync::test::g_counting = true;
     void* volatile probe = std::malloc(16);
-    g_counting = false;
+    seqsync::test::g_counting = false;
     std::free(probe);
-    ASSERT_EQ(g_allocations.load(), 1);
+    ASSERT_EQ(seqsync::test::g_allocations.load(), 1);
 
     const Demonstration& d = set.demos[0];
     long switches = 0;
-    g_allocations = 0;
-    g_counting = true;
+    seqsync::test::g_allocations = 0;
+    seqsync::test::g_counting = true;
     for (int i = 0; i < d.num_samples(); ++i) {
       step(model, s, d.t[i], d.F.col(i).data(), static_cast<int>(d.F.rows()));
       for (const auto& f : s.flows) switches += f.switched ? 1 : 0;
     }
     reset(model, s, starts);
-    g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << to_string(type) << " " << to_string(approach);
+    seqsync::test::g_counting = false;
+    EXPECT_EQ(seqsync::test::g_allocations.load(), 0) << to_string(type) << " " << to_string(approach);
     EXPECT_GE(switches, 9);  // the run did go through the task
   }
 #endif

@@ -12,58 +12,7 @@
 #include "seqsync/sim/teacher.hpp"
 #include "sim_test_util.hpp"
 
-// ---- allocation counting (as in tests/execute/executor_test.cpp): every malloc-family call in
-// this process while enabled; operator new, Eigen and MuJoCo all allocate through malloc.
-// Sanitizers interpose malloc themselves; the counting test is skipped under them.
-#if defined(__SANITIZE_ADDRESS__) || defined(SEQSYNC_SIM_SANITIZED)
-#define SEQSYNC_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SEQSYNC_COUNT_MALLOC 0
-#endif
-#endif
-#ifndef SEQSYNC_COUNT_MALLOC
-#define SEQSYNC_COUNT_MALLOC 1
-#endif
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-#if SEQSYNC_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void* malloc(size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t m) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_realloc(p, n);
-}
-void* memalign(size_t a, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** p, size_t a, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  *p = __libc_memalign(a, n);
-  return *p ? 0 : 12;
-}
-void* aligned_alloc(size_t a, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
-  return __libc_memalign(a, n);
-}
-}
-#endif
+#include "../malloc_counter.hpp"
 
 namespace seqsync::sim {
 namespace {
@@ -219,15 +168,15 @@ TEST(Simulation, ControlTickDoesNotAllocate) {
   sim.set_primitive(0, plan[0][0]);
   sim.set_primitive(1, plan[1][0]);
   for (int k = 0; k < 10; ++k) sim.control_tick();
-  g_allocations = 0;
-  g_counting = true;
+  seqsync::test::g_allocations = 0;
+  seqsync::test::g_counting = true;
   for (int k = 0; k < 300; ++k) {
     sim.features(features, 11);
     sim.control_tick();
     if (k == 100) sim.set_primitive(0, plan[0][1]);  // MP names fit the short-string buffer
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  seqsync::test::g_counting = false;
+  EXPECT_EQ(seqsync::test::g_allocations.load(), 0);
 #endif
 }
 
