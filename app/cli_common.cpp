@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 
 #include "seqsync/data/error.hpp"
@@ -59,6 +60,13 @@ nlohmann::json transition_json(const Task& task, const std::vector<std::vector<s
                         {"from", id.is_start() ? nlohmann::json(nullptr) : nlohmann::json(mp_names[id.flow][id.from])},
                         {"to", mp_names[id.flow][id.to]},
                         {"occurrence", id.occurrence}};
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw InputError(path.string(), 0, "cannot write");
 }
 
 std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ std::vector<double> parse_start_offsets(const std::vector<std::string>& entries,
 // T = {"flow", "from" (null for a start), "to", "occurrence"} with names from mp_names.
 nlohmann::json transition_json(const Task& task, const std::vector<std::vector<std::string>>& mp_names,
                                const TransitionId& id);
+// Writes a file inside an output folder being filled (write_folder_atomically); throws InputError.
+void write_text(const std::filesystem::path& path, const std::string& text);
+
 // MP names per flow of a model, in node order.
 std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model);
 

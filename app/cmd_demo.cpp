@@ -24,12 +24,6 @@ struct Options {
   bool force = false;
 };
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw InputError(path.string(), 0, "cannot write");
-}
 
 // One scene of the demo; writes its sets and models under dir/<scene>.
 eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std::filesystem::path& dir) {

@@ -19,12 +19,6 @@ struct Options {
   bool force = false;
 };
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw InputError(path.string(), 0, "cannot write");
-}
 }  // namespace
 
 // The JSON of a reproduction (result.json), shared by reproduce and the report.

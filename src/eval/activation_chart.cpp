@@ -7,9 +7,7 @@
 
 namespace seqsync::eval {
 
-namespace {
-
-std::string escape(const std::string& s) {
+std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
@@ -22,6 +20,10 @@ std::string escape(const std::string& s) {
   }
   return out;
 }
+
+namespace {
+
+std::string escape(const std::string& s) { return xml_escape(s); }
 
 std::string fmt(double v) {
   char buf[32];

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <set>
 
@@ -126,23 +127,31 @@ TEST_F(RenderTest, SameStateGivesTheSameImageAndAnotherStateADifferentOne) {
 
 TEST_F(RenderTest, CameraLooksWhereItIsTold) {
   Simulation sim(scene_);
+  const auto centre_pixel = [](const Image& image) {
+    const std::size_t i = 3 * (static_cast<std::size_t>(image.height / 2) * image.width + image.width / 2);
+    return Eigen::Vector3i(image.rgb[i], image.rgb[i + 1], image.rgb[i + 2]);
+  };
   // Straight down onto the box from 0.6 m: the centre of the picture is the orange box (rgba 0.85
-  // 0.6 0.2), much redder than blue; from the default camera, the middle shows the table's leg.
+  // 0.6 0.2), much redder than blue; onto the bare floor far from the table (rgba 0.85 0.85 0.85):
+  // grey.
   RenderConfig top;
   top.width = 120;
   top.height = 90;
   top.elevation = -90;
   top.distance = 0.6;
   top.lookat = sim.box_position();
-  const Image image = renderer_->render(sim, top);
-  const std::size_t centre = 3 * (static_cast<std::size_t>(45) * 120 + 60);
-  EXPECT_GT(int{image.rgb[centre]} - int{image.rgb[centre + 2]}, 60)
-      << "centre pixel " << int{image.rgb[centre]} << " " << int{image.rgb[centre + 1]} << " "
-      << int{image.rgb[centre + 2]};
+  const Image box = renderer_->render(sim, top);
+  const Eigen::Vector3i on_box = centre_pixel(box);
+  EXPECT_GT(on_box[0] - on_box[2], 60) << on_box.transpose();
+  RenderConfig floor = top;
+  floor.lookat = Eigen::Vector3d(1.5, -1.5, 0.0);
+  const Eigen::Vector3i on_floor = centre_pixel(renderer_->render(sim, floor));
+  EXPECT_LT(std::abs(on_floor[0] - on_floor[2]), 15) << on_floor.transpose();
+  EXPECT_GT(on_floor[0], 30) << on_floor.transpose();  // lit, not the black background
 
   RenderConfig turned = top;
   turned.azimuth += 90;  // the box is longer in y than in x: a quarter turn changes the picture
-  EXPECT_GT(changed_fraction(image, renderer_->render(sim, turned)), 0.05);
+  EXPECT_GT(changed_fraction(box, renderer_->render(sim, turned)), 0.05);
 }
 
 TEST_F(RenderTest, PicturesLargerThanTheModelsOffscreenBufferWork) {

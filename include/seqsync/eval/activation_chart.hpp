@@ -13,6 +13,9 @@ struct ActivationRow {
   std::vector<int> nodes;        // per tick: index into mps, -1 = not started
 };
 
+// Escapes &, <, > and " for XML and HTML text and attributes.
+std::string xml_escape(const std::string& s);
+
 // t: tick times (s), one per entry of every row's nodes. title: a heading ("" for none).
 // MPs with the same name get the same colour in every row.
 std::string activation_svg(const std::vector<double>& t, const std::vector<ActivationRow>& rows,
