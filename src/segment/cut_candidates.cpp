@@ -148,15 +148,13 @@ struct Valley {
   int cut = 0;
 };
 
-}  // namespace
-
-namespace {
-
-// The motion onset after the rest [l, r]: the smoothed speed first exceeds the rest threshold at
+// The motion onset after the rest [l, r]. The smoothed speed first exceeds the rest threshold at
 // r + 1, but its window sees the movement up to smoothing_s ahead, so the crossing can be early by
-// that much (or late, for a gentle start). The onset is the first sample within a window's reach
-// of the crossing that left the rest position for good (by more than the noise); the crossing
-// itself when none does.
+// that much (or late, for a gentle start). Within a window's reach of the crossing, the first
+// sample that left the rest (a line fitted to the last rest samples) by more than the noise and
+// stays away is found; then, as a movement from rest departs as a (t - t0)^2 / 2, sqrt(deviation)
+// is fitted over the following samples and extrapolated to t0. The onset is the first sample
+// after t0 (the crossing itself when no sample leaves the rest).
 int refine_onset(const Eigen::VectorXd& t, const Eigen::MatrixXd& X, int l, int r, const SpeedThresholds& th,
                  const CutConfig& config) {
   const int n = static_cast<int>(t.size());
@@ -199,9 +197,7 @@ int refine_onset(const Eigen::VectorXd& t, const Eigen::MatrixXd& X, int l, int 
     if (stays) first = i;
   }
   if (first < 0) return crossing;
-  // Noise hides the first millimetres of a movement. Starting from rest the displacement grows as
-  // a (t - t0)^2 / 2, so sqrt(displacement) is linear in t: fit it over the samples after the
-  // first one that is clearly moving and extrapolate back to t0, the onset.
+  // Noise hides the first millimetres of a movement; sqrt(deviation) is linear in t from t0 on.
   double sw = 0, st = 0, sy = 0, stt = 0, sty = 0;
   for (int j = first; j < n && j <= first + 8; ++j) {
     const double d = deviation(j);

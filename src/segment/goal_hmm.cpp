@@ -44,6 +44,21 @@ void weighted_moments(const Eigen::MatrixXd& points, const Eigen::VectorXd& weig
   covariance = centred * w.asDiagonal() * centred.transpose() / total;
 }
 
+int fit_goal(const GoalData& data, const Eigen::VectorXd& weights, double margin, Eigen::VectorXd& mean,
+             Eigen::MatrixXd& covariance) {
+  std::vector<Eigen::VectorXd> means(data.frames.size());
+  std::vector<Eigen::MatrixXd> covs(data.frames.size());
+  std::vector<double> spread(data.frames.size());
+  for (size_t f = 0; f < data.frames.size(); ++f) {
+    weighted_moments(data.points[f], weights, means[f], covs[f]);
+    spread[f] = covs[f].trace();
+  }
+  const int frame = choose_frame(spread, margin);
+  mean = means[static_cast<size_t>(frame)];
+  covariance = covs[static_cast<size_t>(frame)];
+  return frame;
+}
+
 Eigen::MatrixXd goal_log_emission(const GoalHmm& hmm, const GoalData& data, int begin, int end) {
   const auto K = static_cast<Eigen::Index>(hmm.states.size());
   Eigen::MatrixXd out(K, end - begin);
@@ -177,17 +192,9 @@ void baum_welch(GoalHmm& hmm, const GoalData& data, double floor_var, const Goal
     for (Eigen::Index k = 0; k < K; ++k) {
       const Eigen::VectorXd w = gamma.row(k).transpose();
       if (!(w.sum() > 1e-9)) continue;  // an unused state keeps its last parameters
-      std::vector<Eigen::VectorXd> means(data.frames.size());
-      std::vector<Eigen::MatrixXd> covs(data.frames.size());
-      std::vector<double> spread(data.frames.size());
-      for (size_t f = 0; f < data.frames.size(); ++f) {
-        weighted_moments(data.points[f], w, means[f], covs[f]);
-        spread[f] = covs[f].trace();
-      }
       GoalState& s = hmm.states[static_cast<size_t>(k)];
-      s.frame = choose_frame(spread, config.frame_margin);
-      s.mean = means[static_cast<size_t>(s.frame)];
-      s.covariance = covs[static_cast<size_t>(s.frame)] + floor_var * Eigen::MatrixXd::Identity(D, D);
+      s.frame = fit_goal(data, w, config.frame_margin, s.mean, s.covariance);
+      s.covariance += floor_var * Eigen::MatrixXd::Identity(D, D);
     }
   }
 }

@@ -118,7 +118,6 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
   std::vector<int> id_of_state(hmm.states.size(), -1);
   std::vector<Piece> merged;
   std::vector<int> merged_mp;
-  out.labels.resize(static_cast<size_t>(M));
   for (size_t j = 0; j < pieces.size(); ++j) {
     const Piece& p = pieces[j];
     int& id = id_of_state[static_cast<size_t>(state[j])];
@@ -132,10 +131,13 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
       merged.push_back(p);
       merged_mp.push_back(id);
     }
-    out.labels[static_cast<size_t>(p.demo)].resize(
-        static_cast<size_t>(set.demos[static_cast<size_t>(p.demo)].num_samples()));
-    std::fill(out.labels[static_cast<size_t>(p.demo)].begin() + p.begin,
-              out.labels[static_cast<size_t>(p.demo)].begin() + p.end, id);
+  }
+  out.labels.resize(static_cast<size_t>(M));
+  for (int m = 0; m < M; ++m)
+    out.labels[static_cast<size_t>(m)].resize(static_cast<size_t>(set.demos[static_cast<size_t>(m)].num_samples()));
+  for (size_t j = 0; j < merged.size(); ++j) {
+    auto& labels = out.labels[static_cast<size_t>(merged[j].demo)];
+    std::fill(labels.begin() + merged[j].begin, labels.begin() + merged[j].end, merged_mp[j]);
   }
 
   // Each MP's goal from its merged segments, in the frame that explains them best.
@@ -144,15 +146,12 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
     Eigen::VectorXd w(static_cast<Eigen::Index>(merged.size()));
     for (size_t j = 0; j < merged.size(); ++j)
       w[static_cast<Eigen::Index>(j)] = merged_mp[j] == static_cast<int>(id) ? 1.0 : 0.0;
-    std::vector<Eigen::VectorXd> means(final_points.frames.size());
-    std::vector<double> spread(final_points.frames.size());
-    for (size_t f = 0; f < final_points.frames.size(); ++f) {
-      Eigen::MatrixXd cov;
-      weighted_moments(final_points.points[f], w, means[f], cov);
-      spread[f] = cov.trace();
-    }
-    const int f = choose_frame(spread, config.hmm.frame_margin);
-    out.goals.push_back({final_points.frames[static_cast<size_t>(f)], means[static_cast<size_t>(f)]});
+    MpGoal goal;
+    Eigen::MatrixXd covariance;
+    goal.frame =
+        final_points
+            .frames[static_cast<size_t>(fit_goal(final_points, w, config.hmm.frame_margin, goal.goal, covariance))];
+    out.goals.push_back(goal);
   }
   return out;
 }

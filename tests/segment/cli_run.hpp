@@ -48,7 +48,7 @@ struct CliResult {
 };
 
 // A fresh folder per test, removed afterwards.
-class CliFixture : public ::testing::Test {
+class SegmentCli : public ::testing::Test {
  protected:
   void SetUp() override {
     root_ = fs::temp_directory_path() / ("seqsync_segment_cli-" + std::to_string(::getpid()) + "-" +

@@ -15,7 +15,7 @@ const std::string kTsv =
     "11\t0.18333\t110\t200\t300\t1\t2\t3\n"
     "12\t0.20000\t120\t200\t300\t1\t2\t3\n";
 
-TEST_F(CliFixture, ImportQualisysWithSegmentation) {
+TEST_F(SegmentCli, ImportQualisysWithSegmentation) {
   write_text(root_ / "run1.tsv", kTsv);
   write_text(
       root_ / "run1_manually_segmented.json",
@@ -35,7 +35,7 @@ TEST_F(CliFixture, ImportQualisysWithSegmentation) {
   EXPECT_EQ(seg.code, 0) << seg.err;
 }
 
-TEST_F(CliFixture, ImportQualisysErrors) {
+TEST_F(SegmentCli, ImportQualisysErrors) {
   std::string gap = kTsv;
   gap.replace(gap.find("110\t200"), 3, "nan");
   write_text(root_ / "gap.tsv", gap);

@@ -8,7 +8,7 @@
 namespace seqsync::test {
 namespace {
 
-TEST_F(CliFixture, ScoreAgainstGroundTruth) {
+TEST_F(SegmentCli, ScoreAgainstGroundTruth) {
   const fs::path truth = generate("box", 3, "truth");
   const fs::path out = root_ / "seg";
   ASSERT_EQ(run("segment " + sh(truth) + " -o " + sh(out)).code, 0);
@@ -35,7 +35,7 @@ TEST_F(CliFixture, ScoreAgainstGroundTruth) {
   EXPECT_NE(r.out.find("boundary tolerance 0.25 s"), std::string::npos) << r.out;
 }
 
-TEST_F(CliFixture, ScoreRefusesOtherDemonstrations) {
+TEST_F(SegmentCli, ScoreRefusesOtherDemonstrations) {
   const fs::path a = generate("box", 2, "a");
   const fs::path b = generate("simple", 2, "b");
   CliResult r = run("segment-score " + sh(a) + " " + sh(b));

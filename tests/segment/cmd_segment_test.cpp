@@ -9,7 +9,7 @@
 namespace seqsync::test {
 namespace {
 
-TEST_F(CliFixture, SegmentWritesTheLabelledSetWithGoals) {
+TEST_F(SegmentCli, SegmentWritesTheLabelledSetWithGoals) {
   const fs::path truth = generate("box", 4, "truth");
   const fs::path out = root_ / "seg";
   const CliResult r = run("segment " + sh(truth) + " -o " + sh(out));
@@ -49,7 +49,7 @@ TEST_F(CliFixture, SegmentWritesTheLabelledSetWithGoals) {
   EXPECT_EQ(run("segment " + sh(truth) + " -o " + sh(out) + " --force").code, 0);
 }
 
-TEST_F(CliFixture, SegmentOptionsAndErrors) {
+TEST_F(SegmentCli, SegmentOptionsAndErrors) {
   const fs::path truth = generate("simple", 3, "truth");
   const fs::path out = root_ / "seg";
   CliResult r = run("segment " + sh(truth) + " -o " + sh(out) + " --num-mps left=2 --num-mps right=4");

@@ -63,6 +63,12 @@ int choose_frame(const std::vector<double>& spread, double margin);
 void weighted_moments(const Eigen::MatrixXd& points, const Eigen::VectorXd& weights, Eigen::VectorXd& mean,
                       Eigen::MatrixXd& covariance);
 
+// One MP's goal from weighted observations (weights: N, e.g. its posterior per segment): mean and
+// covariance in every frame of `data`, the frame by choose_frame on the covariances' traces.
+// Returns the frame index; mean (D) and covariance (D x D, unfloored) are those in that frame.
+int fit_goal(const GoalData& data, const Eigen::VectorXd& weights, double margin, Eigen::VectorXd& mean,
+             Eigen::MatrixXd& covariance);
+
 // log p(o | state) for the observations [begin, end): K x (end - begin).
 Eigen::MatrixXd goal_log_emission(const GoalHmm& hmm, const GoalData& data, int begin, int end);
 
