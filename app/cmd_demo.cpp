@@ -11,6 +11,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/eval/report.hpp"
 #include "seqsync/segment/segmenter.hpp"
+#include "seqsync/sim/render.hpp"
 
 namespace seqsync::cli {
 
@@ -57,7 +58,31 @@ eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std:
       find_sync_points(report.segmented_graphs, static_cast<int>(segmented.demos.size()), SyncConfig{});
 
   std::filesystem::create_directories(dir / name / "models");
-  sim::Simulation simulation(sim::SceneModel::load(kind));
+  const auto scene = sim::SceneModel::load(kind);
+  sim::Simulation simulation(scene);
+  // Pictures of the sync run at its switches and at the end (software OpenGL; the report goes
+  // without them when no off-screen context can be made).
+  std::unique_ptr<sim::Renderer> renderer;
+  try {
+    renderer = std::make_unique<sim::Renderer>(*scene);
+  } catch (const InputError& e) {
+    log(name + ": no scene pictures: " + e.what());
+  }
+  sim::RenderConfig camera;
+  camera.width = 360;
+  camera.height = 270;
+  if (kind == sim::SceneKind::box) {  // close on the table, the box and the drawer
+    camera.lookat = Eigen::Vector3d(0.0, 0.0, 0.8);
+    camera.distance = 1.9;
+    camera.elevation = -30;
+  }
+  auto picture = [&](const sim::Simulation& s, const std::string& caption) {
+    if (renderer && report.pictures.size() < 6) {
+      char time[32];
+      std::snprintf(time, sizeof(time), "%.2f s: ", s.time());
+      report.pictures.push_back({time + caption, renderer->render_png(s, camera)});
+    }
+  };
   report.run_offsets = {0.0, 1.0};  // the second flow starts a second later
   for (const std::string& approach : report.approaches) {
     LearnerConfig lc;
@@ -69,7 +94,9 @@ eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std:
     rc.noise = 0.002;
     rc.seed = opt.seed;
     if (lc.approach != Approach::hierarchical) rc.start_offsets = report.run_offsets;
+    if (approach == "sync") rc.on_switch = picture;
     report.runs.emplace(approach, eval::reproduce(model, simulation, rc));
+    if (approach == "sync") picture(simulation, report.runs.at(approach).outcome.detail);
     report.models.emplace(approach, model);
   }
   log(name + ": learned and reproduced " + std::to_string(report.approaches.size()) + " approaches (" + elapsed() + ")");

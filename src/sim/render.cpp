@@ -7,6 +7,7 @@
 #include <png.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -15,8 +16,8 @@
 namespace seqsync::sim {
 
 namespace {
-constexpr int kMaxSize = 4096;  // pixels per side: far beyond any report picture, and bounds the memory
-constexpr int kMaxGeoms = 2000;  // abstract geoms of the visual scene (the box scene has about 60)
+constexpr int kMaxSize = 4096;   // pixels per side: far beyond any report picture, and bounds the memory
+constexpr int kMaxGeoms = 1000;  // visual scene capacity: geoms, sites and decorations (the box scene has 30)
 }  // namespace
 
 std::string check(const RenderConfig& config) {
@@ -33,8 +34,9 @@ std::string check(const RenderConfig& config) {
 std::vector<unsigned char> encode_png(const Image& image) {
   if (image.width < 1 || image.height < 1 ||
       image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
-    throw InputError("", 0, "image of " + std::to_string(image.width) + " x " + std::to_string(image.height) +
-                                " pixels has " + std::to_string(image.rgb.size()) + " bytes of RGB");
+    throw InputError("", 0,
+                     "image of " + std::to_string(image.width) + " x " + std::to_string(image.height) + " pixels has " +
+                         std::to_string(image.rgb.size()) + " bytes of RGB");
   // libpng's simplified API: no setjmp/longjmp through C++ frames. One pass into a buffer of the
   // worst-case size (stored blocks), shrunk afterwards.
   png_image png;

@@ -2,6 +2,7 @@
 """Opens an HTML report in headless Chromium and checks that it renders as a report should.
 
 Usage: check_report.py REPORT.html [--screenshot OUT.png]
+       check_report.py --find-chromium   (exit 0 and print its path, 77 or 1 as below when missing)
 
 Fails (exit 1, one line per problem) when Chromium fails; when the page, once loaded and its
 scripts run, lacks an <svg class="activation-chart">, a <table> or an <img> whose source is a
@@ -22,6 +23,7 @@ import base64
 import html.parser
 import json
 import os
+import pathlib
 import re
 import shutil
 import struct
@@ -58,7 +60,7 @@ PROBE = """<script>(function () {
     if (t && t !== window && t.tagName)
       note("failed to load", t.tagName.toLowerCase() + " " + String(t.currentSrc || t.src || t.href || "").slice(0, 100));
     else
-      note("uncaught error", (e.message || e.error) + " (line " + e.lineno + ")");
+      note("script error", (e.message || e.error) + " (line " + e.lineno + ")");
   }, true);
   window.addEventListener("unhandledrejection", function (e) { note("unhandled promise rejection", e.reason); });
   window.addEventListener("load", function () {
@@ -245,18 +247,25 @@ def check_screenshot(path: str, problems: list):
 
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("report", help="the HTML file")
+    parser.add_argument("report", nargs="?", help="the HTML file")
     parser.add_argument("--screenshot", help="also keep the screenshot here (PNG)")
+    parser.add_argument("--find-chromium", action="store_true", help="only look for Chromium")
     args = parser.parse_args(argv)
-    name = "check_report: " + args.report
+    if not args.find_chromium and not args.report:
+        parser.error("the report's path is required")
+    name = "check_report: " + (args.report or "")
 
     chromium = find_chromium()
     if chromium is None:
         if os.environ.get("CI") == "true":
             print("%s: FAIL: chromium is not installed (CI=true: required)" % name, file=sys.stderr)
             return 1
-        print("%s: SKIP: chromium is not installed" % name, file=sys.stderr)
+        print("%s: SKIP: chromium is not installed (set CHROMIUM to its path if it has another name)" % name,
+              file=sys.stderr)
         return SKIP
+    if args.find_chromium:
+        print(chromium)
+        return 0
     try:
         with open(args.report, "rb") as f:
             page = f.read()
@@ -268,10 +277,10 @@ def main(argv):
     with tempfile.TemporaryDirectory(prefix="check_report-") as work:
         # The probed copy sits alone in a temporary folder, so a relative link to another file
         # fails to load, as it would for anyone the report is sent to.
-        probed = os.path.join(work, os.path.basename(args.report) or "report.html")
+        probed = os.path.join(work, "report.html")
         with open(probed, "wb") as f:
             f.write(with_probe(page))
-        url = "file://" + os.path.abspath(probed)
+        url = pathlib.Path(probed).as_uri()
         try:
             rc, dom, log = run_chromium(chromium, os.path.join(work, "profile-dom"), ["--dump-dom", url])
             if rc != 0 or "<html" not in dom:
@@ -295,7 +304,7 @@ def main(argv):
     if problems:
         print("%s: FAIL:" % name, file=sys.stderr)
         for p in problems:  # name the report, not its probed copy
-            print("  - " + p.replace(url, "file://" + os.path.abspath(args.report)), file=sys.stderr)
+            print("  - " + p.replace(url, pathlib.Path(os.path.abspath(args.report)).as_uri()), file=sys.stderr)
         return 1
     print("%s: OK: %d activation chart(s), %d table(s), %d inline PNG image(s), screenshot %dx%d "
           "(%.2f%% non-blank)" % (name, parsed.charts, parsed.tables, len(parsed.png_images),

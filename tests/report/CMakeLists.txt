@@ -1,0 +1,7 @@
+# The HTML report of `seqsync demo` opened in headless Chromium (check_report.py): activation
+# charts, the success-rate table and inline PNG pictures present; no script errors, broken images
+# or fetched resources; a non-blank screenshot. Skipped when Chromium is not installed (fails when
+# CI=true).
+add_test(NAME ReportTest.RendersInChromium
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_report_test.sh $<TARGET_FILE:seqsync>)
+set_tests_properties(ReportTest.RendersInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS report)
