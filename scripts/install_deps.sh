@@ -18,7 +18,7 @@ packages=(
   # Python bindings and their tests
   pybind11-dev python3-dev python3-numpy python3-pytest python3-sklearn
   # the demo report: off-screen pictures (OSMesa, libpng), graphs (graphviz), its browser test (chromium)
-  libosmesa6-dev libpng-dev chromium graphviz
+  libosmesa6-dev libpng-dev chromium graphviz pkg-config fonts-liberation
 )
 
 if [[ "${SEQSYNC_SKIP_DEPS:-0}" == 1 ]]; then

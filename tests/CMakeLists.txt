@@ -7,7 +7,9 @@ function(seqsync_test name source)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main seqsync_warnings)
   target_compile_definitions(${name} PRIVATE
     SEQSYNC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEQSYNC_CLI="$<TARGET_FILE:seqsync>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SEQSYNC_CLI=$<TARGET_FILE:seqsync>")
+  # Mesa's OSMesa leaks a little inside itself (tests/sim/lsan.supp): matters under the sanitizers only.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SEQSYNC_CLI=$<TARGET_FILE:seqsync>"
+    ENVIRONMENT_MODIFICATION "LSAN_OPTIONS=set:suppressions=${PROJECT_SOURCE_DIR}/tests/sim/lsan.supp")
 endfunction()
 
 seqsync_test(demo_set_test data/demo_set_test.cpp seqsync::data)
@@ -33,6 +35,7 @@ add_subdirectory(segment)
 if(SEQSYNC_BUILD_SIM)
   add_subdirectory(sim)
   add_subdirectory(eval)
+  add_subdirectory(report)
 endif()
 
 # The installed package works from another project (find_package(seqsync)). Not in the sanitizer

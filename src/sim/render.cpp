@@ -102,6 +102,7 @@ struct Renderer::Impl {
       mjr_makeContext(&sized, &context, mjFONTSCALE_150);
     } catch (const std::exception& e) {
       mjr_freeContext(&context);
+      off_width = off_height = 0;  // the next render tries again
       throw InputError("", 0, std::string("MuJoCo cannot render with the off-screen OpenGL context: ") + e.what());
     }
     context_made = true;
@@ -136,7 +137,8 @@ Image Renderer::render(const Simulation& sim, const RenderConfig& config) {
     throw InputError("", 0, "the simulation's scene is not the one this renderer was made for");
   Impl& r = *impl_;
   if (!r.make_current()) throw InputError("", 0, "cannot make the off-screen OpenGL context current (OSMesa)");
-  if (config.width > r.off_width || config.height > r.off_height) r.make_context(config.width, config.height);
+  if (!r.context_made || config.width > r.off_width || config.height > r.off_height)
+    r.make_context(config.width, config.height);
 
   // mjv_updateScene takes a mutable mjData (it uses its stack as scratch): render a copy, so the
   // Simulation stays untouched and const.
@@ -155,6 +157,7 @@ Image Renderer::render(const Simulation& sim, const RenderConfig& config) {
   mjr_render(viewport, &r.scene, &r.context);
   const std::size_t row = 3 * static_cast<std::size_t>(config.width);
   r.pixels.resize(row * static_cast<std::size_t>(config.height));
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);  // rows of 3 * width bytes, unpadded, as `pixels` holds them
   mjr_readPixels(r.pixels.data(), nullptr, viewport, &r.context);
   if (const int error = mjr_getError(); error != 0)
     throw InputError("", 0, "OpenGL error " + std::to_string(error) + " while rendering");

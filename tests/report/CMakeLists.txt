@@ -4,4 +4,7 @@
 # CI=true).
 add_test(NAME ReportTest.RendersInChromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_report_test.sh $<TARGET_FILE:seqsync>)
-set_tests_properties(ReportTest.RendersInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS report)
+# The demo renders its pictures with OSMesa, which leaks inside Mesa (see tests/sim/lsan.supp):
+# matters under SEQSYNC_SANITIZE only.
+set_tests_properties(ReportTest.RendersInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS report
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sim/lsan.supp")

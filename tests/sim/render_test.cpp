@@ -95,13 +95,13 @@ TEST_F(RenderTest, PngAtResetHasTheRequestedSizeAndShowsAScene) {
 TEST_F(RenderTest, PngDecodesToTheRenderedPixels) {
   Simulation sim(scene_);
   RenderConfig config;
-  config.width = 160;
-  config.height = 90;
+  config.width = 161;  // rows of 483 bytes: not a multiple of OpenGL's default 4-byte row alignment
+  config.height = 91;
   const Image image = renderer_->render(sim, config);
-  ASSERT_EQ(image.rgb.size(), 3u * 160 * 90);
+  ASSERT_EQ(image.rgb.size(), 3u * 161 * 91);
   const Image decoded = decode_png(encode_png(image));
-  EXPECT_EQ(decoded.width, 160);
-  EXPECT_EQ(decoded.height, 90);
+  EXPECT_EQ(decoded.width, 161);
+  EXPECT_EQ(decoded.height, 91);
   EXPECT_TRUE(decoded.rgb == image.rgb);  // lossless
 }
 
