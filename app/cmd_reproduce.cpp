@@ -34,7 +34,7 @@ nlohmann::json run_json(const SkillModel& model, const eval::ReproduceRun& run) 
     gaps.push_back({{"group", g}, {"gap_ticks", run.sync_gaps[g] ? nlohmann::json(*run.sync_gaps[g]) : nlohmann::json(nullptr)}});
   const auto& e = run.error_cases;
   return {{"outcome", run.outcome.success() ? "success" : "failure"},
-          {"reason", run.outcome.success() ? nlohmann::json(nullptr) : nlohmann::json(sim::to_string(run.outcome.reason))},
+          {"reason", run.outcome.success() ? nlohmann::json(nullptr) : nlohmann::json(eval::failure_reason(run))},
           {"detail", run.outcome.detail},
           {"time", run.outcome.time},
           {"switches", switches},

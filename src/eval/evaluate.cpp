@@ -104,7 +104,7 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
     out.approach = name;
     out.start_offsets = rc.start_offsets;
     out.success = r.outcome.success();
-    out.reason = out.success ? "" : sim::to_string(r.outcome.reason);
+    out.reason = failure_reason(r);
     out.time = r.outcome.time;
     out.error_cases = r.error_cases;
     out.sync_gaps = r.sync_gaps;

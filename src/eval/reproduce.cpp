@@ -19,6 +19,12 @@ std::string check(const ReproduceConfig& config, const SkillModel& model) {
   return "";
 }
 
+std::string failure_reason(const ReproduceRun& run) {
+  if (run.outcome.success()) return "";
+  if (run.rejected_steps > 0 && run.outcome.reason == sim::FailureReason::timeout) return "invalid_input";
+  return sim::to_string(run.outcome.reason);
+}
+
 sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node) {
   const ModelNode& n = model.flows[flow].nodes[node];
   sim::MovementPrimitive mp;

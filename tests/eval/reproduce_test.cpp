@@ -89,6 +89,7 @@ TEST(Reproduce, NanFeatureIsRejectedAndTheRunEnds) {
   EXPECT_TRUE(r.outcome.decided());
   EXPECT_GT(r.rejected_steps, 0);
   EXPECT_FALSE(r.outcome.success());  // the executor held its MPs: the wam never pushed
+  EXPECT_EQ(failure_reason(r), "invalid_input");
 }
 
 TEST(Reproduce, VeryLateFlowEndsWithAnOutcome) {

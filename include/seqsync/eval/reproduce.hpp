@@ -60,6 +60,10 @@ struct ReproduceRun {
 // simulation states: a MuJoCo warning ends the run with outcome sim_error.
 ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const ReproduceConfig& config);
 
+// The failure reason identifier of a run ("" on success): the simulation's (dropped_on_floor, ...),
+// or invalid_input when the run did not finish and the executor had rejected non-finite input.
+std::string failure_reason(const ReproduceRun& run);
+
 // The MP a model node stands for in the simulation (goal and frame from the model).
 sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node);
 
