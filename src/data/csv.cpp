@@ -10,49 +10,11 @@
 
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 
 namespace {
-
-// Splits one line on commas (fields hold no quotes or commas in this format).
-void split_fields(std::string_view line, std::vector<std::string_view>& out) {
-  out.clear();
-  size_t begin = 0;
-  while (true) {
-    const size_t comma = line.find(',', begin);
-    if (comma == std::string_view::npos) {
-      out.push_back(line.substr(begin));
-      return;
-    }
-    out.push_back(line.substr(begin, comma - begin));
-    begin = comma + 1;
-  }
-}
-
-// Parses a finite number occupying the whole field. strtod needs a terminated buffer, and
-// std::from_chars for doubles is missing from libc++ 14 (the fuzzers' library).
-// Only decimal notation: no leading space, no hexadecimal floats, no inf/nan (not finite).
-bool parse_number(std::string_view field, double& value) {
-  if (field.empty()) return false;
-  if (std::isspace(static_cast<unsigned char>(field[0])) != 0) return false;
-  if (field.find_first_of("xX") != std::string_view::npos) return false;
-  char small[128];
-  std::string large;
-  char* buf = small;
-  if (field.size() >= sizeof(small)) {
-    large.assign(field);
-    buf = large.data();
-  } else {
-    field.copy(small, field.size());
-    small[field.size()] = '\0';
-  }
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtod(buf, &end);
-  if (end != buf + field.size()) return false;
-  return std::isfinite(value);
-}
 
 // Shortest text that reads back as the same double (for messages).
 std::string number_text(double v) {
@@ -62,34 +24,6 @@ std::string number_text(double v) {
 }
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
-
-// Iterates over lines, tracking 1-based line numbers and stripping a trailing '\r'.
-class LineReader {
- public:
-  explicit LineReader(const std::string& text) : text_(text) {}
-  // Returns false at the end of the text. A final empty line (text ending in '\n') is not a line.
-  bool next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    size_t nl = text_.find('\n', pos_);
-    terminated_ = nl != std::string::npos;
-    if (nl == std::string::npos) nl = text_.size();
-    line = std::string_view(text_).substr(pos_, nl - pos_);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos_ = nl + 1;
-    ++number_;
-    return true;
-  }
-  int number() const { return number_; }
-  // Whether the last line read ended with a newline.
-  bool terminated() const { return terminated_; }
-  void skip(size_t bytes) { pos_ += bytes; }
-
- private:
-  const std::string& text_;
-  size_t pos_ = 0;
-  int number_ = 0;
-  bool terminated_ = true;
-};
 
 }  // namespace
 
@@ -117,7 +51,7 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
 
   // Header: map every column to a feature row, a flow's labels, or t.
   std::vector<std::string_view> fields;
-  split_fields(line, fields);
+  split_fields(line, ',', fields);
   const int num_columns = static_cast<int>(fields.size());
   std::vector<int> feature_of_column(num_columns, -1);
   std::vector<int> flow_of_column(num_columns, -1);
@@ -174,13 +108,13 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
       }
       throw InputError(file, line_no, "empty line");
     }
-    split_fields(line, fields);
+    split_fields(line, ',', fields);
     if (static_cast<int>(fields.size()) != num_columns) {
       throw InputError(file, line_no, "expected " + std::to_string(num_columns) + " fields, found " +
                                           std::to_string(fields.size()));
     }
     double t = 0.0;
-    if (!parse_number(fields[0], t))
+    if (!parse_decimal(fields[0], t))
       throw InputError(file, line_no, "column 't': " + in_quotes(fields[0]) + " is not a finite number");
     if (!times.empty() && !(t > times.back())) {
       throw InputError(file, line_no, "t is not strictly increasing (" + std::string(fields[0]) +
@@ -192,7 +126,7 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
     for (int c = 1; c < num_columns; ++c) {
       if (feature_of_column[c] >= 0) {
         double v = 0.0;
-        if (!parse_number(fields[c], v)) {
+        if (!parse_decimal(fields[c], v)) {
           throw InputError(file, line_no, "column " + in_quotes(task.features[feature_of_column[c]]) +
                                               ": " + in_quotes(fields[c]) + " is not a finite number");
         }

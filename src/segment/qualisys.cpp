@@ -14,39 +14,13 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_util.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 
 namespace {
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
-
-void split_tabs(std::string_view line, std::vector<std::string_view>& out) {
-  out.clear();
-  size_t begin = 0;
-  while (true) {
-    const size_t tab = line.find('\t', begin);
-    if (tab == std::string_view::npos) {
-      out.push_back(line.substr(begin));
-      return;
-    }
-    out.push_back(line.substr(begin, tab - begin));
-    begin = tab + 1;
-  }
-}
-
-// A finite decimal number filling the whole field (strtod needs a terminated buffer; libc++ 14,
-// used by the fuzzers, lacks std::from_chars for doubles).
-bool parse_double(std::string_view field, double& value) {
-  if (field.empty() || field.size() > 64 || field.front() == ' ' || field.front() == '\t') return false;
-  char buf[72];
-  field.copy(buf, field.size());
-  buf[field.size()] = '\0';
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtod(buf, &end);
-  return end == buf + field.size() && std::isfinite(value);
-}
 
 // Qualisys writes occluded samples as "nan" (or leaves the field empty, or writes 0 0 0).
 bool is_nan_text(std::string_view f) {
@@ -67,28 +41,6 @@ bool parse_int(std::string_view field, int& value) {
   return true;
 }
 
-// Lines with 1-based numbers; a trailing '\r' is dropped; text ending in '\n' has no extra line.
-class Lines {
- public:
-  explicit Lines(const std::string& text) : text_(text) {}
-  bool next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    size_t nl = text_.find('\n', pos_);
-    if (nl == std::string::npos) nl = text_.size();
-    line = std::string_view(text_).substr(pos_, nl - pos_);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos_ = nl + 1;
-    ++number_;
-    return true;
-  }
-  int number() const { return number_; }
-
- private:
-  const std::string& text_;
-  size_t pos_ = 0;
-  int number_ = 0;
-};
-
 // Drops empty fields at the end of a row (exporters end the column row with a tab).
 void trim_trailing_empty(std::vector<std::string_view>& fields) {
   while (fields.size() > 1 && fields.back().empty()) fields.pop_back();
@@ -98,7 +50,7 @@ void trim_trailing_empty(std::vector<std::string_view>& fields) {
 
 QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string& file, bool fill_gaps) {
   if (text.find('\0') != std::string::npos) throw InputError(file, 0, "file contains a NUL byte");
-  Lines lines(text);
+  LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> fields;
   QualisysRecording rec;
@@ -112,13 +64,13 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
     if (!lines.next(line))
       throw InputError(file, lines.number(), "no 'Frame<TAB>Time<TAB>...' column row: not a Qualisys TSV export");
     if (line.empty()) continue;
-    split_tabs(line, fields);
+    split_fields(line, '\t', fields);
     if (fields[0] == "Frame") break;
     if (fields.size() < 2 || fields[0].empty())
       throw InputError(file, lines.number(),
                        "expected a header line KEY<TAB>value, found " + in_quotes(line.substr(0, 40)));
     if (fields[0] == "FREQUENCY") {
-      if (fields.size() != 2 || !parse_double(fields[1], rec.frequency) || !(rec.frequency > 0.0))
+      if (fields.size() != 2 || !parse_decimal(fields[1], rec.frequency) || !(rec.frequency > 0.0))
         throw InputError(file, lines.number(), "FREQUENCY must be one positive number");
       have_frequency = true;
     } else if (fields[0] == "MARKER_NAMES") {
@@ -179,7 +131,7 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
       if (!lines.next(rest) && !text.empty() && text.back() == '\n') break;  // one empty line at the very end
       throw InputError(file, line_no, "empty line");
     }
-    split_tabs(line, fields);
+    split_fields(line, '\t', fields);
     if (fields.size() == static_cast<size_t>(3 * M + 3) && fields.back().empty()) fields.pop_back();
     if (fields.size() != static_cast<size_t>(3 * M + 2))
       throw InputError(file, line_no,
@@ -192,7 +144,7 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
       throw InputError(
           file, line_no,
           "Frame " + std::to_string(frame) + " does not increase (after " + std::to_string(rec.frames.back()) + ")");
-    if (!parse_double(fields[1], t))
+    if (!parse_decimal(fields[1], t))
       throw InputError(file, line_no, "Time " + in_quotes(fields[1]) + " is not a finite number");
     if (!times.empty() && !(t > times.back()))
       throw InputError(file, line_no, "Time " + std::string(fields[1]) + " does not increase");
@@ -206,7 +158,7 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
         const std::string_view f = fields[static_cast<size_t>(2 + 3 * j + a)];
         if (f.empty() || is_nan_text(f)) {
           empty = true;
-        } else if (!parse_double(f, xyz[a])) {
+        } else if (!parse_decimal(f, xyz[a])) {
           static const char* const kAxis[] = {"X", "Y", "Z"};
           throw InputError(file, line_no,
                            "marker " + in_quotes(rec.markers[static_cast<size_t>(j)]) + " " + kAxis[a] + ": " +

@@ -1,0 +1,37 @@
+// The pieces every text reader of seqsync shares (demonstration CSVs, Qualisys TSVs): numbered
+// lines, fields split on a separator, and strict decimal numbers.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace seqsync {
+
+// Splits one line on `separator` into `out` (cleared first); fields hold no quoting.
+void split_fields(std::string_view line, char separator, std::vector<std::string_view>& out);
+
+// A finite decimal number filling the whole field: no leading space, no hexadecimal floats, no
+// inf or nan. (strtod based: libc++ 14, used by the fuzzers, lacks std::from_chars for doubles.)
+bool parse_decimal(std::string_view field, double& value);
+
+// Iterates over the lines of a text with 1-based numbers, dropping a trailing '\r'. A text ending
+// in '\n' has no extra empty line after it.
+class LineReader {
+ public:
+  explicit LineReader(const std::string& text) : text_(text) {}
+  // Returns false at the end of the text.
+  bool next(std::string_view& line);
+  int number() const { return number_; }
+  // Whether the last line read ended with a newline.
+  bool terminated() const { return terminated_; }
+  void skip(size_t bytes) { pos_ += bytes; }
+
+ private:
+  const std::string& text_;
+  size_t pos_ = 0;
+  int number_ = 0;
+  bool terminated_ = true;
+};
+
+}  // namespace seqsync
