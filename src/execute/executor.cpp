@@ -45,6 +45,8 @@ ExecutorState::ExecutorState(const SkillModel& model) {
       for (const TransitionId& id : model.sync_groups[g])
         if (!id.is_start()) gates.push_back({id, static_cast<int>(g)});
   }
+  group_gated.assign(model.sync_groups.size(), 0);
+  for (const auto& e : gates) group_gated[e.group] = 1;
   group_votes.resize(model.sync_groups.size());
   fired_groups.resize(model.sync_groups.size());
   reset(model, *this);
@@ -143,7 +145,7 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
     const ModelNode& node = model.flows[c].nodes[f.node];
     f.decided = decide(node.classifier, features, state.scratch);
   }
-  for (auto& v : state.group_votes) v = 1;
+  state.group_votes = state.group_gated;  // same size: copies, no allocation
 
   // 2. Free transitions switch now; gated ones latch and vote.
   for (int c = 0; c < num_flows; ++c) {
@@ -169,9 +171,7 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
     if (!ready) state.group_votes[e.group] = 0;
   }
   for (int g = 0; g < static_cast<int>(state.group_votes.size()); ++g) {
-    bool has_member = false;
-    for (const auto& e : state.gates) has_member = has_member || e.group == g;
-    if (!has_member || state.group_votes[g] == 0) continue;
+    if (state.group_votes[g] == 0) continue;
     for (const auto& e : state.gates)
       if (e.group == g) take_edge(state, e.id.flow, e.id.to, t);
     state.fired_groups[state.num_fired++] = g;

@@ -51,6 +51,7 @@ struct ExecutorState {
     int group;
   };
   std::vector<GateEntry> gates;
+  std::vector<std::uint8_t> group_gated;  // per group: 1 when it has gated members (fixed)
   std::vector<std::uint8_t> group_votes;  // per group: scratch for this tick
   std::vector<int> fired_groups;          // groups that fired in the last step (first num_fired)
   int num_fired = 0;
