@@ -81,7 +81,7 @@ install(FILES ${CMAKE_BINARY_DIR}/seqsyncConfig.cmake ${CMAKE_BINARY_DIR}/seqsyn
 if(SEQSYNC_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   add_executable(seqsync app/main.cpp app/cli_common.cpp app/cmd_sync_points.cpp app/cmd_learn.cpp
-    app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp)
+    app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp app/cmd_bench.cpp)
   target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
   install(TARGETS seqsync RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

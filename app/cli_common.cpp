@@ -1,5 +1,6 @@
 #include "cli_common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -76,6 +77,22 @@ std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model) {
     for (const auto& n : f.nodes) names.back().push_back(n.mp);
   }
   return names;
+}
+
+TimingSummary summarise_times(std::vector<double> times) {
+  TimingSummary s;
+  s.count = static_cast<long>(times.size());
+  if (times.empty()) return s;
+  std::sort(times.begin(), times.end());
+  // Nearest rank: the smallest value with at least q of the values at or below it.
+  auto rank = [&](double q) { return times[static_cast<size_t>(std::ceil(q * static_cast<double>(times.size()))) - 1]; };
+  s.p50 = rank(0.5);
+  s.p99 = rank(0.99);
+  s.max = times.back();
+  double sum = 0.0;
+  for (double v : times) sum += v;
+  s.mean = sum / static_cast<double>(times.size());
+  return s;
 }
 
 }  // namespace seqsync::cli

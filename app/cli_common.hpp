@@ -28,6 +28,13 @@ nlohmann::json transition_json(const Task& task, const std::vector<std::vector<s
 // Writes a file inside an output folder being filled (write_folder_atomically); throws InputError.
 void write_text(const std::filesystem::path& path, const std::string& text);
 
+// A summary of measured times (any unit): count, median, 99th percentile, mean, maximum.
+struct TimingSummary {
+  long count = 0;
+  double p50 = 0.0, p99 = 0.0, mean = 0.0, max = 0.0;
+};
+TimingSummary summarise_times(std::vector<double> times);
+
 // MP names per flow of a model, in node order.
 std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model);
 
@@ -45,5 +52,6 @@ Runner add_import(CLI::App& app);
 Runner add_reproduce(CLI::App& app);
 Runner add_eval(CLI::App& app);
 Runner add_demo(CLI::App& app);
+Runner add_bench(CLI::App& app);
 
 }  // namespace seqsync::cli

@@ -1,4 +1,6 @@
-// seqsync replay MODEL.json DEMO.csv [--start FLOW=SECONDS]... [--json]
+// seqsync replay MODEL.json DEMO.csv [--start FLOW=SECONDS]... [--json] [--timing]
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -12,7 +14,7 @@ namespace {
 struct Options {
   std::string model, csv;
   std::vector<std::string> starts;
-  bool json = false;
+  bool json = false, timing = false;
 };
 }  // namespace
 
@@ -23,6 +25,7 @@ Runner add_replay(CLI::App& app) {
   sub->add_option("DEMO_CSV", opt->csv, "Demonstration CSV (the model's features; labels ignored)")->required();
   sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS after the CSV's first t");
   sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->add_flag("--timing", opt->timing, "Also time every executor step (p50, p99, mean in microseconds)");
   return [opt]() {
     const SkillModel model = load_model(opt->model);
     DemoSet set;
@@ -39,9 +42,13 @@ Runner add_replay(CLI::App& app) {
     nlohmann::json flows = nlohmann::json::object();
     for (const auto& f : model.flows) flows[f.name] = nlohmann::json::array();
     nlohmann::json events = nlohmann::json::array();
+    std::vector<double> step_us;
+    if (opt->timing) step_us.reserve(demo.num_samples());
     for (int i = 0; i < demo.num_samples(); ++i) {
       const double t = demo.t[i];
+      const auto t0 = std::chrono::steady_clock::now();
       const StepResult r = step(model, state, t, demo.F.col(i).data(), static_cast<int>(demo.F.rows()));
+      if (opt->timing) step_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       if (r != StepResult::ok) throw InputError(opt->csv, i + 2, std::string("executor rejected the sample: ") + to_string(r));
       for (size_t c = 0; c < model.flows.size(); ++c) {
         if (state.flows[c].switched)
@@ -54,8 +61,15 @@ Runner add_replay(CLI::App& app) {
         events.push_back({{"group", g}, {"time", t}, {"transitions", members}});
       }
     }
+    nlohmann::json timing;
+    if (opt->timing) {
+      const TimingSummary ts = summarise_times(std::move(step_us));
+      timing = {{"steps", ts.count}, {"p50_us", ts.p50}, {"p99_us", ts.p99}, {"mean_us", ts.mean}, {"max_us", ts.max}};
+    }
     if (opt->json) {
-      std::cout << nlohmann::json{{"flows", flows}, {"sync_events", events}}.dump(2) << "\n";
+      nlohmann::json out{{"flows", flows}, {"sync_events", events}};
+      if (opt->timing) out["timing"] = timing;
+      std::cout << out.dump(2) << "\n";
       return;
     }
     for (const auto& f : model.flows) {
@@ -64,6 +78,9 @@ Runner add_replay(CLI::App& app) {
       std::printf("\n");
     }
     for (const auto& e : events) std::printf("sync group %d switched at %.3f s\n", e["group"].get<int>(), e["time"].get<double>());
+    if (opt->timing)
+      std::printf("executor step: %d steps, p50 %.3f us, p99 %.3f us, mean %.3f us\n", timing["steps"].get<int>(),
+                  timing["p50_us"].get<double>(), timing["p99_us"].get<double>(), timing["mean_us"].get<double>());
   };
 }
 

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   add(cli::add_segment);
   add(cli::add_segment_score);
   add(cli::add_import);
+  add(cli::add_bench);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,7 +1,7 @@
 // Counts every malloc-family call of the process while enabled, for the allocation-free tests of
-// real-time code (as Drake's LimitMalloc). operator new, Eigen and MuJoCo all allocate through
-// malloc, so counting malloc catches them all. Include in exactly one source file of a test
-// program. Sanitizers interpose malloc themselves: there SEQSYNC_COUNT_MALLOC is 0 and tests skip.
+// real-time code (as Drake's LimitMalloc) and `seqsync bench`. operator new, Eigen and MuJoCo all
+// allocate through malloc, so counting malloc catches them all. Include in exactly one source file
+// of a program. Sanitizers interpose malloc themselves: there SEQSYNC_COUNT_MALLOC is 0 and tests skip.
 #pragma once
 
 #include <atomic>

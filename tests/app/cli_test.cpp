@@ -543,6 +543,57 @@ TEST_F(CliModelTest, ReplayJson) {
   EXPECT_EQ(groups, (std::vector<int>{0, 1, 2}));
 }
 
+// --timing adds the time of every executor step and changes nothing else.
+TEST_F(CliModelTest, ReplayTimingTimesEveryStep) {
+  const fs::path csv = set_ / "demo_02.csv";
+  const std::string base = "replay " + quote(model_.string()) + " " + quote(csv.string()) + " --json";
+  const Result plain = run(base), timed = run(base + " --timing");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  ASSERT_EQ(timed.code, 0) << timed.err;
+  json j = json::parse(timed.out);
+  ASSERT_TRUE(j.contains("timing")) << timed.out;
+  const json timing = j.at("timing");
+  j.erase("timing");
+  EXPECT_EQ(j, json::parse(plain.out));
+  // One step per sample: the CSV's lines less the header.
+  EXPECT_EQ(timing.at("steps").get<long>(), static_cast<long>(lines(read(csv)).size()) - 1);
+  const double p50 = timing.at("p50_us"), p99 = timing.at("p99_us"), mean = timing.at("mean_us"), max = timing.at("max_us");
+  EXPECT_GT(p50, 0.0);
+  EXPECT_LE(p50, p99);
+  EXPECT_LE(p99, max);
+  EXPECT_LE(mean, max);
+  const Result text = run("replay " + quote(model_.string()) + " " + quote(csv.string()) + " --timing");
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("executor step: " + std::to_string(timing.at("steps").get<long>()) + " steps, p50 "), std::string::npos)
+      << text.out;
+}
+
+// seqsync bench --json: the keys the performance issue names, with sane values. (Timings are
+// not judged here: the test suite has no timed tests; docs/performance.md has the figures.)
+TEST_F(CliTest, BenchJsonContract) {
+  const Result r = run("bench --json --repeats 1 --steps 2000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* approach : {"sync_svm", "sync_sparse_lr"}) {
+    const json& s = j.at("executor_step_us").at(approach);
+    EXPECT_GT(s.at("p50").get<double>(), 0.0) << approach;
+    EXPECT_LE(s.at("p50").get<double>(), s.at("p99").get<double>()) << approach;
+    EXPECT_EQ(s.at("steps").get<long>(), 2000) << approach;
+  }
+#if defined(__SANITIZE_ADDRESS__)
+  EXPECT_TRUE(j.at("allocations_per_step").is_null());  // sanitizers own malloc: not counted
+#else
+  EXPECT_EQ(j.at("allocations_per_step").get<double>(), 0.0);
+#endif
+  EXPECT_GT(j.at("learn_seconds").at("svm_20").get<double>(), 0.0);
+  EXPECT_GT(j.at("learn_seconds").at("sparse_lr_20").get<double>(), 0.0);
+  EXPECT_GT(j.at("segment_seconds_20").get<double>(), 0.0);
+  const json& sim = j.at("sim_realtime_factor");
+  EXPECT_TRUE(sim.is_null() || sim.get<double>() > 0.0) << sim;
+  EXPECT_EQ(j.at("data").at("demonstrations").get<int>(), 20);
+  EXPECT_GE(j.at("machine").at("cores").get<int>(), 1);
+}
+
 TEST_F(CliModelTest, ReplayStartOffsets) {
   const std::string base = "replay " + quote(model_.string()) + " " + quote((set_ / "demo_01.csv").string());
   const Result ok = run(base + " --start schunk=0.5");

@@ -9,7 +9,7 @@
 #include "seqsync/learn/learner.hpp"
 #include "seqsync/teach/kinematic_teacher.hpp"
 
-#include "../malloc_counter.hpp"
+#include "../../bench/malloc_counter.hpp"
 
 namespace seqsync {
 namespace {

@@ -12,7 +12,7 @@
 #include "seqsync/sim/teacher.hpp"
 #include "sim_test_util.hpp"
 
-#include "../malloc_counter.hpp"
+#include "../../bench/malloc_counter.hpp"
 
 namespace seqsync::sim {
 namespace {
