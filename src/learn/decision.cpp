@@ -22,17 +22,23 @@ void standardise(const TransitionClassifier& c, const double* x_full, Eigen::Vec
 // libsvm's one-vs-one decision values: RBF kernel against every SV, then for each class pair
 // (i < j, row-major) the class-i SVs weighted by sv_coef row j-1 plus the class-j SVs weighted
 // by sv_coef row i, minus rho.
+// The squared distances are accumulated feature by feature over all SVs at once: sv is column
+// major, so the inner loop runs over contiguous memory and vectorises, while each SV's sum still
+// adds its terms in libsvm's order (feature 0 first), so the values stay bit for bit.
 void svm_values(const TransitionClassifier& c, DecisionScratch& s) {
   const Eigen::Index l = c.sv.rows();
   const Eigen::Index p = c.sv.cols();
-  for (Eigen::Index i = 0; i < l; ++i) {
-    double sum = 0.0;
-    for (Eigen::Index j = 0; j < p; ++j) {
-      const double d = s.z[j] - c.sv(i, j);
-      sum += d * d;
+  double* const dist = s.kernel.data();
+  for (Eigen::Index i = 0; i < l; ++i) dist[i] = 0.0;
+  for (Eigen::Index j = 0; j < p; ++j) {
+    const double zj = s.z[j];
+    const double* const column = c.sv.col(j).data();
+    for (Eigen::Index i = 0; i < l; ++i) {
+      const double d = zj - column[i];
+      dist[i] += d * d;
     }
-    s.kernel[i] = std::exp(-c.gamma * sum);
   }
+  for (Eigen::Index i = 0; i < l; ++i) dist[i] = std::exp(-c.gamma * dist[i]);
   const int nr_class = c.num_classes();
   int pair = 0;
   int start_i = 0;
