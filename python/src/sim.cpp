@@ -1,0 +1,254 @@
+// Bindings of the simulation and evaluation stages (built with the simulator): Scene, teach(),
+// reproduce(), evaluate(). Results are plain dicts, lists and numpy arrays (pandas and matplotlib
+// take them as they are); their keys are those of the CLI's JSON (docs/formats.md).
+#include <cmath>
+
+#include "common.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/eval/evaluate.hpp"
+#include "seqsync/eval/reproduce.hpp"
+#include "seqsync/sim/teacher.hpp"
+
+namespace seqsync::python {
+
+namespace {
+
+struct SceneHandle {
+  std::shared_ptr<const sim::SceneModel> model;
+};
+
+sim::SceneKind scene_kind(const std::string& name) {
+  sim::SceneKind kind;
+  if (!sim::parse_scene_kind(name, kind)) throw py::value_error("scene must be 'box' or 'simple', got '" + name + "'");
+  return kind;
+}
+
+// A Scene object or a scene name.
+std::shared_ptr<const sim::SceneModel> scene_of(py::handle obj) {
+  if (py::isinstance<SceneHandle>(obj)) return obj.cast<const SceneHandle&>().model;
+  if (py::isinstance<py::str>(obj)) {
+    const sim::SceneKind kind = scene_kind(obj.cast<std::string>());
+    py::gil_scoped_release release;
+    return sim::load_scene(kind);
+  }
+  throw py::type_error("scene must be a seqsync.Scene or 'box' | 'simple'");
+}
+
+py::dict error_cases_dict(const eval::ErrorCases& e) {
+  py::dict d;
+  d["early"] = e.early;
+  d["late"] = e.late;
+  d["wrong_successor"] = e.wrong_successor;
+  d["async_sync_point"] = e.async_sync_point;
+  d["stuck"] = e.stuck;
+  return d;
+}
+
+py::object optional_long(const std::optional<long>& v) { return v ? py::object(py::int_(*v)) : py::object(py::none()); }
+
+// result.json's object (docs/formats.md) plus the run's activations and features as arrays.
+py::dict run_dict(const SkillModel& model, const eval::ReproduceRun& run) {
+  py::dict r;
+  r["outcome"] = run.outcome.success() ? "success" : "failure";
+  r["reason"] = run.outcome.success() ? py::object(py::none()) : py::object(py::str(eval::failure_reason(run)));
+  r["detail"] = run.outcome.detail;
+  r["time"] = run.outcome.time;
+  py::list switches;
+  for (const auto& s : run.switches) {
+    if (s.from < 0) continue;  // starts are not switches
+    const ModelFlow& f = model.flows[s.flow];
+    py::dict d;
+    d["flow"] = f.name;
+    d["from"] = f.nodes[s.from].mp;
+    d["to"] = f.nodes[s.to].mp;
+    d["time"] = s.time;
+    switches.append(d);
+  }
+  r["switches"] = switches;
+  py::list gaps;
+  for (size_t g = 0; g < run.sync_gaps.size(); ++g) {
+    py::dict d;
+    d["group"] = g;
+    d["gap_ticks"] = optional_long(run.sync_gaps[g]);
+    gaps.append(d);
+  }
+  r["sync_gaps"] = gaps;
+  r["error_cases"] = error_cases_dict(run.error_cases);
+  r["error_notes"] = run.error_notes;
+  r["rejected_steps"] = run.rejected_steps;
+
+  const auto n = static_cast<py::ssize_t>(run.t.size());
+  r["t"] = py::array_t<double>(n, run.t.data());
+  py::dict nodes, activations;
+  for (size_t c = 0; c < model.flows.size(); ++c) {
+    const ModelFlow& f = model.flows[c];
+    nodes[py::str(f.name)] = py::array_t<int>(n, run.nodes[c].data());
+    std::vector<py::object> names;
+    for (const auto& node : f.nodes) names.emplace_back(py::str(node.mp));
+    py::list a(n);
+    for (py::ssize_t i = 0; i < n; ++i) a[i] = run.nodes[c][i] >= 0 ? names[run.nodes[c][i]] : py::none();
+    activations[py::str(f.name)] = a;
+  }
+  r["nodes"] = nodes;
+  r["activations"] = activations;
+  // features: n x d, one row per tick (a copy of the d x n matrix's memory, which has that layout).
+  const Eigen::MatrixXd& F = run.features.F;
+  r["features"] = py::array_t<double>({F.cols(), F.rows()}, F.data());
+  r["feature_names"] = model.task.features;
+  return r;
+}
+
+py::dict eval_dict(const eval::EvalResult& result) {
+  py::dict approaches;
+  for (const auto& [name, s] : result.approaches) {
+    const auto [lo, hi] = eval::wilson95(s.successes, s.trials);
+    py::dict failures;
+    for (const auto& [reason, k] : s.failures) failures[py::str(reason)] = k;
+    py::dict gaps;
+    gaps["max"] = s.sync_gap_max;
+    gaps["mean"] = s.sync_gap_mean;
+    gaps["missing"] = s.sync_gaps_missing;
+    py::dict a;
+    a["successes"] = s.successes;
+    a["trials"] = s.trials;
+    a["rate"] = s.rate();
+    a["wilson95"] = py::make_tuple(lo, hi);
+    a["failures"] = failures;
+    a["error_cases"] = error_cases_dict(s.error_cases);
+    a["sync_gap_ticks"] = gaps;
+    approaches[py::str(name)] = a;
+  }
+  py::list runs;
+  for (const auto& run : result.runs) {
+    py::dict d;
+    d["trial"] = run.trial;
+    d["approach"] = run.approach;
+    d["outcome"] = run.success ? "success" : "failure";
+    d["reason"] = run.reason;
+    d["time"] = run.time;
+    for (auto [k, v] : error_cases_dict(run.error_cases)) d[k] = v;
+    d["start_offsets"] = run.start_offsets;
+    runs.append(d);
+  }
+  py::dict r;
+  r["scene"] = sim::to_string(result.config.scene);
+  r["trials"] = result.config.trials;
+  r["labels"] = result.config.segmented ? "segmented" : "truth";
+  r["seed"] = result.config.seed;
+  r["approaches"] = approaches;
+  r["runs"] = runs;
+  return r;
+}
+
+}  // namespace
+
+void bind_sim(py::module_& m) {
+  py::class_<SceneHandle>(m, "Scene", "A MuJoCo scene of the thesis: 'box' (two-arm box picking) or 'simple'.")
+      .def(py::init([](const std::string& kind, const py::object& file) {
+             const sim::SceneKind k = scene_kind(kind);
+             const std::string path =
+                 file.is_none() ? std::string() : py::str(py::module_::import("os").attr("fspath")(file)).cast<std::string>();
+             py::gil_scoped_release release;
+             return SceneHandle{sim::SceneModel::load(k, path)};
+           }),
+           py::arg("kind"), py::arg("file") = py::none(), "Loads and checks the scene's MJCF file (default: models_dir()).")
+      .def_property_readonly("kind", [](const SceneHandle& s) { return std::string(sim::to_string(s.model->kind())); })
+      .def_property_readonly("file", [](const SceneHandle& s) { return s.model->file().string(); })
+      .def_property_readonly("task",
+                             [](const SceneHandle& s) { return sim::scene_task(s.model->kind(), sim::SimConfig{}.control_rate_hz); })
+      .def("__repr__", [](const SceneHandle& s) { return std::string("Scene('") + sim::to_string(s.model->kind()) + "')"; });
+
+  const sim::TeacherConfig teacher;
+  m.def(
+      "teach",
+      [](py::handle scene, int demos, std::uint64_t seed, double rate) {
+        sim::TeacherConfig c;
+        c.scene = py::isinstance<py::str>(scene) ? scene_kind(scene.cast<std::string>()) : scene_of(scene)->kind();
+        c.demonstrations = demos;
+        c.seed = seed;
+        c.control_rate_hz = rate;
+        if (const std::string s = sim::check(c); !s.empty()) throw InputError("", 0, s);
+        auto h = std::make_shared<DemoSetHandle>();
+        {
+          py::gil_scoped_release release;
+          sim::TeacherRun run = sim::teach(c);
+          // As `seqsync teach`: a teacher that fails its own task would teach the failure.
+          for (size_t k = 0; k < run.outcomes.size(); ++k) {
+            const sim::Outcome& o = run.outcomes[k];
+            if (!o.success())
+              throw std::runtime_error("demonstration " + run.set.demos[k].name + " failed: " + sim::to_string(o.reason) +
+                                       " at " + std::to_string(o.time) + " s (" + o.detail + ")");
+          }
+          h->set = std::move(run.set);
+        }
+        return h;
+      },
+      py::arg("scene"), py::arg("demos") = teacher.demonstrations, py::arg("seed") = teacher.seed,
+      py::arg("rate") = teacher.control_rate_hz,
+      "Labelled demonstrations from the scene's scripted MuJoCo teacher (as `seqsync teach`).");
+
+  m.def(
+      "reproduce",
+      [](const ModelPtr& model, py::handle scene, py::handle start, double noise, std::uint64_t seed) {
+        // As `seqsync reproduce`, check for check.
+        if (!(noise >= 0.0)) throw InputError("--noise", 0, "must be a non-negative number of metres");
+        eval::ReproduceConfig config;
+        config.start_offsets = per_flow_values(start, model->model.task, "--start");
+        for (size_t c = 0; c < config.start_offsets.size(); ++c)
+          if (config.start_offsets[c] < 0.0)
+            throw InputError("--start", 0, "flow '" + model->model.task.flows[c].name + "': " +
+                                               std::to_string(config.start_offsets[c]) + " is not a non-negative number of seconds");
+        config.seed = seed;
+        config.noise = noise;
+        const auto scene_model = scene_of(scene);
+        eval::ReproduceRun run;
+        {
+          py::gil_scoped_release release;
+          sim::Simulation simulation(scene_model);
+          if (const std::string s = check_feature_names(model->model, simulation.task().features); !s.empty())
+            throw InputError(model->source, 0,
+                             std::string("the model does not fit the ") + sim::to_string(scene_model->kind()) + " scene: " + s);
+          run = eval::reproduce(model->model, simulation, config);
+        }
+        return run_dict(model->model, run);
+      },
+      py::arg("model"), py::arg("scene"), py::arg("start") = py::none(), py::arg("noise") = 0.0, py::arg("seed") = 1,
+      "Runs the model in closed loop in the scene (as `seqsync reproduce`). start: dict flow -> delay (s). Returns "
+      "result.json's keys plus 't', 'nodes', 'activations' (flow -> MP per tick, None before the start), "
+      "'features' (ticks x d) and 'feature_names'.");
+
+  const eval::EvalConfig e;
+  m.def(
+      "evaluate",
+      [](const std::string& scene, int trials, const std::vector<std::string>& approaches, const std::string& labels,
+         int demos, int threads, std::uint64_t seed, double noise, double max_start_offset, const std::string& classifier) {
+        eval::EvalConfig c;
+        c.scene = scene_kind(scene);
+        c.trials = trials;
+        c.approaches = approaches;
+        if (labels != "truth" && labels != "segmented")
+          throw py::value_error("labels must be 'truth' or 'segmented', got '" + labels + "'");
+        c.segmented = labels == "segmented";
+        c.demos = demos;
+        c.threads = threads;
+        c.seed = seed;
+        c.noise = noise;
+        c.max_start_offset = max_start_offset;
+        if (!parse_classifier_type(classifier, c.classifier))
+          throw py::value_error("classifier must be 'svm' or 'sparse-lr', got '" + classifier + "'");
+        if (const std::string s = eval::check(c); !s.empty()) throw InputError("", 0, s);
+        eval::EvalResult result;
+        {
+          py::gil_scoped_release release;
+          result = eval::evaluate(c);
+        }
+        return eval_dict(result);
+      },
+      py::arg("scene") = "box", py::arg("trials") = e.trials, py::arg("approaches") = e.approaches,
+      py::arg("labels") = "truth", py::arg("demos") = e.demos, py::arg("threads") = e.threads, py::arg("seed") = e.seed,
+      py::arg("noise") = e.noise, py::arg("max_start_offset") = e.max_start_offset, py::arg("classifier") = "svm",
+      "Compares approaches over closed-loop trials (as `seqsync eval --json`), plus 'runs': one dict per trial and "
+      "approach (trials.csv's columns), e.g. for pandas.DataFrame(result['runs']).");
+}
+
+}  // namespace seqsync::python
