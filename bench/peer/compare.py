@@ -55,9 +55,9 @@ def generate(seqsync, out, demos, seed):
          "--seed", str(seed)])
 
 
-def learn_seqsync(seqsync, data, model):
+def learn_seqsync(seqsync, data, model, threads=2):
     return timed([seqsync, "learn", data, "-o", model, "--approach", "sync", "--classifier", "svm",
-                  "--threads", "2", "--force"])[0]
+                  "--threads", str(threads), "--force"])[0]
 
 
 def learn_peer(python, data, model, peer_args):
@@ -118,6 +118,8 @@ def main():
     ap.add_argument("--python", default="/usr/bin/python3", help="interpreter for the peer (Debian's, with sklearn)")
     ap.add_argument("--demos", type=int, default=20, help="training demonstrations")
     ap.add_argument("--heldout", type=int, default=10, help="held-out demonstrations")
+    ap.add_argument("--train-seed", type=int, default=1, help="seed of the training set")
+    ap.add_argument("--heldout-seed", type=int, default=1001, help="seed of the held-out set")
     ap.add_argument("--repeats", type=int, default=5, help="learning runs of each; the median counts")
     ap.add_argument("--workdir", help="keep the data and models here (default: a temporary folder, removed)")
     ap.add_argument("--sweep", help="also learning times over these demonstration counts, e.g. 5,10,20,50")
@@ -150,26 +152,28 @@ def compare(seqsync, args, peer_args, work):
     for sub in ("train", "heldout"):
         if os.path.exists(path(sub)):
             shutil.rmtree(path(sub))
-    generate(seqsync, path("train"), args.demos, 1)
-    generate(seqsync, path("heldout"), args.heldout, 1001)
+    generate(seqsync, path("train"), args.demos, args.train_seed)
+    generate(seqsync, path("heldout"), args.heldout, args.heldout_seed)
 
     # Learning: whole processes, interleaved.
-    s_times, p_times, p_inner = [], [], []
+    s_times, s1_times, p_times, p_inner = [], [], [], []
     for _ in range(args.repeats):
         s_times.append(learn_seqsync(seqsync, path("train"), path("seqsync.json")))
+        s1_times.append(learn_seqsync(seqsync, path("train"), path("seqsync-1.json"), threads=1))
         wall, inner = learn_peer(args.python, path("train"), path("peer.pkl"), peer_args)
         p_times.append(wall)
         p_inner.append(inner)
     bare = [timed([args.python, "-c", "pass"])[0] for _ in range(3)]
     learn = {
         "seqsync_s": statistics.median(s_times),
+        "seqsync_1thread_s": statistics.median(s1_times),
         "peer_s": statistics.median(p_times),
         "peer_after_imports_s": statistics.median(i["after_imports_s"] for i in p_inner),
         "peer_imports_s": statistics.median(i["imports_s"] for i in p_inner),
         "peer_load_s": statistics.median(i["load_s"] for i in p_inner),
         "peer_train_s": statistics.median(i["learn_s"] for i in p_inner),
         "python_startup_s": statistics.median(bare),
-        "runs": {"seqsync": s_times, "peer": p_times},
+        "runs": {"seqsync": s_times, "seqsync_1thread": s1_times, "peer": p_times},
     }
     learn["ratio"] = learn["peer_s"] / learn["seqsync_s"]
     learn["ratio_after_imports"] = learn["peer_after_imports_s"] / learn["seqsync_s"]
@@ -225,7 +229,7 @@ def compare(seqsync, args, peer_args, work):
             d = path(f"sweep-{n}")
             if os.path.exists(d):
                 shutil.rmtree(d)
-            generate(seqsync, d, n, 1)
+            generate(seqsync, d, n, args.train_seed)
             st, pt, pi = [], [], []
             for _ in range(args.sweep_repeats):
                 st.append(learn_seqsync(seqsync, d, path("sweep.json")))
@@ -243,7 +247,8 @@ def compare(seqsync, args, peer_args, work):
     env = {"seqsync": seqsync, "seqsync_version": run([seqsync, "--version"]).stdout.strip(),
            "python": args.python, "sklearn": sklearn.__version__, "numpy": numpy.__version__,
            "cpus": os.cpu_count(), "load_average": os.getloadavg(), "machine": platform.machine(),
-           "demos": args.demos, "heldout": args.heldout, "repeats": args.repeats, "peer_args": peer_args}
+           "demos": args.demos, "heldout": args.heldout,
+           "train_seed": args.train_seed, "heldout_seed": args.heldout_seed, "repeats": args.repeats, "peer_args": peer_args}
     return {"environment": env, "learn": learn, "tick": tick, "agreement": agree, "targets": targets,
             "sweep": sweep}
 
@@ -256,6 +261,7 @@ def print_tables(r):
     print()
     print(f"learning (whole process, median of {e['repeats']})      seconds")
     print(f"  seqsync learn --threads 2                    {L['seqsync_s']:8.3f}")
+    print(f"  seqsync learn --threads 1 (informative)      {L['seqsync_1thread_s']:8.3f}")
     print(f"  peer.py learn                                {L['peer_s']:8.3f}   ratio {L['ratio']:.1f}x")
     print(f"    of which after imports                     {L['peer_after_imports_s']:8.3f}   ratio "
           f"{L['ratio_after_imports']:.1f}x")
