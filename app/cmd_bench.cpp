@@ -147,6 +147,7 @@ Runner add_bench(CLI::App& app) {
 #else
     KinematicTeacherConfig teacher;
     teacher.demonstrations = demos;
+    teacher.rate_hz = 100.0;
     teacher.seed = opt->seed;
     const DemoSet set = teach_kinematic(teacher);
     const std::string data = "box task, kinematic teacher (seqsync generate --task box), 100 Hz";
