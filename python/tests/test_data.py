@@ -1,0 +1,163 @@
+"""DemoSet: loading, numpy views, building from arrays (any layout), saving, bad input."""
+import json
+
+import numpy as np
+import pytest
+
+import seqsync
+from conftest import csv_rows
+
+
+def test_load_gives_views_of_the_csv_values(box_dir):
+    demos = seqsync.DemoSet.load(box_dir)
+    assert len(demos) == 8 and demos.labelled and demos.path == str(box_dir)
+    task = json.loads((box_dir / "task.json").read_text())
+    assert demos.task.features == task["features"]
+    assert demos.task.flow_names == [f["name"] for f in task["flows"]]
+    header, rows = csv_rows(box_dir / demos[2].name)
+    d = demos[2]
+    assert d.F.shape == (len(rows), len(task["features"]))
+    # Every value is the CSV's, column by column and row by row, read independently.
+    for j, name in enumerate(task["features"]):
+        col = header.index(name)
+        assert d.F[:, j].tolist() == [float(r[col]) for r in rows]
+    assert d.t.tolist() == [float(r[0]) for r in rows]
+    assert d.labels["schunk"] == [r[header.index("label:schunk")] for r in rows]
+    ids = d.label_ids["wam"]
+    assert [demos.mp_names["wam"][i] for i in ids] == [r[header.index("label:wam")] for r in rows]
+
+
+def test_views_are_read_only_and_outlive_the_set(box_dir):
+    F = seqsync.DemoSet.load(box_dir)[0].F  # the set itself is no longer referenced
+    assert not F.flags.writeable and F.base is not None
+    with pytest.raises(ValueError):
+        F[0, 0] = 1.0
+    assert np.isfinite(F).all()
+
+
+def arrays_of(demos):
+    return [(d.t, d.F, d.labels) for d in demos]
+
+
+def test_from_arrays_saves_the_same_files(box_dir, tmp_path):
+    demos = seqsync.DemoSet.load(box_dir)
+    rebuilt = seqsync.DemoSet.from_arrays(demos.task.to_dict(), arrays_of(demos))
+    rebuilt.save(tmp_path / "copy")
+    for d in demos:
+        assert (tmp_path / "copy" / d.name).read_bytes() == (box_dir / d.name).read_bytes()
+    assert json.loads((tmp_path / "copy" / "task.json").read_text()) == json.loads((box_dir / "task.json").read_text())
+
+
+@pytest.mark.parametrize("layout", ["fortran", "strided", "reversed_copy"])
+def test_from_arrays_reads_non_contiguous_arrays_correctly(box_dir, tmp_path, layout):
+    demos = seqsync.DemoSet.load(box_dir)
+    entries = []
+    for d in demos:
+        if layout == "fortran":
+            F, t = np.asfortranarray(d.F), d.t
+        elif layout == "strided":  # every other column of a wider array, every other row of a longer one
+            wide = np.zeros((2 * d.F.shape[0], 2 * d.F.shape[1]))
+            wide[::2, ::2] = d.F
+            t_long = np.zeros(2 * len(d.t))
+            t_long[::2] = d.t
+            F, t = wide[::2, ::2], t_long[::2]
+            assert not F.flags.c_contiguous and not t.flags.c_contiguous
+        else:
+            F, t = d.F[::-1][::-1], d.t[::-1][::-1]
+        entries.append((t, F, [d.labels[f] for f in demos.task.flow_names]))
+    seqsync.DemoSet.from_arrays(demos.task, entries).save(tmp_path / "copy")
+    for d in demos:
+        assert (tmp_path / "copy" / d.name).read_bytes() == (box_dir / d.name).read_bytes()
+
+
+def simple_task():
+    return seqsync.Task("two hands", 10.0, ["l.x", "r.x"],
+                        [{"name": "left", "controls": ["l.x"]}, {"name": "right", "controls": ["r.x"]}])
+
+
+def test_from_arrays_unlabelled_and_names(tmp_path):
+    t = np.array([0.0, 0.1, 0.2])
+    F = np.arange(6, dtype=np.float64).reshape(3, 2)
+    s = seqsync.DemoSet.from_arrays(simple_task(), [(t, F), (t, F + 1)], names=["a.csv", "b.csv"])
+    assert not s.labelled and s[1].name == "b.csv" and s[1].labels is None
+    s.save(tmp_path / "u")
+    assert (tmp_path / "u" / "a.csv").read_text() == "t,l.x,r.x\n0,0,1\n0.1,2,3\n0.2,4,5\n"
+
+
+@pytest.mark.parametrize(
+    "entry, error, message",
+    [
+        ((np.array([0.0, 0.1]), np.array([[0.0, 1.0], [np.nan, 1.0]])), seqsync.InputError,
+         "demo_01.csv: sample 1: column 'l.x': nan is not a finite number"),
+        ((np.array([0.0, 0.1]), np.array([[0.0, np.inf], [0.0, 1.0]])), seqsync.InputError,
+         "demo_01.csv: sample 0: column 'r.x': inf is not a finite number"),
+        ((np.array([0.0, 0.0]), np.zeros((2, 2))), seqsync.InputError,
+         "demo_01.csv: sample 1: t is not strictly increasing (0 after 0)"),
+        ((np.array([0.0, np.nan]), np.zeros((2, 2))), seqsync.InputError, "demo_01.csv: sample 1: t: nan is not a finite number"),
+        ((np.zeros(0), np.zeros((0, 2))), seqsync.InputError, "demo_01.csv: no samples"),
+        ((np.array([0.0, 0.1]), np.zeros((2, 2)), {"left": ["A", "A"]}), seqsync.InputError,
+         "demo_01.csv: labels for some flows but not others: missing flow 'right'"),
+        ((np.array([0.0, 0.1]), np.zeros((2, 2)), {"left": ["A", "A"], "right": ["B", "no way"]}), seqsync.InputError,
+         "demo_01.csv: sample 1: label 'no way' for flow 'right' is not a valid MP name ([A-Za-z0-9_-]+)"),
+        ((np.array([0.0, 0.1]), np.zeros((2, 3))), ValueError, "F must have shape (n, d) = (2, 2)"),
+        ((np.array([0.0, 0.1]), np.zeros((2, 2, 1))), ValueError, "F must be 2-dimensional, got shape (2, 2, 1)"),
+        ((np.array([0.0, 0.1]), np.zeros((2, 2), dtype=np.float32)), TypeError, "F must be a numpy float64 array, got dtype float32"),
+        ((np.array([0, 1]), np.zeros((2, 2))), TypeError, "t must be a numpy float64 array, got dtype int64"),
+        (([0.0, 0.1], np.zeros((2, 2))), TypeError, "t must be a numpy float64 array, got list"),
+        ((np.array([0.0, 0.1]), np.zeros((2, 2)), {"left": ["A", 3], "right": ["B", "B"]}), TypeError, "must be str, got int"),
+        ((np.array([0.0, 0.1]), np.zeros((2, 2)), [["A", "A"]]), ValueError, "one entry per flow (2), got 1"),
+    ],
+)
+def test_from_arrays_rejects_bad_input(entry, error, message):
+    with pytest.raises(error) as e:
+        seqsync.DemoSet.from_arrays(simple_task(), [entry])
+    assert message in str(e.value)
+    if error is seqsync.InputError:
+        assert str(e.value) == message
+
+
+def test_mixed_labelling_is_refused():
+    t, F = np.array([0.0, 0.1]), np.zeros((2, 2))
+    with pytest.raises(seqsync.InputError, match="labels for some demonstrations but not others"):
+        seqsync.DemoSet.from_arrays(simple_task(), [(t, F, [["A", "A"], ["B", "B"]]), (t, F)])
+
+
+def test_bad_task_has_the_task_readers_message():
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.Task("x", 10.0, ["a", "a"], [{"name": "f", "controls": ["a"]}])
+    assert str(e.value).startswith("task: ") and "'a'" in str(e.value)
+    with pytest.raises(seqsync.InputError):
+        seqsync.Task("x", 10.0, ["a"], [{"name": "f", "controls": ["missing"]}])
+
+
+def test_bad_files_raise_the_cli_message(cli, box_dir, tmp_path):
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "task.json").write_bytes((box_dir / "task.json").read_bytes())
+    lines = (box_dir / "demo_01.csv").read_text().splitlines(keepends=True)
+    (bad / "demo_01.csv").write_text("".join(lines[:5] + [lines[5].replace(",", ",nan,", 1).replace(",nan,", ",nan", 1)] + lines[6:]))
+    cases = [bad, tmp_path / "missing", box_dir / "demo_01.csv"]
+    for path in cases:
+        expected = cli.error("sync-points", path)
+        with pytest.raises(seqsync.InputError) as e:
+            seqsync.DemoSet.load(path)
+        assert str(e.value) == expected
+
+
+def test_save_refuses_a_non_empty_folder_like_the_cli(cli, box_dir, tmp_path):
+    out = tmp_path / "out"
+    cli.run("generate", out, "--demos", 2)
+    expected = cli.error("generate", out, "--demos", 2)
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.DemoSet.load(box_dir).save(out)
+    assert str(e.value) == expected
+    seqsync.DemoSet.load(box_dir).save(out, force=True)
+    assert len(seqsync.DemoSet.load(out)) == 8
+
+
+def test_generate_matches_the_cli(cli, tmp_path):
+    cli.run("generate", tmp_path / "cli", "--task", "simple", "--demos", 3, "--seed", 5, "--rate", 20)
+    seqsync.generate("simple", demos=3, seed=5, rate=20).save(tmp_path / "py")
+    for f in sorted((tmp_path / "cli").iterdir()):
+        assert (tmp_path / "py" / f.name).read_bytes() == f.read_bytes()
+    assert cli.error("generate", tmp_path / "x", "--demos", 0) == str(pytest.raises(seqsync.InputError, seqsync.generate, demos=0).value)

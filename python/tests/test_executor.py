@@ -1,0 +1,147 @@
+"""Executor: the same replay decisions as `seqsync replay`, the C++ step's statuses, bad input."""
+import numpy as np
+import pytest
+
+import seqsync
+
+
+def replay(model, demo, start=None):
+    """`seqsync replay --json` computed with the Python Executor."""
+    starts = {f: demo.t[0] + (start or {}).get(f, 0.0) for f in model.flows}
+    ex = seqsync.Executor(model, start_times=starts)
+    flows = {f: [] for f in model.flows}
+    events = []
+    for t, x in zip(demo.t, demo.F):
+        mps, statuses = ex.step(float(t), x)
+        assert ex.result == "ok"
+        for f, switched in ex.switched.items():
+            if switched:
+                flows[f].append({"mp": mps[f], "start": float(t)})
+        for g in ex.fired_groups:
+            events.append({"group": g, "time": float(t), "transitions": [m.to_dict() for m in model.sync_groups[g]]})
+    return {"flows": flows, "sync_events": events}
+
+
+@pytest.mark.parametrize("approach", ["sync", "implicit", "hierarchical"])
+def test_replay_decisions_match_the_cli(cli, box_dir, tmp_path, approach):
+    model_file = tmp_path / "m.json"
+    cli.run("learn", box_dir, "-o", model_file, "--approach", approach)
+    model = seqsync.Model.load(model_file)
+    demos = seqsync.DemoSet.load(box_dir)
+    for k in (0, 5):
+        for start in (None, {"schunk": 0.5}, {"wam": 1.25}):
+            args = [f"--start={f}={s}" for f, s in (start or {}).items()]
+            expected = cli.json("replay", model_file, box_dir / demos[k].name, *args)
+            assert replay(model, demos[k], start) == expected
+
+
+def test_sync_events_fire_for_the_thesis_groups(box_model_file, box_dir):
+    r = replay(seqsync.Model.load(box_model_file), seqsync.DemoSet.load(box_dir)[0])
+    assert [e["group"] for e in r["sync_events"]] == [0, 1, 2]
+    assert [m["mp"] for m in r["flows"]["wam"]] == ["Init", "Push", "Lift", "MoveLeft", "LetGo"]
+
+
+def test_step_indices_agree_with_step(box_model_file, box_dir):
+    model = seqsync.Model.load(box_model_file)
+    demo = seqsync.DemoSet.load(box_dir)[1]
+    a, b = seqsync.Executor(model), seqsync.Executor(model)
+    nodes = np.empty(2, dtype=np.int64)
+    for t, x in zip(demo.t, demo.F):
+        mps, _ = a.step(float(t), x)
+        assert seqsync.STEP_RESULTS[b.step_indices(float(t), x, nodes)] == "ok"
+        assert [model.mps[f][n] if n >= 0 else None for f, n in zip(model.flows, nodes)] == list(mps.values())
+
+
+def test_non_finite_sample_is_rejected_and_the_mps_held(box_model_file, box_dir):
+    model = seqsync.Model.load(box_model_file)
+    demo = seqsync.DemoSet.load(box_dir)[0]
+    ex, ref = seqsync.Executor(model), seqsync.Executor(model)
+    for i in range(200):
+        before, _ = ex.step(float(demo.t[i]), demo.F[i])
+        ref.step(float(demo.t[i]), demo.F[i])
+    for bad in (np.nan, np.inf, -np.inf):
+        x = demo.F[200].copy()
+        x[4] = bad
+        mps, statuses = ex.step(float(demo.t[200]), x)
+        assert ex.result == "input_rejected"
+        assert mps == before and set(statuses.values()) == {"rejected"}
+    mps, _ = ex.step(float("nan"), demo.F[200])
+    assert ex.result == "input_rejected" and mps == before
+    # After the rejected ticks the executor goes on exactly as one that never saw them.
+    for i in range(200, demo.num_samples):
+        assert ex.step(float(demo.t[i]), demo.F[i]) == ref.step(float(demo.t[i]), demo.F[i])
+
+
+def test_time_not_increasing_changes_nothing(box_model_file, box_dir):
+    ex = seqsync.Executor(seqsync.Model.load(box_model_file))
+    demo = seqsync.DemoSet.load(box_dir)[0]
+    first = ex.step(1.0, demo.F[0])
+    assert ex.step(1.0, demo.F[1]) == first and ex.result == "time_not_increasing"
+    assert ex.step(0.5, demo.F[1]) == first and ex.result == "time_not_increasing"
+
+
+def test_strided_features_give_the_same_decisions(box_model_file, box_dir):
+    model = seqsync.Model.load(box_model_file)
+    demo = seqsync.DemoSet.load(box_dir)[3]
+    fortran = np.asfortranarray(demo.F)  # each row is now strided
+    wide = np.zeros((demo.F.shape[0], 2 * demo.F.shape[1]))
+    wide[:, 1::2] = demo.F
+    a, b, c = seqsync.Executor(model), seqsync.Executor(model), seqsync.Executor(model)
+    for i, t in enumerate(demo.t):
+        assert not fortran[i].flags.c_contiguous
+        r = a.step(float(t), demo.F[i])
+        assert b.step(float(t), fortran[i]) == r
+        assert c.step(float(t), wide[i, 1::2]) == r
+
+
+@pytest.mark.parametrize(
+    "features, error, message",
+    [
+        (np.zeros(10), ValueError, "features must have shape (11,) (the model's features), got (10,)"),
+        (np.zeros((1, 11)), ValueError, "got (1, 11)"),
+        (np.zeros(11, dtype=np.float32), TypeError, "float64 array, got dtype float32"),
+        (np.zeros(11, dtype=np.int64), TypeError, "got dtype int64"),
+        (np.zeros(11, dtype=np.complex128), TypeError, "got dtype complex128"),
+        ([0.0] * 11, TypeError, "got list"),
+        (None, TypeError, "got NoneType"),
+        (np.float64(0.0), TypeError, "got float64"),
+    ],
+)
+def test_wrong_shape_or_dtype_raises(box_model_file, features, error, message):
+    ex = seqsync.Executor(seqsync.Model.load(box_model_file))
+    with pytest.raises(error) as e:
+        ex.step(0.0, features)
+    assert message in str(e.value)
+    with pytest.raises(error):
+        ex.step_indices(0.0, features, np.zeros(2, dtype=np.int64))
+    ex.step(0.0, np.zeros(11))  # nothing was stepped by the failed calls
+    assert ex.result == "ok"
+
+
+def test_bad_step_indices_output_and_start_times(box_model_file):
+    model = seqsync.Model.load(box_model_file)
+    ex = seqsync.Executor(model)
+    with pytest.raises(TypeError, match="int64"):
+        ex.step_indices(0.0, np.zeros(11), np.zeros(2, dtype=np.int32))
+    with pytest.raises(ValueError, match=r"shape \(2,\)"):
+        ex.step_indices(0.0, np.zeros(11), np.zeros(3, dtype=np.int64))
+    frozen = np.zeros(2, dtype=np.int64)
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="writeable"):
+        ex.step_indices(0.0, np.zeros(11), frozen)
+    with pytest.raises(seqsync.InputError) as e:
+        ex.reset({"nobody": 1.0})
+    assert str(e.value) == "start_times: unknown flow 'nobody'"
+    with pytest.raises(seqsync.InputError, match="not a finite number"):
+        ex.reset([0.0, float("nan")])
+    with pytest.raises(seqsync.InputError, match="more values"):
+        ex.reset([0.0, 1.0, 2.0])
+
+
+def test_reset_delays_a_flow(box_model_file, box_dir):
+    ex = seqsync.Executor(seqsync.Model.load(box_model_file))
+    ex.reset([0.0, 0.5])
+    demo = seqsync.DemoSet.load(box_dir)[0]
+    statuses = [ex.step(float(t), x)[1]["schunk"] for t, x in zip(demo.t[:30], demo.F[:30])]
+    first_running = statuses.index("running")
+    assert set(statuses[:first_running]) == {"not_started"} and demo.t[first_running] >= 0.5 > demo.t[first_running - 1]

@@ -1,0 +1,82 @@
+"""Scene, teach(), reproduce(), evaluate(): the same results as the CLI's teach, reproduce and eval."""
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import seqsync
+
+pytestmark = pytest.mark.skipif(not seqsync.HAS_SIMULATION, reason="built without the simulator")
+
+
+@pytest.fixture(scope="module")
+def taught(cli, tmp_path_factory):
+    d = tmp_path_factory.mktemp("teach") / "box"
+    cli.run("teach", "box", "--demos", 6, "--seed", 2, "-o", d)
+    model = d.parent / "box.json"
+    cli.run("learn", d, "-o", model)
+    return d, model
+
+
+def test_scene(taught):
+    s = seqsync.Scene("box")
+    assert s.kind == "box" and s.file.endswith(".xml")
+    assert s.task.features == seqsync.DemoSet.load(taught[0]).task.features
+    with pytest.raises(ValueError, match="scene must be"):
+        seqsync.Scene("kitchen")
+    with pytest.raises(seqsync.InputError):
+        seqsync.Scene("box", file="/nonexistent/box.xml")
+
+
+def test_teach_matches_the_cli(taught, tmp_path):
+    seqsync.teach(seqsync.Scene("box"), demos=6, seed=2).save(tmp_path / "py")
+    for f in sorted(taught[0].iterdir()):
+        assert (tmp_path / "py" / f.name).read_bytes() == f.read_bytes(), f.name
+
+
+@pytest.mark.parametrize("start", [{}, {"schunk": 1.0}])
+def test_reproduce_matches_the_cli(cli, taught, tmp_path, start):
+    model_file = taught[1]
+    args = [f"--start={f}={s}" for f, s in start.items()]
+    cli.run("reproduce", model_file, "--scene", "box", "--noise", 0.002, "--seed", 3, "-o", tmp_path / "run", *args)
+    r = seqsync.reproduce(seqsync.Model.load(model_file), "box", start=start, noise=0.002, seed=3)
+    expected = json.loads((tmp_path / "run" / "result.json").read_text())
+    assert {k: r[k] for k in expected} == expected
+    with open(tmp_path / "run" / "activations.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    flows = rows[0][1:]
+    assert len(rows) - 1 == len(r["t"])
+    assert np.allclose([float(row[0]) for row in rows[1:]], r["t"], atol=1e-6)
+    for c, flow in enumerate(flows):
+        assert [row[1 + c] or None for row in rows[1:]] == r["activations"][flow]
+    assert r["features"].shape == (len(r["t"]), len(r["feature_names"]))
+
+
+def test_reproduce_errors_have_the_cli_message(cli, taught, simple_dir, tmp_path):
+    model = seqsync.Model.load(taught[1])
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.reproduce(model, "box", noise=-1.0)
+    assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "box", "--noise=-1", "-o", tmp_path / "x")
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.reproduce(model, "simple")
+    assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "simple", "-o", tmp_path / "x")
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.reproduce(model, "box", start={"nobody": 1})
+    assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "box", "--start", "nobody=1", "-o", tmp_path / "x")
+
+
+def test_evaluate_matches_the_cli(cli):
+    args = ["--scene", "box", "--trials", 2, "--approaches", "sync,implicit", "--demos", 6, "--seed", 4]
+    expected = cli.json("eval", *args)
+    r = seqsync.evaluate("box", trials=2, approaches=["sync", "implicit"], demos=6, seed=4)
+    got = {k: r[k] for k in expected}
+    for a in got["approaches"].values():
+        a["wilson95"] = list(a["wilson95"])
+    assert got == expected
+    assert [(run["trial"], run["approach"]) for run in r["runs"]] == [(0, "sync"), (0, "implicit"), (1, "sync"), (1, "implicit")]
+    for name, a in r["approaches"].items():
+        assert a["successes"] == sum(run["outcome"] == "success" for run in r["runs"] if run["approach"] == name)
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.evaluate("box", trials=1, approaches=["psychic"])
+    assert str(e.value) == cli.error("eval", "--trials", 1, "--approaches", "psychic")
