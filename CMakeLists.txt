@@ -9,6 +9,8 @@ option(SEQSYNC_BUILD_CLI "Build the seqsync command-line tool" ON)
 option(SEQSYNC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SEQSYNC_BUILD_SIM "Build the MuJoCo simulation stage (needs libmujoco-dev)" ON)
 option(SEQSYNC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SEQSYNC_BUILD_PYTHON "Build the Python bindings (pybind11, /usr/bin/python3)" ON)
+option(SEQSYNC_BUILD_EXAMPLES "Build the C++ examples (examples/)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -101,4 +103,13 @@ endif()
 if(SEQSYNC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python module (python/). Not with the sanitizers: ASan in an extension module needs the
+# runtime preloaded into the interpreter (docs/python.md).
+if(SEQSYNC_BUILD_PYTHON AND NOT SEQSYNC_SANITIZE)
+  add_subdirectory(python)
+endif()
+if(SEQSYNC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()

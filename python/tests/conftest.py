@@ -13,9 +13,9 @@ import sys
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-PYTHON_DIR = pathlib.Path(os.environ.get("SEQSYNC_PYTHON_DIR", ROOT / "build" / "python"))
-CLI = pathlib.Path(os.environ.get("SEQSYNC_CLI", ROOT / "build" / "seqsync"))
-EXAMPLES_DIR = pathlib.Path(os.environ.get("SEQSYNC_EXAMPLES_DIR", CLI.parent / "examples"))
+PYTHON_DIR = pathlib.Path(os.environ.get("SEQSYNC_PYTHON_DIR", ROOT / "build" / "python")).resolve()
+CLI = pathlib.Path(os.environ.get("SEQSYNC_CLI", ROOT / "build" / "seqsync")).resolve()
+EXAMPLES_DIR = pathlib.Path(os.environ.get("SEQSYNC_EXAMPLES_DIR", CLI.parent / "examples")).resolve()
 sys.path.insert(0, str(PYTHON_DIR))
 
 import seqsync  # noqa: E402
