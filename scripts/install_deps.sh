@@ -17,6 +17,8 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # Python bindings and their tests
   pybind11-dev python3-dev python3-numpy python3-pytest python3-sklearn
+  # the Python examples' plots
+  python3-matplotlib
   # the demo report: off-screen pictures (OSMesa, libpng), graphs (graphviz), its browser test (chromium)
   libosmesa6-dev libpng-dev chromium graphviz pkg-config fonts-liberation
 )

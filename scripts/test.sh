@@ -4,7 +4,7 @@
 #   release  Release build in build/, ctest
 #   asan     ASan + UBSan build in build-asan/, ctest with leak detection and abort on error
 #   fuzz     the libFuzzer harnesses, FUZZ_SECONDS (default 30) each (scripts/run_fuzzers.sh)
-#   python   (reserved) the Python tests
+#   python   the Python module's tests (pytest, /usr/bin/python3) on the release build, and the examples
 # Each stage is timed; a summary line per stage goes to stderr.
 #
 #   scripts/test.sh [STAGE...]    default: all stages, in the order above
@@ -36,11 +36,13 @@ stage_fuzz() {
 }
 
 stage_python() {
-  # ---- Python tests: to be added with the Python bindings. ----
-  # Build the bindings and run pytest here, e.g.
-  #   python3 -m pytest -q python/tests
-  # Until then this stage does nothing.
-  echo "test: no Python tests yet" >&2
+  # The Python module and the C++ examples are part of the release build in build/ (both options
+  # are on by default; set here so a build configured without them gets them). The tests compare
+  # the module with build/seqsync and run every example pair (docs/python.md).
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSEQSYNC_BUILD_PYTHON=ON -DSEQSYNC_BUILD_EXAMPLES=ON
+  cmake --build build -j"$jobs"
+  PYTHONDONTWRITEBYTECODE=1 SEQSYNC_PYTHON_DIR="$root/build/python" SEQSYNC_CLI="$root/build/seqsync" \
+    SEQSYNC_EXAMPLES_DIR="$root/build/examples" /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
 }
 
 # Internal: run one stage in its own shell, so `set -e` applies inside it.
