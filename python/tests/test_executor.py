@@ -145,3 +145,44 @@ def test_reset_delays_a_flow(box_model_file, box_dir):
     statuses = [ex.step(float(t), x)[1]["schunk"] for t, x in zip(demo.t[:30], demo.F[:30])]
     first_running = statuses.index("running")
     assert set(statuses[:first_running]) == {"not_started"} and demo.t[first_running] >= 0.5 > demo.t[first_running - 1]
+
+
+def test_steps_keep_no_memory(box_model_file, box_dir):
+    # tracemalloc sees every allocation of Python objects; a reference leaked by the bindings (an
+    # MP name, a status, a dict) would show as memory kept after the loop, growing with its length.
+    # (The C++ step allocates nothing: its own test. step's dicts and tuple come from CPython's free
+    # lists, so the peak does not show them either.)
+    import gc
+    import tracemalloc
+
+    model = seqsync.Model.load(box_model_file)
+    demos = seqsync.DemoSet.load(box_dir)
+    ex = seqsync.Executor(model, start_times=[0.0, 0.5])
+    nodes = np.empty(2, dtype=np.int64)
+    ts = [float(t) for d in demos for t in d.t - d.t[0]]
+    rows = [d.F[i] for d in demos for i in range(d.num_samples)]
+    resets = {k for k, t in enumerate(ts) if t == 0.0}
+
+    def kept(form):
+        tracemalloc.reset_peak()
+        before = tracemalloc.get_traced_memory()[0]
+        for k, (t, x) in enumerate(zip(ts, rows)):
+            if k in resets:
+                ex.reset([0.0, 0.5])
+            if form == "step":
+                ex.step(t, x)
+            else:
+                ex.step_indices(t, x, nodes)
+        current, peak = tracemalloc.get_traced_memory()
+        return current - before, peak - before
+
+    gc.disable()
+    tracemalloc.start()
+    try:
+        kept("step")  # warm up
+        for form in ("step", "step_indices"):
+            assert kept(form)[0] <= 64, form  # the loop's last index (an int object) stays alive
+            assert kept(form)[1] < 2048, form
+    finally:
+        tracemalloc.stop()
+        gc.enable()
