@@ -60,8 +60,8 @@ function(seqsync_add_stage name)
 endfunction()
 
 # Pipeline: data -> sequence -> sync -> learn -> execute; teach generates data.
-seqsync_add_stage(data SOURCES src/data/error.cpp src/data/demo_set.cpp src/data/csv.cpp src/data/task_json.cpp src/data/json_util.cpp src/data/atomic_output.cpp src/data/goals.cpp src/data/text_fields.cpp
-  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+seqsync_add_stage(data SOURCES src/data/error.cpp src/data/demo_set.cpp src/data/csv.cpp src/data/task_json.cpp src/data/json_util.cpp src/data/atomic_output.cpp src/data/goals.cpp src/data/text_fields.cpp src/data/parallel.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE_DEPS Threads::Threads)
 seqsync_add_stage(sequence SOURCES src/sequence/sequence_graph.cpp DEPS seqsync::data)
 seqsync_add_stage(sync SOURCES src/sync/sync_points.cpp DEPS seqsync::sequence)
 seqsync_add_stage(learn SOURCES src/learn/classifier.cpp src/learn/decision.cpp src/learn/learner.cpp src/learn/hierarchy.cpp src/learn/skill_model.cpp src/learn/graph_dot.cpp src/learn/model_io.cpp

@@ -1,13 +1,12 @@
 #include "seqsync/eval/evaluate.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <random>
-#include <thread>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/parallel.hpp"
 #include "seqsync/segment/segmenter.hpp"
 
 namespace seqsync::eval {
@@ -119,29 +118,22 @@ EvalResult evaluate(const EvalConfig& config) {
   if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
   const auto scene = sim::SceneModel::load(config.scene);
   std::vector<std::vector<TrialRun>> per_trial(config.trials);
-  std::atomic<int> next{0}, done{0};
-  std::mutex mutex;
-  std::exception_ptr failure;
-  auto worker = [&]() {
-    for (int t = next++; t < config.trials; t = next++) {
-      try {
-        per_trial[t] = run_trial(config, t, scene);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-      }
-      std::lock_guard<std::mutex> lock(mutex);
+  int done = 0;
+  std::mutex progress_mutex;
+  run_parallel(config.trials, config.threads, [&](int t) {
+    std::exception_ptr failure;
+    try {
+      per_trial[t] = run_trial(config, t, scene);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lock(progress_mutex);
       ++done;
       if (config.progress) config.progress(done, config.trials);
     }
-  };
-  int threads = config.threads > 0 ? config.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min(threads, config.trials));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
+    if (failure) std::rethrow_exception(failure);
+  });
 
   EvalResult result;
   result.config = config;

@@ -3,14 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <atomic>
 #include <cstdio>
-#include <exception>
 #include <functional>
-#include <mutex>
-#include <thread>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/parallel.hpp"
 #include "seqsync/learn/hierarchy.hpp"
 #include "seqsync/version.hpp"
 
@@ -225,31 +222,6 @@ FeatureScaling set_scaling(const DemoSet& set) {
   return fit_feature_scaling(all);
 }
 
-// Runs independent jobs on a pool of threads (0: hardware concurrency); each job writes its own
-// slot, so the result does not depend on the schedule. Rethrows the first failure.
-void run_parallel(const std::vector<std::function<void()>>& jobs, int threads) {
-  std::atomic<size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&]() {
-    for (size_t j = next++; j < jobs.size(); j = next++) {
-      try {
-        jobs[j]();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-}
-
 std::string hex64(std::uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
@@ -353,10 +325,10 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
         out = train_on(set, cg.training[h], out.features, config, seed, scaling, fixed);
       });
     }
-    run_parallel(jobs, config.threads);
+    run_parallel(static_cast<int>(jobs.size()), config.threads, [&](int j) { jobs[j](); });
     return model;
   }
-  run_parallel(jobs, config.threads);
+  run_parallel(static_cast<int>(jobs.size()), config.threads, [&](int j) { jobs[j](); });
   return model;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/parallel.hpp"
 
 namespace seqsync {
 
@@ -12,6 +13,7 @@ std::string check(const SegmenterConfig& config) {
   if (std::string s = check(config.hmm); !s.empty()) return s;
   for (const auto& [flow, k] : config.num_mps)
     if (k < 1 || k > 100) return "number of MPs of flow '" + flow + "' must be in [1, 100]";
+  if (config.threads < 0) return "threads must be >= 0";
   return "";
 }
 
@@ -164,7 +166,9 @@ Segmentation segment(const DemoSet& set, const SegmenterConfig& config) {
     if (set.task.flow_index(entry.first) < 0)
       throw InputError("", 0, "number of MPs given for unknown flow '" + entry.first + "'");
   Segmentation out;
-  for (int c = 0; c < static_cast<int>(set.task.flows.size()); ++c) out.flows.push_back(segment_flow(set, c, config));
+  const int flows = static_cast<int>(set.task.flows.size());
+  out.flows.resize(static_cast<size_t>(flows));
+  run_parallel(flows, config.threads, [&](int c) { out.flows[static_cast<size_t>(c)] = segment_flow(set, c, config); });
   return out;
 }
 

@@ -19,6 +19,7 @@ struct SegmenterConfig {
   CutConfig cuts;
   GoalHmmConfig hmm;                   // hmm.seed seeds the HMM's initialisations
   std::map<std::string, int> num_mps;  // flow -> number of MPs; flows not listed use BIC
+  int threads = 0;                     // flows segmented in parallel (0: hardware concurrency)
 };
 
 // Returns an empty string when valid, otherwise what is wrong.

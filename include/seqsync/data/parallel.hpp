@@ -1,0 +1,14 @@
+// A small pool for independent jobs (classifiers, flows, evaluation trials): each job writes its
+// own result slot, so results do not depend on the schedule.
+#pragma once
+
+#include <functional>
+
+namespace seqsync {
+
+// Runs job(0) ... job(count - 1) on up to `threads` threads (0: hardware concurrency; never more
+// threads than jobs; the calling thread is one of them). Every job runs even when one throws;
+// the first failure is rethrown after all have finished.
+void run_parallel(int count, int threads, const std::function<void(int)>& job);
+
+}  // namespace seqsync
