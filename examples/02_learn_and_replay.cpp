@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   const seqsync::DemoSet demos = seqsync::load_demo_set(argv[1]);
   const seqsync::SkillModel model = seqsync::learn(demos, seqsync::LearnerConfig{}, argv[1]);
   seqsync::write_file_atomically(argv[2], seqsync::model_to_json(model), /*force=*/true);
-  std::printf("model: %s, %zu sync groups -> %s\n", seqsync::to_string(model.approach), model.sync_groups.size(), argv[2]);
+  std::printf("model: %s, %zu sync groups -> %s\n", seqsync::to_string(model.approach), model.sync_groups.size(),
+              argv[2]);
 
   const seqsync::Demonstration& demo = demos.demos[0];
   seqsync::ExecutorState state(model);
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
       if (state.flows[c].switched)
         std::printf("%7.2f s  %-6s -> %s\n", t, model.flows[c].name.c_str(),
                     model.flows[c].nodes[state.flows[c].node].mp.c_str());
-    for (int k = 0; k < state.num_fired; ++k) std::printf("%7.2f s  sync group %d switched together\n", t, state.fired_groups[k]);
+    for (int k = 0; k < state.num_fired; ++k)
+      std::printf("%7.2f s  sync group %d switched together\n", t, state.fired_groups[k]);
   }
 }

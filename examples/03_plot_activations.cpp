@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   const seqsync::eval::ReproduceRun run = seqsync::eval::reproduce(model, simulation, config);
   int switches = 0;  // run.switches also lists the flows' starts
   for (const auto& s : run.switches) switches += s.from >= 0 ? 1 : 0;
-  std::printf("%s after %.2f s, %d switches\n", run.outcome.success() ? "success" : "failure", run.outcome.time, switches);
+  std::printf("%s after %.2f s, %d switches\n", run.outcome.success() ? "success" : "failure", run.outcome.time,
+              switches);
 
   std::filesystem::create_directories(argv[1]);
   std::ofstream csv(std::filesystem::path(argv[1]) / "activations.csv");

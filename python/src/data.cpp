@@ -29,8 +29,8 @@ std::string number_text(double v) {
 Task task_from_parts(const std::string& name, double rate_hz, const std::vector<std::string>& features,
                      const py::list& flows) {
   // Built as task.json text, so the task.json reader checks it with its own messages.
-  nlohmann::json j{{"format", "seqsync-demoset"}, {"version", 1}, {"name", name}, {"rate_hz", rate_hz},
-                   {"features", features}, {"flows", nlohmann::json::array()}};
+  nlohmann::json j{{"format", "seqsync-demoset"}, {"version", 1},         {"name", name},
+                   {"rate_hz", rate_hz},          {"features", features}, {"flows", nlohmann::json::array()}};
   for (py::handle f : flows) {
     if (!py::isinstance<py::dict>(f))
       throw py::type_error("Task: each flow must be a dict {'name': str, 'controls': [str], 'contacts': [str]}");
@@ -38,8 +38,10 @@ Task task_from_parts(const std::string& name, double rate_hz, const std::vector<
     nlohmann::json flow = nlohmann::json::object();
     for (auto [key, value] : d) {
       const std::string k = py::cast<std::string>(key);
-      if (k == "name") flow[k] = py::cast<std::string>(value);
-      else flow[k] = py::cast<std::vector<std::string>>(value);
+      if (k == "name")
+        flow[k] = py::cast<std::string>(value);
+      else
+        flow[k] = py::cast<std::vector<std::string>>(value);
     }
     j["flows"].push_back(flow);
   }
@@ -91,7 +93,8 @@ std::vector<std::vector<int>> labels_from_object(py::handle obj, int n, DemoSet&
       const std::string at = "sample " + std::to_string(i) + ": ";
       if (mp.empty()) throw InputError(where, 0, at + "empty label for flow '" + flow + "'");
       if (!valid_mp_name(mp))
-        throw InputError(where, 0, at + "label '" + mp + "' for flow '" + flow + "' is not a valid MP name ([A-Za-z0-9_-]+)");
+        throw InputError(where, 0,
+                         at + "label '" + mp + "' for flow '" + flow + "' is not a valid MP name ([A-Za-z0-9_-]+)");
       labels[c].push_back(set.intern_mp(static_cast<int>(c), mp));
     }
   }
@@ -104,7 +107,8 @@ Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string
     throw py::type_error(name + ": expected a tuple (t, F) or (t, F, labels)");
   const py::sequence e = py::reinterpret_borrow<py::sequence>(entry);
   if (e.size() != 2 && e.size() != 3)
-    throw py::type_error(name + ": expected a tuple (t, F) or (t, F, labels), got " + std::to_string(e.size()) + " items");
+    throw py::type_error(name + ": expected a tuple (t, F) or (t, F, labels), got " + std::to_string(e.size()) +
+                         " items");
   const py::array t_obj = require_float64(e[0], 1, name + ": t");
   const py::array f_obj = require_float64(e[1], 2, name + ": F");
   const int d = static_cast<int>(set.task.features.size());
@@ -121,10 +125,12 @@ Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string
   for (py::ssize_t i = 0; i < n; ++i) {
     demo.t[i] = t(i);
     if (!std::isfinite(demo.t[i]))
-      throw InputError(name, 0, "sample " + std::to_string(i) + ": t: " + number_text(demo.t[i]) + " is not a finite number");
+      throw InputError(name, 0,
+                       "sample " + std::to_string(i) + ": t: " + number_text(demo.t[i]) + " is not a finite number");
     if (i > 0 && !(demo.t[i] > demo.t[i - 1]))
-      throw InputError(name, 0, "sample " + std::to_string(i) + ": t is not strictly increasing (" +
-                                    number_text(demo.t[i]) + " after " + number_text(demo.t[i - 1]) + ")");
+      throw InputError(name, 0,
+                       "sample " + std::to_string(i) + ": t is not strictly increasing (" + number_text(demo.t[i]) +
+                           " after " + number_text(demo.t[i - 1]) + ")");
   }
   // A C-contiguous n x d array has the layout of the d x n column-major matrix: one copy.
   if ((f_obj.flags() & py::array::c_style) != 0) {
@@ -137,13 +143,15 @@ Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string
   for (py::ssize_t i = 0; i < n; ++i)
     for (int j = 0; j < d; ++j)
       if (!std::isfinite(demo.F(j, i)))
-        throw InputError(name, 0, "sample " + std::to_string(i) + ": column '" + set.task.features[j] + "': " +
-                                      number_text(demo.F(j, i)) + " is not a finite number");
+        throw InputError(name, 0,
+                         "sample " + std::to_string(i) + ": column '" + set.task.features[j] +
+                             "': " + number_text(demo.F(j, i)) + " is not a finite number");
   demo.labels = labels_from_object(e.size() == 3 ? py::object(e[2]) : py::none(), static_cast<int>(n), set, name);
   return demo;
 }
 
-DemoSetPtr from_arrays(py::handle task_obj, const py::sequence& demos, const std::optional<std::vector<std::string>>& names) {
+DemoSetPtr from_arrays(py::handle task_obj, const py::sequence& demos,
+                       const std::optional<std::vector<std::string>>& names) {
   auto handle = std::make_shared<DemoSetHandle>();
   DemoSet& set = handle->set;
   set.task = task_from_object(task_obj);
@@ -160,9 +168,10 @@ DemoSetPtr from_arrays(py::handle task_obj, const py::sequence& demos, const std
     trial.mp_names = set.mp_names;
     Demonstration demo = demo_from_arrays(demos[m], trial, name);
     if (!set.demos.empty() && demo.labelled() != set.demos.front().labelled())
-      throw InputError(name, 0, std::string("labels for some demonstrations but not others: this one ") +
-                                    (demo.labelled() ? "has" : "has no") + " labels, " + set.demos.front().name +
-                                    (demo.labelled() ? " has none" : " has them"));
+      throw InputError(name, 0,
+                       std::string("labels for some demonstrations but not others: this one ") +
+                           (demo.labelled() ? "has" : "has no") + " labels, " + set.demos.front().name +
+                           (demo.labelled() ? " has none" : " has them"));
     set.mp_names = std::move(trial.mp_names);
     set.demos.push_back(std::move(demo));
   }
@@ -266,7 +275,8 @@ std::vector<double> per_flow_values(py::handle obj, const Task& task, const std:
   if (obj.is_none()) return values;
   auto value_of = [&](py::handle v, const std::string& flow) {
     const double x = py::cast<double>(v);
-    if (!std::isfinite(x)) throw InputError(what, 0, "flow '" + flow + "': " + number_text(x) + " is not a finite number");
+    if (!std::isfinite(x))
+      throw InputError(what, 0, "flow '" + flow + "': " + number_text(x) + " is not a finite number");
     return x;
   };
   if (py::isinstance<py::dict>(obj)) {
@@ -280,8 +290,9 @@ std::vector<double> per_flow_values(py::handle obj, const Task& task, const std:
   }
   const py::sequence s = py::cast<py::sequence>(obj);
   if (s.size() > task.flows.size())
-    throw InputError(what, 0, "more values (" + std::to_string(s.size()) + ") than flows (" +
-                                  std::to_string(task.flows.size()) + ")");
+    throw InputError(
+        what, 0,
+        "more values (" + std::to_string(s.size()) + ") than flows (" + std::to_string(task.flows.size()) + ")");
   for (size_t c = 0; c < s.size(); ++c) values[c] = value_of(s[c], task.flows[c].name);
   return values;
 }
@@ -290,17 +301,19 @@ void bind_data(py::module_& m) {
   py::class_<Task>(m, "Task", "What was demonstrated: feature names (the column order of every F) and flows.")
       .def(py::init(&task_from_parts), py::arg("name"), py::arg("rate_hz"), py::arg("features"), py::arg("flows"),
            "flows: [{'name': str, 'controls': [feature], 'contacts': [feature]}]; checked as task.json is.")
-      .def_static("from_dict", [](const py::dict& d) { return task_from_object(d); }, py::arg("task"),
-                  "A task from a dict in task.json's layout.")
+      .def_static(
+          "from_dict", [](const py::dict& d) { return task_from_object(d); }, py::arg("task"),
+          "A task from a dict in task.json's layout.")
       .def_readonly("name", &Task::name)
       .def_readonly("rate_hz", &Task::rate_hz)
       .def_readonly("features", &Task::features)
       .def_property_readonly("flows", [](const Task& t) { return task_dict(t)["flows"]; })
-      .def_property_readonly("flow_names", [](const Task& t) {
-        std::vector<std::string> names;
-        for (const auto& f : t.flows) names.push_back(f.name);
-        return names;
-      })
+      .def_property_readonly("flow_names",
+                             [](const Task& t) {
+                               std::vector<std::string> names;
+                               for (const auto& f : t.flows) names.push_back(f.name);
+                               return names;
+                             })
       .def("to_dict", &task_dict)
       .def("to_json", &task_to_json, "task.json text")
       .def("__repr__", [](const Task& t) {
@@ -313,7 +326,10 @@ void bind_data(py::module_& m) {
       .def_property_readonly("num_samples", [](const DemoView& v) { return v.demo().num_samples(); })
       .def("__len__", [](const DemoView& v) { return v.demo().num_samples(); })
       .def_property_readonly(
-          "t", [](const DemoView& v) { return readonly_view(v.demo().t.data(), {v.demo().t.size()}, {sizeof(double)}, v.owner); },
+          "t",
+          [](const DemoView& v) {
+            return readonly_view(v.demo().t.data(), {v.demo().t.size()}, {sizeof(double)}, v.owner);
+          },
           "(n,) sample times in seconds (a read-only view)")
       .def_property_readonly(
           "F",
@@ -324,8 +340,7 @@ void bind_data(py::module_& m) {
                                  {static_cast<py::ssize_t>(sizeof(double) * F.rows()), sizeof(double)}, v.owner);
           },
           "(n, d) features, one row per sample, columns in task.features order (a read-only view)")
-      .def_property_readonly(
-          "labelled", [](const DemoView& v) { return v.demo().labelled(); })
+      .def_property_readonly("labelled", [](const DemoView& v) { return v.demo().labelled(); })
       .def_property_readonly(
           "label_ids",
           [](const DemoView& v) -> py::object {
@@ -333,7 +348,8 @@ void bind_data(py::module_& m) {
             py::dict d;
             for (size_t c = 0; c < v.demo().labels.size(); ++c) {
               const auto& l = v.demo().labels[c];
-              d[py::str(v.owner->set.task.flows[c].name)] = readonly_view(l.data(), {static_cast<py::ssize_t>(l.size())}, {sizeof(int)}, v.owner);
+              d[py::str(v.owner->set.task.flows[c].name)] =
+                  readonly_view(l.data(), {static_cast<py::ssize_t>(l.size())}, {sizeof(int)}, v.owner);
             }
             return d;
           },
@@ -381,16 +397,20 @@ void bind_data(py::module_& m) {
           py::arg("path"), py::arg("force") = false,
           "Writes the set as a folder, atomically; refuses a non-empty folder unless force.")
       .def_property_readonly("task", [](const DemoSetHandle& h) { return h.set.task; })
-      .def_property_readonly("path", [](const DemoSetHandle& h) { return h.where; },
-                             "the folder it was loaded from ('' when built in memory)")
+      .def_property_readonly(
+          "path", [](const DemoSetHandle& h) { return h.where; },
+          "the folder it was loaded from ('' when built in memory)")
       .def_property_readonly("labelled", [](const DemoSetHandle& h) { return h.set.labelled(); })
-      .def_property_readonly("mp_names", [](const DemoSetHandle& h) {
-        py::dict d;
-        for (size_t c = 0; c < h.set.task.flows.size(); ++c) d[py::str(h.set.task.flows[c].name)] = h.set.mp_names[c];
-        return d;
-      })
-      .def_property_readonly("goals", [](const DemoSetHandle& h) { return goals_object(h.set); },
-                             "dict flow -> MP -> {'frame', 'goal'} from goals.json, or None")
+      .def_property_readonly("mp_names",
+                             [](const DemoSetHandle& h) {
+                               py::dict d;
+                               for (size_t c = 0; c < h.set.task.flows.size(); ++c)
+                                 d[py::str(h.set.task.flows[c].name)] = h.set.mp_names[c];
+                               return d;
+                             })
+      .def_property_readonly(
+          "goals", [](const DemoSetHandle& h) { return goals_object(h.set); },
+          "dict flow -> MP -> {'frame', 'goal'} from goals.json, or None")
       .def("__len__", [](const DemoSetHandle& h) { return h.set.demos.size(); })
       .def("__getitem__",
            [](const DemoSetPtr& h, py::ssize_t i) {
@@ -415,7 +435,8 @@ void bind_data(py::module_& m) {
       "generate",
       [](const std::string& task, int demos, double rate, double noise, std::uint64_t seed) {
         KinematicTeacherConfig c;
-        if (task != "box" && task != "simple") throw py::value_error("task must be 'box' or 'simple', got '" + task + "'");
+        if (task != "box" && task != "simple")
+          throw py::value_error("task must be 'box' or 'simple', got '" + task + "'");
         c.task = task == "box" ? KinematicTask::box : KinematicTask::simple;
         c.demonstrations = demos;
         c.rate_hz = rate;

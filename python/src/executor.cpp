@@ -2,11 +2,12 @@
 // needs is made once in the constructor (the state, a buffer for strided input, the Python strings
 // of flows, MPs and statuses), so a step allocates only the two dicts and the tuple it returns;
 // step_indices() allocates nothing.
+#include "seqsync/execute/executor.hpp"
+
 #include <array>
 
 #include "common.hpp"
 #include "seqsync/data/error.hpp"
-#include "seqsync/execute/executor.hpp"
 
 namespace seqsync::python {
 
@@ -83,7 +84,8 @@ class PyExecutor {
                            py::str(py::type::of(features).attr("__name__")).cast<std::string>());
     const py::array a = py::reinterpret_borrow<py::array>(features);
     if (!py::array_t<double>::check_(a))
-      throw py::type_error("features must be a numpy float64 array, got dtype " + py::str(a.dtype()).cast<std::string>());
+      throw py::type_error("features must be a numpy float64 array, got dtype " +
+                           py::str(a.dtype()).cast<std::string>());
     if (a.ndim() != 1 || a.shape(0) != size_)
       throw py::value_error("features must have shape (" + std::to_string(size_) + ",) (the model's features), got " +
                             shape_text(a));
@@ -144,19 +146,21 @@ void bind_executor(py::module_& m) {
                                for (const auto& f : e.state().flows) v.push_back(f.node);
                                return v;
                              })
-      .def_property_readonly("switched",
-                             [](const PyExecutor& e) {
-                               py::dict d;
-                               for (int c = 0; c < e.num_flows(); ++c) d[e.flow_keys()[c]] = e.state().flows[c].switched;
-                               return d;
-                             },
-                             "dict flow -> whether it changed MP (or started) in the last step")
-      .def_property_readonly("fired_groups",
-                             [](const PyExecutor& e) {
-                               return std::vector<int>(e.state().fired_groups.begin(),
-                                                       e.state().fired_groups.begin() + e.state().num_fired);
-                             },
-                             "indices into model.sync_groups of the groups that switched in the last step")
+      .def_property_readonly(
+          "switched",
+          [](const PyExecutor& e) {
+            py::dict d;
+            for (int c = 0; c < e.num_flows(); ++c) d[e.flow_keys()[c]] = e.state().flows[c].switched;
+            return d;
+          },
+          "dict flow -> whether it changed MP (or started) in the last step")
+      .def_property_readonly(
+          "fired_groups",
+          [](const PyExecutor& e) {
+            return std::vector<int>(e.state().fired_groups.begin(),
+                                    e.state().fired_groups.begin() + e.state().num_fired);
+          },
+          "indices into model.sync_groups of the groups that switched in the last step")
       .def_property_readonly("time_in_node", [](const PyExecutor& e) {
         py::dict d;
         for (int c = 0; c < e.num_flows(); ++c) d[e.flow_keys()[c]] = e.state().flows[c].time_in_node;

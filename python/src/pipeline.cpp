@@ -176,7 +176,8 @@ std::vector<std::vector<NamedTransition>> named_groups(const SkillModel& model) 
 }  // namespace
 
 void bind_pipeline(py::module_& m) {
-  py::class_<NamedTransition>(m, "Transition", "A transition (flow, from MP, to MP, occurrence); from_mp is None for a start.")
+  py::class_<NamedTransition>(m, "Transition",
+                              "A transition (flow, from MP, to MP, occurrence); from_mp is None for a start.")
       .def(py::init([](std::string flow, std::optional<std::string> from, std::string to, int occurrence) {
              return NamedTransition{std::move(flow), std::move(from), std::move(to), occurrence};
            }),
@@ -188,9 +189,11 @@ void bind_pipeline(py::module_& m) {
       .def_property_readonly("is_start", [](const NamedTransition& t) { return !t.from.has_value(); })
       .def("to_dict", &transition_dict, "{'flow', 'from', 'to', 'occurrence'} as in the CLI's JSON")
       .def("__eq__", [](const NamedTransition& a, const NamedTransition& b) { return a == b; })
-      .def("__hash__", [](const NamedTransition& t) {
-        return py::hash(py::make_tuple(t.flow, t.from ? py::object(py::str(*t.from)) : py::object(py::none()), t.to, t.occurrence));
-      })
+      .def("__hash__",
+           [](const NamedTransition& t) {
+             return py::hash(py::make_tuple(t.flow, t.from ? py::object(py::str(*t.from)) : py::object(py::none()),
+                                            t.to, t.occurrence));
+           })
       .def("__repr__", [](const NamedTransition& t) {
         return t.flow + ": " + (t.from ? *t.from : std::string("start")) + " -> " + t.to +
                (t.occurrence > 1 ? " #" + std::to_string(t.occurrence) : "");
@@ -213,14 +216,16 @@ void bind_pipeline(py::module_& m) {
       .def_readonly("occurs_in", &NamedSkipped::occurs_in)
       .def_readonly("reason", &NamedSkipped::reason);
 
-  py::class_<SyncResult, SyncResultPtr>(m, "SyncAnalysis", "Synchronisation points of a demonstration set (Algorithm 2).")
+  py::class_<SyncResult, SyncResultPtr>(m, "SyncAnalysis",
+                                        "Synchronisation points of a demonstration set (Algorithm 2).")
       .def_property_readonly("demonstrations", [](const SyncResult& r) { return r.analysis.demonstrations; })
       .def_property_readonly("mean_threshold", [](const SyncResult& r) { return r.analysis.config.mean_threshold; })
       .def_property_readonly("var_threshold", [](const SyncResult& r) { return r.analysis.config.var_threshold; })
       .def_property_readonly("pairs",
                              [](const SyncResult& r) {
                                std::vector<NamedPair> out;
-                               for (const auto& p : r.analysis.pairs) out.push_back({r.name(p.a), r.name(p.b), p.mean, p.variance, p.sync});
+                               for (const auto& p : r.analysis.pairs)
+                                 out.push_back({r.name(p.a), r.name(p.b), p.mean, p.variance, p.sync});
                                return out;
                              })
       .def_property_readonly("sync_points",
@@ -241,7 +246,8 @@ void bind_pipeline(py::module_& m) {
       .def_property_readonly("skipped",
                              [](const SyncResult& r) {
                                std::vector<NamedSkipped> out;
-                               for (const auto& s : r.analysis.skipped) out.push_back({r.name(s.transition), s.occurs_in, s.reason});
+                               for (const auto& s : r.analysis.skipped)
+                                 out.push_back({r.name(s.transition), s.occurs_in, s.reason});
                                return out;
                              })
       .def("matrix", &analysis_matrix, py::arg("flow_a"), py::arg("flow_b"),
@@ -277,7 +283,8 @@ void bind_pipeline(py::module_& m) {
             return h;
           },
           py::arg("text"), py::arg("name") = "model")
-      .def("to_json", [](const ModelHandle& h) { return model_to_json(h.model); }, "The model file's text.")
+      .def(
+          "to_json", [](const ModelHandle& h) { return model_to_json(h.model); }, "The model file's text.")
       .def(
           "save",
           [](const ModelHandle& h, const py::object& path, bool force) {
@@ -286,12 +293,15 @@ void bind_pipeline(py::module_& m) {
             py::gil_scoped_release release;
             write_file_atomically(file, text, force);
           },
-          py::arg("path"), py::arg("force") = false, "Writes the model file atomically; refuses an existing file unless force.")
-      .def_property_readonly("source", [](const ModelHandle& h) { return h.source; }, "the file it was loaded from, or ''")
+          py::arg("path"), py::arg("force") = false,
+          "Writes the model file atomically; refuses an existing file unless force.")
+      .def_property_readonly(
+          "source", [](const ModelHandle& h) { return h.source; }, "the file it was loaded from, or ''")
       .def_property_readonly("task", [](const ModelHandle& h) { return h.model.task; })
       .def_property_readonly("features", [](const ModelHandle& h) { return h.model.task.features; })
       .def_property_readonly("approach", [](const ModelHandle& h) { return std::string(to_string(h.model.approach)); })
-      .def_property_readonly("classifier", [](const ModelHandle& h) { return std::string(to_string(h.model.classifier.type)); })
+      .def_property_readonly("classifier",
+                             [](const ModelHandle& h) { return std::string(to_string(h.model.classifier.type)); })
       .def_property_readonly("joint_gate", [](const ModelHandle& h) { return h.model.joint_gate; })
       .def_property_readonly("seed", [](const ModelHandle& h) { return h.model.seed; })
       .def_property_readonly("flows",
@@ -300,14 +310,15 @@ void bind_pipeline(py::module_& m) {
                                for (const auto& f : h.model.flows) names.push_back(f.name);
                                return names;
                              })
-      .def_property_readonly("mps",
-                             [](const ModelHandle& h) {
-                               py::dict d;
-                               const auto names = model_mp_names(h.model);
-                               for (size_t c = 0; c < names.size(); ++c) d[py::str(h.model.flows[c].name)] = names[c];
-                               return d;
-                             },
-                             "dict flow -> MP names in node order (Executor.step_indices' node indices)")
+      .def_property_readonly(
+          "mps",
+          [](const ModelHandle& h) {
+            py::dict d;
+            const auto names = model_mp_names(h.model);
+            for (size_t c = 0; c < names.size(); ++c) d[py::str(h.model.flows[c].name)] = names[c];
+            return d;
+          },
+          "dict flow -> MP names in node order (Executor.step_indices' node indices)")
       .def_property_readonly("initial",
                              [](const ModelHandle& h) {
                                py::dict d;
@@ -339,8 +350,8 @@ void bind_pipeline(py::module_& m) {
   const LearnerConfig learner;
   m.def("learn", &run_learn, py::arg("demos"), py::arg("approach") = "sync", py::arg("classifier") = "svm",
         py::arg("mean_threshold") = learner.sync.mean_threshold, py::arg("var_threshold") = learner.sync.var_threshold,
-        py::arg("joint_gate") = learner.joint_gate, py::arg("seed") = learner.seed, py::arg("threads") = learner.threads,
-        py::arg("quiet_tolerance") = learner.quiet_tolerance,
+        py::arg("joint_gate") = learner.joint_gate, py::arg("seed") = learner.seed,
+        py::arg("threads") = learner.threads, py::arg("quiet_tolerance") = learner.quiet_tolerance,
         "Learns a model from a labelled set (as `seqsync learn`; the same settings give the same model file).");
 }
 

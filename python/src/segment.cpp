@@ -16,7 +16,8 @@ std::map<std::string, int> num_mps_of(const py::handle obj, const Task& task) {
     const std::string flow = py::cast<std::string>(key);
     if (task.flow_index(flow) < 0) throw InputError("num_mps", 0, "unknown flow '" + flow + "'");
     const int k = py::cast<int>(value);
-    if (k < 1 || k > 100) throw InputError("num_mps", 0, "'" + std::to_string(k) + "' is not a number of MPs in [1, 100]");
+    if (k < 1 || k > 100)
+      throw InputError("num_mps", 0, "'" + std::to_string(k) + "' is not a number of MPs in [1, 100]");
     out[flow] = k;
   }
   return out;
@@ -50,11 +51,11 @@ void bind_segment(py::module_& m) {
         out->set = apply_segmentation(demos->set, segment(demos->set, config));
         return out;
       },
-      py::arg("demos"), py::arg("seed") = d.hmm.seed, py::arg("num_mps") = py::none(), py::arg("min_mps") = d.hmm.min_mps,
-      py::arg("max_mps") = d.hmm.max_mps, py::arg("restarts") = d.hmm.restarts, py::arg("smoothing") = d.cuts.smoothing_s,
-      py::arg("rest_fraction") = d.cuts.rest_fraction, py::arg("peak_fraction") = d.cuts.peak_fraction,
-      py::arg("dip_fraction") = d.cuts.dip_fraction, py::arg("min_segment") = d.cuts.min_segment_s,
-      py::arg("covariance_floor") = d.hmm.covariance_floor,
+      py::arg("demos"), py::arg("seed") = d.hmm.seed, py::arg("num_mps") = py::none(),
+      py::arg("min_mps") = d.hmm.min_mps, py::arg("max_mps") = d.hmm.max_mps, py::arg("restarts") = d.hmm.restarts,
+      py::arg("smoothing") = d.cuts.smoothing_s, py::arg("rest_fraction") = d.cuts.rest_fraction,
+      py::arg("peak_fraction") = d.cuts.peak_fraction, py::arg("dip_fraction") = d.cuts.dip_fraction,
+      py::arg("min_segment") = d.cuts.min_segment_s, py::arg("covariance_floor") = d.hmm.covariance_floor,
       "The set labelled by the Segmenter (labels it had are ignored), with its MP goals (DemoSet.goals), as "
       "`seqsync segment`. num_mps: dict flow -> K to fit K MPs instead of choosing by BIC.");
 }

@@ -146,17 +146,21 @@ void bind_sim(py::module_& m) {
   py::class_<SceneHandle>(m, "Scene", "A MuJoCo scene of the thesis: 'box' (two-arm box picking) or 'simple'.")
       .def(py::init([](const std::string& kind, const py::object& file) {
              const sim::SceneKind k = scene_kind(kind);
-             const std::string path =
-                 file.is_none() ? std::string() : py::str(py::module_::import("os").attr("fspath")(file)).cast<std::string>();
+             const std::string path = file.is_none()
+                                          ? std::string()
+                                          : py::str(py::module_::import("os").attr("fspath")(file)).cast<std::string>();
              py::gil_scoped_release release;
              return SceneHandle{sim::SceneModel::load(k, path)};
            }),
-           py::arg("kind"), py::arg("file") = py::none(), "Loads and checks the scene's MJCF file (default: models_dir()).")
+           py::arg("kind"), py::arg("file") = py::none(),
+           "Loads and checks the scene's MJCF file (default: models_dir()).")
       .def_property_readonly("kind", [](const SceneHandle& s) { return std::string(sim::to_string(s.model->kind())); })
       .def_property_readonly("file", [](const SceneHandle& s) { return s.model->file().string(); })
-      .def_property_readonly("task",
-                             [](const SceneHandle& s) { return sim::scene_task(s.model->kind(), sim::SimConfig{}.control_rate_hz); })
-      .def("__repr__", [](const SceneHandle& s) { return std::string("Scene('") + sim::to_string(s.model->kind()) + "')"; });
+      .def_property_readonly(
+          "task",
+          [](const SceneHandle& s) { return sim::scene_task(s.model->kind(), sim::SimConfig{}.control_rate_hz); })
+      .def("__repr__",
+           [](const SceneHandle& s) { return std::string("Scene('") + sim::to_string(s.model->kind()) + "')"; });
 
   const sim::TeacherConfig teacher;
   m.def(
@@ -176,8 +180,9 @@ void bind_sim(py::module_& m) {
           for (size_t k = 0; k < run.outcomes.size(); ++k) {
             const sim::Outcome& o = run.outcomes[k];
             if (!o.success())
-              throw std::runtime_error("demonstration " + run.set.demos[k].name + " failed: " + sim::to_string(o.reason) +
-                                       " at " + std::to_string(o.time) + " s (" + o.detail + ")");
+              throw std::runtime_error("demonstration " + run.set.demos[k].name +
+                                       " failed: " + sim::to_string(o.reason) + " at " + std::to_string(o.time) +
+                                       " s (" + o.detail + ")");
           }
           h->set = std::move(run.set);
         }
@@ -196,8 +201,9 @@ void bind_sim(py::module_& m) {
         config.start_offsets = per_flow_values(start, model->model.task, "--start");
         for (size_t c = 0; c < config.start_offsets.size(); ++c)
           if (config.start_offsets[c] < 0.0)
-            throw InputError("--start", 0, "flow '" + model->model.task.flows[c].name + "': " +
-                                               std::to_string(config.start_offsets[c]) + " is not a non-negative number of seconds");
+            throw InputError("--start", 0,
+                             "flow '" + model->model.task.flows[c].name + "': " +
+                                 std::to_string(config.start_offsets[c]) + " is not a non-negative number of seconds");
         config.seed = seed;
         config.noise = noise;
         const auto scene_model = scene_of(scene);
@@ -206,8 +212,9 @@ void bind_sim(py::module_& m) {
           py::gil_scoped_release release;
           sim::Simulation simulation(scene_model);
           if (const std::string s = check_feature_names(model->model, simulation.task().features); !s.empty())
-            throw InputError(model->source, 0,
-                             std::string("the model does not fit the ") + sim::to_string(scene_model->kind()) + " scene: " + s);
+            throw InputError(
+                model->source, 0,
+                std::string("the model does not fit the ") + sim::to_string(scene_model->kind()) + " scene: " + s);
           run = eval::reproduce(model->model, simulation, config);
         }
         return run_dict(model->model, run);
@@ -221,7 +228,8 @@ void bind_sim(py::module_& m) {
   m.def(
       "evaluate",
       [](const std::string& scene, int trials, const std::vector<std::string>& approaches, const std::string& labels,
-         int demos, int threads, std::uint64_t seed, double noise, double max_start_offset, const std::string& classifier) {
+         int demos, int threads, std::uint64_t seed, double noise, double max_start_offset,
+         const std::string& classifier) {
         eval::EvalConfig c;
         c.scene = scene_kind(scene);
         c.trials = trials;
