@@ -1,6 +1,7 @@
 // Bindings of the simulation and evaluation stages (built with the simulator): Scene, teach(),
 // reproduce(), evaluate(). Results are plain dicts, lists and numpy arrays (pandas and matplotlib
 // take them as they are); their keys are those of the CLI's JSON (docs/formats.md).
+#include <charconv>
 #include <cmath>
 
 #include "common.hpp"
@@ -42,6 +43,13 @@ py::dict error_cases_dict(const eval::ErrorCases& e) {
   d["async_sync_point"] = e.async_sync_point;
   d["stuck"] = e.stuck;
   return d;
+}
+
+// Shortest text that reads back as the same double ("-1", "0.25").
+std::string shortest_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
 }
 
 py::object optional_long(const std::optional<long>& v) { return v ? py::object(py::int_(*v)) : py::object(py::none()); }
@@ -201,9 +209,9 @@ void bind_sim(py::module_& m) {
         config.start_offsets = per_flow_values(start, model->model.task, "--start");
         for (size_t c = 0; c < config.start_offsets.size(); ++c)
           if (config.start_offsets[c] < 0.0)
-            throw InputError("--start", 0,
-                             "flow '" + model->model.task.flows[c].name + "': " +
-                                 std::to_string(config.start_offsets[c]) + " is not a non-negative number of seconds");
+            throw InputError(
+                "--start", 0,
+                "'" + shortest_text(config.start_offsets[c]) + "' is not a non-negative number of seconds");
         config.seed = seed;
         config.noise = noise;
         const auto scene_model = scene_of(scene);

@@ -62,6 +62,9 @@ def test_reproduce_errors_have_the_cli_message(cli, taught, simple_dir, tmp_path
         seqsync.reproduce(model, "simple")
     assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "simple", "-o", tmp_path / "x")
     with pytest.raises(seqsync.InputError) as e:
+        seqsync.reproduce(model, "box", start={"schunk": -0.25})
+    assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "box", "--start=schunk=-0.25", "-o", tmp_path / "x")
+    with pytest.raises(seqsync.InputError) as e:
         seqsync.reproduce(model, "box", start={"nobody": 1})
     assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "box", "--start", "nobody=1", "-o", tmp_path / "x")
 
