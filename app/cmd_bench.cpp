@@ -40,8 +40,8 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
   bool json = false;
-  int repeats = 3;
-  long steps = 200000;
+  int repeats = 5;
+  long steps = 500000;
   std::uint64_t seed = 1;
 };
 
@@ -123,7 +123,7 @@ nlohmann::json timing_json(const TimingSummary& s) {
 
 Runner add_bench(CLI::App& app) {
   auto opt = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("bench", "Measure the headline performance figures on generated box-task data (about a minute)");
+  CLI::App* sub = app.add_subcommand("bench", "Measure the headline performance figures on generated box-task data (under a minute)");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->add_option("--repeats", opt->repeats, "Timed repeats of learning and segmentation (median reported)")
       ->check(CLI::Range(1, 100))
