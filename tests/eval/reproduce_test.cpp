@@ -48,13 +48,17 @@ void expect_members_switch_together(const SkillModel& model, const ReproduceRun&
   }
 }
 
+// With and without sensor noise: noise-free, the hands settle exactly on the learned goals, so a
+// goal estimated off by millimetres (schunk's Init, where the wam later pushes the box against it)
+// would leave the other arm's classifier waiting for ever.
 TEST(Reproduce, SyncModelSolvesTheBoxTaskWithEitherArmStartingLate) {
+  for (const double noise : {0.0, 0.002})
   for (const std::vector<double>& offsets : {std::vector<double>{0.0, 0.0}, {1.5, 0.0}, {0.0, 1.0}}) {
     ReproduceConfig config;
     config.start_offsets = offsets;
-    config.noise = 0.002;
+    config.noise = noise;
     const ReproduceRun r = run(sim::SceneKind::box, config);
-    EXPECT_TRUE(r.outcome.success()) << offsets[0] << "/" << offsets[1] << ": " << r.outcome.detail;
+    EXPECT_TRUE(r.outcome.success()) << "noise " << noise << ", " << offsets[0] << "/" << offsets[1] << ": " << r.outcome.detail;
     EXPECT_EQ(r.error_cases.async_sync_point, 0);
     for (const auto& gap : r.sync_gaps) {
       ASSERT_TRUE(gap.has_value());
@@ -104,11 +108,14 @@ TEST(Reproduce, VeryLateFlowEndsWithAnOutcome) {
 TEST(Reproduce, BoxKnockedAwayIsAFailureWithAReason) {
   ReproduceConfig config;
   config.knock_at = 1.0;
-  config.knock_velocity = Eigen::Vector3d(0.0, -2.5, 1.5);
+  // Along +x, away from both hands (knocked towards a hand, the box bounces back onto the table
+  // and the robot carries on).
+  config.knock_velocity = Eigen::Vector3d(2.5, 0.0, 1.5);
   const ReproduceRun r = run(sim::SceneKind::box, config);
   EXPECT_TRUE(r.outcome.decided());
   EXPECT_FALSE(r.outcome.success());
   EXPECT_NE(r.outcome.reason, sim::FailureReason::none);
+  EXPECT_EQ(failure_reason(r), "dropped_on_floor");
   EXPECT_FALSE(r.outcome.detail.empty());
 }
 

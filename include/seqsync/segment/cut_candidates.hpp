@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "seqsync/data/demo_set.hpp"
+#include "seqsync/data/speed.hpp"
 
 namespace seqsync {
 
@@ -32,10 +33,7 @@ struct CutConfig {
 // Returns an empty string when valid, otherwise what is wrong.
 std::string check(const CutConfig& config);
 
-// Speed of the controls `controls` (feature rows of F) of one demonstration: the norm of the
-// slope of a local linear fit over +-smoothing_s around each sample (t: n times, F: d x n).
-Eigen::VectorXd flow_speed(const Eigen::VectorXd& t, const Eigen::MatrixXd& F, const std::vector<int>& controls,
-                           double smoothing_s);
+// The speed of one demonstration's controls: flow_speed (data/speed.hpp).
 
 // How one flow moves, from all its demonstrations together.
 struct SpeedThresholds {
