@@ -70,15 +70,6 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw InputError(path.string(), 0, "cannot write");
 }
 
-std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model) {
-  std::vector<std::vector<std::string>> names;
-  for (const auto& f : model.flows) {
-    names.emplace_back();
-    for (const auto& n : f.nodes) names.back().push_back(n.mp);
-  }
-  return names;
-}
-
 TimingSummary summarise_times(std::vector<double> times) {
   TimingSummary s;
   s.count = static_cast<long>(times.size());

@@ -35,8 +35,6 @@ struct TimingSummary {
 };
 TimingSummary summarise_times(std::vector<double> times);
 
-// MP names per flow of a model, in node order.
-std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model);
 
 // Subcommands: each registers itself on `app` and returns the function that runs it.
 using Runner = std::function<void()>;

@@ -11,6 +11,7 @@
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/eval/evaluate.hpp"
+#include "seqsync/eval/results_json.hpp"
 
 namespace seqsync::cli {
 
@@ -30,31 +31,6 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 }  // namespace
-
-nlohmann::json eval_json(const eval::EvalResult& r) {
-  nlohmann::json approaches = nlohmann::json::object();
-  for (const auto& [name, s] : r.approaches) {
-    const auto [lo, hi] = eval::wilson95(s.successes, s.trials);
-    nlohmann::json failures = nlohmann::json::object();
-    for (const auto& [reason, n] : s.failures) failures[reason] = n;
-    const auto& e = s.error_cases;
-    approaches[name] = {{"successes", s.successes},
-                        {"trials", s.trials},
-                        {"rate", s.rate()},
-                        {"wilson95", {lo, hi}},
-                        {"failures", failures},
-                        {"error_cases",
-                         {{"early", e.early}, {"late", e.late}, {"wrong_successor", e.wrong_successor},
-                          {"async_sync_point", e.async_sync_point}, {"stuck", e.stuck}}},
-                        {"sync_gap_ticks",
-                         {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}}};
-  }
-  return {{"scene", sim::to_string(r.config.scene)},
-          {"trials", r.config.trials},
-          {"labels", r.config.segmented ? "segmented" : "truth"},
-          {"seed", r.config.seed},
-          {"approaches", approaches}};
-}
 
 std::string eval_table(const eval::EvalResult& r) {
   std::string out;
@@ -112,7 +88,7 @@ Runner add_eval(CLI::App& app) {
       }
     };
     const eval::EvalResult result = eval::evaluate(opt->config);
-    const nlohmann::json j = eval_json(result);
+    const nlohmann::json j = eval::eval_json(result);
     if (!opt->output.empty()) {
       write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
         std::ofstream(dir / "results.json") << j.dump(2) << "\n";

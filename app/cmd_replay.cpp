@@ -32,7 +32,7 @@ Runner add_replay(CLI::App& app) {
     set.task = model.task;
     const Demonstration demo = parse_demo_csv(read_file(opt->csv), opt->csv, set);
     const std::vector<double> offsets = parse_start_offsets(opt->starts, model.task);
-    const auto names = model_mp_names(model);
+    const auto names = model.mp_names();
 
     ExecutorState state(model);
     std::vector<double> starts(offsets.size());

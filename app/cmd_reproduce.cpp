@@ -7,6 +7,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/eval/activation_chart.hpp"
 #include "seqsync/eval/reproduce.hpp"
+#include "seqsync/eval/results_json.hpp"
 
 namespace seqsync::cli {
 
@@ -20,31 +21,6 @@ struct Options {
 };
 
 }  // namespace
-
-// The JSON of a reproduction (result.json), shared by reproduce and the report.
-nlohmann::json run_json(const SkillModel& model, const eval::ReproduceRun& run) {
-  nlohmann::json switches = nlohmann::json::array();
-  for (const auto& s : run.switches) {
-    if (s.from < 0) continue;  // starts are not switches
-    const ModelFlow& f = model.flows[s.flow];
-    switches.push_back({{"flow", f.name}, {"from", f.nodes[s.from].mp}, {"to", f.nodes[s.to].mp}, {"time", s.time}});
-  }
-  nlohmann::json gaps = nlohmann::json::array();
-  for (size_t g = 0; g < run.sync_gaps.size(); ++g)
-    gaps.push_back({{"group", g}, {"gap_ticks", run.sync_gaps[g] ? nlohmann::json(*run.sync_gaps[g]) : nlohmann::json(nullptr)}});
-  const auto& e = run.error_cases;
-  return {{"outcome", run.outcome.success() ? "success" : "failure"},
-          {"reason", run.outcome.success() ? nlohmann::json(nullptr) : nlohmann::json(eval::failure_reason(run))},
-          {"detail", run.outcome.detail},
-          {"time", run.outcome.time},
-          {"switches", switches},
-          {"sync_gaps", gaps},
-          {"error_cases",
-           {{"early", e.early}, {"late", e.late}, {"wrong_successor", e.wrong_successor},
-            {"async_sync_point", e.async_sync_point}, {"stuck", e.stuck}}},
-          {"error_notes", run.error_notes},
-          {"rejected_steps", run.rejected_steps}};
-}
 
 std::vector<eval::ActivationRow> activation_rows(const SkillModel& model, const eval::ReproduceRun& run) {
   std::vector<eval::ActivationRow> rows;
@@ -83,7 +59,7 @@ Runner add_reproduce(CLI::App& app) {
       throw InputError(opt->model, 0, "the model does not fit the " + opt->scene + " scene: " + s);
     const eval::ReproduceRun run = eval::reproduce(model, simulation, config);
 
-    const nlohmann::json result = run_json(model, run);
+    const nlohmann::json result = eval::run_json(model, run);
     write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
       std::string csv = "t";
       for (const auto& f : model.flows) csv += "," + f.name;
@@ -99,7 +75,7 @@ Runner add_reproduce(CLI::App& app) {
       write_text(dir / "activations.csv", csv);
       DemoSet recorded;
       recorded.task = model.task;
-      recorded.mp_names = model_mp_names(model);
+      recorded.mp_names = model.mp_names();
       write_text(dir / "features.csv", demo_to_csv(recorded, run.features));
       write_text(dir / "activations.svg", eval::activation_svg(run.t, activation_rows(model, run),
                                                                std::string(to_string(model.approach)) + " on " + opt->scene));

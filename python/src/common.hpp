@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,8 +48,9 @@ struct NamedTransition {
 NamedTransition named(const Task& task, const std::vector<std::vector<std::string>>& mp_names, const TransitionId& id);
 py::dict transition_dict(const NamedTransition& t);
 
-// MP names per flow of a model, in node order.
-std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model);
+// A JSON value as plain Python: dict, list, str, int, float, bool, None.
+py::object to_python(const nlohmann::json& j);
+
 
 // A read-only numpy view of `count` elements of T at `data` (rows x cols when cols > 0, with the
 // given strides in bytes), keeping `owner` alive.

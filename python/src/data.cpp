@@ -214,13 +214,31 @@ py::dict transition_dict(const NamedTransition& t) {
   return d;
 }
 
-std::vector<std::vector<std::string>> model_mp_names(const SkillModel& model) {
-  std::vector<std::vector<std::string>> names;
-  for (const auto& f : model.flows) {
-    names.emplace_back();
-    for (const auto& n : f.nodes) names.back().push_back(n.mp);
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [key, value] : j.items()) d[py::str(key)] = to_python(value);
+      return std::move(d);
+    }
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& value : j) l.append(to_python(value));
+      return std::move(l);
+    }
+    case nlohmann::json::value_t::string:
+      return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    default:
+      return py::none();
   }
-  return names;
 }
 
 std::string shape_text(const py::array& a) {

@@ -164,7 +164,7 @@ std::string fspath(const py::object& path) {
 }
 
 std::vector<std::vector<NamedTransition>> named_groups(const SkillModel& model) {
-  const auto names = model_mp_names(model);
+  const auto names = model.mp_names();
   std::vector<std::vector<NamedTransition>> out;
   for (const auto& g : model.sync_groups) {
     out.emplace_back();
@@ -314,7 +314,7 @@ void bind_pipeline(py::module_& m) {
           "mps",
           [](const ModelHandle& h) {
             py::dict d;
-            const auto names = model_mp_names(h.model);
+            const auto names = h.model.mp_names();
             for (size_t c = 0; c < names.size(); ++c) d[py::str(h.model.flows[c].name)] = names[c];
             return d;
           },

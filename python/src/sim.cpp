@@ -8,6 +8,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/reproduce.hpp"
+#include "seqsync/eval/results_json.hpp"
 #include "seqsync/sim/teacher.hpp"
 
 namespace seqsync::python {
@@ -35,16 +36,6 @@ std::shared_ptr<const sim::SceneModel> scene_of(py::handle obj) {
   throw py::type_error("scene must be a seqsync.Scene or 'box' | 'simple'");
 }
 
-py::dict error_cases_dict(const eval::ErrorCases& e) {
-  py::dict d;
-  d["early"] = e.early;
-  d["late"] = e.late;
-  d["wrong_successor"] = e.wrong_successor;
-  d["async_sync_point"] = e.async_sync_point;
-  d["stuck"] = e.stuck;
-  return d;
-}
-
 // Shortest text that reads back as the same double ("-1", "0.25").
 std::string shortest_text(double v) {
   char buf[32];
@@ -52,39 +43,9 @@ std::string shortest_text(double v) {
   return std::string(buf, r.ptr);
 }
 
-py::object optional_long(const std::optional<long>& v) { return v ? py::object(py::int_(*v)) : py::object(py::none()); }
-
 // result.json's object (docs/formats.md) plus the run's activations and features as arrays.
 py::dict run_dict(const SkillModel& model, const eval::ReproduceRun& run) {
-  py::dict r;
-  r["outcome"] = run.outcome.success() ? "success" : "failure";
-  r["reason"] = run.outcome.success() ? py::object(py::none()) : py::object(py::str(eval::failure_reason(run)));
-  r["detail"] = run.outcome.detail;
-  r["time"] = run.outcome.time;
-  py::list switches;
-  for (const auto& s : run.switches) {
-    if (s.from < 0) continue;  // starts are not switches
-    const ModelFlow& f = model.flows[s.flow];
-    py::dict d;
-    d["flow"] = f.name;
-    d["from"] = f.nodes[s.from].mp;
-    d["to"] = f.nodes[s.to].mp;
-    d["time"] = s.time;
-    switches.append(d);
-  }
-  r["switches"] = switches;
-  py::list gaps;
-  for (size_t g = 0; g < run.sync_gaps.size(); ++g) {
-    py::dict d;
-    d["group"] = g;
-    d["gap_ticks"] = optional_long(run.sync_gaps[g]);
-    gaps.append(d);
-  }
-  r["sync_gaps"] = gaps;
-  r["error_cases"] = error_cases_dict(run.error_cases);
-  r["error_notes"] = run.error_notes;
-  r["rejected_steps"] = run.rejected_steps;
-
+  py::dict r = to_python(eval::run_json(model, run));
   const auto n = static_cast<py::ssize_t>(run.t.size());
   r["t"] = py::array_t<double>(n, run.t.data());
   py::dict nodes, activations;
@@ -106,26 +67,9 @@ py::dict run_dict(const SkillModel& model, const eval::ReproduceRun& run) {
   return r;
 }
 
+// `seqsync eval --json`'s object plus one dict per trial and approach (trials.csv's columns).
 py::dict eval_dict(const eval::EvalResult& result) {
-  py::dict approaches;
-  for (const auto& [name, s] : result.approaches) {
-    const auto [lo, hi] = eval::wilson95(s.successes, s.trials);
-    py::dict failures;
-    for (const auto& [reason, k] : s.failures) failures[py::str(reason)] = k;
-    py::dict gaps;
-    gaps["max"] = s.sync_gap_max;
-    gaps["mean"] = s.sync_gap_mean;
-    gaps["missing"] = s.sync_gaps_missing;
-    py::dict a;
-    a["successes"] = s.successes;
-    a["trials"] = s.trials;
-    a["rate"] = s.rate();
-    a["wilson95"] = py::make_tuple(lo, hi);
-    a["failures"] = failures;
-    a["error_cases"] = error_cases_dict(s.error_cases);
-    a["sync_gap_ticks"] = gaps;
-    approaches[py::str(name)] = a;
-  }
+  py::dict r = to_python(eval::eval_json(result));
   py::list runs;
   for (const auto& run : result.runs) {
     py::dict d;
@@ -134,16 +78,10 @@ py::dict eval_dict(const eval::EvalResult& result) {
     d["outcome"] = run.success ? "success" : "failure";
     d["reason"] = run.reason;
     d["time"] = run.time;
-    for (auto [k, v] : error_cases_dict(run.error_cases)) d[k] = v;
+    for (auto [k, v] : py::dict(to_python(eval::error_cases_json(run.error_cases)))) d[k] = v;
     d["start_offsets"] = run.start_offsets;
     runs.append(d);
   }
-  py::dict r;
-  r["scene"] = sim::to_string(result.config.scene);
-  r["trials"] = result.config.trials;
-  r["labels"] = result.config.segmented ? "segmented" : "truth";
-  r["seed"] = result.config.seed;
-  r["approaches"] = approaches;
   r["runs"] = runs;
   return r;
 }

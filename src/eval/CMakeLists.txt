@@ -4,8 +4,8 @@
 include(${PROJECT_SOURCE_DIR}/src/sim/mujoco.cmake)
 
 seqsync_add_stage(eval
-  SOURCES ground_truth.cpp reproduce.cpp evaluate.cpp activation_chart.cpp report.cpp
-  DEPS seqsync::sim seqsync::segment
+  SOURCES ground_truth.cpp reproduce.cpp evaluate.cpp activation_chart.cpp report.cpp results_json.cpp
+  DEPS seqsync::sim seqsync::segment nlohmann_json::nlohmann_json
   PRIVATE_DEPS mujoco::mujoco)
 
 if(TARGET seqsync)

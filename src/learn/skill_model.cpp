@@ -72,4 +72,13 @@ std::string check_feature_names(const SkillModel& model, const std::vector<std::
   return "";
 }
 
+std::vector<std::vector<std::string>> SkillModel::mp_names() const {
+  std::vector<std::vector<std::string>> names;
+  for (const auto& f : flows) {
+    names.emplace_back();
+    for (const auto& n : f.nodes) names.back().push_back(n.mp);
+  }
+  return names;
+}
+
 }  // namespace seqsync

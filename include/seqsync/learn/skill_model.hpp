@@ -91,6 +91,8 @@ struct SkillModel {
 
   // "flow: from -> to #k".
   std::string describe(const TransitionId& id) const;
+  // MP names per flow, in node order.
+  std::vector<std::vector<std::string>> mp_names() const;
 };
 
 // ---- model file (JSON) ----

@@ -1,0 +1,53 @@
+#include "seqsync/eval/results_json.hpp"
+
+namespace seqsync::eval {
+
+nlohmann::json error_cases_json(const ErrorCases& e) {
+  return {{"early", e.early}, {"late", e.late}, {"wrong_successor", e.wrong_successor},
+          {"async_sync_point", e.async_sync_point}, {"stuck", e.stuck}};
+}
+
+nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
+  nlohmann::json switches = nlohmann::json::array();
+  for (const auto& s : run.switches) {
+    if (s.from < 0) continue;  // starts are not switches
+    const ModelFlow& f = model.flows[s.flow];
+    switches.push_back({{"flow", f.name}, {"from", f.nodes[s.from].mp}, {"to", f.nodes[s.to].mp}, {"time", s.time}});
+  }
+  nlohmann::json gaps = nlohmann::json::array();
+  for (size_t g = 0; g < run.sync_gaps.size(); ++g)
+    gaps.push_back({{"group", g}, {"gap_ticks", run.sync_gaps[g] ? nlohmann::json(*run.sync_gaps[g]) : nlohmann::json(nullptr)}});
+  return {{"outcome", run.outcome.success() ? "success" : "failure"},
+          {"reason", run.outcome.success() ? nlohmann::json(nullptr) : nlohmann::json(failure_reason(run))},
+          {"detail", run.outcome.detail},
+          {"time", run.outcome.time},
+          {"switches", switches},
+          {"sync_gaps", gaps},
+          {"error_cases", error_cases_json(run.error_cases)},
+          {"error_notes", run.error_notes},
+          {"rejected_steps", run.rejected_steps}};
+}
+
+nlohmann::json eval_json(const EvalResult& result) {
+  nlohmann::json approaches = nlohmann::json::object();
+  for (const auto& [name, s] : result.approaches) {
+    const auto [lo, hi] = wilson95(s.successes, s.trials);
+    nlohmann::json failures = nlohmann::json::object();
+    for (const auto& [reason, n] : s.failures) failures[reason] = n;
+    approaches[name] = {{"successes", s.successes},
+                        {"trials", s.trials},
+                        {"rate", s.rate()},
+                        {"wilson95", {lo, hi}},
+                        {"failures", failures},
+                        {"error_cases", error_cases_json(s.error_cases)},
+                        {"sync_gap_ticks",
+                         {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}}};
+  }
+  return {{"scene", sim::to_string(result.config.scene)},
+          {"trials", result.config.trials},
+          {"labels", result.config.segmented ? "segmented" : "truth"},
+          {"seed", result.config.seed},
+          {"approaches", approaches}};
+}
+
+}  // namespace seqsync::eval
