@@ -5,21 +5,16 @@
 #include <algorithm>
 #include <chrono>
 
+#include "box_sets.hpp"
 #include "seqsync/execute/executor.hpp"
 #include "seqsync/learn/learner.hpp"
-#include "seqsync/teach/kinematic_teacher.hpp"
 
 namespace {
 
 using namespace seqsync;
 
 const DemoSet& box_demos() {
-  static const DemoSet set = [] {
-    KinematicTeacherConfig c;
-    c.demonstrations = 20;
-    c.rate_hz = 100;
-    return teach_kinematic(c);
-  }();
+  static const DemoSet set = bench::kinematic_box(20, 100.0);
   return set;
 }
 

@@ -2,24 +2,19 @@
 // demonstrations and their sample rate, for both classifiers.
 #include <benchmark/benchmark.h>
 
+#include "box_sets.hpp"
 #include "seqsync/learn/learner.hpp"
-#include "seqsync/teach/kinematic_teacher.hpp"
 
 namespace {
 
 using namespace seqsync;
 
 void BM_Learn(benchmark::State& st, ClassifierType type) {
-  KinematicTeacherConfig tc;
-  tc.demonstrations = static_cast<int>(st.range(0));
-  tc.rate_hz = static_cast<double>(st.range(1));
-  const DemoSet set = teach_kinematic(tc);
-  long samples = 0;
-  for (const auto& d : set.demos) samples += d.num_samples();
+  const DemoSet set = bench::kinematic_box(static_cast<int>(st.range(0)), static_cast<double>(st.range(1)));
   LearnerConfig lc;
   lc.classifier.type = type;
   for (auto _ : st) benchmark::DoNotOptimize(learn(set, lc));
-  st.counters["samples"] = static_cast<double>(samples);
+  st.counters["samples"] = static_cast<double>(bench::total_samples(set));
 }
 
 void grid(benchmark::internal::Benchmark* b) {

@@ -2,22 +2,17 @@
 // the number of demonstrations and their sample rate, on the kinematic box task.
 #include <benchmark/benchmark.h>
 
+#include "box_sets.hpp"
 #include "seqsync/segment/segmenter.hpp"
-#include "seqsync/teach/kinematic_teacher.hpp"
 
 namespace {
 
 using namespace seqsync;
 
 void BM_Segment(benchmark::State& st) {
-  KinematicTeacherConfig tc;
-  tc.demonstrations = static_cast<int>(st.range(0));
-  tc.rate_hz = static_cast<double>(st.range(1));
-  const DemoSet set = teach_kinematic(tc);
-  long samples = 0;
-  for (const auto& d : set.demos) samples += d.num_samples();
+  const DemoSet set = bench::kinematic_box(static_cast<int>(st.range(0)), static_cast<double>(st.range(1)));
   for (auto _ : st) benchmark::DoNotOptimize(segment(set, SegmenterConfig{}));
-  st.counters["samples"] = static_cast<double>(samples);
+  st.counters["samples"] = static_cast<double>(bench::total_samples(set));
 }
 
 void grid(benchmark::internal::Benchmark* b) {
