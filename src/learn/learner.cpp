@@ -22,69 +22,6 @@ std::string check(const LearnerConfig& config) {
   return "";
 }
 
-Eigen::VectorXd occurrence_goal(const Demonstration& demo, const std::vector<int>& controls, const SampleRange& range) {
-  const int n = range.size();
-  const auto k = static_cast<Eigen::Index>(controls.size());
-  Eigen::MatrixXd X(k, n);  // the occurrence's controls
-  std::vector<int> rows(controls.size());
-  for (Eigen::Index a = 0; a < k; ++a) {
-    X.row(a) = demo.F.row(controls[static_cast<size_t>(a)]).segment(range.begin, n);
-    rows[static_cast<size_t>(a)] = static_cast<int>(a);
-  }
-  if (n < 3) return X.col(n - 1);
-  const Eigen::VectorXd t = demo.t.segment(range.begin, n);
-  const Eigen::VectorXd speed = flow_speed(t, X, rows, kGoalSmoothing_s);
-  const double rest = kGoalRestFraction * speed.maxCoeff();
-
-  // Sensor noise of a control, from second differences (median absolute value; a movement's own
-  // are far smaller at control rates). Its speed: the slope fitted over 2m + 1 samples h apart has
-  // a standard deviation of sigma / sqrt(sum dt^2), sum dt^2 = h^2 m (m + 1) (2m + 1) / 3.
-  double sigma = 0.0;
-  std::vector<double> second(static_cast<size_t>(n - 2));
-  for (Eigen::Index a = 0; a < k; ++a) {
-    for (int i = 1; i + 1 < n; ++i) second[static_cast<size_t>(i - 1)] = std::abs(X(a, i + 1) - 2.0 * X(a, i) + X(a, i - 1));
-    std::nth_element(second.begin(), second.begin() + static_cast<std::ptrdiff_t>(second.size() / 2), second.end());
-    sigma = std::max(sigma, second[second.size() / 2] / (0.6745 * std::sqrt(6.0)));
-  }
-  const double h = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
-  const double m = std::max(1.0, std::floor(kGoalSmoothing_s / h + 1e-9));
-  const double noise_speed = kGoalNoiseFactor * sigma * std::sqrt(static_cast<double>(k)) /
-                             std::sqrt(h * h * m * (m + 1.0) * (2.0 * m + 1.0) / 3.0);
-  // Where noise alone would reach the rest speed, a push of millimetres is not told from noise.
-  if (!(rest > 0.0) || noise_speed >= rest) return X.col(n - 1);
-
-  // Movements: maximal runs of samples above the rest speed, [first, last]; each displaces the
-  // hand from the sample before it to the sample after it.
-  struct Movement {
-    int first, last;
-    double displacement;
-  };
-  std::vector<Movement> movements;
-  for (int i = 0; i < n;) {
-    if (speed[i] <= rest) {
-      ++i;
-      continue;
-    }
-    int j = i;
-    while (j + 1 < n && speed[j + 1] > rest) ++j;
-    const int from = std::max(0, i - 1), to = std::min(n - 1, j + 1);
-    movements.push_back({i, j, (X.col(to) - X.col(from)).norm()});
-    i = j + 1;
-  }
-  if (movements.empty()) return X.col(n - 1);
-  double largest = 0.0;
-  for (const Movement& mv : movements) largest = std::max(largest, mv.displacement);
-  size_t last_major = movements.size() - 1;
-  while (movements[last_major].displacement < kGoalMinorFraction * largest) --last_major;  // the largest stops it
-  if (last_major + 1 == movements.size()) return X.col(n - 1);  // no minor movement after it
-  // The rest between it and the first minor movement: its stillest sample (the last of equals),
-  // where the hand had settled and the window does not yet see the push coming.
-  int still = movements[last_major].last + 1;
-  for (int i = still + 1; i < movements[last_major + 1].first; ++i)
-    if (speed[i] <= speed[still]) still = i;
-  return X.col(still);
-}
-
 std::vector<int> classifier_features(const Task& task, int flow, bool global) {
   std::vector<int> f;
   if (global) {
@@ -327,7 +264,12 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       node.initial_count = n.initial_count;
       node.successors = n.successors;
       node.goal = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(controls.size()));
-      for (const auto& s : n.segments) node.goal += occurrence_goal(set.demos[s.demo], controls, s);
+      for (const auto& s : n.segments) {
+        const Demonstration& demo = set.demos[s.demo];
+        Eigen::MatrixXd X(static_cast<Eigen::Index>(controls.size()), s.size());
+        for (size_t j = 0; j < controls.size(); ++j) X.row(static_cast<Eigen::Index>(j)) = demo.F.row(controls[j]).segment(s.begin, s.size());
+        node.goal += settled_position(demo.t.segment(s.begin, s.size()), X);
+      }
       if (!n.segments.empty()) node.goal /= static_cast<double>(n.segments.size());
       if (set.goals) {
         if (const MpGoal* learned = set.goals->find(g.flow_name, node.mp)) {

@@ -5,6 +5,7 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/parallel.hpp"
+#include "seqsync/data/speed.hpp"
 
 namespace seqsync {
 
@@ -43,9 +44,11 @@ struct Piece {
   int demo = 0, begin = 0, end = 0;
 };
 
-// The end points of `pieces` in every frame: world, then relative to each object's position at the
-// piece's first sample. objects[m][f]: 3 x n positions of frame f + 1 in demonstration m.
-GoalData observe(const std::vector<Piece>& pieces, const std::vector<Eigen::MatrixXd>& controls,
+// Where the hand came to rest in each of `pieces` (settled_position: usually its end point), in
+// every frame: world, then relative to each object's position at the piece's first sample.
+// times[m]: demonstration m's sample times; objects[m][f]: 3 x n positions of frame f + 1 in it.
+GoalData observe(const std::vector<Piece>& pieces, const std::vector<Eigen::VectorXd>& times,
+                 const std::vector<Eigen::MatrixXd>& controls,
                  const std::vector<std::vector<Eigen::MatrixXd>>& objects, const std::vector<std::string>& frames) {
   GoalData data;
   data.frames = {"world"};
@@ -55,7 +58,8 @@ GoalData observe(const std::vector<Piece>& pieces, const std::vector<Eigen::Matr
   data.points.assign(data.frames.size(), Eigen::MatrixXd(D, N));
   for (Eigen::Index j = 0; j < N; ++j) {
     const Piece& p = pieces[static_cast<size_t>(j)];
-    const Eigen::VectorXd end = controls[static_cast<size_t>(p.demo)].col(p.end - 1);
+    const Eigen::VectorXd end = settled_position(times[static_cast<size_t>(p.demo)].segment(p.begin, p.end - p.begin),
+                                                 controls[static_cast<size_t>(p.demo)].middleCols(p.begin, p.end - p.begin));
     data.points[0].col(j) = end;
     for (size_t f = 0; f < frames.size(); ++f)
       data.points[f + 1].col(j) = end - objects[static_cast<size_t>(p.demo)][f].col(p.begin);
@@ -104,7 +108,7 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
           {task.feature_index(frame + ".x"), task.feature_index(frame + ".y"), task.feature_index(frame + ".z")}));
     }
   }
-  GoalData data = observe(pieces, controls, objects, frames);
+  GoalData data = observe(pieces, times, controls, objects, frames);
   data.sequence_begin = sequence_begin;
   GoalHmm hmm;
   if (const auto given = config.num_mps.find(spec.name); given != config.num_mps.end()) {
@@ -143,7 +147,7 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
   }
 
   // Each MP's goal from its merged segments, in the frame that explains them best.
-  const GoalData final_points = observe(merged, controls, objects, frames);
+  const GoalData final_points = observe(merged, times, controls, objects, frames);
   for (size_t id = 0; id < out.mp_names.size(); ++id) {
     Eigen::VectorXd w(static_cast<Eigen::Index>(merged.size()));
     for (size_t j = 0; j < merged.size(); ++j)

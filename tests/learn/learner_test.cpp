@@ -2,10 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <functional>
-#include <numbers>
-#include <random>
 
 #include "../test_util.hpp"
 #include "seqsync/data/error.hpp"
@@ -81,7 +77,7 @@ TEST(Learner, SyncMembersGetIdenticalClassifiers) {
 }
 
 // The kinematic teacher's recordings carry sensor noise (1 mm): a push would hide in it, so every
-// occurrence's goal is its end point, and a node's goal their mean.
+// occurrence's goal is its end point (settled_position, data/speed.hpp), and a node's goal their mean.
 TEST(Learner, NoisyGoalsAreTheMeanSegmentEndPoints) {
   const DemoSet set = box_set(4);
   const SkillModel model = learn(set, LearnerConfig{});
@@ -95,59 +91,6 @@ TEST(Learner, NoisyGoalsAreTheMeanSegmentEndPoints) {
       EXPECT_TRUE(model.flows[c].nodes[node.mp].goal.isApprox(expected, 1e-12));
     }
   }
-}
-
-// One control at 100 Hz: a smooth move from 0 to 1 (cosine profile over 1 s), a wait at 1, then
-// whatever `tail` adds: the hand's path is x(t).
-Demonstration one_control(const std::function<double(double)>& x, double duration) {
-  Demonstration d;
-  const int n = static_cast<int>(std::lround(duration * 100.0)) + 1;
-  d.t.resize(n);
-  d.F.resize(1, n);
-  for (int i = 0; i < n; ++i) {
-    d.t[i] = i * 0.01;
-    d.F(0, i) = x(d.t[i]);
-  }
-  return d;
-}
-double smooth_step(double t, double t0, double t1) {
-  if (t <= t0) return 0.0;
-  if (t >= t1) return 1.0;
-  return 0.5 - 0.5 * std::cos(std::numbers::pi * (t - t0) / (t1 - t0));
-}
-
-TEST(Learner, OccurrenceGoalIsWhereTheFlowsOwnMovementEnded) {
-  const SampleRange all{0, 0, 0};
-  auto goal = [&](const Demonstration& d) {
-    SampleRange r = all;
-    r.end = d.num_samples();
-    return occurrence_goal(d, {0}, r)[0];
-  };
-  // Move, wait: the end point.
-  EXPECT_EQ(goal(one_control([](double t) { return smooth_step(t, 0.0, 1.0); }, 3.0)), 1.0);
-  // Move, wait, pushed 4 mm (2 % of the move) by someone else at 2 s, wait: where it first came to
-  // rest, before the push.
-  const Demonstration pushed = one_control([](double t) { return smooth_step(t, 0.0, 1.0) + 0.004 * smooth_step(t, 2.0, 2.3); }, 3.0);
-  EXPECT_EQ(goal(pushed), 1.0);
-  // Two movements of their own (a pause half way, then the rest of the way): the end point.
-  const Demonstration paused = one_control([](double t) { return 0.5 * smooth_step(t, 0.0, 0.5) + 0.5 * smooth_step(t, 1.0, 1.5); }, 3.0);
-  EXPECT_EQ(goal(paused), 1.0);
-  // A last movement of 25 % of the largest is the flow's own: the end point.
-  const Demonstration corrected = one_control([](double t) { return smooth_step(t, 0.0, 1.0) + 0.25 * smooth_step(t, 2.0, 2.3); }, 3.0);
-  EXPECT_DOUBLE_EQ(goal(corrected), 1.25);
-  // Still moving at the end (cut mid-way): the last sample.
-  const Demonstration cut = one_control([](double t) { return smooth_step(t, 0.0, 1.0); }, 0.6);
-  EXPECT_DOUBLE_EQ(goal(cut), cut.F(0, cut.num_samples() - 1));
-  // The push hidden in 1 mm of sensor noise: the last sample, as for noisy recordings in general.
-  Demonstration noisy = pushed;
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> noise(0.0, 0.001);
-  for (int i = 0; i < noisy.num_samples(); ++i) noisy.F(0, i) += noise(rng);
-  EXPECT_DOUBLE_EQ(goal(noisy), noisy.F(0, noisy.num_samples() - 1));
-  // Only the occurrence's own samples count: the same push, the occurrence ending before it.
-  SampleRange before = all;
-  before.end = 150;
-  EXPECT_DOUBLE_EQ(occurrence_goal(pushed, {0}, before)[0], pushed.F(0, 149));
 }
 
 TEST(Learner, ApproachesChooseTheirFeatures) {

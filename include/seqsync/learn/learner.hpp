@@ -53,22 +53,6 @@ struct LabelledSamples {
 LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
                              const LearnerConfig& config, const FeatureScaling& spread);
 
-// Where the flow's own movement in one occurrence of an MP (samples `range` of `demo`, controls
-// `controls`) came to rest: the MP's attractor goal as that demonstration shows it; a node's goal
-// is the mean over its occurrences. Usually the last sample. But a hand that has reached its goal
-// can still be moved a little while it waits, by the other arm pushing an object against it; the
-// goal is where its own movement ended, not where it was pushed to. So: the movements of the
-// occurrence are the runs of samples faster than kGoalRestFraction of its peak speed (flow_speed,
-// +-kGoalSmoothing_s); movements that displace the hand by less than kGoalMinorFraction of its
-// largest movement are minor; the goal is the stillest sample of the rest between the last major
-// movement and the first minor one after it (the last sample when no minor movement follows, the
-// occurrence ends moving or has no rest). On recordings whose
-// sensor noise alone (kGoalNoiseFactor standard deviations of the speed it causes) reaches the rest
-// speed, a push of millimetres cannot be told from noise: there the goal is the last sample.
-inline constexpr double kGoalSmoothing_s = 0.04, kGoalRestFraction = 0.01, kGoalNoiseFactor = 3.0,
-                        kGoalMinorFraction = 0.2;
-Eigen::VectorXd occurrence_goal(const Demonstration& demo, const std::vector<int>& controls, const SampleRange& range);
-
 // The feature indices a node's classifier reads under an approach.
 std::vector<int> classifier_features(const Task& task, int flow, bool global);
 
