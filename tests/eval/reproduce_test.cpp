@@ -4,6 +4,7 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/learn/learner.hpp"
+#include "seqsync/segment/segmenter.hpp"
 #include "seqsync/sim/teacher.hpp"
 
 namespace seqsync::eval {
@@ -68,6 +69,22 @@ TEST(Reproduce, SyncModelSolvesTheBoxTaskWithEitherArmStartingLate) {
     // The recorded run is a valid demonstration of the model's task.
     EXPECT_EQ(r.features.num_samples(), static_cast<int>(r.ticks));
     EXPECT_EQ(r.features.labels.size(), 2u);
+  }
+}
+
+// The same from the Segmenter's labels and goals (goals.json), noise-free: the Segmenter's goals
+// must also be where the hands settled, not where the wam pushed the schunk to.
+TEST(Reproduce, SyncModelFromSegmentedLabelsSolvesTheBoxTaskNoiseFree) {
+  const DemoSet& truth = teach_set(sim::SceneKind::box);
+  const DemoSet segmented = apply_segmentation(truth, segment(truth, SegmenterConfig{}));
+  ASSERT_TRUE(segmented.goals.has_value());
+  const SkillModel model = learn(segmented, LearnerConfig{});
+  for (const std::vector<double>& offsets : {std::vector<double>{0.0, 0.0}, {0.0, 1.0}}) {
+    ReproduceConfig config;
+    config.start_offsets = offsets;
+    const ReproduceRun r = run(sim::SceneKind::box, config, &model);
+    EXPECT_TRUE(r.outcome.success()) << offsets[0] << "/" << offsets[1] << ": " << r.outcome.detail;
+    EXPECT_EQ(r.error_cases.async_sync_point, 0);
   }
 }
 
