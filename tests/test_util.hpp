@@ -46,4 +46,12 @@ inline std::string switch_at(char first, char second, int n1, int n) {
   return std::string(n1, first) + std::string(n - n1, second);
 }
 
+// The MPs flow c of demonstration d runs, in order (consecutive repeats once).
+inline std::vector<std::string> mp_order(const DemoSet& set, const Demonstration& d, int c) {
+  std::vector<std::string> seq;
+  for (int id : d.labels[c])
+    if (seq.empty() || seq.back() != set.mp_names[c][id]) seq.push_back(set.mp_names[c][id]);
+  return seq;
+}
+
 }  // namespace seqsync::test

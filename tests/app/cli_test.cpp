@@ -17,41 +17,22 @@
 #include <vector>
 
 #include "seqsync/version.hpp"
+#include "../file_util.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using seqsync::test::cli_path;
+using seqsync::test::listing;
+using seqsync::test::read;
+using seqsync::test::write;
 using nlohmann::json;
-
-std::string cli_path() {
-  if (const char* env = std::getenv("SEQSYNC_CLI"); env != nullptr && *env != '\0') return env;
-  return SEQSYNC_CLI;
-}
 
 // Single-quoted for /bin/sh.
 std::string quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
-}
-
-void write(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out.good()) << path;
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::set<std::string> listing(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
 }
 
 std::vector<std::string> lines(const std::string& text) {

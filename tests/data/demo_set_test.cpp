@@ -14,28 +14,19 @@
 
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
+#include "../file_util.hpp"
 
 namespace seqsync {
 namespace {
 
 namespace fs = std::filesystem;
+using seqsync::test::listing;
+using seqsync::test::write;
 
 constexpr const char* kTask =
     R"({"name": "two", "rate_hz": 10, "features": ["l x", "r.x"],
         "flows": [{"name": "l", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})";
 constexpr const char* kHeader = "t,l x,r.x,label:l,label:r\n";
-
-void write(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out.good()) << path;
-}
-
-std::set<std::string> listing(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
 
 // A fresh folder per test, removed afterwards.
 class DemoSetTest : public testing::Test {

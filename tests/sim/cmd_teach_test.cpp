@@ -10,22 +10,13 @@
 #include <sstream>
 
 #include "sim_test_util.hpp"
+#include "../file_util.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string cli_path() {
-  if (const char* env = std::getenv("SEQSYNC_CLI"); env != nullptr && *env != '\0') return env;
-  return SEQSYNC_CLI;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using seqsync::test::cli_path;
+using seqsync::test::read;
 
 struct Result {
   int code = -1;

@@ -9,24 +9,19 @@
 
 #include "seqsync/data/error.hpp"
 #include "sim_test_util.hpp"
+#include "../file_util.hpp"
 
 namespace seqsync::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using seqsync::test::read;
 
 void write_text(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 // The source-tree scene with substrings replaced (every occurrence), written to `dir`.
 fs::path edited_scene(const fs::path& dir, SceneKind kind, const std::string& from, const std::string& to) {
-  std::string text = read_text(fs::path(SEQSYNC_MODELS_SOURCE_DIR) / scene_spec(kind).file);
+  std::string text = read(fs::path(SEQSYNC_MODELS_SOURCE_DIR) / scene_spec(kind).file);
   EXPECT_NE(text.find(from), std::string::npos) << from;
   for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
     text.replace(at, from.size(), to);

@@ -7,18 +7,14 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/sequence/sequence_graph.hpp"
+#include "../test_util.hpp"
 #include "seqsync/sync/sync_points.hpp"
 #include "sim_test_util.hpp"
 
 namespace seqsync::sim {
 namespace {
 
-std::vector<std::string> mp_order(const DemoSet& set, const Demonstration& d, int c) {
-  std::vector<std::string> seq;
-  for (int id : d.labels[c])
-    if (seq.empty() || seq.back() != set.mp_names[c][id]) seq.push_back(set.mp_names[c][id]);
-  return seq;
-}
+using seqsync::test::mp_order;
 
 // The onset time of `mp` in flow c of demonstration d (-1 if absent).
 double onset(const DemoSet& set, const Demonstration& d, int c, const std::string& mp) {

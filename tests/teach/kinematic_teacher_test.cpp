@@ -3,16 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "seqsync/sequence/sequence_graph.hpp"
+#include "../test_util.hpp"
 
 namespace seqsync {
 namespace {
 
-std::vector<std::string> mp_order(const DemoSet& set, const Demonstration& d, int c) {
-  std::vector<std::string> seq;
-  for (int id : d.labels[c])
-    if (seq.empty() || seq.back() != set.mp_names[c][id]) seq.push_back(set.mp_names[c][id]);
-  return seq;
-}
+using seqsync::test::mp_order;
 
 TEST(KinematicTeacher, BoxTaskFollowsTheThesisScript) {
   KinematicTeacherConfig config;
