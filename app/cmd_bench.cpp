@@ -51,11 +51,6 @@ constexpr double kTargetLearnSvmS = 5.0, kTargetLearnLrS = 1.0, kTargetSegmentS 
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 // A temporary folder removed on scope exit.
 struct TemporaryFolder {
   fs::path path;
@@ -169,7 +164,7 @@ Runner add_bench(CLI::App& app) {
         seconds.push_back(seconds_since(start));
         if (r == 0) *out = std::move(m);
       }
-      return median(seconds);
+      return summarise_times(std::move(seconds)).p50;
     };
     log("bench: learning (svm, sparse-lr)");
     SkillModel svm, lr;
@@ -191,7 +186,7 @@ Runner add_bench(CLI::App& app) {
       const Segmentation s = segment(set, SegmenterConfig{});
       segment_seconds.push_back(seconds_since(start));
     }
-    const double segment_s = median(segment_seconds);
+    const double segment_s = summarise_times(std::move(segment_seconds)).p50;
 
     nlohmann::json sim_factor = nullptr;
     double simulated = 0.0, wall = 0.0;

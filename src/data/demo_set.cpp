@@ -52,6 +52,12 @@ bool valid_feature_name(const std::string& s) {
   return !s.empty() && s.find_first_of(",\"\n\r") == std::string::npos;
 }
 
+Eigen::MatrixXd feature_rows(const Eigen::Ref<const Eigen::MatrixXd>& F, const std::vector<int>& features) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(features.size()), F.cols());
+  for (size_t j = 0; j < features.size(); ++j) out.row(static_cast<Eigen::Index>(j)) = F.row(features[j]);
+  return out;
+}
+
 std::string read_file(const fs::path& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "is a folder, expected a file");

@@ -266,9 +266,8 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       node.goal = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(controls.size()));
       for (const auto& s : n.segments) {
         const Demonstration& demo = set.demos[s.demo];
-        Eigen::MatrixXd X(static_cast<Eigen::Index>(controls.size()), s.size());
-        for (size_t j = 0; j < controls.size(); ++j) X.row(static_cast<Eigen::Index>(j)) = demo.F.row(controls[j]).segment(s.begin, s.size());
-        node.goal += settled_position(demo.t.segment(s.begin, s.size()), X);
+        node.goal += settled_position(demo.t.segment(s.begin, s.size()),
+                                      feature_rows(demo.F.middleCols(s.begin, s.size()), controls));
       }
       if (!n.segments.empty()) node.goal /= static_cast<double>(n.segments.size());
       if (set.goals) {

@@ -32,13 +32,6 @@ std::vector<std::string> object_frames(const Task& task, int flow) {
 
 namespace {
 
-// A flow's features in one demonstration, as rows.
-Eigen::MatrixXd rows_of(const Eigen::MatrixXd& F, const std::vector<int>& features) {
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(features.size()), F.cols());
-  for (size_t j = 0; j < features.size(); ++j) out.row(static_cast<Eigen::Index>(j)) = F.row(features[j]);
-  return out;
-}
-
 // Samples [begin, end) of demonstration `demo`.
 struct Piece {
   int demo = 0, begin = 0, end = 0;
@@ -79,7 +72,7 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
   std::vector<Eigen::VectorXd> speeds, times(M);
   for (int m = 0; m < M; ++m) {
     const Demonstration& d = set.demos[static_cast<size_t>(m)];
-    controls[m] = rows_of(d.F, spec.controls);
+    controls[m] = feature_rows(d.F, spec.controls);
     times[m] = d.t;
   }
   out.thresholds = flow_speeds(times, controls, config.cuts, speeds);
@@ -88,7 +81,7 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
   for (int m = 0; m < M; ++m) {
     const Demonstration& d = set.demos[static_cast<size_t>(m)];
     out.candidates.push_back(
-        find_cut_candidates(d.t, controls[m], speeds[m], rows_of(d.F, spec.contacts), out.thresholds, config.cuts));
+        find_cut_candidates(d.t, controls[m], speeds[m], feature_rows(d.F, spec.contacts), out.thresholds, config.cuts));
     int begin = 0;
     for (int cut : out.candidates.back()) {
       pieces.push_back({m, begin, cut});
@@ -103,7 +96,7 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
   std::vector<std::vector<Eigen::MatrixXd>> objects(M);
   for (int m = 0; m < M; ++m) {
     for (const auto& frame : frames) {
-      objects[m].push_back(rows_of(
+      objects[m].push_back(feature_rows(
           set.demos[static_cast<size_t>(m)].F,
           {task.feature_index(frame + ".x"), task.feature_index(frame + ".y"), task.feature_index(frame + ".z")}));
     }

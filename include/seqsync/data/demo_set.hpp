@@ -44,6 +44,9 @@ struct Demonstration {
   bool labelled() const { return !labels.empty(); }
 };
 
+// Rows `features` of F (d x n), in that order: e.g. a flow's controls in one demonstration.
+Eigen::MatrixXd feature_rows(const Eigen::Ref<const Eigen::MatrixXd>& F, const std::vector<int>& features);
+
 // A task and its demonstrations, in byte-wise file-name order.
 struct DemoSet {
   Task task;
