@@ -7,6 +7,7 @@
 
 #include "common.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/teach/kinematic_teacher.hpp"
 
 namespace seqsync::python {
@@ -20,11 +21,6 @@ struct DemoView {
   const Demonstration& demo() const { return owner->set.demos[index]; }
 };
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
 
 Task task_from_parts(const std::string& name, double rate_hz, const std::vector<std::string>& features,
                      const py::list& flows) {
@@ -219,12 +215,12 @@ py::object to_python(const nlohmann::json& j) {
     case nlohmann::json::value_t::object: {
       py::dict d;
       for (const auto& [key, value] : j.items()) d[py::str(key)] = to_python(value);
-      return std::move(d);
+      return d;
     }
     case nlohmann::json::value_t::array: {
       py::list l;
       for (const auto& value : j) l.append(to_python(value));
-      return std::move(l);
+      return l;
     }
     case nlohmann::json::value_t::string:
       return py::str(j.get_ref<const std::string&>());

@@ -1,11 +1,11 @@
 // Bindings of the simulation and evaluation stages (built with the simulator): Scene, teach(),
 // reproduce(), evaluate(). Results are plain dicts, lists and numpy arrays (pandas and matplotlib
 // take them as they are); their keys are those of the CLI's JSON (docs/formats.md).
-#include <charconv>
 #include <cmath>
 
 #include "common.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/reproduce.hpp"
 #include "seqsync/eval/results_json.hpp"
@@ -36,12 +36,6 @@ std::shared_ptr<const sim::SceneModel> scene_of(py::handle obj) {
   throw py::type_error("scene must be a seqsync.Scene or 'box' | 'simple'");
 }
 
-// Shortest text that reads back as the same double ("-1", "0.25").
-std::string shortest_text(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
 
 // result.json's object (docs/formats.md) plus the run's activations and features as arrays.
 py::dict run_dict(const SkillModel& model, const eval::ReproduceRun& run) {
@@ -149,7 +143,7 @@ void bind_sim(py::module_& m) {
           if (config.start_offsets[c] < 0.0)
             throw InputError(
                 "--start", 0,
-                "'" + shortest_text(config.start_offsets[c]) + "' is not a non-negative number of seconds");
+                "'" + number_text(config.start_offsets[c]) + "' is not a non-negative number of seconds");
         config.seed = seed;
         config.noise = noise;
         const auto scene_model = scene_of(scene);

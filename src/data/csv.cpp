@@ -1,7 +1,6 @@
 // Reader of demonstration CSV files (format: docs/formats.md).
 #include <cctype>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -15,13 +14,6 @@
 namespace seqsync {
 
 namespace {
-
-// Shortest text that reads back as the same double (for messages).
-std::string number_text(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
 

@@ -2,7 +2,6 @@
 #include "seqsync/data/demo_set.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -10,6 +9,7 @@
 
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 
@@ -118,17 +118,6 @@ void require_labelled(const DemoSet& set, const std::string& where, int min_demo
   }
 }
 
-namespace {
-
-// Shortest text that reads back as the same double.
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  out.append(buf, r.ptr);
-}
-
-}  // namespace
-
 std::string demo_to_csv(const DemoSet& set, const Demonstration& demo) {
   const Task& task = set.task;
   std::string out = "t";
@@ -138,10 +127,10 @@ std::string demo_to_csv(const DemoSet& set, const Demonstration& demo) {
   out += "\n";
   const int d = static_cast<int>(task.features.size());
   for (int i = 0; i < demo.num_samples(); ++i) {
-    append_number(out, demo.t[i]);
+    out += number_text(demo.t[i]);
     for (int f = 0; f < d; ++f) {
       out += ',';
-      append_number(out, demo.F(f, i));
+      out += number_text(demo.F(f, i));
     }
     if (demo.labelled()) {
       for (size_t c = 0; c < task.flows.size(); ++c) {

@@ -1,6 +1,7 @@
 #include "seqsync/data/text_fields.hpp"
 
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -40,6 +41,12 @@ bool parse_decimal(std::string_view field, double& value) {
   value = std::strtod(buf, &end);
   if (end != buf + field.size()) return false;
   return std::isfinite(value);
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
 }
 
 bool LineReader::next(std::string_view& line) {

@@ -15,6 +15,10 @@ void split_fields(std::string_view line, char separator, std::vector<std::string
 // inf or nan. (strtod based: libc++ 14, used by the fuzzers, lacks std::from_chars for doubles.)
 bool parse_decimal(std::string_view field, double& value);
 
+// The shortest decimal text that reads back as the same double ("0.1", "-1", "nan"): how seqsync
+// writes numbers to files and into messages.
+std::string number_text(double v);
+
 // Iterates over the lines of a text with 1-based numbers, dropping a trailing '\r'. A text ending
 // in '\n' has no extra empty line after it.
 class LineReader {
