@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/sync/sync_json.hpp"
 
 namespace seqsync::cli {
 
@@ -55,12 +56,47 @@ std::vector<double> parse_start_offsets(const std::vector<std::string>& entries,
   return offsets;
 }
 
-nlohmann::json transition_json(const Task& task, const std::vector<std::vector<std::string>>& mp_names,
-                               const TransitionId& id) {
-  return nlohmann::json{{"flow", task.flows[id.flow].name},
-                        {"from", id.is_start() ? nlohmann::json(nullptr) : nlohmann::json(mp_names[id.flow][id.from])},
-                        {"to", mp_names[id.flow][id.to]},
-                        {"occurrence", id.occurrence}};
+nlohmann::json transition_json(const SkillModel& model, const TransitionId& id) {
+  const ModelFlow& f = model.flows[id.flow];
+  return seqsync::transition_json(f.name, id.is_start() ? std::nullopt : std::optional<std::string>(f.nodes[id.from].mp),
+                                  f.nodes[id.to].mp, model.repeats(id));
+}
+
+void add_sync_options(CLI::App* sub, SyncConfig& config, SyncOptions& options) {
+  options.mean = sub->add_option("--mean-threshold", config.mean_threshold, "Synchronisation points: |mean| below this (s)")
+                     ->check(positive_number())
+                     ->capture_default_str();
+  options.var = sub->add_option("--var-threshold", config.var_threshold, "Synchronisation points: variance below this (s^2)")
+                    ->check(positive_number())
+                    ->capture_default_str();
+  sub->add_option("--min-support", config.min_support,
+                  "Synchronisation points: matched in at least this fraction of the demonstrations (and in two); "
+                  "1 is the thesis's every-demonstration rule")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(s.c_str(), &end);
+            if (s.empty() || end != s.c_str() + s.size() || !(v > 0.0 && v <= 1.0))
+              return "must be a fraction in (0, 1], got '" + s + "'";
+            return "";
+          },
+          "FRACTION"))
+      ->capture_default_str();
+  sub->add_option("--thresholds", options.method,
+                  "fixed: --mean-threshold and --var-threshold | auto: from the set's tempo (docs/synchronisation.md)")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            ThresholdMethod m;
+            return parse_threshold_method(s, m) ? "" : "must be fixed or auto, got '" + s + "'";
+          },
+          "fixed|auto"))
+      ->capture_default_str();
+}
+
+void apply_sync_options(SyncConfig& config, const SyncOptions& options) {
+  parse_threshold_method(options.method, config.method);
+  if (config.method == ThresholdMethod::auto_ && (options.mean->count() > 0 || options.var->count() > 0))
+    throw InputError("--thresholds", 0, "auto chooses the thresholds: do not give --mean-threshold or --var-threshold with it");
 }
 
 void write_text(const std::filesystem::path& path, const std::string& text) {

@@ -22,9 +22,19 @@ CLI::Validator non_negative_integer();
 // Parses FLOW=SECONDS entries into per-flow offsets (0 where not given). Throws InputError.
 std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task);
 
-// T = {"flow", "from" (null for a start), "to", "occurrence"} with names from mp_names.
-nlohmann::json transition_json(const Task& task, const std::vector<std::vector<std::string>>& mp_names,
-                               const TransitionId& id);
+// T of docs/formats.md for a transition of a model.
+nlohmann::json transition_json(const SkillModel& model, const TransitionId& id);
+
+// The synchronisation-point options of sync-points and learn: --mean-threshold, --var-threshold,
+// --min-support, --thresholds. Call apply_sync_options() after parsing.
+struct SyncOptions {
+  std::string method = "fixed";
+  CLI::Option* mean = nullptr;
+  CLI::Option* var = nullptr;
+};
+void add_sync_options(CLI::App* sub, SyncConfig& config, SyncOptions& options);
+// Sets config.method; refuses explicit thresholds with --thresholds auto. Throws InputError.
+void apply_sync_options(SyncConfig& config, const SyncOptions& options);
 // Writes a file inside an output folder being filled (write_folder_atomically); throws InputError.
 void write_text(const std::filesystem::path& path, const std::string& text);
 

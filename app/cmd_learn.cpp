@@ -12,6 +12,7 @@ namespace seqsync::cli {
 namespace {
 struct Options {
   std::string dir, output, approach = "sync", classifier = "svm";
+  SyncOptions sync;
   LearnerConfig config;
   bool no_joint_gate = false, force = false;
 };
@@ -28,12 +29,7 @@ Runner add_learn(CLI::App& app) {
   sub->add_option("--classifier", opt->classifier, "svm (RBF SVM, libsvm) | sparse-lr (L1 logistic regression, liblinear)")
       ->check(CLI::IsMember({"svm", "sparse-lr"}))
       ->capture_default_str();
-  sub->add_option("--mean-threshold", opt->config.sync.mean_threshold, "Synchronisation points: |mean| below this (s)")
-      ->check(positive_number())
-      ->capture_default_str();
-  sub->add_option("--var-threshold", opt->config.sync.var_threshold, "Synchronisation points: variance below this (s^2)")
-      ->check(positive_number())
-      ->capture_default_str();
+  add_sync_options(sub, opt->config.sync, opt->sync);
   sub->add_flag("--no-joint-gate", opt->no_joint_gate,
                 "Do not force the members of a sync group to switch on one tick (the thesis's approach exactly)");
   sub->add_option("--seed", opt->config.seed, "Seed of the cross-validation folds")
@@ -47,6 +43,7 @@ Runner add_learn(CLI::App& app) {
     parse_approach(opt->approach, opt->config.approach);
     parse_classifier_type(opt->classifier, opt->config.classifier.type);
     opt->config.joint_gate = !opt->no_joint_gate;
+    apply_sync_options(opt->config.sync, opt->sync);
     // Refuse an output that cannot be written before spending time learning.
     if (std::filesystem::is_directory(opt->output))
       throw InputError(opt->output, 0, "output is a folder, expected a model file name");

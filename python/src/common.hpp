@@ -37,15 +37,17 @@ struct ModelHandle {
 };
 using ModelPtr = std::shared_ptr<ModelHandle>;  // never modified once built
 
-// A transition by name, the T of docs/formats.md: {"flow", "from" (None for a start), "to", "occurrence"}.
+// A transition by name, the T of docs/formats.md: {"flow", "from" (None for a start), "to",
+// "occurrence": 1}, or {..., "repeats": True} for a loop.
 struct NamedTransition {
   std::string flow;
   std::optional<std::string> from;
   std::string to;
-  int occurrence = 1;
+  bool repeats = false;
   friend bool operator==(const NamedTransition&, const NamedTransition&) = default;
 };
-NamedTransition named(const Task& task, const std::vector<std::vector<std::string>>& mp_names, const TransitionId& id);
+NamedTransition named(const Task& task, const std::vector<std::vector<std::string>>& mp_names, const TransitionId& id,
+                      bool repeats);
 py::dict transition_dict(const NamedTransition& t);
 
 // A JSON value as plain Python: dict, list, str, int, float, bool, None.

@@ -192,12 +192,13 @@ py::object goals_object(const DemoSet& set) {
 
 }  // namespace
 
-NamedTransition named(const Task& task, const std::vector<std::vector<std::string>>& mp_names, const TransitionId& id) {
+NamedTransition named(const Task& task, const std::vector<std::vector<std::string>>& mp_names, const TransitionId& id,
+                      bool repeats) {
   NamedTransition t;
   t.flow = task.flows[id.flow].name;
   if (!id.is_start()) t.from = mp_names[id.flow][id.from];
   t.to = mp_names[id.flow][id.to];
-  t.occurrence = id.occurrence;
+  t.repeats = repeats;
   return t;
 }
 
@@ -206,7 +207,8 @@ py::dict transition_dict(const NamedTransition& t) {
   d["flow"] = t.flow;
   d["from"] = t.from ? py::object(py::str(*t.from)) : py::object(py::none());
   d["to"] = t.to;
-  d["occurrence"] = t.occurrence;
+  if (t.repeats) d["repeats"] = true;
+  else d["occurrence"] = 1;
   return d;
 }
 

@@ -7,6 +7,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/learn/graph_dot.hpp"
 #include "seqsync/learn/learner.hpp"
+#include "seqsync/sync/sync_json.hpp"
 #include "seqsync/sync/sync_points.hpp"
 
 namespace seqsync::python {
@@ -18,13 +19,16 @@ struct SyncResult {
   DemoSetPtr set;
   std::vector<SequenceGraph> graphs;
   SyncAnalysis analysis;
-  NamedTransition name(const TransitionId& id) const { return named(set->set.task, set->set.mp_names, id); }
+  NamedTransition name(const TransitionId& id) const {
+    const Transition* t = graphs[id.flow].find(id);
+    return named(set->set.task, set->set.mp_names, id, t != nullptr && t->repeats());
+  }
 };
 using SyncResultPtr = std::shared_ptr<SyncResult>;
 
 struct NamedPair {
   NamedTransition a, b;
-  double mean = 0.0, variance = 0.0;
+  double mean = 0.0, variance = 0.0, support = 0.0;
   bool sync = false;
 };
 
@@ -35,53 +39,10 @@ struct NamedSkipped {
 };
 
 // The object `seqsync sync-points --json` prints (docs/formats.md), key for key.
-py::dict analysis_dict(const SyncResult& r) {
-  const SyncAnalysis& an = r.analysis;
-  py::dict j;
-  py::list flows;
-  for (const auto& f : r.set->set.task.flows) flows.append(f.name);
-  j["flows"] = flows;
-  j["demonstrations"] = an.demonstrations;
-  py::dict thresholds;
-  thresholds["mean"] = an.config.mean_threshold;
-  thresholds["variance"] = an.config.var_threshold;
-  j["thresholds"] = thresholds;
-  py::list pairs;
-  for (const auto& p : an.pairs) {
-    py::dict d;
-    d["a"] = transition_dict(r.name(p.a));
-    d["b"] = transition_dict(r.name(p.b));
-    d["mean"] = p.mean;
-    d["variance"] = p.variance;
-    d["sync"] = p.sync;
-    pairs.append(d);
-  }
-  j["pairs"] = pairs;
-  py::list points;
-  for (const auto& [a, b] : an.sync_points) {
-    py::dict d;
-    d["a"] = transition_dict(r.name(a));
-    d["b"] = transition_dict(r.name(b));
-    points.append(d);
-  }
-  j["sync_points"] = points;
-  py::list groups;
-  for (const auto& g : an.groups) {
-    py::list members;
-    for (const auto& id : g) members.append(transition_dict(r.name(id)));
-    groups.append(members);
-  }
-  j["groups"] = groups;
-  py::list skipped;
-  for (const auto& s : an.skipped) {
-    py::dict d;
-    d["transition"] = transition_dict(r.name(s.transition));
-    d["occurs_in"] = s.occurs_in;
-    d["reason"] = s.reason;
-    skipped.append(d);
-  }
-  j["skipped"] = skipped;
-  return j;
+py::object analysis_dict(const SyncResult& r) {
+  std::vector<std::string> demo_names;
+  for (const auto& d : r.set->set.demos) demo_names.push_back(d.name);
+  return to_python(sync_analysis_json(r.set->set.task, r.graphs, r.analysis, demo_names));
 }
 
 // The thesis's table 5.1/5.2 for two flows as arrays (NaN where a pair was not compared).
@@ -93,17 +54,19 @@ py::dict analysis_matrix(const SyncResult& r, const std::string& flow_a, const s
   if (fa >= fb) throw py::value_error("flow_a must come before flow_b in the task's flow order");
   const SyncMatrix sm = sync_matrix(r.analysis, fa, fb);
   const auto rows = static_cast<py::ssize_t>(sm.rows.size()), cols = static_cast<py::ssize_t>(sm.cols.size());
-  py::array_t<double> mean({rows, cols}), variance({rows, cols});
+  py::array_t<double> mean({rows, cols}), variance({rows, cols}), support({rows, cols});
   py::array_t<bool> sync({rows, cols});
   auto mv = mean.mutable_unchecked<2>();
   auto vv = variance.mutable_unchecked<2>();
   auto sv = sync.mutable_unchecked<2>();
+  auto pv = support.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < rows; ++i)
     for (py::ssize_t k = 0; k < cols; ++k) {
       const TransitionPair* p = sm.cell(i, k);
       mv(i, k) = p ? p->mean : std::numeric_limits<double>::quiet_NaN();
       vv(i, k) = p ? p->variance : std::numeric_limits<double>::quiet_NaN();
       sv(i, k) = p ? p->sync : false;
+      pv(i, k) = p ? p->support : std::numeric_limits<double>::quiet_NaN();
     }
   py::list row_labels, col_labels, row_ids, col_ids;
   for (const auto& id : sm.rows) {
@@ -122,15 +85,27 @@ py::dict analysis_matrix(const SyncResult& r, const std::string& flow_a, const s
   d["mean"] = mean;
   d["variance"] = variance;
   d["sync"] = sync;
+  d["support"] = support;
   return d;
 }
 
-SyncResultPtr run_sync_points(const DemoSetPtr& demos, double mean_threshold, double var_threshold) {
-  auto r = std::make_shared<SyncResult>();
-  r->set = demos;
+// The sync options of sync_points() and learn(), checked as the CLI checks them.
+SyncConfig sync_config(double mean_threshold, double var_threshold, double min_support, const std::string& thresholds) {
   SyncConfig config;
   config.mean_threshold = mean_threshold;
   config.var_threshold = var_threshold;
+  config.min_support = min_support;
+  if (!parse_threshold_method(thresholds, config.method))
+    throw py::value_error("thresholds must be 'fixed' or 'auto', got '" + thresholds + "'");
+  if (!(min_support > 0.0 && min_support <= 1.0)) throw py::value_error("min_support must be a fraction in (0, 1]");
+  return config;
+}
+
+SyncResultPtr run_sync_points(const DemoSetPtr& demos, double mean_threshold, double var_threshold, double min_support,
+                              const std::string& thresholds) {
+  auto r = std::make_shared<SyncResult>();
+  r->set = demos;
+  const SyncConfig config = sync_config(mean_threshold, var_threshold, min_support, thresholds);
   py::gil_scoped_release release;
   // As `seqsync sync-points DEMO_DIR`: the same checks in the same order.
   require_labelled(demos->set, demos->where, 2);
@@ -141,14 +116,13 @@ SyncResultPtr run_sync_points(const DemoSetPtr& demos, double mean_threshold, do
 
 ModelPtr run_learn(const DemoSetPtr& demos, const std::string& approach, const std::string& classifier,
                    double mean_threshold, double var_threshold, bool joint_gate, std::uint64_t seed, int threads,
-                   double quiet_tolerance) {
+                   double quiet_tolerance, double min_support, const std::string& thresholds) {
   LearnerConfig config;
   if (!parse_approach(approach, config.approach))
     throw py::value_error("approach must be one of sync, implicit, local, mixed, hierarchical; got '" + approach + "'");
   if (!parse_classifier_type(classifier, config.classifier.type))
     throw py::value_error("classifier must be 'svm' or 'sparse-lr', got '" + classifier + "'");
-  config.sync.mean_threshold = mean_threshold;
-  config.sync.var_threshold = var_threshold;
+  config.sync = sync_config(mean_threshold, var_threshold, min_support, thresholds);
   config.joint_gate = joint_gate;
   config.seed = seed;
   config.threads = threads;
@@ -168,7 +142,7 @@ std::vector<std::vector<NamedTransition>> named_groups(const SkillModel& model) 
   std::vector<std::vector<NamedTransition>> out;
   for (const auto& g : model.sync_groups) {
     out.emplace_back();
-    for (const auto& id : g) out.back().push_back(named(model.task, names, id));
+    for (const auto& id : g) out.back().push_back(named(model.task, names, id, model.repeats(id)));
   }
   return out;
 }
@@ -177,26 +151,29 @@ std::vector<std::vector<NamedTransition>> named_groups(const SkillModel& model) 
 
 void bind_pipeline(py::module_& m) {
   py::class_<NamedTransition>(m, "Transition",
-                              "A transition (flow, from MP, to MP, occurrence); from_mp is None for a start.")
-      .def(py::init([](std::string flow, std::optional<std::string> from, std::string to, int occurrence) {
-             return NamedTransition{std::move(flow), std::move(from), std::move(to), occurrence};
+                              "A transition, the edge (flow, from MP, to MP); from_mp is None for a start; repeats "
+                              "when a demonstration takes it more than once (a loop).")
+      .def(py::init([](std::string flow, std::optional<std::string> from, std::string to, bool repeats) {
+             return NamedTransition{std::move(flow), std::move(from), std::move(to), repeats};
            }),
-           py::arg("flow"), py::arg("from_mp"), py::arg("to_mp"), py::arg("occurrence") = 1)
+           py::arg("flow"), py::arg("from_mp"), py::arg("to_mp"), py::arg("repeats") = false)
       .def_readonly("flow", &NamedTransition::flow)
       .def_readonly("from_mp", &NamedTransition::from)
       .def_readonly("to_mp", &NamedTransition::to)
-      .def_readonly("occurrence", &NamedTransition::occurrence)
+      .def_readonly("repeats", &NamedTransition::repeats)
+      .def_property_readonly(
+          "occurrence", [](const NamedTransition& t) { return t.repeats ? py::object(py::none()) : py::object(py::int_(1)); },
+          "1, or None for a repeating transition (as the JSON's 'occurrence')")
       .def_property_readonly("is_start", [](const NamedTransition& t) { return !t.from.has_value(); })
-      .def("to_dict", &transition_dict, "{'flow', 'from', 'to', 'occurrence'} as in the CLI's JSON")
+      .def("to_dict", &transition_dict, "{'flow', 'from', 'to', 'occurrence': 1} (or 'repeats': True) as in the CLI's JSON")
       .def("__eq__", [](const NamedTransition& a, const NamedTransition& b) { return a == b; })
       .def("__hash__",
            [](const NamedTransition& t) {
              return py::hash(py::make_tuple(t.flow, t.from ? py::object(py::str(*t.from)) : py::object(py::none()),
-                                            t.to, t.occurrence));
+                                            t.to, t.repeats));
            })
       .def("__repr__", [](const NamedTransition& t) {
-        return t.flow + ": " + (t.from ? *t.from : std::string("start")) + " -> " + t.to +
-               (t.occurrence > 1 ? " #" + std::to_string(t.occurrence) : "");
+        return t.flow + ": " + (t.from ? *t.from : std::string("start")) + " -> " + t.to + (t.repeats ? " (repeats)" : "");
       });
 
   py::class_<NamedPair>(m, "TransitionPair", "Two transitions of different flows compared over the demonstrations.")
@@ -204,6 +181,7 @@ void bind_pipeline(py::module_& m) {
       .def_readonly("b", &NamedPair::b)
       .def_readonly("mean", &NamedPair::mean, "s: mean of t_a - t_b")
       .def_readonly("variance", &NamedPair::variance, "s^2: sample variance (M-1) of t_a - t_b")
+      .def_readonly("support", &NamedPair::support, "fraction of the demonstrations in which the pair was matched")
       .def_readonly("sync", &NamedPair::sync, "accepted as a synchronisation point")
       .def("__repr__", [](const NamedPair& p) {
         return "TransitionPair(" + py::repr(py::cast(p.a)).cast<std::string>() + " | " +
@@ -221,11 +199,15 @@ void bind_pipeline(py::module_& m) {
       .def_property_readonly("demonstrations", [](const SyncResult& r) { return r.analysis.demonstrations; })
       .def_property_readonly("mean_threshold", [](const SyncResult& r) { return r.analysis.config.mean_threshold; })
       .def_property_readonly("var_threshold", [](const SyncResult& r) { return r.analysis.config.var_threshold; })
+      .def_property_readonly("min_support", [](const SyncResult& r) { return r.analysis.config.min_support; })
+      .def_property_readonly("thresholds", [](const SyncResult& r) { return std::string(to_string(r.analysis.config.method)); })
+      .def_property_readonly("tempo", [](const SyncResult& r) { return r.analysis.tempo; },
+                             "s: the median MP duration, the base of automatic thresholds")
       .def_property_readonly("pairs",
                              [](const SyncResult& r) {
                                std::vector<NamedPair> out;
                                for (const auto& p : r.analysis.pairs)
-                                 out.push_back({r.name(p.a), r.name(p.b), p.mean, p.variance, p.sync});
+                                 out.push_back({r.name(p.a), r.name(p.b), p.mean, p.variance, p.support, p.sync});
                                return out;
                              })
       .def_property_readonly("sync_points",
@@ -261,7 +243,8 @@ void bind_pipeline(py::module_& m) {
 
   const SyncConfig sync;
   m.def("sync_points", &run_sync_points, py::arg("demos"), py::arg("mean_threshold") = sync.mean_threshold,
-        py::arg("var_threshold") = sync.var_threshold,
+        py::arg("var_threshold") = sync.var_threshold, py::arg("min_support") = sync.min_support,
+        py::arg("thresholds") = "fixed",
         "Synchronisation points of a labelled set (as `seqsync sync-points`).");
 
   py::class_<ModelHandle, ModelPtr>(m, "Model", "A learned skill model (immutable), saved as the model file.")
@@ -352,6 +335,7 @@ void bind_pipeline(py::module_& m) {
         py::arg("mean_threshold") = learner.sync.mean_threshold, py::arg("var_threshold") = learner.sync.var_threshold,
         py::arg("joint_gate") = learner.joint_gate, py::arg("seed") = learner.seed,
         py::arg("threads") = learner.threads, py::arg("quiet_tolerance") = learner.quiet_tolerance,
+        py::arg("min_support") = learner.sync.min_support, py::arg("thresholds") = "fixed",
         "Learns a model from a labelled set (as `seqsync learn`; the same settings give the same model file).");
 }
 

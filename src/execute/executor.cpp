@@ -46,7 +46,13 @@ ExecutorState::ExecutorState(const SkillModel& model) {
         if (!id.is_start()) gates.push_back({id, static_cast<int>(g)});
   }
   group_gated.assign(model.sync_groups.size(), 0);
-  for (const auto& e : gates) group_gated[e.group] = 1;
+  const size_t F = model.flows.size();
+  group_flows.assign(model.sync_groups.size() * F, 0);
+  flow_ready.assign(std::max(model.sync_groups.size(), size_t{1}) * F, 0);
+  for (const auto& e : gates) {
+    group_gated[e.group] = 1;
+    group_flows[static_cast<size_t>(e.group) * F + static_cast<size_t>(e.id.flow)] = 1;
+  }
   group_votes.resize(model.sync_groups.size());
   fired_groups.resize(model.sync_groups.size());
   reset(model, *this);
@@ -71,11 +77,10 @@ void reset(const SkillModel& model, ExecutorState& state, const std::vector<doub
 
 namespace {
 
-// The sync group gating edge from -> to of flow c at its next occurrence, or -1.
+// The sync group gating edge from -> to of flow c (at every occurrence), or -1.
 int gate_of(const ExecutorState& state, int c, int from, int to) {
-  const int occurrence = state.counts[c](from, to) + 1;
   for (const auto& e : state.gates) {
-    if (e.id.flow == c && e.id.from == from && e.id.to == to && e.id.occurrence == occurrence) return e.group;
+    if (e.id.flow == c && e.id.from == from && e.id.to == to) return e.group;
   }
   return -1;
 }
@@ -92,7 +97,9 @@ void enter(FlowState& f, int node, double t) {
 void take_edge(ExecutorState& state, int c, int to, double t) {
   FlowState& f = state.flows[c];
   state.counts[c](f.node, to) += 1;
+  const int from = f.node;
   enter(f, to, t);
+  f.previous = from;
 }
 
 // The hierarchical approach: the higher-level classifier of the active combination decides, and a
@@ -162,32 +169,46 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
       f.status = FlowStatus::waiting;
     }
   }
-  // 3. A group fires when every member flow is latched on its member transition and votes for it.
+  // 3. A group fires when every member flow is latched on one of its member transitions (a flow
+  // may have alternative entries into one MP) and votes for it.
+  const int F = num_flows;
+  std::fill(state.flow_ready.begin(), state.flow_ready.end(), std::uint8_t{0});
   for (const auto& e : state.gates) {
     const FlowState& f = state.flows[e.id.flow];
-    const bool ready = f.node == e.id.from && f.pending == e.id.to &&
-                       state.counts[e.id.flow](e.id.from, e.id.to) + 1 == e.id.occurrence &&
-                       f.decided != kStay && model.flows[e.id.flow].nodes[f.node].successors[f.decided - 1] == e.id.to;
-    if (!ready) state.group_votes[e.group] = 0;
+    const bool ready = f.node == e.id.from && f.pending == e.id.to && f.decided != kStay &&
+                       model.flows[e.id.flow].nodes[f.node].successors[f.decided - 1] == e.id.to;
+    if (ready) state.flow_ready[static_cast<size_t>(e.group * F + e.id.flow)] = 1;
+  }
+  for (int g = 0; g < static_cast<int>(state.group_votes.size()); ++g) {
+    for (int c = 0; c < F && state.group_votes[g] != 0; ++c) {
+      const size_t k = static_cast<size_t>(g * F + c);
+      if (state.group_flows[k] != 0 && state.flow_ready[k] == 0) state.group_votes[g] = 0;
+    }
   }
   for (int g = 0; g < static_cast<int>(state.group_votes.size()); ++g) {
     if (state.group_votes[g] == 0) continue;
-    for (const auto& e : state.gates)
-      if (e.group == g) take_edge(state, e.id.flow, e.id.to, t);
+    for (const auto& e : state.gates) {
+      const FlowState& f = state.flows[e.id.flow];
+      if (e.group == g && f.node == e.id.from && f.pending == e.id.to) take_edge(state, e.id.flow, e.id.to, t);
+    }
     state.fired_groups[state.num_fired++] = g;
   }
-  // Without the gate, report a group whose members all switched on this tick.
+  // Without the gate, report a group whose member flows all switched on this tick along one of
+  // their member transitions.
   if (!model.joint_gate) {
     for (int g = 0; g < static_cast<int>(model.sync_groups.size()); ++g) {
-      bool all = true;
+      std::fill(state.flow_ready.begin(), state.flow_ready.end(), std::uint8_t{0});
       bool any = false;
       for (const TransitionId& id : model.sync_groups[g]) {
         if (id.is_start()) continue;
         any = true;
         const FlowState& f = state.flows[id.flow];
-        all = all && f.switched && f.node == id.to && state.counts[id.flow](id.from, id.to) == id.occurrence;
+        if (f.switched && f.node == id.to && f.previous == id.from) state.flow_ready[static_cast<size_t>(id.flow)] = 1;
       }
-      if (any && all) state.fired_groups[state.num_fired++] = g;
+      bool all = any;
+      for (const TransitionId& id : model.sync_groups[g])
+        if (!id.is_start()) all = all && state.flow_ready[static_cast<size_t>(id.flow)] != 0;
+      if (all) state.fired_groups[state.num_fired++] = g;
     }
   }
 

@@ -44,12 +44,38 @@ const Transition* leaving_transition(const SequenceGraph& g, int mp, const Sampl
                                      const TransitionOccurrence** occurrence) {
   for (const auto& t : g.transitions) {
     if (t.id.from != mp) continue;
-    const TransitionOccurrence* o = t.in_demo(s.demo);
-    if (o != nullptr && o->before.begin == s.begin && o->before.end == s.end) {
-      *occurrence = o;
-      return &t;
+    for (const TransitionOccurrence& o : t.in_demo(s.demo)) {
+      if (o.before.begin == s.begin && o.before.end == s.end) {
+        *occurrence = &o;
+        return &t;
+      }
     }
   }
+  return nullptr;
+}
+
+// Whether `from` can be reached again from `to` along observed edges: the edge closes a loop.
+bool closes_loop(const SequenceGraph& g, int from, int to) {
+  std::vector<bool> seen(g.nodes.size(), false);
+  std::vector<int> stack{to};
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    if (n == from) return true;
+    if (seen[n]) continue;
+    seen[n] = true;
+    for (int s : g.nodes[n].successors) stack.push_back(s);
+  }
+  return false;
+}
+
+// The occurrence of `id` in demonstration `demo` whose first sample is `sample`, or nullptr.
+const TransitionOccurrence* occurrence_at(const std::vector<SequenceGraph>& graphs, const TransitionId& id, int demo,
+                                          int sample) {
+  const Transition* t = graphs[id.flow].find(id);
+  if (t == nullptr) return nullptr;
+  for (const TransitionOccurrence& o : t->in_demo(demo))
+    if (o.sample == sample) return &o;
   return nullptr;
 }
 
@@ -73,25 +99,36 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
     SampleRange before = occ->before;
     SampleRange after = occ->after;
     const int group = analysis != nullptr ? analysis->group_of(leaving->id) : -1;
-    if (group >= 0) {
-      // Replace this transition's data by that of the member that switches last in this
-      // demonstration, so every member learns the same boundary from the same samples.
-      // Ties go to the first member in group order, so every member picks the same one. The stay
-      // data reach back to the earliest start of any member's pre-MP: all of it precedes the joint
-      // switch, and it covers the states where a partner is still on its way.
+    const JointSwitch* joint =
+        group >= 0 ? analysis->joint_switch(group, leaving->id, segment.demo, occ->sample) : nullptr;
+    if (joint != nullptr) {
+      // Replace this transition's data by that of the member that switches last in this joint
+      // switch, so every member learns the same boundary from the same samples. Ties go to the
+      // first member in group order, so every member picks the same one. The stay data reach
+      // back to the earliest start of any member's pre-MP: all of it precedes the joint switch,
+      // and it covers the states where a partner is still on its way. An occurrence its partners
+      // do not share (a partial-support group) keeps its own data.
       const TransitionOccurrence* latest = nullptr;
       int earliest_begin = before.begin;
       for (const TransitionId& member : analysis->groups[group]) {
-        const Transition* t = graphs[member.flow].find(member);
-        const TransitionOccurrence* o = t != nullptr ? t->in_demo(segment.demo) : nullptr;
-        if (o == nullptr || member.is_start()) continue;
-        if (latest == nullptr || o->time > latest->time) latest = o;
-        earliest_begin = std::min(earliest_begin, o->before.begin);
+        if (member.is_start()) continue;
+        for (const auto& [id, sample] : joint->members) {
+          if (!(id == member)) continue;
+          const TransitionOccurrence* o = occurrence_at(graphs, id, segment.demo, sample);
+          if (o == nullptr) continue;
+          if (latest == nullptr || o->time > latest->time) latest = o;
+          earliest_begin = std::min(earliest_begin, o->before.begin);
+        }
       }
       if (latest != nullptr) {
         before = {segment.demo, earliest_begin, latest->before.end};
         after = latest->after;
       }
+    }
+    if (closes_loop(g, node, leaving->id.to)) {
+      // In a loop the next MP's states overlap this MP's own (a Pull covers the ground of the
+      // Push before it): only the onset of the next MP says "switch", its first quarter.
+      after.end = after.begin + std::max(1, after.size() / 4);
     }
     out.ranges.push_back(before);
     out.classes.push_back(kStay);
@@ -237,7 +274,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   model.task = set.task;
   model.approach = config.approach;
   model.classifier = config.classifier;
-  model.sync = config.sync;
+  model.sync = analysis.config;  // the thresholds used (chosen ones for auto)
   model.joint_gate = config.joint_gate;
   model.quiet_tolerance = config.quiet_tolerance;
   model.seed = config.seed;
@@ -300,7 +337,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
     }
     flow.initial_node = best_initial;
     for (const auto& t : g.transitions)
-      flow.transitions.push_back({t.id, static_cast<int>(t.occurrences.size()), t.mean_time()});
+      flow.transitions.push_back({t.id, t.demonstrations, t.mean_time(), t.max_per_demo});
     model.flows.push_back(std::move(flow));
   }
 

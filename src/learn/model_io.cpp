@@ -2,6 +2,7 @@
 // field, refuses unknown ones, and checks indices and shapes, so the executor can trust a model.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_util.hpp"
 #include "seqsync/learn/skill_model.hpp"
+#include "seqsync/sync/sync_json.hpp"
 
 namespace seqsync {
 
@@ -32,10 +34,10 @@ json matrix_json(const Eigen::MatrixXd& m) {
 
 json mp_or_null(const ModelFlow& flow, int mp) { return mp == kNoMp ? json(nullptr) : json(flow.nodes[mp].mp); }
 
-json transition_json(const SkillModel& model, const TransitionId& id) {
+json model_transition_json(const SkillModel& model, const TransitionId& id) {
   const ModelFlow& flow = model.flows[id.flow];
-  return json{{"flow", flow.name}, {"from", mp_or_null(flow, id.from)}, {"to", flow.nodes[id.to].mp},
-              {"occurrence", id.occurrence}};
+  return transition_json(flow.name, id.is_start() ? std::nullopt : std::optional<std::string>(flow.nodes[id.from].mp),
+                         flow.nodes[id.to].mp, model.repeats(id));
 }
 
 json classifier_json(const Task& task, const TransitionClassifier& c) {
@@ -80,6 +82,8 @@ std::string model_to_json(const SkillModel& model) {
                       {"joint_gate", model.joint_gate},
                       {"mean_threshold", model.sync.mean_threshold},
                       {"var_threshold", model.sync.var_threshold},
+                      {"min_support", model.sync.min_support},
+                      {"thresholds", to_string(model.sync.method)},
                       {"seed", model.seed},
                       {"max_samples_per_class", cc.max_samples_per_class},
                       {"folds", cc.folds},
@@ -113,11 +117,12 @@ std::string model_to_json(const SkillModel& model) {
     f["nodes"] = nodes;
     json transitions = json::array();
     for (const ModelTransition& t : flow.transitions) {
-      transitions.push_back(json{{"from", mp_or_null(flow, t.id.from)},
-                                 {"to", flow.nodes[t.id.to].mp},
-                                 {"occurrence", t.id.occurrence},
-                                 {"demonstrations", t.demonstrations},
-                                 {"mean_time", t.mean_time}});
+      json tj{{"from", mp_or_null(flow, t.id.from)}, {"to", flow.nodes[t.id.to].mp}};
+      if (t.repeats()) tj["max_per_demo"] = t.max_per_demo;
+      else tj["occurrence"] = 1;
+      tj["demonstrations"] = t.demonstrations;
+      tj["mean_time"] = t.mean_time;
+      transitions.push_back(std::move(tj));
     }
     f["transitions"] = transitions;
     flows.push_back(f);
@@ -126,7 +131,7 @@ std::string model_to_json(const SkillModel& model) {
   json groups = json::array();
   for (const auto& g : model.sync_groups) {
     json members = json::array();
-    for (const auto& id : g) members.push_back(transition_json(model, id));
+    for (const auto& id : g) members.push_back(model_transition_json(model, id));
     groups.push_back(members);
   }
   j["sync_groups"] = groups;
@@ -323,12 +328,18 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
 
   const json& o = j["options"];
   rd.keys(o, "options", {"classifier", "joint_gate", "mean_threshold", "var_threshold", "seed", "max_samples_per_class",
-                         "folds", "svm_C", "svm_gamma_scale", "lr_C", "eps", "scaling", "quiet_tolerance"});
+                         "folds", "svm_C", "svm_gamma_scale", "lr_C", "eps", "scaling", "quiet_tolerance"},
+          {"min_support", "thresholds"});
   if (!parse_classifier_type(rd.string(o["classifier"], "options.classifier"), model.classifier.type))
     rd.fail("options.classifier", "unknown classifier '" + o["classifier"].get<std::string>() + "'");
   model.joint_gate = rd.boolean(o["joint_gate"], "options.joint_gate");
   model.sync.mean_threshold = rd.number(o["mean_threshold"], "options.mean_threshold");
   model.sync.var_threshold = rd.number(o["var_threshold"], "options.var_threshold");
+  // Absent in model files written before partial support: the thesis's every-demonstration rule.
+  model.sync.min_support = o.contains("min_support") ? rd.number(o["min_support"], "options.min_support") : 1.0;
+  if (o.contains("thresholds") &&
+      !parse_threshold_method(rd.string(o["thresholds"], "options.thresholds"), model.sync.method))
+    rd.fail("options.thresholds", "expected \"fixed\" or \"auto\"");
   if (!o["seed"].is_number_unsigned() && !(o["seed"].is_number_integer() && o["seed"].get<long long>() >= 0))
     rd.fail("options.seed", "expected a non-negative integer");
   model.seed = o["seed"].get<std::uint64_t>();
@@ -403,7 +414,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
     for (size_t i = 0; i < transitions.size(); ++i) {
       const std::string tw = where + ".transitions[" + std::to_string(i) + "]";
       const json& t = transitions[i];
-      rd.keys(t, tw, {"from", "to", "occurrence", "demonstrations", "mean_time"});
+      rd.keys(t, tw, {"from", "to", "demonstrations", "mean_time"}, {"occurrence", "max_per_demo"});
       ModelTransition mt;
       mt.id.flow = static_cast<int>(c);
       if (t["from"].is_null()) {
@@ -414,7 +425,14 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
       }
       mt.id.to = flow.node_index(rd.string(t["to"], tw + ".to"));
       if (mt.id.to < 0) rd.fail(tw + ".to", "unknown MP");
-      mt.id.occurrence = static_cast<int>(rd.integer(t["occurrence"], tw + ".occurrence", 1, 100000000));
+      if (t.contains("max_per_demo") == t.contains("occurrence"))
+        rd.fail(tw, "needs exactly one of 'occurrence' (1) and 'max_per_demo' (a loop)");
+      if (t.contains("occurrence")) {
+        if (rd.integer(t["occurrence"], tw + ".occurrence", 1, 100000000) != 1)
+          rd.fail(tw + ".occurrence", "a model of an older seqsync numbered repeated transitions; learn it again");
+      } else {
+        mt.max_per_demo = static_cast<int>(rd.integer(t["max_per_demo"], tw + ".max_per_demo", 2, 100000000));
+      }
       mt.demonstrations = static_cast<int>(rd.integer(t["demonstrations"], tw + ".demonstrations", 0, 100000000));
       mt.mean_time = rd.number(t["mean_time"], tw + ".mean_time");
       flow.transitions.push_back(mt);
@@ -429,11 +447,11 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
     const json& members = rd.array(groups[g], gw);
     if (members.size() < 2) rd.fail(gw, "a sync group needs at least two transitions");
     std::vector<TransitionId> group;
-    std::set<int> flows_seen;
+    std::map<int, TransitionId> flows_seen;  // flow -> a member of it
     for (size_t i = 0; i < members.size(); ++i) {
       const std::string mw = gw + "[" + std::to_string(i) + "]";
       const json& m = members[i];
-      rd.keys(m, mw, {"flow", "from", "to", "occurrence"});
+      rd.keys(m, mw, {"flow", "from", "to"}, {"occurrence", "repeats"});
       TransitionId id;
       id.flow = model.task.flow_index(rd.string(m["flow"], mw + ".flow"));
       if (id.flow < 0) rd.fail(mw + ".flow", "unknown flow");
@@ -442,13 +460,22 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
       if (!m["from"].is_null() && id.from < 0) rd.fail(mw + ".from", "unknown MP");
       id.to = flow.node_index(rd.string(m["to"], mw + ".to"));
       if (id.to < 0) rd.fail(mw + ".to", "unknown MP");
-      id.occurrence = static_cast<int>(rd.integer(m["occurrence"], mw + ".occurrence", 1, 100000000));
+      if (m.contains("repeats") == m.contains("occurrence"))
+        rd.fail(mw, "needs exactly one of 'occurrence' (1) and 'repeats' (true, a loop)");
+      if (m.contains("occurrence") && rd.integer(m["occurrence"], mw + ".occurrence", 1, 100000000) != 1)
+        rd.fail(mw + ".occurrence", "a model of an older seqsync numbered repeated transitions; learn it again");
+      if (m.contains("repeats") && !rd.boolean(m["repeats"], mw + ".repeats"))
+        rd.fail(mw + ".repeats", "must be true (write \"occurrence\": 1 for a transition that does not repeat)");
       if (id.from != kNoMp) {
         const auto& succ = flow.nodes[id.from].successors;
         if (std::find(succ.begin(), succ.end(), id.to) == succ.end())
           rd.fail(mw, "no edge " + flow.nodes[id.from].mp + " -> " + flow.nodes[id.to].mp + " in flow " + flow.name);
       }
-      if (!flows_seen.insert(id.flow).second) rd.fail(gw, "two transitions of flow " + flow.name);
+      // Two members of one flow must be alternative entries into one MP.
+      if (const auto [seen, added] = flows_seen.emplace(id.flow, id); !added) {
+        if (seen->second.to != id.to || seen->second.is_start() || id.is_start())
+          rd.fail(gw, "two transitions of flow " + flow.name + " that do not enter the same MP");
+      }
       if (!used.insert(id).second) rd.fail(mw, "transition is in two sync groups");
       group.push_back(id);
     }

@@ -53,10 +53,13 @@ int ModelFlow::node_index(const std::string& mp) const {
 
 std::string SkillModel::describe(const TransitionId& id) const {
   const ModelFlow& f = flows[id.flow];
-  std::string s = f.name + ": " + (id.is_start() ? std::string("start") : f.nodes[id.from].mp) + " -> " +
-                  f.nodes[id.to].mp;
-  if (id.occurrence > 1) s += " #" + std::to_string(id.occurrence);
-  return s;
+  return f.name + ": " + (id.is_start() ? std::string("start") : f.nodes[id.from].mp) + " -> " + f.nodes[id.to].mp;
+}
+
+bool SkillModel::repeats(const TransitionId& id) const {
+  for (const ModelTransition& t : flows[id.flow].transitions)
+    if (t.id == id) return t.repeats();
+  return false;
 }
 
 std::string check_feature_names(const SkillModel& model, const std::vector<std::string>& names) {

@@ -1,18 +1,20 @@
-// Algorithm 1 of the thesis, with transitions told apart by occurrence index.
+// Algorithm 1 of the thesis: nodes are MPs, edges the observed label changes; an edge taken
+// several times in one demonstration (a loop) is one transition with several occurrences.
 #include "seqsync/sequence/sequence_graph.hpp"
 
 #include <algorithm>
 #include <map>
-#include <tuple>
 
 #include "seqsync/data/error.hpp"
 
 namespace seqsync {
 
-const TransitionOccurrence* Transition::in_demo(int m) const {
-  for (const auto& o : occurrences)
-    if (o.demo == m) return &o;
-  return nullptr;
+std::span<const TransitionOccurrence> Transition::in_demo(int m) const {
+  const auto first = std::lower_bound(occurrences.begin(), occurrences.end(), m,
+                                      [](const TransitionOccurrence& o, int demo) { return o.demo < demo; });
+  auto last = first;
+  while (last != occurrences.end() && last->demo == m) ++last;
+  return {occurrences.data() + (first - occurrences.begin()), static_cast<size_t>(last - first)};
 }
 
 double Transition::mean_time() const {
@@ -28,10 +30,7 @@ const Transition* SequenceGraph::find(const TransitionId& id) const {
 }
 
 std::string SequenceGraph::describe(const TransitionId& id) const {
-  std::string s = flow_name + ": " + (id.is_start() ? std::string("start") : mp_names[id.from]) + " -> " +
-                  mp_names[id.to];
-  if (id.occurrence > 1) s += " #" + std::to_string(id.occurrence);
-  return s;
+  return flow_name + ": " + (id.is_start() ? std::string("start") : mp_names[id.from]) + " -> " + mp_names[id.to];
 }
 
 std::vector<SequenceGraph> build_sequence_graphs(const DemoSet& set) {
@@ -48,13 +47,13 @@ std::vector<SequenceGraph> build_sequence_graphs(const DemoSet& set) {
     g.nodes.resize(g.mp_names.size());
     for (size_t k = 0; k < g.nodes.size(); ++k) g.nodes[k].mp = static_cast<int>(k);
     std::vector<bool> occurs(g.nodes.size(), false);
-    std::map<std::tuple<int, int, int>, size_t> index;  // (from, to, occurrence) -> transitions[i]
+    std::map<std::pair<int, int>, size_t> index;  // (from, to) -> transitions[i]
 
     for (int m = 0; m < static_cast<int>(set.demos.size()); ++m) {
       const Demonstration& demo = set.demos[m];
       const std::vector<int>& L = demo.labels[c];
       const int n = demo.num_samples();
-      std::map<std::pair<int, int>, int> seen;  // (from, to) -> occurrences so far in this demo
+      std::map<std::pair<int, int>, int> seen;  // (from, to) -> occurrences in this demo
       int segment_begin = 0;
       int previous_begin = 0;
       int previous_mp = kNoMp;
@@ -70,19 +69,22 @@ std::vector<SequenceGraph> build_sequence_graphs(const DemoSet& set) {
           g.nodes[mp].segments.push_back({m, segment_begin, i});
           // Its entering transition now knows its "after" segment.
           const int occurrence = ++seen[{previous_mp, mp}];
-          const auto key = std::make_tuple(previous_mp, mp, occurrence);
+          const auto key = std::make_pair(previous_mp, mp);
           auto it = index.find(key);
           if (it == index.end()) {
             it = index.emplace(key, g.transitions.size()).first;
-            g.transitions.push_back({TransitionId{c, previous_mp, mp, occurrence}, {}});
+            g.transitions.push_back({TransitionId{c, previous_mp, mp}, {}});
           }
+          Transition& tr = g.transitions[it->second];
+          if (occurrence == 1) tr.demonstrations++;
+          tr.max_per_demo = std::max(tr.max_per_demo, occurrence);
           TransitionOccurrence occ;
           occ.demo = m;
           occ.sample = segment_begin;
           occ.time = demo.t[segment_begin];
           occ.before = previous_mp == kNoMp ? SampleRange{m, 0, 0} : SampleRange{m, previous_begin, segment_begin};
           occ.after = {m, segment_begin, i};
-          g.transitions[it->second].occurrences.push_back(occ);
+          tr.occurrences.push_back(occ);
           if (previous_mp != kNoMp) {
             auto& succ = g.nodes[previous_mp].successors;
             if (std::find(succ.begin(), succ.end(), mp) == succ.end()) succ.push_back(mp);

@@ -49,7 +49,7 @@ SkillModel two_flow_model(bool joint_gate) {
     f.nodes = {from, to};
     m.flows.push_back(f);
   }
-  m.sync_groups = {{{0, 0, 1, 1}, {1, 0, 1, 1}}};
+  m.sync_groups = {{{0, 0, 1}, {1, 0, 1}}};
   return m;
 }
 

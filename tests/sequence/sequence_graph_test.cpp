@@ -25,35 +25,42 @@ TEST(SequenceGraph, NodesEdgesAndOccurrences) {
   EXPECT_EQ(a.nodes[X].segments[1].begin, 4);
   EXPECT_EQ(a.nodes[X].segments[1].end, 6);
 
-  // Transitions: start->X (2 demos), X->Y #1 (2 demos), Y->X #1 (demo 0), X->Y #2 (demo 0).
-  ASSERT_EQ(a.transitions.size(), 4u);
-  const Transition* start = a.find({0, kNoMp, X, 1});
-  const Transition* xy1 = a.find({0, X, Y, 1});
-  const Transition* yx1 = a.find({0, Y, X, 1});
-  const Transition* xy2 = a.find({0, X, Y, 2});
-  ASSERT_TRUE(start && xy1 && yx1 && xy2);
+  // Transitions are edges: start->X (2 demos), X->Y (3 occurrences: twice in demo 0, a loop),
+  // Y->X (demo 0).
+  ASSERT_EQ(a.transitions.size(), 3u);
+  const Transition* start = a.find({0, kNoMp, X});
+  const Transition* xy = a.find({0, X, Y});
+  const Transition* yx = a.find({0, Y, X});
+  ASSERT_TRUE(start && xy && yx);
   EXPECT_EQ(start->occurrences.size(), 2u);
-  EXPECT_EQ(xy1->occurrences.size(), 2u);
-  EXPECT_EQ(yx1->occurrences.size(), 1u);
-  EXPECT_EQ(xy2->occurrences.size(), 1u);
-  // Times are the t of the first sample with the new label.
-  EXPECT_DOUBLE_EQ(xy1->in_demo(0)->time, 1.0);
-  EXPECT_DOUBLE_EQ(xy1->in_demo(1)->time, 0.5);
-  EXPECT_DOUBLE_EQ(yx1->in_demo(0)->time, 2.0);
-  EXPECT_DOUBLE_EQ(xy2->in_demo(0)->time, 3.0);
-  EXPECT_DOUBLE_EQ(start->in_demo(1)->time, 0.0);
-  // Data before and after each transition.
-  EXPECT_EQ(xy2->in_demo(0)->before.begin, 4);
-  EXPECT_EQ(xy2->in_demo(0)->before.end, 6);
-  EXPECT_EQ(xy2->in_demo(0)->after.begin, 6);
-  EXPECT_EQ(xy2->in_demo(0)->after.end, 7);
-  EXPECT_EQ(start->in_demo(0)->before.size(), 0);
-  EXPECT_EQ(start->in_demo(0)->after.end, 2);
-  // Ordered by mean time: start (0), X->Y #1 (0.75), Y->X (2), X->Y #2 (3).
-  EXPECT_EQ(a.transitions[0].id, (TransitionId{0, kNoMp, X, 1}));
-  EXPECT_EQ(a.transitions[1].id, (TransitionId{0, X, Y, 1}));
-  EXPECT_EQ(a.transitions[3].id, (TransitionId{0, X, Y, 2}));
-  EXPECT_EQ(a.describe(a.transitions[3].id), "a: X -> Y #2");
+  EXPECT_EQ(xy->occurrences.size(), 3u);
+  EXPECT_EQ(yx->occurrences.size(), 1u);
+  EXPECT_EQ(xy->demonstrations, 2);
+  EXPECT_EQ(xy->max_per_demo, 2);
+  EXPECT_TRUE(xy->repeats());
+  EXPECT_FALSE(yx->repeats());
+  EXPECT_EQ(yx->demonstrations, 1);
+  // Times are the t of the first sample with the new label; in_demo gives them in time order.
+  ASSERT_EQ(xy->in_demo(0).size(), 2u);
+  EXPECT_DOUBLE_EQ(xy->in_demo(0)[0].time, 1.0);
+  EXPECT_DOUBLE_EQ(xy->in_demo(0)[1].time, 3.0);
+  EXPECT_DOUBLE_EQ(xy->in_demo(1)[0].time, 0.5);
+  EXPECT_DOUBLE_EQ(yx->in_demo(0)[0].time, 2.0);
+  EXPECT_TRUE(yx->in_demo(1).empty());
+  EXPECT_DOUBLE_EQ(start->in_demo(1)[0].time, 0.0);
+  // Data before and after each occurrence.
+  EXPECT_EQ(xy->in_demo(0)[1].before.begin, 4);
+  EXPECT_EQ(xy->in_demo(0)[1].before.end, 6);
+  EXPECT_EQ(xy->in_demo(0)[1].after.begin, 6);
+  EXPECT_EQ(xy->in_demo(0)[1].after.end, 7);
+  EXPECT_EQ(start->in_demo(0)[0].before.size(), 0);
+  EXPECT_EQ(start->in_demo(0)[0].after.end, 2);
+  // Ordered by mean time over the occurrences: start (0), X->Y ((1 + 3 + 0.5) / 3 = 1.5), Y->X (2).
+  EXPECT_EQ(a.transitions[0].id, (TransitionId{0, kNoMp, X}));
+  EXPECT_EQ(a.transitions[1].id, (TransitionId{0, X, Y}));
+  EXPECT_DOUBLE_EQ(a.transitions[1].mean_time(), 1.5);
+  EXPECT_EQ(a.transitions[2].id, (TransitionId{0, Y, X}));
+  EXPECT_EQ(a.describe(a.transitions[1].id), "a: X -> Y");
   EXPECT_EQ(a.describe(a.transitions[0].id), "a: start -> X");
 }
 

@@ -31,7 +31,7 @@ TEST(SyncPoints, HandWorkedExample) {
                                           {switch_at('X', 'Y', 30, 40), switch_at('P', 'Q', 32, 40)}});
   const SyncAnalysis an = analyse(set);
   EXPECT_EQ(an.demonstrations, 3);
-  const TransitionId xy{0, 0, 1, 1}, pq{1, 0, 1, 1}, a_start{0, kNoMp, 0, 1}, b_start{1, kNoMp, 0, 1};
+  const TransitionId xy{0, 0, 1}, pq{1, 0, 1}, a_start{0, kNoMp, 0}, b_start{1, kNoMp, 0};
   const TransitionPair* p = find_pair(an, xy, pq);
   ASSERT_NE(p, nullptr);
   EXPECT_NEAR(p->mean, -1.0 / 15.0, 1e-12);
@@ -68,7 +68,7 @@ TEST(SyncPoints, VariableTransitionOrderIsNotASyncPoint) {
     demos.push_back({switch_at('X', 'Y', a_first ? 10 : 30, 60), switch_at('P', 'Q', a_first ? 30 : 10, 60)});
   }
   const SyncAnalysis an = analyse(test::labelled_set({"a", "b"}, demos));
-  const TransitionPair* p = find_pair(an, {0, 0, 1, 1}, {1, 0, 1, 1});
+  const TransitionPair* p = find_pair(an, {0, 0, 1}, {1, 0, 1});
   ASSERT_NE(p, nullptr);
   EXPECT_NEAR(p->mean, 0.0, 1e-12);
   EXPECT_NEAR(p->variance, 4.0 * 8.0 / 7.0, 1e-9);
@@ -129,7 +129,7 @@ TEST(SyncPoints, SimpleTaskHasOnlyTheAboveHeadSyncPoint) {
   EXPECT_EQ(set.mp_names[0][an.sync_points[0].first.to], "AboveHead");
   EXPECT_EQ(set.mp_names[1][an.sync_points[0].second.to], "AboveHead");
   const int foc_left = 1, foc_right = 1;  // FrontOfChest is the second MP of both flows
-  const TransitionPair* foc = find_pair(an, {0, 0, foc_left, 1}, {1, 0, foc_right, 1});
+  const TransitionPair* foc = find_pair(an, {0, 0, foc_left}, {1, 0, foc_right});
   ASSERT_NE(foc, nullptr);
   EXPECT_LT(std::abs(foc->mean), 1.0);
   EXPECT_GT(foc->variance, 1.0);
@@ -146,7 +146,7 @@ TEST(SyncPoints, ThreeFlowsFormOneGroup) {
   const SyncAnalysis an = analyse(test::labelled_set({"a", "b", "c"}, demos));
   EXPECT_EQ(an.sync_points.size(), 3u);
   ASSERT_EQ(an.groups.size(), 1u);
-  EXPECT_EQ(an.groups[0], (std::vector<TransitionId>{{0, 0, 1, 1}, {1, 0, 1, 1}, {2, 0, 1, 1}}));
+  EXPECT_EQ(an.groups[0], (std::vector<TransitionId>{{0, 0, 1}, {1, 0, 1}, {2, 0, 1}}));
 }
 
 // A chain that would hold two transitions of one flow cannot switch as one: reported skipped.
@@ -168,13 +168,16 @@ TEST(SyncPoints, GroupWithTwoTransitionsOfOneFlowIsSkipped) {
   for (const auto& p : an.pairs) EXPECT_FALSE(p.sync);
 }
 
+// The thesis's rule (--min-support 1): a transition missing from a demonstration takes no part.
 TEST(SyncPoints, TransitionsMissingFromSomeDemonstrationsAreSkipped) {
   // dt = 1 s keeps the switches at 2 s and 4 s well apart from the starts.
   const DemoSet set = test::labelled_set(
       {"a", "b"}, {{"XXYYZZ", "PPQQQQ"}, {"XXYYYY", "PPQQQQ"}, {"XXYYZZ", "PPQQQQ"}}, 1.0);
-  const SyncAnalysis an = analyse(set);
+  SyncConfig thesis;
+  thesis.min_support = 1.0;
+  const SyncAnalysis an = analyse(set, thesis);
   ASSERT_EQ(an.skipped.size(), 1u);
-  EXPECT_EQ(an.skipped[0].transition, (TransitionId{0, 1, 2, 1}));
+  EXPECT_EQ(an.skipped[0].transition, (TransitionId{0, 1, 2}));
   EXPECT_EQ(an.skipped[0].occurs_in, 2);
   EXPECT_EQ(an.skipped[0].reason, "occurs in 2 of 3 demonstrations");
   for (const auto& p : an.pairs) EXPECT_NE(p.a, an.skipped[0].transition);
@@ -193,14 +196,15 @@ TEST(SyncPoints, PairsAreOrderedByFirstFlowThenTime) {
   EXPECT_TRUE(an.pairs[0].a.is_start());
   EXPECT_TRUE(an.pairs[0].b.is_start());
   EXPECT_FALSE(an.pairs[1].b.is_start());
-  EXPECT_EQ(an.pairs[2].a, (TransitionId{0, 0, 1, 1}));
-  EXPECT_EQ(an.pairs[4].a, (TransitionId{0, 1, 2, 1}));
+  EXPECT_EQ(an.pairs[2].a, (TransitionId{0, 0, 1}));
+  EXPECT_EQ(an.pairs[4].a, (TransitionId{0, 1, 2}));
 }
 
 TEST(SyncPoints, ConfigIsChecked) {
   EXPECT_EQ(check(SyncConfig{}), "");
   EXPECT_NE(check(SyncConfig{0.0, 0.3}), "");
   EXPECT_NE(check(SyncConfig{0.5, -1.0}), "");
+  EXPECT_NE(check(SyncConfig{0.5, 0.3, 0.0}), "");
 }
 
 }  // namespace

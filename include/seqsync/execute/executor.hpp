@@ -36,6 +36,7 @@ struct FlowState {
   double entered_at = 0.0;      // when the active node became active
   double time_in_node = 0.0;    // t - entered_at at the last step
   int pending = -1;             // successor node latched while waiting for a sync group, else -1
+  int previous = -1;            // the node before the last switch, -1 before the first
   bool switched = false;        // the flow changed node (or started) in the last step
   int decided = kStay;          // the classifier's class in the last step (internal)
 };
@@ -53,6 +54,8 @@ struct ExecutorState {
   std::vector<GateEntry> gates;
   std::vector<std::uint8_t> group_gated;  // per group: 1 when it has gated members (fixed)
   std::vector<std::uint8_t> group_votes;  // per group: scratch for this tick
+  std::vector<std::uint8_t> group_flows;  // [group * flows + flow]: 1 when the flow has gated members (fixed)
+  std::vector<std::uint8_t> flow_ready;   // [group * flows + flow]: scratch for this tick
   std::vector<int> fired_groups;          // groups that fired in the last step (first num_fired)
   int num_fired = 0;
   int combination = -1;                   // hierarchical approach: the active higher-level node

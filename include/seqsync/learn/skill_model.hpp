@@ -35,7 +35,9 @@ inline bool uses_sync_points(Approach a) { return a == Approach::sync || a == Ap
 struct ModelTransition {
   TransitionId id;
   int demonstrations = 0;  // how many demonstrations show it
-  double mean_time = 0.0;  // s, mean over those
+  double mean_time = 0.0;  // s, mean over its occurrences
+  int max_per_demo = 1;    // the most occurrences in one demonstration; > 1 for a loop
+  bool repeats() const { return max_per_demo > 1; }
 };
 
 // One node of a flow's sequence graph: its MP, goal, successors and classifier.
@@ -89,8 +91,10 @@ struct SkillModel {
   int hierarchy_initial = 0;
   Provenance provenance;
 
-  // "flow: from -> to #k".
+  // "flow: from -> to".
   std::string describe(const TransitionId& id) const;
+  // Whether `id` is a loop (a repeating transition of its flow).
+  bool repeats(const TransitionId& id) const;
   // MP names per flow, in node order.
   std::vector<std::vector<std::string>> mp_names() const;
 };

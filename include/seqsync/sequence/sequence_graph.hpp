@@ -3,6 +3,7 @@
 // transition keeps, per demonstration, its time and the samples before and after it.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,14 +13,13 @@ namespace seqsync {
 
 inline constexpr int kNoMp = -1;  // "from" of a flow's start
 
-// A transition: (flow, from MP, to MP, occurrence). A change from X to Y that happens twice in
-// one demonstration is two transitions (occurrence 1 and 2). A flow's start is the transition
-// (flow, kNoMp, first MP, 1).
+// A transition: the edge (flow, from MP, to MP). A change from X to Y that happens several times in
+// one demonstration (a loop) is one transition with several occurrences in that demonstration. A
+// flow's start is the transition (flow, kNoMp, first MP).
 struct TransitionId {
   int flow = 0;
   int from = kNoMp;  // MP id in the flow, kNoMp for the start
   int to = 0;
-  int occurrence = 1;  // from 1
 
   bool is_start() const { return from == kNoMp; }
   friend bool operator==(const TransitionId&, const TransitionId&) = default;
@@ -45,10 +45,15 @@ struct TransitionOccurrence {
 
 struct Transition {
   TransitionId id;
-  std::vector<TransitionOccurrence> occurrences;  // at most one per demonstration, by demo
+  std::vector<TransitionOccurrence> occurrences;  // by demo, then time
+  int demonstrations = 0;  // demonstrations with at least one occurrence
+  int max_per_demo = 0;    // the most occurrences in one demonstration
 
-  // The occurrence in demonstration m, or nullptr.
-  const TransitionOccurrence* in_demo(int m) const;
+  // A loop: taken more than once in some demonstration.
+  bool repeats() const { return max_per_demo > 1; }
+  // The occurrences in demonstration m, in time order (empty when it does not occur there).
+  std::span<const TransitionOccurrence> in_demo(int m) const;
+  // Mean time over all occurrences.
   double mean_time() const;
 };
 
@@ -69,7 +74,7 @@ struct SequenceGraph {
   std::vector<Transition> transitions;
 
   const Transition* find(const TransitionId& id) const;
-  // Human-readable "flow: from -> to #k" (from "start" for a start).
+  // Human-readable "flow: from -> to" (from "start" for a start).
   std::string describe(const TransitionId& id) const;
 };
 
