@@ -408,9 +408,7 @@ TEST_F(CliTest, SyncPointsJsonOnBoxSet) {
                                          "skipped"}));
   EXPECT_EQ(j.at("flows"), json({"wam", "schunk"}));
   EXPECT_EQ(j.at("demonstrations"), 6);
-  EXPECT_EQ(j.at("thresholds").size(), 2u);
-  EXPECT_TRUE(j.at("thresholds").at("mean").is_number());
-  EXPECT_TRUE(j.at("thresholds").at("variance").is_number());
+  EXPECT_EQ(j.at("thresholds"), json({{"mean", 0.5}, {"variance", 0.3}, {"method", "fixed"}, {"min_support", 0.5}}));
 
   // Pairs: every wam transition against every schunk one (5 x 4 here), each T object complete.
   ASSERT_TRUE(j.at("pairs").is_array());
@@ -422,6 +420,9 @@ TEST_F(CliTest, SyncPointsJsonOnBoxSet) {
     expect_transition_object(p.at("b"));
     EXPECT_TRUE(p.at("mean").is_number());
     EXPECT_TRUE(p.at("variance").is_number());
+    EXPECT_EQ(p.at("support"), 1.0);
+    EXPECT_EQ(p.at("occurrences").size(), 6u);
+    EXPECT_FALSE(p.contains("entry"));  // no MP is entered from two MPs
     if (p.at("sync").get<bool>()) sync_pairs.insert(p.at("a").dump() + p.at("b").dump());
     if (p.at("a") == transition("wam", nullptr, "Init") && p.at("b") == transition("schunk", nullptr, "Init")) {
       start_pair_seen = true;
@@ -449,7 +450,16 @@ TEST_F(CliTest, SyncPointsJsonOnBoxSet) {
   ASSERT_EQ(j.at("sync_points").size(), 3u) << j.at("sync_points").dump(1);
   std::set<std::string> reported;
   for (const json& sp : j.at("sync_points")) {
-    EXPECT_EQ(sp.size(), 2u);
+    EXPECT_EQ(sp.at("support"), 1.0);
+    // Every demonstration's switch of a and of b, on the same sample in this teacher's sets.
+    ASSERT_EQ(sp.at("occurrences").size(), 6u);
+    std::set<std::string> demos;
+    for (const json& o : sp.at("occurrences")) {
+      demos.insert(o.at("demo").get<std::string>());
+      EXPECT_EQ(o.at("a"), o.at("b")) << o;
+    }
+    EXPECT_EQ(demos.size(), 6u);
+    EXPECT_TRUE(demos.count("demo_01.csv"));
     reported.insert(sp.at("a").dump() + sp.at("b").dump());
   }
   EXPECT_EQ(reported, expected);

@@ -44,7 +44,7 @@ TEST(GroundTruth, NodesMapByNameOrByPath) {
   // Generated names: along the most frequent path from the initial node.
   SkillModel generated = chain_model({"wam_mp0", "wam_mp1", "wam_mp2"});
   generated.flows[0].initial_node = 0;
-  generated.flows[0].transitions = {{{0, 0, 2, 1}, 5, 1.0}, {{0, 0, 1, 1}, 2, 1.0}, {{0, 2, 1, 1}, 5, 2.0}};
+  generated.flows[0].transitions = {{{0, 0, 2}, 5, 1.0}, {{0, 0, 1}, 2, 1.0}, {{0, 2, 1}, 5, 2.0}};
   EXPECT_EQ(map_to_truth(generated, box)[0], (std::vector<int>{0, 2, 1}));
 }
 

@@ -27,14 +27,14 @@ inline bool real_data_available(const std::string& path) {
   return false;
 }
 
-// Synchronisation points as "flow: from -> to #k" pairs, MP names given per flow by `name`.
+// Synchronisation points as "flow: from -> to" pairs, MP names given per flow by `name`.
 template <class Name>
 std::set<std::pair<std::string, std::string>> named_sync_points(const DemoSet& set, Name name) {
   const auto graphs = build_sequence_graphs(set);
   const SyncAnalysis an = find_sync_points(graphs, static_cast<int>(set.demos.size()), SyncConfig{});
   auto text = [&](const TransitionId& id) {
     return set.task.flows[id.flow].name + ": " + (id.is_start() ? std::string("start") : name(id.flow, id.from)) +
-           " -> " + name(id.flow, id.to) + " #" + std::to_string(id.occurrence);
+           " -> " + name(id.flow, id.to);
   };
   std::set<std::pair<std::string, std::string>> out;
   for (const auto& [a, b] : an.sync_points) out.insert({text(a), text(b)});

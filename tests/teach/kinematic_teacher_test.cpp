@@ -31,7 +31,7 @@ TEST(KinematicTeacher, BoxTaskFollowsTheThesisScript) {
     for (const auto& t : graphs[1].transitions)
       if (graphs[1].mp_names[t.id.to] == name) b = &t;
     ASSERT_TRUE(a && b);
-    for (int m = 0; m < 5; ++m) EXPECT_EQ(a->in_demo(m)->sample, b->in_demo(m)->sample) << name;
+    for (int m = 0; m < 5; ++m) EXPECT_EQ(a->in_demo(m)[0].sample, b->in_demo(m)[0].sample) << name;
   }
   // Contacts are 0/1 and the box rises while carried.
   const auto& d = set.demos[0];
@@ -48,11 +48,11 @@ TEST(KinematicTeacher, SimpleTaskAlternatesTheFirstHand) {
   config.demonstrations = 4;
   const DemoSet set = teach_kinematic(config);
   const auto graphs = build_sequence_graphs(set);
-  const Transition* left = graphs[0].find({0, 0, 1, 1});
-  const Transition* right = graphs[1].find({1, 0, 1, 1});
+  const Transition* left = graphs[0].find({0, 0, 1});
+  const Transition* right = graphs[1].find({1, 0, 1});
   ASSERT_TRUE(left && right);
   for (int m = 0; m < 4; ++m) {
-    const bool left_first = left->in_demo(m)->time < right->in_demo(m)->time;
+    const bool left_first = left->in_demo(m)[0].time < right->in_demo(m)[0].time;
     EXPECT_EQ(left_first, m % 2 == 0);
   }
 }
