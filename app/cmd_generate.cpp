@@ -1,4 +1,5 @@
-// seqsync generate OUT_DIR [--task box|simple] [--demos N] [--rate HZ] [--noise M] [--seed N] [--force]
+// seqsync generate OUT_DIR [--task box|simple|sawing] [--demos N] [--rate HZ] [--noise M] [--seed N]
+//                          [--variants [--regrasp-probability P] [--cut-short-probability P]] [--force]
 #include "cli_common.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/teach/kinematic_teacher.hpp"
@@ -18,18 +19,37 @@ Runner add_generate(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "generate", "Generate a labelled demonstration set of a thesis task with a kinematic scripted teacher");
   sub->add_option("-o,--output,OUT_DIR", opt->dir, "Folder to write (task.json + CSVs)")->required();
-  sub->add_option("--task", opt->task, "box (box picking, thesis 5.2) | simple (ROBOTIS-OP2 task, thesis 5.1)")
-      ->check(CLI::IsMember({"box", "simple"}))
-      ->capture_default_str();
+  // Choices and help from the library's task table.
+  std::vector<std::string> names;
+  std::string help;
+  for (const auto& info : kinematic_tasks()) {
+    names.push_back(info.name);
+    help += (help.empty() ? "" : " | ") + std::string(info.name) + " (" + info.description + ")";
+  }
+  sub->add_option("--task", opt->task, help)->check(CLI::IsMember(names))->capture_default_str();
   sub->add_option("--demos", opt->config.demonstrations, "Number of demonstrations")->capture_default_str();
   sub->add_option("--rate", opt->config.rate_hz, "Sample rate (Hz)")->capture_default_str();
   sub->add_option("--noise", opt->config.noise, "Gaussian position noise (m)")->capture_default_str();
   sub->add_option("--seed", opt->config.seed, "Seed of the random timing and noise")
       ->check(non_negative_integer())
       ->capture_default_str();
+  CLI::Option* variants = sub->add_flag(
+      "--variants", opt->config.variants,
+      "Box task only: some demonstrations Regrasp between Push and Lift, some recordings end in MoveLeft");
+  sub->add_option("--regrasp-probability", opt->config.regrasp_probability,
+                  "With --variants: probability of a Regrasp per demonstration")
+      ->needs(variants)
+      ->capture_default_str();
+  sub->add_option("--cut-short-probability", opt->config.cut_short_probability,
+                  "With --variants: probability that a demonstration (from the third) ends in MoveLeft")
+      ->needs(variants)
+      ->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
-    opt->config.task = opt->task == "box" ? KinematicTask::box : KinematicTask::simple;
+    opt->config.task = find_kinematic_task(opt->task)->task;  // a member: checked by the parser
+    // Named by its option, as a validator's message would be (check() says the same without it).
+    if (opt->config.variants && opt->config.task != KinematicTask::box)
+      throw InputError("", 0, "--variants: only the box task has variants, not the " + opt->task + " task");
     if (const std::string s = check(opt->config); !s.empty()) throw InputError("", 0, s);
     const DemoSet set = teach_kinematic(opt->config);
     save_demo_set(set, opt->dir, opt->force);

@@ -372,6 +372,49 @@ TEST_F(CliTest, GenerateIsDeterministicAndLoadable) {
   EXPECT_EQ(listing(root_ / "s"), (std::set<std::string>{"task.json", "demo_01.csv", "demo_02.csv"}));
 }
 
+TEST_F(CliTest, GenerateSawingIsReadBySyncPoints) {
+  const fs::path dir = root_ / "saw";
+  const Result g = run("generate " + quote(dir.string()) + " --task sawing --demos 6 --rate 20 --seed 3");
+  ASSERT_EQ(g.code, 0) << g.err;
+  const json task = json::parse(read(dir / "task.json"));
+  EXPECT_EQ(task.at("flows").at(0).at("name"), "right");
+  EXPECT_EQ(task.at("flows").at(1).at("name"), "left");
+  const Result r = run("sync-points " + quote(dir.string()) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json out = json::parse(r.out);
+  EXPECT_EQ(out.at("demonstrations"), 6);
+  EXPECT_EQ(out.at("flows"), json::array({"right", "left"}));
+  // The first Push is simultaneous in both hands: one of the sync groups.
+  bool first_push = false;
+  for (const auto& group : out.at("groups"))
+    for (const auto& t : group) first_push = first_push || (t.at("from") == "Grasp" && t.at("to") == "Push");
+  EXPECT_TRUE(first_push) << r.out;
+}
+
+TEST_F(CliTest, GenerateVariantsOnlyForTheBoxTask) {
+  const fs::path gen = root_ / "gen";
+  for (const char* task : {"simple", "sawing"}) {
+    const Result r = run("generate " + quote(gen.string()) + " --task " + task + " --variants --demos 2");
+    expect_error(r, "seqsync: error: --variants: ", "only the box task has variants");
+    EXPECT_FALSE(fs::exists(gen));
+  }
+  const Result p = run("generate " + quote(gen.string()) + " --regrasp-probability 0.5");  // without --variants
+  EXPECT_EQ(p.code, 2) << p.err;
+  EXPECT_NE(p.err.find("--variants"), std::string::npos) << p.err;
+  const Result bad = run("generate " + quote(gen.string()) + " --variants --cut-short-probability 2");
+  expect_error(bad, "seqsync: error: ", "cut-short probability must be in [0, 1]");
+  EXPECT_FALSE(fs::exists(gen));
+  // On the box task: written, loadable, and different from the set without variants.
+  const fs::path plain = generate_box(6, "plain");
+  const Result v =
+      run("generate " + quote(gen.string()) + " --task box --variants --demos 6 --rate 20 --regrasp-probability 0.5");
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_EQ(listing(gen), listing(plain));
+  EXPECT_NE(read(gen / "demo_01.csv") + read(gen / "demo_02.csv") + read(gen / "demo_03.csv"),
+            read(plain / "demo_01.csv") + read(plain / "demo_02.csv") + read(plain / "demo_03.csv"));
+  EXPECT_EQ(run("sync-points " + quote(gen.string()) + " --json").code, 0);
+}
+
 // DISABLED: fails; "generate DIR/" exits 2 ("cannot replace output folder: Invalid argument") and
 // leaves an empty DIR behind (write_folder_atomically with a trailing slash; see the report).
 TEST_F(CliTest, GenerateWithTrailingSlash) {
