@@ -447,15 +447,23 @@ void bind_data(py::module_& m) {
   const KinematicTeacherConfig teacher;
   m.def(
       "generate",
-      [](const std::string& task, int demos, double rate, double noise, std::uint64_t seed) {
+      [](const std::string& task, int demos, double rate, double noise, std::uint64_t seed, bool variants,
+         double regrasp_probability, double cut_short_probability) {
         KinematicTeacherConfig c;
-        if (task != "box" && task != "simple")
-          throw py::value_error("task must be 'box' or 'simple', got '" + task + "'");
-        c.task = task == "box" ? KinematicTask::box : KinematicTask::simple;
+        const KinematicTaskInfo* info = find_kinematic_task(task);
+        if (info == nullptr) {
+          std::string names;
+          for (const auto& t : kinematic_tasks()) names += (names.empty() ? "'" : ", '") + std::string(t.name) + "'";
+          throw py::value_error("task must be one of " + names + ", got '" + task + "'");
+        }
+        c.task = info->task;
         c.demonstrations = demos;
         c.rate_hz = rate;
         c.noise = noise;
         c.seed = seed;
+        c.variants = variants;
+        c.regrasp_probability = regrasp_probability;
+        c.cut_short_probability = cut_short_probability;
         if (const std::string s = check(c); !s.empty()) throw InputError("", 0, s);
         auto h = std::make_shared<DemoSetHandle>();
         py::gil_scoped_release release;
@@ -463,7 +471,9 @@ void bind_data(py::module_& m) {
         return h;
       },
       py::arg("task") = "box", py::arg("demos") = teacher.demonstrations, py::arg("rate") = teacher.rate_hz,
-      py::arg("noise") = teacher.noise, py::arg("seed") = teacher.seed,
+      py::arg("noise") = teacher.noise, py::arg("seed") = teacher.seed, py::arg("variants") = teacher.variants,
+      py::arg("regrasp_probability") = teacher.regrasp_probability,
+      py::arg("cut_short_probability") = teacher.cut_short_probability,
       "A labelled set of a thesis task from the kinematic scripted teacher (as `seqsync generate`).");
 }
 

@@ -161,3 +161,16 @@ def test_generate_matches_the_cli(cli, tmp_path):
     for f in sorted((tmp_path / "cli").iterdir()):
         assert (tmp_path / "py" / f.name).read_bytes() == f.read_bytes()
     assert cli.error("generate", tmp_path / "x", "--demos", 0) == str(pytest.raises(seqsync.InputError, seqsync.generate, demos=0).value)
+
+
+def test_generate_sawing_and_box_variants_match_the_cli(cli, tmp_path):
+    cli.run("generate", tmp_path / "saw-cli", "--task", "sawing", "--demos", 3, "--seed", 4, "--rate", 20)
+    seqsync.generate("sawing", demos=3, seed=4, rate=20).save(tmp_path / "saw-py")
+    cli.run("generate", tmp_path / "var-cli", "--variants", "--regrasp-probability", 0.5, "--demos", 5, "--rate", 20)
+    seqsync.generate("box", demos=5, rate=20, variants=True, regrasp_probability=0.5).save(tmp_path / "var-py")
+    for name in ("saw", "var"):
+        for f in sorted((tmp_path / f"{name}-cli").iterdir()):
+            assert (tmp_path / f"{name}-py" / f.name).read_bytes() == f.read_bytes()
+    assert "box task only" in str(pytest.raises(seqsync.InputError, seqsync.generate, "simple", variants=True).value)
+    with pytest.raises(ValueError, match="'sawing'"):
+        seqsync.generate("bogus")
