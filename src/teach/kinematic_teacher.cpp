@@ -183,7 +183,9 @@ Script sawing_script(std::mt19937_64& rng) {
   const Eigen::Vector3d rest[2] = {Eigen::Vector3d(saw.x() - 0.28, -0.28, 0.68),
                                    Eigen::Vector3d(saw.x() - 0.02, 0.30, 0.70)};
   const Eigen::Vector3d away[2] = {Eigen::Vector3d(-0.05, -0.15, 0.15), Eigen::Vector3d(-0.05, 0.15, 0.15)};
-  const double t_grasp[2] = {U(0.5, 2.5), U(0.5, 2.5)};
+  // Grasp onsets 3 s apart at most: their difference varies enough (1.5 s^2) that even 8
+  // demonstrations rarely pass it as a synchronisation point (2 of 200 seeds; 0 with 20).
+  const double t_grasp[2] = {U(0.5, 3.5), U(0.5, 3.5)};
   // How deep this teacher cuts per stroke: varies between demonstrations more than between strokes,
   // so the number of strokes spreads over 2..5 (about 24, 39, 20 and 17 %).
   const double rate = U(0.005, 0.017);

@@ -59,7 +59,7 @@ std::string check(const KinematicTeacherConfig& config);
 // Sawing task: flows right and left (Init, Grasp, then Push, Pull repeated, then Release);
 // features right.x/y/z, left.x/y/z, saw.x/y/z, saw.depth (m, the depth of the cut: the progress),
 // right.contact, left.contact (1 while the hand holds the saw). Each hand starts Grasp at its own
-// random time (U(0.5, 2.5) s); the first Push starts in both flows on the same sample, 1.5 s after
+// random time (U(0.5, 3.5) s); the first Push starts in both flows on the same sample, 1.5 s after
 // the later Grasp onset (both hands at their handles) plus U(0.3, 1.0) s. A stroke is Push (the saw
 // 0.25 m forward along x) then Pull (back), each U(1.2, 1.8) s, the same in both flows. Every stroke
 // cuts rate * U(0.6, 1.4), the rate U(5, 17) mm per stroke per demonstration, deepening smoothly
