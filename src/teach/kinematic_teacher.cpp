@@ -1,8 +1,9 @@
-// Scripted kinematic demonstrations of the thesis's tasks.
+// Scripted kinematic demonstrations of the thesis's tasks and of a looped two-hand sawing task.
 #include "seqsync/teach/kinematic_teacher.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <random>
 #include <stdexcept>
@@ -252,7 +253,7 @@ std::vector<BoxVariant> box_variants(const KinematicTeacherConfig& config) {
   if (variants.size() >= 4 && p > 0.0 && p < 1.0) {
     std::uniform_int_distribution<size_t> pick(0, variants.size() - 1);
     if (regrasps == 0) variants[pick(rng)].regrasp = true;
-    if (regrasps == static_cast<long>(variants.size())) variants[pick(rng)].regrasp = false;
+    if (regrasps == static_cast<std::ptrdiff_t>(variants.size())) variants[pick(rng)].regrasp = false;
   }
   for (auto& v : variants) {
     v.regrasp_seconds = 1.2 + 0.8 * u(rng);
