@@ -239,8 +239,9 @@ TEST(KinematicTeacher, SawingStrokesAreSimultaneousAndReleaseIsNot) {
       EXPECT_NE(right[0], left[0]) << "seed " << seed << " " << d.name;
     }
   }
-  // What the synchronisation-point analysis makes of it: every stroke switch present in all
-  // demonstrations is an SP; the Grasp and Release onsets are not.
+  // What the synchronisation-point analysis makes of it: each stroke switch (a loop: one
+  // transition with several occurrences per demonstration) is one SP with support 1; the Grasp
+  // and Release onsets are not.
   const DemoSet set = teach_kinematic(sawing(3));
   const auto graphs = build_sequence_graphs(set);
   const SyncAnalysis analysis = find_sync_points(graphs, static_cast<int>(set.demos.size()), SyncConfig{});
@@ -248,17 +249,18 @@ TEST(KinematicTeacher, SawingStrokesAreSimultaneousAndReleaseIsNot) {
   for (const auto& p : analysis.pairs) {
     const std::string a_to = graphs[0].mp_names[p.a.to], b_to = graphs[1].mp_names[p.b.to];
     const bool same_switch = !p.a.is_start() && !p.b.is_start() && a_to == b_to &&
-                             graphs[0].mp_names[p.a.from] == graphs[1].mp_names[p.b.from] &&
-                             p.a.occurrence == p.b.occurrence;
+                             graphs[0].mp_names[p.a.from] == graphs[1].mp_names[p.b.from];
     if (same_switch && (a_to == "Push" || a_to == "Pull")) {
-      EXPECT_TRUE(p.sync) << a_to << " #" << p.a.occurrence;
+      EXPECT_TRUE(p.sync) << graphs[0].mp_names[p.a.from] << " -> " << a_to;
+      EXPECT_DOUBLE_EQ(p.support, 1.0);
       ++same_stroke_sps;
     } else {
       EXPECT_FALSE(p.sync) << graphs[0].mp_names[p.a.to] << " / " << b_to;
     }
   }
-  // At least Grasp -> Push, Push -> Pull #1 and #2, Pull -> Push #1 (every demonstration has 2 strokes).
-  EXPECT_GE(same_stroke_sps, 4);
+  // Grasp -> Push, Push -> Pull and Pull -> Push.
+  EXPECT_EQ(same_stroke_sps, 3);
+  EXPECT_EQ(analysis.sync_points.size(), 3u);
 }
 
 // The depth (with the default sensor noise) stays below the 30 mm target until the last stroke
