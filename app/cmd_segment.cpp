@@ -1,4 +1,5 @@
-// seqsync segment DEMO_DIR -o OUT_DIR [--seed N] [--num-mps FLOW=K]... [cut and HMM options] [--force]
+// seqsync segment DEMO_DIR -o OUT_DIR [--seed N] [--num-mps FLOW=K]... [cut, HMM and second-pass options]
+//                [--json] [--force]
 #include <cstdio>
 #include <cstdlib>
 
@@ -15,7 +16,7 @@ struct Options {
   std::string dir, output;
   std::vector<std::string> num_mps;
   SegmenterConfig config;
-  bool force = false;
+  bool force = false, json = false;
 };
 
 // FLOW=K entries of --num-mps.
@@ -79,6 +80,21 @@ Runner add_segment(CLI::App& app) {
                   "SD added to the MPs' goal covariances, as a fraction of the end points' RMS spread")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
+  SyncPassConfig& sync = opt->config.sync;
+  sub->add_flag("--sync-pass,!--no-sync-pass", sync.enabled,
+                "Second pass over all flows: one name per coincident switch, its boundaries snapped (default on)");
+  sub->add_option("--sync-window", sync.window_s, "Label changes of two flows at most this far apart coincide (s)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  sub->add_option("--snap-window", sync.snap_window_s,
+                  "Recurring coincident switches at most this far apart move to one sample (s)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  sub->add_option("--goal-tolerance", sync.goal_tolerance,
+                  "Same moment: end points within this fraction of the flow's RMS end-point spread")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  sub->add_flag("--json", opt->json, "Print the report as JSON, with the consistency of the MP names");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
     if (std::string s = check(opt->config); !s.empty()) throw InputError("", 0, s);
@@ -93,6 +109,11 @@ Runner add_segment(CLI::App& app) {
     // save_demo_set wrote the same content in canonical form.
     write_file_atomically(std::filesystem::path(opt->output) / "task.json", task_json, /*force=*/true);
 
+    if (opt->json) {
+      std::fputs(segmentation_report_json(labelled, seg, opt->config).c_str(), stdout);
+      log("segmented " + std::to_string(set.demos.size()) + " demonstrations; wrote " + opt->output);
+      return;
+    }
     for (const FlowSegmentation& f : seg.flows) {
       int segments = 0, candidates = 0;
       for (size_t m = 0; m < f.labels.size(); ++m) {
@@ -116,6 +137,16 @@ Runner add_segment(CLI::App& app) {
         }
         std::printf("  %-14s frame %-10s goal [%s]\n", f.mp_names[k].c_str(), f.goals[k].frame.c_str(), goal.c_str());
       }
+    }
+    if (seg.flows.size() > 1) {
+      const Consistency consistency = measure_consistency(labelled, opt->config.sync.window_s);
+      std::printf("second pass: %s; %d coincident switches, %d renamed, %d snapped\n",
+                  opt->config.sync.enabled ? "on" : "off", seg.sync.coincident, seg.sync.unified, seg.sync.snapped);
+      std::printf("consistency:");
+      for (const FlowConsistency& f : consistency.flows)
+        std::printf(" %s %d distinct MP sequences;", f.flow.c_str(), f.distinct_sequences);
+      std::printf(" best coincident switch pair (within %.3g s) in %d of %zu demonstrations\n", consistency.window_s,
+                  consistency.best_pair_demos, set.demos.size());
     }
     log("segmented " + std::to_string(set.demos.size()) + " demonstrations; wrote " + opt->output);
   };

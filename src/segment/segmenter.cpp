@@ -2,6 +2,8 @@
 #include "seqsync/segment/segmenter.hpp"
 
 #include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/parallel.hpp"
@@ -15,7 +17,7 @@ std::string check(const SegmenterConfig& config) {
   for (const auto& [flow, k] : config.num_mps)
     if (k < 1 || k > 100) return "number of MPs of flow '" + flow + "' must be in [1, 100]";
   if (config.threads < 0) return "threads must be >= 0";
-  return "";
+  return check(config.sync);
 }
 
 std::vector<std::string> object_frames(const Task& task, int flow) {
@@ -41,8 +43,8 @@ struct Piece {
 // every frame: world, then relative to each object's position at the piece's first sample.
 // times[m]: demonstration m's sample times; objects[m][f]: 3 x n positions of frame f + 1 in it.
 GoalData observe(const std::vector<Piece>& pieces, const std::vector<Eigen::VectorXd>& times,
-                 const std::vector<Eigen::MatrixXd>& controls,
-                 const std::vector<std::vector<Eigen::MatrixXd>>& objects, const std::vector<std::string>& frames) {
+                 const std::vector<Eigen::MatrixXd>& controls, const std::vector<std::vector<Eigen::MatrixXd>>& objects,
+                 const std::vector<std::string>& frames) {
   GoalData data;
   data.frames = {"world"};
   data.frames.insert(data.frames.end(), frames.begin(), frames.end());
@@ -51,8 +53,9 @@ GoalData observe(const std::vector<Piece>& pieces, const std::vector<Eigen::Vect
   data.points.assign(data.frames.size(), Eigen::MatrixXd(D, N));
   for (Eigen::Index j = 0; j < N; ++j) {
     const Piece& p = pieces[static_cast<size_t>(j)];
-    const Eigen::VectorXd end = settled_position(times[static_cast<size_t>(p.demo)].segment(p.begin, p.end - p.begin),
-                                                 controls[static_cast<size_t>(p.demo)].middleCols(p.begin, p.end - p.begin));
+    const Eigen::VectorXd end =
+        settled_position(times[static_cast<size_t>(p.demo)].segment(p.begin, p.end - p.begin),
+                         controls[static_cast<size_t>(p.demo)].middleCols(p.begin, p.end - p.begin));
     data.points[0].col(j) = end;
     for (size_t f = 0; f < frames.size(); ++f)
       data.points[f + 1].col(j) = end - objects[static_cast<size_t>(p.demo)][f].col(p.begin);
@@ -60,6 +63,20 @@ GoalData observe(const std::vector<Piece>& pieces, const std::vector<Eigen::Vect
   return data;
 }
 
+// objects[m][f]: 3 x n positions of object frames[f] in demonstration m.
+std::vector<std::vector<Eigen::MatrixXd>> object_positions(const DemoSet& set, const std::vector<std::string>& frames) {
+  std::vector<std::vector<Eigen::MatrixXd>> objects(set.demos.size());
+  for (size_t m = 0; m < set.demos.size(); ++m) {
+    for (const auto& frame : frames) {
+      objects[m].push_back(
+          feature_rows(set.demos[m].F, {set.task.feature_index(frame + ".x"), set.task.feature_index(frame + ".y"),
+                                        set.task.feature_index(frame + ".z")}));
+    }
+  }
+  return objects;
+}
+
+// The first pass of one flow: cut candidates, the goal HMM, and per-sample HMM states as labels.
 FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& config) {
   const Task& task = set.task;
   const FlowSpec& spec = task.flows[static_cast<size_t>(c)];
@@ -80,8 +97,8 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
   std::vector<int> sequence_begin = {0};
   for (int m = 0; m < M; ++m) {
     const Demonstration& d = set.demos[static_cast<size_t>(m)];
-    out.candidates.push_back(
-        find_cut_candidates(d.t, controls[m], speeds[m], feature_rows(d.F, spec.contacts), out.thresholds, config.cuts));
+    out.candidates.push_back(find_cut_candidates(d.t, controls[m], speeds[m], feature_rows(d.F, spec.contacts),
+                                                 out.thresholds, config.cuts));
     int begin = 0;
     for (int cut : out.candidates.back()) {
       pieces.push_back({m, begin, cut});
@@ -93,14 +110,7 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
 
   // Assignment: the goal HMM over all segments, its number of states given or by BIC.
   const std::vector<std::string> frames = object_frames(task, c);
-  std::vector<std::vector<Eigen::MatrixXd>> objects(M);
-  for (int m = 0; m < M; ++m) {
-    for (const auto& frame : frames) {
-      objects[m].push_back(feature_rows(
-          set.demos[static_cast<size_t>(m)].F,
-          {task.feature_index(frame + ".x"), task.feature_index(frame + ".y"), task.feature_index(frame + ".z")}));
-    }
-  }
+  const std::vector<std::vector<Eigen::MatrixXd>> objects = object_positions(set, frames);
   GoalData data = observe(pieces, times, controls, objects, frames);
   data.sequence_begin = sequence_begin;
   GoalHmm hmm;
@@ -113,44 +123,13 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
   out.log_likelihood = hmm.log_likelihood;
   const std::vector<int> state = decode_goal_hmm(hmm, data);
 
-  // Merge consecutive segments of one state; name states by first appearance.
-  std::vector<int> id_of_state(hmm.states.size(), -1);
-  std::vector<Piece> merged;
-  std::vector<int> merged_mp;
-  for (size_t j = 0; j < pieces.size(); ++j) {
-    const Piece& p = pieces[j];
-    int& id = id_of_state[static_cast<size_t>(state[j])];
-    if (id < 0) {
-      id = static_cast<int>(out.mp_names.size());
-      out.mp_names.push_back(spec.name + "_mp" + std::to_string(id));
-    }
-    if (!merged.empty() && merged.back().demo == p.demo && merged_mp.back() == id) {
-      merged.back().end = p.end;
-    } else {
-      merged.push_back(p);
-      merged_mp.push_back(id);
-    }
-  }
+  // Per-sample HMM states; consecutive segments of one state merge (name_mps_and_learn_goals names
+  // them and learns their goals once every pass is done).
   out.labels.resize(static_cast<size_t>(M));
-  for (int m = 0; m < M; ++m)
-    out.labels[static_cast<size_t>(m)].resize(static_cast<size_t>(set.demos[static_cast<size_t>(m)].num_samples()));
-  for (size_t j = 0; j < merged.size(); ++j) {
-    auto& labels = out.labels[static_cast<size_t>(merged[j].demo)];
-    std::fill(labels.begin() + merged[j].begin, labels.begin() + merged[j].end, merged_mp[j]);
-  }
-
-  // Each MP's goal from its merged segments, in the frame that explains them best.
-  const GoalData final_points = observe(merged, times, controls, objects, frames);
-  for (size_t id = 0; id < out.mp_names.size(); ++id) {
-    Eigen::VectorXd w(static_cast<Eigen::Index>(merged.size()));
-    for (size_t j = 0; j < merged.size(); ++j)
-      w[static_cast<Eigen::Index>(j)] = merged_mp[j] == static_cast<int>(id) ? 1.0 : 0.0;
-    MpGoal goal;
-    Eigen::MatrixXd covariance;
-    goal.frame =
-        final_points
-            .frames[static_cast<size_t>(fit_goal(final_points, w, config.hmm.frame_margin, goal.goal, covariance))];
-    out.goals.push_back(goal);
+  for (size_t j = 0; j < pieces.size(); ++j) {
+    auto& labels = out.labels[static_cast<size_t>(pieces[j].demo)];
+    labels.resize(static_cast<size_t>(set.demos[static_cast<size_t>(pieces[j].demo)].num_samples()));
+    std::fill(labels.begin() + pieces[j].begin, labels.begin() + pieces[j].end, state[j]);
   }
   return out;
 }
@@ -166,7 +145,55 @@ Segmentation segment(const DemoSet& set, const SegmenterConfig& config) {
   const int flows = static_cast<int>(set.task.flows.size());
   out.flows.resize(static_cast<size_t>(flows));
   run_parallel(flows, config.threads, [&](int c) { out.flows[static_cast<size_t>(c)] = segment_flow(set, c, config); });
+  out.sync = sync_pass(set, out, config.sync);
+  for (int c = 0; c < flows; ++c) name_mps_and_learn_goals(set, c, out.flows[static_cast<size_t>(c)], config);
   return out;
+}
+
+void name_mps_and_learn_goals(const DemoSet& set, int flow, FlowSegmentation& out, const SegmenterConfig& config) {
+  const FlowSpec& spec = set.task.flows[static_cast<size_t>(flow)];
+  const int M = static_cast<int>(set.demos.size());
+  // Ids by first appearance; runs of one MP become pieces.
+  std::map<int, int> id_of;
+  std::vector<Piece> runs;
+  std::vector<int> run_mp;
+  out.mp_names.clear();
+  for (int m = 0; m < M; ++m) {
+    auto& labels = out.labels[static_cast<size_t>(m)];
+    for (size_t i = 0; i < labels.size(); ++i) {
+      const auto [it, added] = id_of.emplace(labels[i], static_cast<int>(id_of.size()));
+      if (added) out.mp_names.push_back(spec.name + "_mp" + std::to_string(it->second));
+      if (i == 0 || labels[i] != labels[i - 1]) {
+        runs.push_back({m, static_cast<int>(i), static_cast<int>(i) + 1});
+        run_mp.push_back(it->second);
+      } else {
+        runs.back().end = static_cast<int>(i) + 1;
+      }
+    }
+    for (int& l : labels) l = id_of.at(l);
+  }
+
+  // Each MP's goal from its runs, in the frame that explains them best.
+  std::vector<Eigen::VectorXd> times(static_cast<size_t>(M));
+  std::vector<Eigen::MatrixXd> controls(static_cast<size_t>(M));
+  for (int m = 0; m < M; ++m) {
+    times[static_cast<size_t>(m)] = set.demos[static_cast<size_t>(m)].t;
+    controls[static_cast<size_t>(m)] = feature_rows(set.demos[static_cast<size_t>(m)].F, spec.controls);
+  }
+  const std::vector<std::string> frames = object_frames(set.task, flow);
+  const GoalData final_points = observe(runs, times, controls, object_positions(set, frames), frames);
+  out.goals.clear();
+  for (size_t id = 0; id < out.mp_names.size(); ++id) {
+    Eigen::VectorXd w(static_cast<Eigen::Index>(runs.size()));
+    for (size_t j = 0; j < runs.size(); ++j)
+      w[static_cast<Eigen::Index>(j)] = run_mp[j] == static_cast<int>(id) ? 1.0 : 0.0;
+    MpGoal goal;
+    Eigen::MatrixXd covariance;
+    goal.frame =
+        final_points
+            .frames[static_cast<size_t>(fit_goal(final_points, w, config.hmm.frame_margin, goal.goal, covariance))];
+    out.goals.push_back(goal);
+  }
 }
 
 DemoSet apply_segmentation(const DemoSet& set, const Segmentation& segmentation) {
@@ -184,6 +211,39 @@ DemoSet apply_segmentation(const DemoSet& set, const Segmentation& segmentation)
   }
   out.goals = goals;
   return out;
+}
+
+std::string segmentation_report_json(const DemoSet& labelled, const Segmentation& seg, const SegmenterConfig& config) {
+  nlohmann::json flows = nlohmann::json::object();
+  for (const FlowSegmentation& f : seg.flows) {
+    int segments = 0, candidates = 0;
+    for (size_t m = 0; m < f.labels.size(); ++m) {
+      candidates += static_cast<int>(f.candidates[m].size()) + 1;
+      segments += 1 + static_cast<int>(label_changes(f.labels[m]).size());
+    }
+    nlohmann::json goals = nlohmann::json::object();
+    for (size_t k = 0; k < f.mp_names.size(); ++k)
+      goals[f.mp_names[k]] = {
+          {"frame", f.goals[k].frame},
+          {"goal", std::vector<double>(f.goals[k].goal.data(), f.goals[k].goal.data() + f.goals[k].goal.size())}};
+    flows[f.flow] = {{"mps", f.mp_names},
+                     {"chosen_by", f.bic.empty() ? "given" : "bic"},
+                     {"segments", segments},
+                     {"segments_before_merging", candidates},
+                     {"speed_scale", f.thresholds.scale},
+                     {"rest_threshold", f.thresholds.rest},
+                     {"goals", goals}};
+  }
+  const nlohmann::json sync = {{"enabled", config.sync.enabled && seg.flows.size() > 1},
+                               {"coincident", seg.sync.coincident},
+                               {"unified", seg.sync.unified},
+                               {"snapped", seg.sync.snapped}};
+  return nlohmann::json{{"flows", flows},
+                        {"sync_pass", sync},
+                        {"consistency", nlohmann::json::parse(consistency_to_json(
+                                            measure_consistency(labelled, config.sync.window_s), labelled))}}
+             .dump(2) +
+         "\n";
 }
 
 }  // namespace seqsync

@@ -12,6 +12,7 @@
 #include "seqsync/data/goals.hpp"
 #include "seqsync/segment/cut_candidates.hpp"
 #include "seqsync/segment/goal_hmm.hpp"
+#include "seqsync/segment/sync_pass.hpp"
 
 namespace seqsync {
 
@@ -20,6 +21,7 @@ struct SegmenterConfig {
   GoalHmmConfig hmm;                   // hmm.seed seeds the HMM's initialisations
   std::map<std::string, int> num_mps;  // flow -> number of MPs; flows not listed use BIC
   int threads = 0;                     // flows segmented in parallel (0: hardware concurrency)
+  SyncPassConfig sync;                 // the second pass over all flows (sync.enabled: on by default)
 };
 
 // Returns an empty string when valid, otherwise what is wrong.
@@ -39,11 +41,26 @@ struct FlowSegmentation {
 
 struct Segmentation {
   std::vector<FlowSegmentation> flows;  // in task order
+  SyncPassReport sync;                  // what the second pass changed (zeros when off)
 };
 
-// Segments every flow of `set` (labels it may have are ignored). Throws InputError when the set
-// has no demonstrations or config.num_mps names an unknown flow.
+// Segments every flow of `set` (labels it may have are ignored): each flow on its own, then the
+// synchronisation-aware second pass over all flows (config.sync, sync_pass.hpp), then each MP's
+// goal from its final labels. Throws InputError when the set has no demonstrations or
+// config.num_mps names an unknown flow.
 Segmentation segment(const DemoSet& set, const SegmenterConfig& config);
+
+// What `seqsync segment --json` prints (one serialiser for every front end; fields in
+// docs/segmentation.md): per flow the MPs, segments, thresholds and goals, the second pass's
+// report and the consistency of the labels (measure_consistency, window config.sync.window_s).
+// `labelled`: apply_segmentation(set, seg).
+std::string segmentation_report_json(const DemoSet& labelled, const Segmentation& seg, const SegmenterConfig& config);
+
+// Renumbers flow `flow`'s MPs (`labels`, whatever ids they hold) as `<flow>_mp<k>`, k from 0 in
+// order of first appearance (demonstrations in order, then time), dropping ids no sample has, and
+// learns each MP's goal from its runs (fit_goal's frame rule, margin config.hmm.frame_margin):
+// fills mp_names and goals of `out`.
+void name_mps_and_learn_goals(const DemoSet& set, int flow, FlowSegmentation& out, const SegmenterConfig& config);
 
 // `set` labelled by `segmentation` (replacing any labels), with its goals as set.goals.
 DemoSet apply_segmentation(const DemoSet& set, const Segmentation& segmentation);
