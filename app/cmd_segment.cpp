@@ -82,7 +82,8 @@ Runner add_segment(CLI::App& app) {
       ->capture_default_str();
   SyncPassConfig& sync = opt->config.sync;
   sub->add_flag("--sync-pass,!--no-sync-pass", sync.enabled,
-                "Second pass over all flows: one name per coincident switch, its boundaries snapped (default on)");
+                "Second pass over all flows: one pair of MP names per coincident switch of two flows (default on)");
+  sub->add_flag("--snap", sync.snap, "In the second pass, move recurring coincident switches to one common sample");
   sub->add_option("--sync-window", sync.window_s, "Label changes of two flows at most this far apart coincide (s)")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();

@@ -4,6 +4,7 @@ seqsync_test(segment_cut_candidates_test cut_candidates_test.cpp seqsync::segmen
 seqsync_test(segment_hmm_test hmm_test.cpp seqsync::segment)
 seqsync_test(segment_goal_hmm_test goal_hmm_test.cpp seqsync::segment)
 seqsync_test(segment_segmenter_test segmenter_test.cpp seqsync::segment seqsync::teach)
+seqsync_test(segment_sync_pass_test sync_pass_test.cpp seqsync::segment nlohmann_json::nlohmann_json)
 seqsync_test(segment_matching_test matching_test.cpp seqsync::segment)
 seqsync_test(segment_score_test score_test.cpp seqsync::segment)
 seqsync_test(segment_qualisys_test qualisys_test.cpp seqsync::segment)
