@@ -49,6 +49,39 @@ TEST_F(SegmentCli, SegmentWritesTheLabelledSetWithGoals) {
   EXPECT_EQ(run("segment " + sh(truth) + " -o " + sh(out) + " --force").code, 0);
 }
 
+TEST_F(SegmentCli, SegmentJsonReportsTheConsistencyOfTheNames) {
+  const fs::path truth = generate("box", 4, "truth");
+  const fs::path out = root_ / "seg";
+  CliResult r = run("segment " + sh(truth) + " -o " + sh(out) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["flows"]["wam"]["mps"].size(), 5u);
+  EXPECT_EQ(j["flows"]["wam"]["chosen_by"], "bic");
+  EXPECT_EQ(j["flows"]["wam"]["goals"]["wam_mp1"]["frame"], "box");
+  for (const char* key : {"segments", "segments_before_merging", "speed_scale", "rest_threshold"})
+    EXPECT_TRUE(j["flows"]["schunk"].contains(key)) << key;
+  EXPECT_EQ(j["sync_pass"]["enabled"], true);
+  EXPECT_EQ(j["sync_pass"]["unified"], 0);  // the kinematic teacher's names are consistent already
+  const nlohmann::json& c = j["consistency"];
+  EXPECT_EQ(c["window"], 0.5);
+  EXPECT_EQ(c["flows"]["wam"]["distinct_sequences"], 1);
+  EXPECT_EQ(c["flows"]["wam"]["sequences"].size(), 4u);
+  EXPECT_EQ(c["best_pair_demos"], 4);  // the box's three SPs coincide in every demonstration
+  EXPECT_EQ(c["coincident_pairs"][0]["demos"].size(), 4u);
+  EXPECT_EQ(c["coincident_pairs"][0]["a"]["flow"], "wam");
+
+  // Without the second pass, and with snapping: the same JSON fields.
+  r = run("segment " + sh(truth) + " -o " + sh(out) + " --force --json --no-sync-pass");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["sync_pass"]["enabled"], false);
+  r = run("segment " + sh(truth) + " -o " + sh(out) + " --force --snap --snap-window 0.1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("second pass: on;"), std::string::npos) << r.out;
+  r = run("segment " + sh(truth) + " -o " + sh(out) + " --force --sync-window 0.1 --snap-window 0.2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("snap window"), std::string::npos) << r.err;
+}
+
 TEST_F(SegmentCli, SegmentOptionsAndErrors) {
   const fs::path truth = generate("simple", 3, "truth");
   const fs::path out = root_ / "seg";

@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <set>
+#include <tuple>
 
 #include "segment_test_util.hpp"
 #include "seqsync/segment/qualisys.hpp"
@@ -84,6 +88,27 @@ TEST(RealData, BimanualRecordingsSegmentAndYieldSyncAnalysis) {
   const SyncAnalysis an = find_sync_points(graphs, static_cast<int>(found.demos.size()), SyncConfig{});
   EXPECT_EQ(an.demonstrations, 8);
   EXPECT_FALSE(an.skipped.empty());  // transitions of the resting arms occur in 7 of 8 runs at most
+}
+
+// One physical moment, one pair of names: some label change of the right arm and one of the left
+// arm, with the same (from, to) names in every execution, happen within 0.5 s of each other in at
+// least 4 of the 8 executions (counted here by brute force over all pairs of label changes, not
+// with the Segmenter's own coincident_switches, which the consistency measure uses).
+TEST(RealData, BimanualRecordingsShowOneNamedCoincidentSwitch) {
+  if (!test::real_data_available(kBimanual)) GTEST_SKIP() << kBimanual << " not found";
+  const DemoSet set = load_demo_set(kBimanual);
+  const DemoSet found = apply_segmentation(set, segment(set, SegmenterConfig{}));
+  std::map<std::tuple<int, int, int, int>, std::set<size_t>> demos_of;  // (right from, to, left from, to)
+  for (size_t m = 0; m < found.demos.size(); ++m) {
+    const Demonstration& d = found.demos[m];
+    for (const LabelChange& r : label_changes(d.labels[0]))
+      for (const LabelChange& l : label_changes(d.labels[1]))
+        if (std::abs(d.t[r.sample] - d.t[l.sample]) <= 0.5) demos_of[{r.from, r.to, l.from, l.to}].insert(m);
+  }
+  size_t best = 0;
+  for (const auto& entry : demos_of) best = std::max(best, entry.second.size());
+  EXPECT_GE(best, 4u);
+  EXPECT_EQ(measure_consistency(found, 0.5).best_pair_demos, static_cast<int>(best));
 }
 
 }  // namespace
