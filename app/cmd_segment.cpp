@@ -80,6 +80,10 @@ Runner add_segment(CLI::App& app) {
                   "SD added to the MPs' goal covariances, as a fraction of the end points' RMS spread")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
+  sub->add_option("--orientation-scale", opt->config.orientation_scale,
+                  "Goals include orientation (flows with <prefix>.q0..q3 features): metres per radian (0: off)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   SyncPassConfig& sync = opt->config.sync;
   sub->add_flag("--sync-pass,!--no-sync-pass", sync.enabled,
                 "Second pass over all flows: one pair of MP names per coincident switch of two flows (default on)");

@@ -51,7 +51,7 @@ int fit_goal(const GoalData& data, const Eigen::VectorXd& weights, double margin
   std::vector<double> spread(data.frames.size());
   for (size_t f = 0; f < data.frames.size(); ++f) {
     weighted_moments(data.points[f], weights, means[f], covs[f]);
-    spread[f] = covs[f].trace();
+    spread[f] = data.frame_rows > 0 ? covs[f].topLeftCorner(data.frame_rows, data.frame_rows).trace() : covs[f].trace();
   }
   const int frame = choose_frame(spread, margin);
   mean = means[static_cast<size_t>(frame)];

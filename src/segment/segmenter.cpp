@@ -1,6 +1,7 @@
 // The Segmenter: cut candidates -> segments -> goal HMM -> merged, relabelled segments and goals.
 #include "seqsync/segment/segmenter.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,8 @@ std::string check(const SegmenterConfig& config) {
   for (const auto& [flow, k] : config.num_mps)
     if (k < 1 || k > 100) return "number of MPs of flow '" + flow + "' must be in [1, 100]";
   if (config.threads < 0) return "threads must be >= 0";
+  if (!(config.orientation_scale >= 0.0 && config.orientation_scale <= 100.0))
+    return "orientation scale must be in [0, 100] m/rad";
   return check(config.sync);
 }
 
@@ -30,6 +33,21 @@ std::vector<std::string> object_frames(const Task& task, int flow) {
       frames.push_back(prefix);
   }
   return frames;
+}
+
+std::vector<int> orientation_features(const Task& task, int flow) {
+  const auto& controls = task.flows[static_cast<size_t>(flow)].controls;
+  if (controls.size() != 3) return {};
+  const std::string& x = task.features[static_cast<size_t>(controls[0])];
+  if (x.size() < 3 || x.compare(x.size() - 2, 2, ".x") != 0) return {};
+  const std::string prefix = x.substr(0, x.size() - 2);
+  std::vector<int> out;
+  for (const char* q : {".q0", ".q1", ".q2", ".q3"}) {
+    const int i = task.feature_index(prefix + q);
+    if (i < 0) return {};
+    out.push_back(i);
+  }
+  return out;
 }
 
 namespace {
@@ -61,6 +79,40 @@ GoalData observe(const std::vector<Piece>& pieces, const std::vector<Eigen::Vect
       data.points[f + 1].col(j) = end - objects[static_cast<size_t>(p.demo)][f].col(p.begin);
   }
   return data;
+}
+
+// Appends each piece's final orientation to its observations in every frame (orientation is the
+// same in all of them), as 3 tangent coordinates of the unit quaternion at the flow's mean
+// orientation: q and -q are one rotation, so every q is first turned into the hemisphere of the
+// mean (the principal eigenvector of sum q q^T); then 2 B^T q, with B an orthonormal basis of the
+// complement of the mean, is the rotation vector for small rotations (its norm 2 sin(angle / 2))
+// and does not depend on the components' order. Scaled by `scale` (metres per radian).
+void add_orientation(GoalData& data, const std::vector<Piece>& pieces, const DemoSet& set, const std::vector<int>& q,
+                     double scale) {
+  const auto N = static_cast<Eigen::Index>(pieces.size());
+  Eigen::MatrixXd Q(4, N);
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const Piece& p = pieces[static_cast<size_t>(j)];
+    for (int k = 0; k < 4; ++k)
+      Q(k, j) = set.demos[static_cast<size_t>(p.demo)].F(q[static_cast<size_t>(k)], p.end - 1);
+    const double norm = Q.col(j).norm();
+    Q.col(j) = norm > 0.0 ? Eigen::Vector4d(Q.col(j) / norm) : Eigen::Vector4d(1, 0, 0, 0);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Q * Q.transpose());
+  const Eigen::Matrix4d V = eig.eigenvectors();  // ascending eigenvalues: column 3 is the mean
+  const Eigen::Vector4d mean = V.col(3);
+  const Eigen::Matrix<double, 4, 3> B = V.leftCols(3);
+  Eigen::MatrixXd rows(3, N);
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const Eigen::Vector4d aligned = Q.col(j).dot(mean) < 0.0 ? Eigen::Vector4d(-Q.col(j)) : Eigen::Vector4d(Q.col(j));
+    rows.col(j) = 2.0 * scale * B.transpose() * aligned;
+  }
+  data.frame_rows = static_cast<int>(data.points[0].rows());
+  for (auto& points : data.points) {
+    Eigen::MatrixXd extended(points.rows() + 3, N);
+    extended << points, rows;
+    points = std::move(extended);
+  }
 }
 
 // objects[m][f]: 3 x n positions of object frames[f] in demonstration m.
@@ -113,6 +165,8 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
   const std::vector<std::vector<Eigen::MatrixXd>> objects = object_positions(set, frames);
   GoalData data = observe(pieces, times, controls, objects, frames);
   data.sequence_begin = sequence_begin;
+  if (const std::vector<int> q = orientation_features(task, c); !q.empty() && config.orientation_scale > 0.0)
+    add_orientation(data, pieces, set, q, config.orientation_scale);
   GoalHmm hmm;
   if (const auto given = config.num_mps.find(spec.name); given != config.num_mps.end()) {
     hmm = fit_goal_hmm(data, given->second, config.hmm);

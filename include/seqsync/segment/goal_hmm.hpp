@@ -20,6 +20,9 @@ struct GoalData {
   std::vector<Eigen::MatrixXd> points;  // per frame: D x N end points in that frame
   // Demonstration m holds observations [sequence_begin[m], sequence_begin[m+1]); size M + 1.
   std::vector<int> sequence_begin;
+  // The frame rule compares the spread of the first frame_rows rows (0: all). Rows after them
+  // (e.g. orientation, the same in every frame) still shape the emissions.
+  int frame_rows = 0;
 
   int num_observations() const { return points.empty() ? 0 : static_cast<int>(points[0].cols()); }
   int num_sequences() const { return static_cast<int>(sequence_begin.size()) - 1; }

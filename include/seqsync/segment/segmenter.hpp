@@ -22,7 +22,14 @@ struct SegmenterConfig {
   std::map<std::string, int> num_mps;  // flow -> number of MPs; flows not listed use BIC
   int threads = 0;                     // flows segmented in parallel (0: hardware concurrency)
   SyncPassConfig sync;                 // the second pass over all flows (sync.enabled: on by default)
+  // Orientation in the goal HMM's observations, for flows with quaternion features <prefix>.q0..q3
+  // beside controls <prefix>.x/.y/.z: metres one radian of rotation counts as (0: position only).
+  double orientation_scale = 0.0;
 };
+
+// The quaternion features (4 indices, q0..q3) of flow `flow`: `<prefix>.q0..q3` where the flow's
+// controls are `<prefix>.x/.y/.z`; empty when the task has none.
+std::vector<int> orientation_features(const Task& task, int flow);
 
 // Returns an empty string when valid, otherwise what is wrong.
 std::string check(const SegmenterConfig& config);
