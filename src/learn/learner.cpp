@@ -92,6 +92,7 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
       // The flow ends the demonstration in this MP: it stays.
       out.ranges.push_back(segment);
       out.classes.push_back(kStay);
+      out.quiet_head.push_back(0);
       continue;
     }
     const int k = 1 + static_cast<int>(std::find(n.successors.begin(), n.successors.end(), leaving->id.to) -
@@ -125,15 +126,15 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
         after = latest->after;
       }
     }
-    if (closes_loop(g, node, leaving->id.to)) {
-      // In a loop the next MP's states overlap this MP's own (a Pull covers the ground of the
-      // Push before it): only the onset of the next MP says "switch", its first quarter.
-      after.end = after.begin + std::max(1, after.size() / 4);
-    }
+    // In a loop the next MP's states overlap this MP's own (a Pull covers the ground of the Push
+    // before it): only the state at the switch says "switch" (node_samples keeps its quiet head).
+    const bool loop = closes_loop(g, node, leaving->id.to);
     out.ranges.push_back(before);
     out.classes.push_back(kStay);
+    out.quiet_head.push_back(0);
     out.ranges.push_back(after);
     out.classes.push_back(k);
+    out.quiet_head.push_back(loop ? 1 : 0);
   }
   return out;
 }
@@ -161,8 +162,46 @@ std::uint64_t node_seed(std::uint64_t seed, int flow, int node) {
 
 }  // namespace
 
-LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
-                             const LearnerConfig& lc, const FeatureScaling& spread) {
+Eigen::VectorXd noise_levels(const DemoSet& set) {
+  const Eigen::Index d = static_cast<Eigen::Index>(set.task.features.size());
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(d);
+  std::vector<double> diffs;
+  for (Eigen::Index f = 0; f < d; ++f) {
+    diffs.clear();
+    for (const auto& demo : set.demos)
+      for (Eigen::Index i = 1; i < demo.F.cols(); ++i) diffs.push_back(std::abs(demo.F(f, i) - demo.F(f, i - 1)));
+    if (diffs.empty()) continue;
+    const auto mid = diffs.begin() + static_cast<std::ptrdiff_t>(diffs.size() / 2);
+    std::nth_element(diffs.begin(), mid, diffs.end());
+    out[f] = *mid * 1.4826 / std::sqrt(2.0);
+  }
+  return out;
+}
+
+LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& input, const std::vector<int>& features,
+                             const LearnerConfig& lc, const FeatureScaling& spread, const Eigen::VectorXd* noise) {
+  // The quiet tolerance per feature.
+  std::vector<double> tol(set.task.features.size(), 0.0);
+  for (int f : features) {
+    tol[static_cast<size_t>(f)] = lc.quiet_tolerance * spread.scale[f];
+    if (noise != nullptr && lc.quiet_tolerance > 0.0)
+      tol[static_cast<size_t>(f)] = std::max(tol[static_cast<size_t>(f)], 6.0 * (*noise)[f]);
+  }
+  const auto quiet_between = [&](const Eigen::MatrixXd& A, Eigen::Index i, const Eigen::MatrixXd& B, Eigen::Index j) {
+    for (int f : features)
+      if (!(std::abs(A(f, i) - B(f, j)) <= tol[static_cast<size_t>(f)])) return false;
+    return true;
+  };
+  // Quiet heads first: a range so marked keeps its first sample and those quiet relative to it.
+  NodeTrainingData data = input;
+  for (size_t r = 0; r < data.ranges.size() && r < data.quiet_head.size(); ++r) {
+    if (data.quiet_head[r] == 0 || data.ranges[r].size() == 0) continue;
+    SampleRange& range = data.ranges[r];
+    const Eigen::MatrixXd& F = set.demos[range.demo].F;
+    int end = range.begin + 1;
+    while (end < range.end && quiet_between(F, end, F, range.begin)) ++end;
+    range.end = end;
+  }
   int n = 0;
   for (const auto& r : data.ranges) n += r.size();
   Eigen::MatrixXd X(static_cast<Eigen::Index>(set.task.features.size()), n);
@@ -180,10 +219,7 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& data, c
     if (switch_follows && lc.quiet_tolerance > 0.0) {
       const int at = range.end;  // the first sample of the new MP
       for (int i = range.end - 1; i > range.begin; --i) {
-        bool quiet = true;
-        for (int f : features)
-          quiet = quiet && std::abs(F(f, i) - F(f, at)) <= lc.quiet_tolerance * spread.scale[f];
-        if (!quiet) break;
+        if (!quiet_between(F, i, F, at)) break;
         y[static_cast<size_t>(col + (i - range.begin))] = data.classes[r + 1];
       }
     }
@@ -215,9 +251,7 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& data, c
     if (y[static_cast<size_t>(i)] == kStay) {
       for (int j : refs) {
         if (owner[static_cast<size_t>(j)] == owner[static_cast<size_t>(i)]) continue;
-        bool close = true;
-        for (int f : features) close = close && std::abs(X(f, i) - X(f, j)) <= lc.quiet_tolerance * spread.scale[f];
-        if (close) {
+        if (quiet_between(X, i, X, j)) {
           drop = true;
           break;
         }
@@ -240,8 +274,8 @@ namespace {
 
 TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
                               const LearnerConfig& lc, std::uint64_t seed, const FeatureScaling& spread,
-                              const FeatureScaling* scaling) {
-  const LabelledSamples s = node_samples(set, data, features, lc, spread);
+                              const Eigen::VectorXd& noise, const FeatureScaling* scaling) {
+  const LabelledSamples s = node_samples(set, data, features, lc, spread, &noise);
   return train_classifier(s.X, s.y, features, lc.classifier, seed, scaling);
 }
 
@@ -285,6 +319,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   if (with_sync) model.sync_groups = analysis.groups;
 
   const FeatureScaling scaling = set_scaling(set);
+  const Eigen::VectorXd noise = noise_levels(set);
   const FeatureScaling* fixed = config.classifier.set_scaling ? &scaling : nullptr;
 
   // Graph structure and goals; one training job per node that has successors.
@@ -332,7 +367,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       jobs.emplace_back([&, c, mp, seed]() {
         TransitionClassifier& out = model.flows[c].nodes[mp].classifier;
         const NodeTrainingData data = node_training_data(graphs[c], mp, graphs, with_sync ? &analysis : nullptr);
-        out = train_on(set, data, out.features, config, seed, scaling, fixed);
+        out = train_on(set, data, out.features, config, seed, scaling, noise, fixed);
       });
     }
     flow.initial_node = best_initial;
@@ -361,7 +396,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       const std::uint64_t seed = node_seed(config.seed, -2, static_cast<int>(h));
       jobs.emplace_back([&, h, seed]() {
         TransitionClassifier& out = model.hierarchy[h].classifier;
-        out = train_on(set, cg.training[h], out.features, config, seed, scaling, fixed);
+        out = train_on(set, cg.training[h], out.features, config, seed, scaling, noise, fixed);
       });
     }
     run_parallel(static_cast<int>(jobs.size()), config.threads, [&](int j) { jobs[j](); });

@@ -3,6 +3,7 @@
 // on the same data (the split taken at the latest member's time), so they switch together.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ std::string check(const LearnerConfig& config);
 struct NodeTrainingData {
   std::vector<SampleRange> ranges;  // sample ranges, each with one class
   std::vector<int> classes;         // class of each range
+  // Per range (may be empty: all false): keep only its quiet head, the first sample and those
+  // after it that stay within the quiet tolerance of it. Set on the data after a switch that
+  // closes a loop, whose next MP covers the ground of this one (a Pull after a Push).
+  std::vector<std::uint8_t> quiet_head;
 };
 
 // Builds the training data of node `node` of graph `g` (Algorithm 3's replacement step when
@@ -50,8 +55,16 @@ struct LabelledSamples {
   Eigen::MatrixXd X;
   std::vector<int> y;
 };
+// `noise` (optional): per feature, the sensor noise (noise_levels()); the quiet tolerance of a feature
+// is never below six times its noise, so noise alone does not end a quiet tail
+// (two noisy samples differ by more with a probability of about 2e-5).
 LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& data, const std::vector<int>& features,
-                             const LearnerConfig& config, const FeatureScaling& spread);
+                             const LearnerConfig& config, const FeatureScaling& spread,
+                             const Eigen::VectorXd* noise = nullptr);
+
+// Per feature, a robust estimate of the sensor noise of a set: the median absolute difference of
+// successive samples over all demonstrations, scaled to a standard deviation (1.4826 / sqrt 2).
+Eigen::VectorXd noise_levels(const DemoSet& set);
 
 // The feature indices a node's classifier reads under an approach.
 std::vector<int> classifier_features(const Task& task, int flow, bool global);
