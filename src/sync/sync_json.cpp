@@ -23,7 +23,7 @@ json transition_json(const Task& task, const std::vector<SequenceGraph>& graphs,
 namespace {
 
 json statistics_json(const PairStatistics& s) {
-  return json{{"mean", s.mean}, {"variance", s.variance}, {"support", s.support}, {"matched", s.matched}};
+  return json{{"mean", s.mean}, {"variance", s.variance}, {"support", s.support}, {"matched", s.matched}, {"sync", s.sync}};
 }
 
 json occurrences_json(const TransitionPair& p, const std::vector<std::string>& demo_names) {

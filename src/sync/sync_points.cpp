@@ -331,9 +331,9 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
           p.support = own.support;
           p.pooled = entries[ea].edges.size() > 1 || entries[eb].edges.size() > 1;
           p.entry = ep.stats;
-          p.sync = ep.sync;
-          if (!p.sync && own.demonstrations < 2) continue;  // nothing to compare on its own
-          if (p.sync) {
+          p.entry.sync = ep.sync;
+          if (!ep.sync && own.demonstrations < 2) continue;  // nothing to compare on its own
+          if (ep.sync) {
             const int ga = offset[fa] + static_cast<int>(ka), gb = offset[fb] + static_cast<int>(kb);
             components.join(ga, gb);
             in_sp[ga] = in_sp[gb] = true;
@@ -382,10 +382,38 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
                                                 return t.id == id;
                                               }) - ts.begin());
   };
-  for (auto& p : out.pairs) {
-    if (!p.sync) continue;
-    if (rejected[components.root(global_of(p.a))]) p.sync = false;
-    else out.sync_points.emplace_back(p.a, p.b);
+  // One SP per pair of entries: its edge pair whose MPs before the switch occur in the most
+  // demonstrations (the main path, not an optional MP), then the most supported one. The other
+  // edge pairs of the entries are alternatives: in the SP's group, not listed as SPs.
+  const auto mp_demos = [&](const TransitionId& id) {
+    if (id.is_start()) return num_demos;
+    std::vector<int> demos;
+    for (const SampleRange& s : graphs[id.flow].nodes[id.from].segments) demos.push_back(s.demo);
+    std::sort(demos.begin(), demos.end());
+    return static_cast<int>(std::unique(demos.begin(), demos.end()) - demos.begin());
+  };
+  std::map<std::pair<int, int>, size_t> representative;  // entry pair -> index into pairs
+  for (size_t k = 0; k < out.pairs.size(); ++k) {
+    TransitionPair& p = out.pairs[k];
+    if (!p.entry.sync) continue;
+    if (rejected[components.root(global_of(p.a))]) {
+      p.entry.sync = false;
+      continue;
+    }
+    const auto key = std::make_pair(entry_of[p.a.flow][static_cast<size_t>(global_of(p.a) - offset[p.a.flow])],
+                                    entry_of[p.b.flow][static_cast<size_t>(global_of(p.b) - offset[p.b.flow])]);
+    const auto rank = [&](const TransitionPair& q) {
+      return std::make_tuple(std::min(mp_demos(q.a), mp_demos(q.b)), mp_demos(q.a) + mp_demos(q.b), q.support);
+    };
+    auto [it, added] = representative.emplace(key, k);
+    if (!added && rank(p) > rank(out.pairs[it->second])) it->second = k;
+  }
+  std::vector<size_t> listed;
+  for (const auto& [key, k] : representative) listed.push_back(k);
+  std::sort(listed.begin(), listed.end());
+  for (size_t k : listed) {
+    out.pairs[k].sync = true;
+    out.sync_points.emplace_back(out.pairs[k].a, out.pairs[k].b);
   }
 
   // The joint switches of every group: its members' occurrences linked by matched pairs.
@@ -400,7 +428,7 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     };
     std::vector<std::pair<int, int>> links;
     for (const auto& p : out.pairs) {
-      if (!p.sync || components.root(global_of(p.a)) != root_of_group[g]) continue;
+      if (!p.entry.sync || components.root(global_of(p.a)) != root_of_group[g]) continue;
       const int ga = global_of(p.a), gb = global_of(p.b);
       for (const auto& o : p.occurrences) links.emplace_back(index_of(o.demo, ga, o.a_sample), index_of(o.demo, gb, o.b_sample));
     }

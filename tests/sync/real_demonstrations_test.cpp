@@ -183,7 +183,12 @@ TEST(SyncVariants, AlternativePredecessorsStayOneSyncPoint) {
   EXPECT_TRUE(p->pooled);
   EXPECT_DOUBLE_EQ(p->support, 0.4);        // O -> Y in 2 of 5
   EXPECT_DOUBLE_EQ(p->entry.support, 1.0);  // the entries into Y in all 5
-  EXPECT_TRUE(p->sync);
+  EXPECT_TRUE(p->entry.sync);
+  // One SP for the entries into Y: the main path's X -> Y (X occurs in every demonstration, the
+  // optional O in two); O -> Y is its alternative, in the group, not listed.
+  EXPECT_FALSE(p->sync);
+  ASSERT_EQ(an.sync_points.size(), 1u);
+  EXPECT_EQ(an.sync_points[0], std::make_pair(xy, pq));
   // The optional MP's own entry is in no SP.
   EXPECT_EQ(an.group_of(xo), -1);
   // Each demonstration has one joint switch into Y.

@@ -59,6 +59,7 @@ struct PairStatistics {
   double support = 0.0;   // fraction of the demonstrations with at least one matched pair
   int matched = 0;        // N: matched pairs over all demonstrations
   int demonstrations = 0; // demonstrations with at least one matched pair
+  bool sync = false;      // the entries pass the thresholds: this pair joins their group
 };
 
 // One compared pair: a's flow comes before b's flow in task.json.
@@ -69,10 +70,14 @@ struct TransitionPair {
   double support = 0.0;   // fraction of demonstrations in which the pair was matched
   std::vector<MatchedSwitch> occurrences;  // by demonstration, then time
   // When a or b enters an MP that other edges of its flow enter too (alternative predecessors),
-  // the entries are matched as one and these are the entries' statistics, which decide `sync`.
+  // the entries are matched as one and these are the entries' statistics, which decide. Without
+  // alternatives they equal the pair's own.
   bool pooled = false;
   PairStatistics entry;
-  bool sync = false;  // accepted as a synchronisation point
+  // A synchronisation point: one per pair of entries that passes (entry.sync), the edge pair of
+  // the main path (its MPs before the switch occur in the most demonstrations). The entries'
+  // other edge pairs with matched switches (entry.sync, !sync) join the same group.
+  bool sync = false;
 };
 
 struct SkippedTransition {
