@@ -193,6 +193,17 @@ TEST_F(CliTest, BadParameterValuesExit2) {
   EXPECT_EQ(g.code, 2) << g.err;
   EXPECT_EQ(g.err.rfind("seqsync: error: ", 0), 0u) << g.err;
   EXPECT_FALSE(fs::exists(root_ / "gen"));
+  const std::string out = quote((root_ / "out" / "m.json").string());
+  for (const std::string& command : {"sync-points " + s, "learn " + s + " -o " + out}) {
+    expect_error(run(command + " --min-support 0"), "seqsync: error: --min-support: ", "must be a fraction in (0, 1]");
+    expect_error(run(command + " --min-support 1.5"), "seqsync: error: --min-support: ", "got '1.5'");
+    expect_error(run(command + " --min-support nan"), "seqsync: error: --min-support: ", "must be a fraction");
+    expect_error(run(command + " --thresholds sometimes"), "seqsync: error: --thresholds: ",
+                 "must be fixed or auto, got 'sometimes'");
+    expect_error(run(command + " --thresholds auto --mean-threshold 0.2"), "seqsync: error: --thresholds: ",
+                 "do not give --mean-threshold");
+  }
+  EXPECT_TRUE(fs::is_empty(root_ / "out"));
 }
 
 TEST_F(CliTest, GoodTinySetSucceeds) {
@@ -530,6 +541,63 @@ TEST_F(CliTest, SyncPointsJsonReportsThresholds) {
   EXPECT_EQ(j.at("thresholds").at("mean"), 0.25);
   EXPECT_EQ(j.at("thresholds").at("variance"), 0.125);
   EXPECT_EQ(j.at("demonstrations"), 4);
+}
+
+// --thresholds auto: the tempo and the chosen values are reported; --min-support is echoed.
+TEST_F(CliTest, SyncPointsAutomaticThresholds) {
+  const fs::path dir = generate_box(6);
+  const Result r = run("sync-points " + quote(dir.string()) + " --json --thresholds auto --min-support 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json th = json::parse(r.out).at("thresholds");
+  EXPECT_EQ(th.at("method"), "auto");
+  EXPECT_EQ(th.at("min_support"), 1.0);
+  const double tempo = th.at("tempo").get<double>();
+  EXPECT_GT(tempo, 0.5);
+  EXPECT_DOUBLE_EQ(th.at("mean").get<double>(), tempo / 8.0);
+  EXPECT_DOUBLE_EQ(th.at("variance").get<double>(), tempo * tempo / 16.0);
+  EXPECT_EQ(json::parse(r.out).at("sync_points").size(), 3u);
+  const Result text = run("sync-points " + quote(dir.string()) + " --thresholds auto");
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("thresholds (auto)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("support (fraction of demonstrations matched)"), std::string::npos) << text.out;
+}
+
+// A looped set from the CLI: learn, then replay a demonstration: the replay runs the
+// demonstration's strokes, and the model's groups mark the stroke transitions as repeating.
+TEST_F(CliTest, SawingLearnAndReplayRunTheStrokes) {
+  const fs::path dir = root_ / "saw";
+  ASSERT_EQ(run("generate " + quote(dir.string()) + " --task sawing --demos 8 --seed 2").code, 0);
+  const fs::path model = root_ / "saw.json";
+  const Result l = run("learn " + quote(dir.string()) + " -o " + quote(model.string()));
+  ASSERT_EQ(l.code, 0) << l.err;
+  int repeating = 0;
+  const json model_json = json::parse(read(model));
+  for (const auto& g : model_json.at("sync_groups"))
+    for (const auto& t : g) repeating += t.value("repeats", false) ? 1 : 0;
+  EXPECT_GE(repeating, 2) << model_json.at("sync_groups");
+  const Result r = run("replay " + quote(model.string()) + " " + quote((dir / "demo_01.csv").string()) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  // The demonstration's own strokes: count its Push onsets in the label column of flow right.
+  const std::string csv = read(dir / "demo_01.csv");
+  std::vector<std::string> labels;
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    const size_t comma = line.rfind(',');
+    const size_t before = line.rfind(',', comma - 1);
+    labels.push_back(line.substr(before + 1, comma - before - 1));  // label:right, then label:left
+  }
+  int pushes = 0;
+  for (size_t i = 0; i < labels.size(); ++i) pushes += labels[i] == "Push" && (i == 0 || labels[i - 1] != "Push") ? 1 : 0;
+  ASSERT_GE(pushes, 2);
+  for (const char* flow : {"right", "left"}) {
+    int replayed = 0;
+    for (const auto& e : j.at("flows").at(flow)) replayed += e.at("mp") == "Push" ? 1 : 0;
+    EXPECT_EQ(replayed, pushes) << flow;
+  }
+  EXPECT_EQ(j.at("flows").at("right").size(), j.at("flows").at("left").size());
 }
 
 // ---- replay and graph on a learned box model

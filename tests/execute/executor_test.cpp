@@ -84,6 +84,69 @@ TEST(Executor, SyncGroupMembersSwitchTogether) {
   EXPECT_EQ(s.flows[0].status, FlowStatus::running);
 }
 
+// A looped task: both flows stroke X <-> Y (a) and P <-> Q (b), each switch triggered by its own
+// feature crossing 0.5 (up: forward, down: back), every stroke transition in a sync group. b is
+// one tick late every time: each of the three strokes fires its group once, both on one tick.
+TEST(Executor, LoopedSyncGroupsFireAtEveryOccurrence) {
+  SkillModel m = two_flow_model(true);
+  for (int c = 0; c < 2; ++c) {
+    ModelNode& back = m.flows[c].nodes[1];
+    back.successors = {0};
+    back.classifier = threshold_classifier(c);
+    back.classifier.w(0, 0) = -1.0;  // switch when the feature drops below 0.5
+    back.classifier.bias_w[0] = 0.5;
+    m.flows[c].transitions = {{{c, 0, 1}, 1, 1.0, 2}, {{c, 1, 0}, 1, 2.0, 2}};
+  }
+  m.sync_groups = {{{0, 0, 1}, {1, 0, 1}}, {{0, 1, 0}, {1, 1, 0}}};
+  ExecutorState s(m);
+  const double a[] = {0, 1, 1, 0, 0, 1, 1, 1};
+  const double b[] = {0, 0, 1, 1, 0, 0, 1, 1};
+  std::vector<std::pair<double, int>> fired;
+  for (int k = 0; k < 8; ++k) {
+    const double x[2] = {a[k], b[k]};
+    ASSERT_EQ(step(m, s, 0.1 * k, x, 2), StepResult::ok);
+    EXPECT_EQ(s.flows[0].node, s.flows[1].node) << k;
+    for (int g = 0; g < s.num_fired; ++g) fired.emplace_back(0.1 * k, s.fired_groups[g]);
+  }
+  ASSERT_EQ(fired.size(), 3u);
+  EXPECT_EQ(fired[0].second, 0);
+  EXPECT_NEAR(fired[0].first, 0.2, 1e-12);
+  EXPECT_EQ(fired[1].second, 1);
+  EXPECT_NEAR(fired[1].first, 0.4, 1e-12);
+  EXPECT_EQ(fired[2].second, 0);
+  EXPECT_NEAR(fired[2].first, 0.6, 1e-12);
+  EXPECT_EQ(s.counts[0](0, 1), 2);
+  EXPECT_EQ(s.counts[1](1, 0), 1);
+}
+
+// A group with two alternative entries of flow a into Y (from X, the main path, or from O, an
+// optional MP): a flow coming from O is gated by the same group and switches with b.
+TEST(Executor, AlternativeEntriesOfOneGroupGateWhicheverIsTaken) {
+  SkillModel m = two_flow_model(true);
+  ModelFlow& a = m.flows[0];
+  ModelNode o = a.nodes[0];
+  o.mp = "O";
+  a.nodes.push_back(o);  // node 2: O -> Y on a.go, like X
+  a.nodes[0].initial_count = 0;
+  a.initial_node = 2;
+  m.sync_groups = {{{0, 0, 1}, {0, 2, 1}, {1, 0, 1}}};
+  ExecutorState s(m);
+  double x[2] = {0, 0};
+  step(m, s, 0.0, x, 2);
+  ASSERT_EQ(s.flows[0].node, 2);
+  x[0] = 1;
+  step(m, s, 0.1, x, 2);
+  EXPECT_EQ(s.flows[0].node, 2);
+  EXPECT_EQ(s.flows[0].status, FlowStatus::waiting);
+  x[1] = 1;
+  step(m, s, 0.2, x, 2);
+  EXPECT_EQ(s.flows[0].node, 1);
+  EXPECT_EQ(s.flows[1].node, 1);
+  EXPECT_EQ(s.flows[0].previous, 2);
+  ASSERT_EQ(s.num_fired, 1);
+  EXPECT_EQ(s.fired_groups[0], 0);
+}
+
 TEST(Executor, GroupFiresOnlyWhenAllMembersVoteOnTheSameTick) {
   const SkillModel m = two_flow_model(true);
   ExecutorState s(m);
@@ -284,6 +347,38 @@ TEST(Executor, HierarchicalReplayReproducesTheOrder) {
   step(model, s, d.t[0], d.F.col(0).data(), static_cast<int>(d.F.rows()));
   EXPECT_EQ(s.flows[0].node, 0);
   EXPECT_EQ(s.flows[1].node, 0);  // started with flow 0 despite the requested offset
+}
+
+// The looped sawing task (2-5 synchronous Push/Pull strokes, release at each hand's pace): the
+// replay of every training demonstration runs its number of strokes and enters every stroke MP
+// in both flows on the same sample, over several seeds.
+TEST(Executor, ReplayOfSawingRunsEveryStrokeInBothFlowsTogether) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    KinematicTeacherConfig tc;
+    tc.task = KinematicTask::sawing;
+    tc.demonstrations = 10;
+    tc.seed = seed;
+    const DemoSet set = teach_kinematic(tc);
+    const SkillModel model = learn(set, LearnerConfig{});
+    ASSERT_EQ(model.sync_groups.size(), 3u) << seed;  // entries into the first Push, Push -> Pull, Pull -> Push
+    for (const Demonstration& d : set.demos) {
+      ExecutorState s(model);
+      std::vector<std::vector<int>> seq(2);
+      std::vector<std::vector<std::pair<int, int>>> strokes(2);  // (sample, MP) of each Push / Pull entry
+      for (int i = 0; i < d.num_samples(); ++i) {
+        ASSERT_EQ(step(model, s, d.t[i], d.F.col(i).data(), static_cast<int>(d.F.rows())), StepResult::ok);
+        for (int c = 0; c < 2; ++c) {
+          if (!s.flows[c].switched) continue;
+          seq[c].push_back(s.flows[c].node);
+          const std::string& mp = model.flows[c].nodes[s.flows[c].node].mp;
+          if (mp == "Push" || mp == "Pull") strokes[c].emplace_back(i, s.flows[c].node);
+        }
+      }
+      for (int c = 0; c < 2; ++c)
+        EXPECT_EQ(seq[c], label_sequence(d, c)) << "seed " << seed << " " << d.name << " flow " << c;
+      EXPECT_EQ(strokes[0], strokes[1]) << "seed " << seed << " " << d.name;
+    }
+  }
 }
 
 TEST(Executor, StepAllocatesNothing) {

@@ -165,6 +165,7 @@ TEST(Learner, SingleClassDataGiveAConstantClassifier) {
   EXPECT_EQ(c.constant_class, 1);
 }
 
+
 }  // namespace
 }  // namespace seqsync
 
@@ -220,6 +221,80 @@ TEST(Learner, StaySamplesWhereAnotherDemonstrationSwitchedAreDropped) {
   // reason to leave it at once), and a demonstration's own quiet tail does not drop its samples.
   EXPECT_EQ(stay_at_zero, 1);
   EXPECT_EQ(s.y[0], kStay);
+}
+
+
+// A loop X Y X Y: the data after X -> Y (an edge that closes a loop) are only its quiet head, the
+// state at the switch, not the whole Y segment (which covers X's ground backwards).
+TEST(Learner, SwitchDataOfALoopIsTheStateAtTheSwitch) {
+  // Feature: X ramps 0 -> 1 (samples 0..9), Y ramps back 1 -> 0 (10..19, its first 3 samples still
+  // at 1), X again (20..29), Y (30..39).
+  DemoSet set = test::labelled_set({"a"}, {{std::string(10, 'X') + std::string(10, 'Y') + std::string(10, 'X') +
+                                            std::string(10, 'Y')},
+                                           {std::string(10, 'X') + std::string(10, 'Y') + std::string(10, 'X') +
+                                            std::string(10, 'Y')}});
+  for (auto& d : set.demos)
+    for (int i = 0; i < 40; ++i) {
+      const int k = i % 20;
+      d.F(0, i) = k < 10 ? k / 9.0 : k < 13 ? 1.0 : 1.0 - (k - 12) / 7.0;
+    }
+  const auto graphs = build_sequence_graphs(set);
+  const NodeTrainingData data = node_training_data(graphs[0], 0, graphs, nullptr);
+  ASSERT_EQ(data.quiet_head.size(), data.ranges.size());
+  FeatureScaling spread;
+  spread.mean = Eigen::VectorXd::Zero(1);
+  spread.scale = Eigen::VectorXd::Ones(1);
+  LearnerConfig config;
+  const LabelledSamples s = node_samples(set, data, {0}, config, spread);
+  // Per X segment (2 per demonstration, 4 in all): 9 stay samples (its last, at 1.0, is the quiet
+  // tail: switch) and the switch data of Y's quiet head, its 3 samples still at 1.0: 4 switch.
+  int stay = 0, sw = 0;
+  for (size_t i = 0; i < s.y.size(); ++i) {
+    if (s.y[i] == kStay) {
+      ++stay;
+      EXPECT_LT(s.X(0, static_cast<Eigen::Index>(i)), 1.0);
+    } else {
+      ++sw;
+      EXPECT_DOUBLE_EQ(s.X(0, static_cast<Eigen::Index>(i)), 1.0);
+    }
+  }
+  EXPECT_EQ(stay, 4 * 9);
+  EXPECT_EQ(sw, 4 * 4);
+}
+
+// The noise estimate: successive differences of +-e alternating noise on a constant are 2e; the
+// median absolute difference 2e scaled by 1.4826 / sqrt(2).
+TEST(Learner, NoiseLevelsFromSuccessiveDifferences) {
+  DemoSet set = test::labelled_set({"a", "b"}, {{"XXXXXXXX", "PPPPPPPP"}});
+  for (int i = 0; i < 8; ++i) {
+    set.demos[0].F(0, i) = (i % 2 == 0 ? 0.001 : -0.001);
+    set.demos[0].F(1, i) = 0.5 * i;  // a steady ramp: differences 0.5
+  }
+  const Eigen::VectorXd noise = noise_levels(set);
+  EXPECT_NEAR(noise[0], 0.002 * 1.4826 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(noise[1], 0.5 * 1.4826 / std::sqrt(2.0), 1e-12);
+}
+
+// With the noise given, a quiet tail survives noise larger than the set-relative tolerance.
+TEST(Learner, QuietTailToleratesSensorNoise) {
+  DemoSet set = test::labelled_set({"a"}, {{test::switch_at('X', 'Y', 20, 30)}, {test::switch_at('X', 'Y', 20, 30)}});
+  for (auto& d : set.demos)
+    for (int i = 0; i < 30; ++i)
+      d.F(0, i) = (i < 10 ? i / 10.0 : i < 20 ? 1.0 : 1.0 + (i - 20) / 10.0) + (i % 2 == 0 ? 0.004 : -0.004);
+  const auto graphs = build_sequence_graphs(set);
+  const NodeTrainingData data = node_training_data(graphs[0], 0, graphs, nullptr);
+  FeatureScaling spread;
+  spread.mean = Eigen::VectorXd::Zero(1);
+  spread.scale = Eigen::VectorXd::Constant(1, 0.1);  // tolerance 0.05 x 0.1 = 0.005 < the 0.008 jitter
+  LearnerConfig config;
+  const LabelledSamples without = node_samples(set, data, {0}, config, spread);
+  int tail_without = 0;
+  for (int i = 0; i < 20; ++i) tail_without += without.y[i] != kStay ? 1 : 0;
+  EXPECT_LE(tail_without, 1);
+  const Eigen::VectorXd noise = Eigen::VectorXd::Constant(1, 0.004);  // 6 x 0.004 = 0.024 > 0.008
+  const LabelledSamples with = node_samples(set, data, {0}, config, spread, &noise);
+  for (int i = 10; i < 20; ++i) EXPECT_EQ(with.y[i], 1) << i;
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(with.y[i], kStay) << i;
 }
 
 }  // namespace

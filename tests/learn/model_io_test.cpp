@@ -51,6 +51,40 @@ TEST(ModelFile, RoundTripIsByteIdentical) {
   }
 }
 
+// A looped set (the sawing task): repeating transitions are written with "repeats" / "max_per_demo"
+// and read back; the model file of a once-per-demonstration set keeps "occurrence": 1.
+TEST(ModelFile, LoopedModelRoundTrips) {
+  KinematicTeacherConfig tc;
+  tc.task = KinematicTask::sawing;
+  tc.demonstrations = 4;
+  const SkillModel model = learn(teach_kinematic(tc), LearnerConfig{});
+  const std::string text = model_to_json(model);
+  const SkillModel back = parse_model_json(text, "model.json");
+  EXPECT_EQ(model_to_json(back), text);
+  const auto j = nlohmann::json::parse(text);
+  int repeating = 0;
+  for (size_t g = 0; g < model.sync_groups.size(); ++g)
+    for (size_t k = 0; k < model.sync_groups[g].size(); ++k) {
+      const auto& m = j["sync_groups"][g][k];
+      EXPECT_NE(m.contains("repeats"), m.contains("occurrence")) << m;
+      EXPECT_EQ(m.contains("repeats"), model.repeats(model.sync_groups[g][k])) << m;
+      repeating += m.contains("repeats") ? 1 : 0;
+    }
+  EXPECT_GE(repeating, 2);  // at least Push -> Pull of both hands: every demonstration strokes twice
+  // Push -> Pull is taken 2-5 times per demonstration; Grasp -> Push once.
+  for (const ModelTransition& t : back.flows[0].transitions) {
+    const std::string from = t.id.is_start() ? "start" : back.flows[0].nodes[t.id.from].mp;
+    const std::string to = back.flows[0].nodes[t.id.to].mp;
+    if (from == "Push" && to == "Pull") {
+      EXPECT_TRUE(t.repeats());
+      EXPECT_GE(t.max_per_demo, 2);
+    }
+    if (from == "Grasp" || to == "Release" || from == "start") EXPECT_FALSE(t.repeats()) << from << " -> " << to;
+  }
+  const auto box = nlohmann::json::parse(model_to_json(box_model(ClassifierType::svm)));
+  for (const auto& t : box["flows"][0]["transitions"]) EXPECT_EQ(t.at("occurrence"), 1);
+}
+
 TEST(ModelFile, HierarchicalModelRoundTrips) {
   KinematicTeacherConfig tc;
   tc.demonstrations = 3;
@@ -121,6 +155,17 @@ TEST(ModelFile, DefectsAreRefusedClearly) {
        },
        "two transitions of flow wam"},
       {"group edge", [](auto& j) { j["sync_groups"][0][0]["to"] = "LetGo"; }, "no edge Push -> LetGo"},
+      {"old occurrence index", [](auto& j) { j["sync_groups"][0][0]["occurrence"] = 2; }, "learn it again"},
+      {"occurrence and repeats",
+       [](auto& j) { j["sync_groups"][0][0]["repeats"] = true; },
+       "needs exactly one of 'occurrence' (1) and 'repeats'"},
+      {"repeats false", [](auto& j) {
+         j["sync_groups"][0][0].erase("occurrence");
+         j["sync_groups"][0][0]["repeats"] = false;
+       }, "must be true"},
+      {"transition occurrence", [](auto& j) { j["flows"][0]["transitions"][1]["occurrence"] = 3; }, "learn it again"},
+      {"min support", [](auto& j) { j["options"]["min_support"] = 0.0; }, "minimum support"},
+      {"threshold method", [](auto& j) { j["options"]["thresholds"] = "sometimes"; }, "expected \"fixed\" or \"auto\""},
       {"group twice", [](auto& j) { j["sync_groups"][1] = j["sync_groups"][0]; }, "in two sync groups"},
       {"nan", [](auto& j) { j["options"]["eps"] = "nan"; }, "options.eps: expected a number"},
       {"not json", [](auto& j) { j = "[1, 2"; }, ""},

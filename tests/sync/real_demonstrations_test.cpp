@@ -23,6 +23,12 @@ int mp(const DemoSet& set, int flow, const std::string& name) {
   return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
 }
 
+std::vector<std::string> entered(const DemoSet& set, const SyncAnalysis& an) {
+  std::vector<std::string> out;
+  for (const auto& [a, b] : an.sync_points) out.push_back(set.mp_names[a.flow][a.to] + "=" + set.mp_names[b.flow][b.to]);
+  return out;
+}
+
 // Global greedy matching by brute force: repeatedly the nearest unmatched pair (ties: lower i, then j).
 std::vector<std::pair<int, int>> brute_force_match(const std::vector<double>& a, const std::vector<double>& b) {
   std::vector<bool> ua(a.size(), false), ub(b.size(), false);
@@ -195,6 +201,30 @@ TEST(SyncVariants, AlternativePredecessorsStayOneSyncPoint) {
   EXPECT_EQ(an.joint_switches[0].size(), 5u);
 }
 
+// The box task with variants (an optional Regrasp before Lift, recordings cut short before
+// LetGo): the SPs are the entries into Lift, MoveLeft and LetGo, none entering or leaving the
+// optional MP; Regrasp -> Lift joins the Lift group as an alternative entry.
+TEST(SyncVariants, BoxVariantsKeepTheirThreeSyncPoints) {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    KinematicTeacherConfig config;
+    config.variants = true;
+    config.demonstrations = 10;
+    config.seed = seed;
+    const DemoSet set = teach_kinematic(config);
+    const SyncAnalysis an = analyse(set);
+    EXPECT_EQ(entered(set, an), (std::vector<std::string>{"Lift=Lift", "MoveLeft=MoveLeft", "LetGo=LetGo"})) << seed;
+    const int regrasp = mp(set, 0, "Regrasp");
+    ASSERT_LT(regrasp, static_cast<int>(set.mp_names[0].size())) << "seed " << seed << " has no Regrasp";
+    for (const auto& [a, b] : an.sync_points) {
+      EXPECT_NE(a.from, regrasp);
+      EXPECT_NE(a.to, regrasp);
+    }
+    const int lift = mp(set, 0, "Lift");
+    EXPECT_EQ(an.group_of({0, regrasp, lift}), an.group_of({0, mp(set, 0, "Push"), lift})) << seed;
+    EXPECT_GE(an.group_of({0, regrasp, lift}), 0);
+  }
+}
+
 // Two members of one flow that enter different MPs still cannot switch as one.
 TEST(SyncVariants, MembersEnteringDifferentMpsAreRejected) {
   std::vector<std::vector<std::string>> demos;
@@ -270,12 +300,6 @@ DemoSet time_scaled(DemoSet set, double factor) {
   for (auto& d : set.demos) d.t *= factor;
   set.task.rate_hz /= factor;
   return set;
-}
-
-std::vector<std::string> entered(const DemoSet& set, const SyncAnalysis& an) {
-  std::vector<std::string> out;
-  for (const auto& [a, b] : an.sync_points) out.push_back(set.mp_names[a.flow][a.to] + "=" + set.mp_names[b.flow][b.to]);
-  return out;
 }
 
 // The box task demonstrated 25x faster and 10x slower: the same SPs with automatic thresholds,
