@@ -59,3 +59,37 @@ def test_errors_have_the_cli_message(cli, box_dir, tmp_path):
         seqsync.sync_points(seqsync.DemoSet.load(box_dir), mean_threshold=-1.0)
     with pytest.raises(KeyError):
         seqsync.sync_points(seqsync.DemoSet.load(box_dir)).matrix("wam", "nobody")
+
+
+@pytest.mark.parametrize("options", [("--min-support", 1.0), ("--thresholds", "auto"), ("--min-support", 0.75, "--thresholds", "auto")])
+def test_support_and_automatic_thresholds_as_the_cli(cli, box_dir, options):
+    kwargs = {}
+    for name, value in zip(options[::2], options[1::2]):
+        kwargs[name[2:].replace("-", "_")] = value
+    expected = cli.json("sync-points", box_dir, *options)
+    a = seqsync.sync_points(seqsync.DemoSet.load(box_dir), **kwargs)
+    assert a.to_dict() == expected
+    assert a.thresholds == expected["thresholds"]["method"]
+    assert a.min_support == expected["thresholds"]["min_support"]
+
+
+def test_looped_set_has_one_transition_per_stroke_edge(cli, tmp_path):
+    saw = tmp_path / "saw"
+    cli.run("generate", saw, "--task", "sawing", "--demos", 6, "--seed", 4)
+    a = seqsync.sync_points(seqsync.DemoSet.load(saw))
+    assert a.to_dict() == cli.json("sync-points", saw)
+    strokes = [(p.a, p.b) for p in a.pairs if p.sync and p.a.from_mp in ("Push", "Pull")]
+    assert sorted((x.from_mp, x.to_mp) for x, _ in strokes) == [("Pull", "Push"), ("Push", "Pull")]
+    for x, y in strokes:
+        assert x.repeats and y.repeats and x.occurrence is None
+        assert x.to_dict()["repeats"] is True and "occurrence" not in x.to_dict()
+    assert all(p.support == 1.0 for p in a.pairs if p.sync)
+    # Every matched switch is a label change of the set, the two flows on the same sample.
+    d = a.to_dict()
+    for sp in d["sync_points"]:
+        assert len(sp["occurrences"]) >= 6
+        assert all(o["a"] == o["b"] for o in sp["occurrences"])
+    with pytest.raises(ValueError, match="min_support"):
+        seqsync.sync_points(seqsync.DemoSet.load(saw), min_support=0.0)
+    with pytest.raises(ValueError, match="thresholds"):
+        seqsync.sync_points(seqsync.DemoSet.load(saw), thresholds="sometimes")

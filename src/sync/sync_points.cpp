@@ -382,9 +382,11 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
                                                 return t.id == id;
                                               }) - ts.begin());
   };
-  // One SP per pair of entries: its edge pair whose MPs before the switch occur in the most
-  // demonstrations (the main path, not an optional MP), then the most supported one. The other
-  // edge pairs of the entries are alternatives: in the SP's group, not listed as SPs.
+  // One SP per pair of entries and group: its edge pair whose MPs before the switch occur in the
+  // most demonstrations (the main path, not an optional MP), then the most supported one. The other
+  // edge pairs of the entries in that group are alternatives: members, not listed as SPs. (Edge
+  // pairs of two entries that never share a switch, such as a loop's first entry and its
+  // repetitions, are in different groups: each is an SP.)
   const auto mp_demos = [&](const TransitionId& id) {
     if (id.is_start()) return num_demos;
     std::vector<int> demos;
@@ -392,7 +394,7 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     std::sort(demos.begin(), demos.end());
     return static_cast<int>(std::unique(demos.begin(), demos.end()) - demos.begin());
   };
-  std::map<std::pair<int, int>, size_t> representative;  // entry pair -> index into pairs
+  std::map<std::tuple<int, int, int>, size_t> representative;  // (entry a, entry b, group root) -> pair
   for (size_t k = 0; k < out.pairs.size(); ++k) {
     TransitionPair& p = out.pairs[k];
     if (!p.entry.sync) continue;
@@ -400,8 +402,9 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
       p.entry.sync = false;
       continue;
     }
-    const auto key = std::make_pair(entry_of[p.a.flow][static_cast<size_t>(global_of(p.a) - offset[p.a.flow])],
-                                    entry_of[p.b.flow][static_cast<size_t>(global_of(p.b) - offset[p.b.flow])]);
+    const auto key = std::make_tuple(entry_of[p.a.flow][static_cast<size_t>(global_of(p.a) - offset[p.a.flow])],
+                                     entry_of[p.b.flow][static_cast<size_t>(global_of(p.b) - offset[p.b.flow])],
+                                     components.root(global_of(p.a)));
     const auto rank = [&](const TransitionPair& q) {
       return std::make_tuple(std::min(mp_demos(q.a), mp_demos(q.b)), mp_demos(q.a) + mp_demos(q.b), q.support);
     };

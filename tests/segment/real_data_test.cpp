@@ -87,7 +87,29 @@ TEST(RealData, BimanualRecordingsSegmentAndYieldSyncAnalysis) {
   const auto graphs = build_sequence_graphs(found);
   const SyncAnalysis an = find_sync_points(graphs, static_cast<int>(found.demos.size()), SyncConfig{});
   EXPECT_EQ(an.demonstrations, 8);
-  EXPECT_FALSE(an.skipped.empty());  // transitions of the resting arms occur in 7 of 8 runs at most
+  // With partial support (the default 0.5) the arms' joint switch is found although one arm rests
+  // in two runs and two runs are a shorter variant: at least one SP whose matched switches are
+  // real label changes of the segmented set (checked here against the labels themselves), the two
+  // within 0.5 s of each other, in at least 4 executions.
+  ASSERT_FALSE(an.sync_points.empty());
+  bool found_one = false;
+  for (const auto& [a, b] : an.sync_points) {
+    const TransitionPair* p = an.find(a, b);
+    ASSERT_NE(p, nullptr);
+    std::set<int> executions;
+    for (const MatchedSwitch& o : p->occurrences) {
+      const Demonstration& d = found.demos[static_cast<size_t>(o.demo)];
+      const auto changes_at = [&](const TransitionId& id, int sample, double t) {
+        const auto& l = d.labels[static_cast<size_t>(id.flow)];
+        return sample > 0 && l[sample - 1] == id.from && l[sample] == id.to && d.t[sample] == t;
+      };
+      EXPECT_TRUE(changes_at(a, o.a_sample, o.a)) << d.name;
+      EXPECT_TRUE(changes_at(b, o.b_sample, o.b)) << d.name;
+      if (std::abs(o.a - o.b) <= 0.5) executions.insert(o.demo);
+    }
+    found_one = found_one || executions.size() >= 4;
+  }
+  EXPECT_TRUE(found_one);
 }
 
 // One physical moment, one pair of names: some label change of the right arm and one of the left
