@@ -106,6 +106,34 @@ TEST(SyncLoops, RepeatingTransitionIsOneTransitionMatchedNearestFirst) {
   EXPECT_EQ(an.joint_switches[static_cast<size_t>(g)].size(), 3u);
 }
 
+
+// The sawing task: one SP per stroke transition (Push -> Pull, Pull -> Push) with support 1, and
+// the first Push's entry; every occurrence matched, on the same sample in both hands.
+TEST(SyncLoops, SawingHasOneSyncPointPerStrokeTransition) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    KinematicTeacherConfig config;
+    config.task = KinematicTask::sawing;
+    config.demonstrations = 6;
+    config.seed = seed;
+    const DemoSet set = teach_kinematic(config);
+    const auto graphs = build_sequence_graphs(set);
+    const SyncAnalysis an = find_sync_points(graphs, 6, SyncConfig{});
+    std::vector<std::string> sps;
+    for (const auto& [a, b] : an.sync_points) {
+      const TransitionPair* p = an.find(a, b);
+      sps.push_back(set.mp_names[0][a.from] + ">" + set.mp_names[0][a.to] + "=" + set.mp_names[1][b.from] + ">" +
+                    set.mp_names[1][b.to]);
+      EXPECT_DOUBLE_EQ(p->support, 1.0);
+      EXPECT_EQ(p->occurrences.size(), graphs[0].find(a)->occurrences.size());
+      for (const auto& o : p->occurrences) EXPECT_EQ(o.a_sample, o.b_sample);
+    }
+    std::sort(sps.begin(), sps.end());
+    EXPECT_EQ(sps, (std::vector<std::string>{"Grasp>Push=Grasp>Push", "Pull>Push=Pull>Push", "Push>Pull=Push>Pull"}))
+        << "seed " << seed;
+    EXPECT_EQ(an.groups.size(), 3u);
+  }
+}
+
 // A set where every transition occurs once in every demonstration gives the thesis's numbers.
 TEST(SyncLoops, OncePerDemonstrationIsTheThesisRule) {
   KinematicTeacherConfig config;
