@@ -7,8 +7,10 @@ using nlohmann::json;
 json transition_json(const std::string& flow, const std::optional<std::string>& from, const std::string& to,
                      bool repeats) {
   json j{{"flow", flow}, {"from", from ? json(*from) : json(nullptr)}, {"to", to}};
-  if (repeats) j["repeats"] = true;
-  else j["occurrence"] = 1;
+  if (repeats)
+    j["repeats"] = true;
+  else
+    j["occurrence"] = 1;
   return j;
 }
 
@@ -23,7 +25,8 @@ json transition_json(const Task& task, const std::vector<SequenceGraph>& graphs,
 namespace {
 
 json statistics_json(const PairStatistics& s) {
-  return json{{"mean", s.mean}, {"variance", s.variance}, {"support", s.support}, {"matched", s.matched}, {"sync", s.sync}};
+  return json{
+      {"mean", s.mean}, {"variance", s.variance}, {"support", s.support}, {"matched", s.matched}, {"sync", s.sync}};
 }
 
 json occurrences_json(const TransitionPair& p, const std::vector<std::string>& demo_names) {
@@ -51,9 +54,12 @@ json sync_analysis_json(const Task& task, const std::vector<SequenceGraph>& grap
   if (an.config.method == ThresholdMethod::auto_) j["thresholds"]["tempo"] = an.tempo;
   j["pairs"] = json::array();
   for (const auto& p : an.pairs) {
-    json pj{{"a", T(p.a)},          {"b", T(p.b)},
-            {"mean", p.mean},       {"variance", p.variance},
-            {"sync", p.sync},       {"support", p.support},
+    json pj{{"a", T(p.a)},
+            {"b", T(p.b)},
+            {"mean", p.mean},
+            {"variance", p.variance},
+            {"sync", p.sync},
+            {"support", p.support},
             {"occurrences", occurrences_json(p, demo_names)}};
     if (p.pooled) pj["entry"] = statistics_json(p.entry);
     j["pairs"].push_back(std::move(pj));

@@ -25,7 +25,8 @@ int mp(const DemoSet& set, int flow, const std::string& name) {
 
 std::vector<std::string> entered(const DemoSet& set, const SyncAnalysis& an) {
   std::vector<std::string> out;
-  for (const auto& [a, b] : an.sync_points) out.push_back(set.mp_names[a.flow][a.to] + "=" + set.mp_names[b.flow][b.to]);
+  for (const auto& [a, b] : an.sync_points)
+    out.push_back(set.mp_names[a.flow][a.to] + "=" + set.mp_names[b.flow][b.to]);
   return out;
 }
 
@@ -76,9 +77,8 @@ TEST(MatchNearest, HandWorked) {
 // hand-worked example, whose times these are rearranged into loops).
 TEST(SyncLoops, RepeatingTransitionIsOneTransitionMatchedNearestFirst) {
   const DemoSet set = test::labelled_set(
-      {"a", "b"},
-      {{"XXXXXXXXXXYYYYYYYYYYXXXXXXXXXXYYYYYYYYYY", "PPPPPPPPPPPQQQQQQQQQPPPPPPPPPQQQQQQQQQQQ"},
-       {"XXXXXXXXXXXXXXXXXXXXYYYYYYYYYYYYYYYYYYYY", "PPPPPPPPPPPPPPPPPPPPPPQQQQQQQQQQQQQQQQQQ"}});
+      {"a", "b"}, {{"XXXXXXXXXXYYYYYYYYYYXXXXXXXXXXYYYYYYYYYY", "PPPPPPPPPPPQQQQQQQQQPPPPPPPPPQQQQQQQQQQQ"},
+                   {"XXXXXXXXXXXXXXXXXXXXYYYYYYYYYYYYYYYYYYYY", "PPPPPPPPPPPPPPPPPPPPPPQQQQQQQQQQQQQQQQQQ"}});
   const auto graphs = build_sequence_graphs(set);
   const Transition* xy = graphs[0].find({0, 0, 1});
   ASSERT_NE(xy, nullptr);
@@ -105,7 +105,6 @@ TEST(SyncLoops, RepeatingTransitionIsOneTransitionMatchedNearestFirst) {
   ASSERT_GE(g, 0);
   EXPECT_EQ(an.joint_switches[static_cast<size_t>(g)].size(), 3u);
 }
-
 
 // The sawing task: one SP per stroke transition (Push -> Pull, Pull -> Push) with support 1, and
 // the first Push's entry; every occurrence matched, on the same sample in both hands.
@@ -192,8 +191,8 @@ TEST(SyncSupport, PairMatchedInEnoughDemonstrationsIsASyncPoint) {
   // Two demonstrations are always needed, whatever the fraction.
   SyncConfig loose;
   loose.min_support = 0.01;
-  const DemoSet once = test::labelled_set(
-      {"a", "b"}, {{"XXXYYY", "PPPQQQ"}, {"XXXXXX", "PPPPPP"}, {"XXXXXX", "PPPPPP"}}, 1.0);
+  const DemoSet once =
+      test::labelled_set({"a", "b"}, {{"XXXYYY", "PPPQQQ"}, {"XXXXXX", "PPPPPP"}, {"XXXXXX", "PPPPPP"}}, 1.0);
   EXPECT_TRUE(analyse(once, loose).sync_points.empty());
 }
 
@@ -302,9 +301,13 @@ std::vector<std::pair<int, int>> select_with_auto_rule(const Table& t) {
 }
 
 TEST(AutoThresholds, ThesisTable51SelectsAboveHead) {
-  const Table t51{{{0, -3.486, -5.816, -8.775}, {3.327, -0.159, -2.489, -5.447}, {5.882, 2.395, 0.066, -2.8932},
+  const Table t51{{{0, -3.486, -5.816, -8.775},
+                   {3.327, -0.159, -2.489, -5.447},
+                   {5.882, 2.395, 0.066, -2.8932},
                    {9.188, 5.702, 3.372, 0.413}},
-                  {{0, 2.823, 1.164, 1.344}, {0.466, 2.182, 0.720, 1.408}, {1.213, 0.541, 0.003, 0.588},
+                  {{0, 2.823, 1.164, 1.344},
+                   {0.466, 2.182, 0.720, 1.408},
+                   {1.213, 0.541, 0.003, 0.588},
                    {2.739, 0.938, 0.744, 2.441}}};
   EXPECT_EQ(select_with_auto_rule(t51), (std::vector<std::pair<int, int>>{{2, 2}}));
 }
@@ -364,8 +367,7 @@ TEST(AutoThresholds, SimpleTaskKeepsOnlyAboveHead) {
   automatic.method = ThresholdMethod::auto_;
   for (double factor : {1.0 / 25.0, 1.0, 10.0}) {
     const DemoSet scaled = time_scaled(set, factor);
-    EXPECT_EQ(entered(scaled, analyse(scaled, automatic)), (std::vector<std::string>{"AboveHead=AboveHead"}))
-        << factor;
+    EXPECT_EQ(entered(scaled, analyse(scaled, automatic)), (std::vector<std::string>{"AboveHead=AboveHead"})) << factor;
   }
 }
 
