@@ -65,6 +65,7 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_ROOT}/src/learn/classifier.cpp
   ${SEQSYNC_ROOT}/src/learn/decision.cpp
   ${SEQSYNC_ROOT}/src/sync/sync_points.cpp
+  ${SEQSYNC_ROOT}/src/sync/sync_json.cpp
   ${SEQSYNC_ROOT}/src/sequence/sequence_graph.cpp
   ${SEQSYNC_ROOT}/src/segment/qualisys.cpp)
 target_include_directories(seqsync_fuzz_core PUBLIC ${SEQSYNC_ROOT}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
