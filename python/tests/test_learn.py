@@ -11,6 +11,7 @@ SETTINGS = [
     (["--approach", "hierarchical"], {"approach": "hierarchical"}),
     (["--no-joint-gate", "--mean-threshold", 0.3, "--var-threshold", 0.1],
      {"joint_gate": False, "mean_threshold": 0.3, "var_threshold": 0.1}),
+    (["--min-support", 1, "--thresholds", "auto"], {"min_support": 1.0, "thresholds": "auto"}),
 ]
 
 
@@ -60,3 +61,14 @@ def test_errors_have_the_cli_message(cli, box_dir, box_model_file, tmp_path):
         seqsync.learn(seqsync.DemoSet.load(box_dir), approach="psychic")
     with pytest.raises(ValueError, match="classifier must be"):
         seqsync.learn(seqsync.DemoSet.load(box_dir), classifier="forest")
+
+
+def test_looped_model_file_is_byte_identical_to_the_cli(cli, tmp_path):
+    saw = tmp_path / "saw"
+    cli.run("generate", saw, "--task", "sawing", "--demos", 4, "--seed", 5)
+    cli.run("learn", saw, "-o", tmp_path / "cli.json")
+    model = seqsync.learn(seqsync.DemoSet.load(saw))
+    model.save(tmp_path / "py.json")
+    assert (tmp_path / "py.json").read_bytes() == (tmp_path / "cli.json").read_bytes()
+    repeating = [t for g in model.sync_groups for t in g if t.repeats]
+    assert {(t.from_mp, t.to_mp) for t in repeating} >= {("Push", "Pull")}
