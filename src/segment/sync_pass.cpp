@@ -2,6 +2,7 @@
 // synchronisation-aware second pass: unify the MP names of one moment across demonstrations, then
 // snap its two boundaries to one sample.
 #include "seqsync/segment/sync_pass.hpp"
+#include "seqsync/sync/sync_points.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,19 +37,15 @@ std::vector<CoincidentSwitch> coincident_switches(const DemoSet& set,
       for (int b = a + 1; b < flows; ++b) {
         const auto& ca = changes[static_cast<size_t>(a)];
         const auto& cb = changes[static_cast<size_t>(b)];
-        // Candidate pairs within the window, nearest first (ties: earlier first), then one to one.
-        std::vector<std::tuple<double, int, int>> near;
-        for (size_t i = 0; i < ca.size(); ++i)
-          for (size_t j = 0; j < cb.size(); ++j) {
-            const double dt = std::abs(t[ca[i].sample] - t[cb[j].sample]);
-            if (dt <= window_s + 1e-9) near.emplace_back(dt, static_cast<int>(i), static_cast<int>(j));
-          }
-        std::sort(near.begin(), near.end());
-        std::vector<char> used_a(ca.size(), 0), used_b(cb.size(), 0);
+        // One to one, nearest pairs first (the synchronisation analysis's matching); the pairs
+        // within the window are exactly those greedy matching restricted to the window picks, since
+        // nearer pairs are always taken first.
+        std::vector<double> ta, tb;
+        for (const LabelChange& x : ca) ta.push_back(t[x.sample]);
+        for (const LabelChange& x : cb) tb.push_back(t[x.sample]);
         std::vector<CoincidentSwitch> found;
-        for (const auto& [dt, i, j] : near) {
-          if (used_a[static_cast<size_t>(i)] || used_b[static_cast<size_t>(j)]) continue;
-          used_a[static_cast<size_t>(i)] = used_b[static_cast<size_t>(j)] = 1;
+        for (const auto& [i, j] : match_nearest(ta, tb)) {
+          if (std::abs(ta[static_cast<size_t>(i)] - tb[static_cast<size_t>(j)]) > window_s + 1e-9) continue;
           found.push_back({static_cast<int>(m), a, b, ca[static_cast<size_t>(i)], cb[static_cast<size_t>(j)]});
         }
         std::sort(found.begin(), found.end(),
