@@ -64,12 +64,11 @@ Runner add_sync_points(CLI::App& app) {
       std::cout << sync_analysis_json(set.task, graphs, an, demo_names).dump(2) << "\n";
       return;
     }
-    std::printf("%d demonstrations; thresholds (%s): |mean| < %g s, variance < %g s^2, support >= %g; "
-                "* = synchronisation point\n",
-                an.demonstrations, to_string(an.config.method), an.config.mean_threshold, an.config.var_threshold,
-                an.config.min_support);
-    if (an.config.method == ThresholdMethod::auto_)
-      std::printf("automatic thresholds from the tempo: median MP duration %g s\n", an.tempo);
+    std::printf("%d demonstrations; thresholds: |mean| < %g s, variance < %g s^2; * = synchronisation point\n",
+                an.demonstrations, an.config.mean_threshold, an.config.var_threshold);
+    std::printf("thresholds %s", to_string(an.config.method));
+    if (an.config.method == ThresholdMethod::auto_) std::printf(" (from the tempo: median MP duration %g s)", an.tempo);
+    std::printf("; support >= %g of the demonstrations, and two\n", an.config.min_support);
     for (size_t a = 0; a < graphs.size(); ++a)
       for (size_t b = a + 1; b < graphs.size(); ++b) print_tables(graphs, an, static_cast<int>(a), static_cast<int>(b));
     std::printf("\nsynchronisation points:\n");

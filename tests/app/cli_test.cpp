@@ -558,7 +558,7 @@ TEST_F(CliTest, SyncPointsAutomaticThresholds) {
   EXPECT_EQ(json::parse(r.out).at("sync_points").size(), 3u);
   const Result text = run("sync-points " + quote(dir.string()) + " --thresholds auto");
   ASSERT_EQ(text.code, 0) << text.err;
-  EXPECT_NE(text.out.find("thresholds (auto)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("thresholds auto (from the tempo"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("support (fraction of demonstrations matched)"), std::string::npos) << text.out;
 }
 
