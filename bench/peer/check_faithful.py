@@ -46,7 +46,7 @@ def main():
                 ok &= same
                 continue
             ranges, classes = peer.node_training_data(graphs, c, mp, group_of)
-            X, y = peer.node_samples(ds, ranges, classes, feats, scale)
+            X, y = peer.node_samples(ds, ranges, classes, feats, scale, noise=peer.noise_levels(ds))
             if clf["kind"] == "constant":
                 same = len(np.unique(y)) == 1 and int(y[0]) == clf["class"]
                 print(f"{flow['name']:8s} {node['mp']:10s} constant            {'ok' if same else 'DIFFERENT'}")

@@ -207,13 +207,22 @@ def node_training_data(graphs, c, mp, group_of):
     return ranges, classes
 
 
-def node_samples(ds, ranges, classes, feats, spread, tol=QUIET_TOLERANCE):
+def noise_levels(ds):
+    """Per feature: the median absolute difference of successive samples, as a standard deviation
+    (seqsync's noise_levels: the quiet tolerance is never below six times it)."""
+    diffs = np.concatenate([np.abs(np.diff(d["F"], axis=0)) for d in ds["demos"] if len(d["F"]) > 1])
+    return np.median(diffs, axis=0) * 1.4826 / np.sqrt(2.0)
+
+
+def node_samples(ds, ranges, classes, feats, spread, tol=QUIET_TOLERANCE, noise=None):
     sizes = np.array([e - b for _, b, e in ranges])
     offsets = np.concatenate([[0], np.cumsum(sizes)])
     X = np.concatenate([ds["demos"][m]["F"][b:e] for m, b, e in ranges])
     y = np.repeat(np.array(classes), sizes)
     owner = np.repeat(np.arange(len(ranges)), sizes)
     tol_f = tol * spread[feats]
+    if noise is not None and tol > 0:
+        tol_f = np.maximum(tol_f, 6.0 * noise[feats])
     for r, (m, b, e) in enumerate(ranges):
         nxt = ranges[r + 1] if r + 1 < len(ranges) else None
         if not (nxt and classes[r] == STAY and classes[r + 1] != STAY and nxt[0] == m and nxt[1] == e):
@@ -306,9 +315,11 @@ def learn(ds, seed=1, n_jobs=1, parallel="grid"):
         initial = max(range(len(g["nodes"])), key=lambda k: (g["nodes"][k]["initial_count"], -k))
         flows.append({"name": ds["flows"][c]["name"], "initial": initial, "nodes": nodes})
 
+    noise = noise_levels(ds)
+
     def job(c, mp, s, grid_jobs):
         ranges, classes = node_training_data(graphs, c, mp, group_of)
-        X, y = node_samples(ds, ranges, classes, feats, scale)
+        X, y = node_samples(ds, ranges, classes, feats, scale, noise=noise)
         return train_classifier(X, y, feats, mean, scale, s, grid_jobs)
 
     if parallel == "nodes" and n_jobs != 1:
