@@ -85,6 +85,7 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
                                     const SyncAnalysis* analysis) {
   NodeTrainingData out;
   const SequenceNode& n = g.nodes[node];
+  std::vector<int> loop_of(g.nodes.size(), -1);  // per successor: 1 when the edge closes a loop
   for (const SampleRange& segment : n.segments) {
     const TransitionOccurrence* occ = nullptr;
     const Transition* leaving = leaving_transition(g, node, segment, &occ);
@@ -128,7 +129,9 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
     }
     // In a loop the next MP's states overlap this MP's own (a Pull covers the ground of the Push
     // before it): only the state at the switch says "switch" (node_samples keeps its quiet head).
-    const bool loop = closes_loop(g, node, leaving->id.to);
+    const int to = leaving->id.to;
+    if (loop_of[static_cast<size_t>(to)] < 0) loop_of[static_cast<size_t>(to)] = closes_loop(g, node, to) ? 1 : 0;
+    const bool loop = loop_of[static_cast<size_t>(to)] == 1;
     out.ranges.push_back(before);
     out.classes.push_back(kStay);
     out.quiet_head.push_back(0);

@@ -262,8 +262,7 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
   // Match every pair of eligible entries of different flows, demonstration by demonstration;
   // each matched pair of switches is also attributed to its pair of edges.
   struct EntryPair {
-    PairStatistics stats;
-    bool sync = false;
+    PairStatistics stats;  // stats.sync: the entries pass
     std::map<std::pair<int, int>, std::vector<MatchedSwitch>> by_edges;  // (edge a, edge b)
   };
   std::map<std::pair<int, int>, EntryPair> entry_pairs;
@@ -293,7 +292,7 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     // Two flow starts coincide by construction: never a synchronisation point.
     const bool both_starts = graphs[A.flow].transitions[A.edges[0]].id.is_start() &&
                              graphs[B.flow].transitions[B.edges[0]].id.is_start();
-    ep.sync = !both_starts && supported(ep.stats.demonstrations) && std::abs(ep.stats.mean) < config.mean_threshold &&
+    ep.stats.sync = !both_starts && supported(ep.stats.demonstrations) && std::abs(ep.stats.mean) < config.mean_threshold &&
               ep.stats.variance < config.var_threshold;
     return ep;
   };
@@ -331,9 +330,8 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
           p.support = own.support;
           p.pooled = entries[ea].edges.size() > 1 || entries[eb].edges.size() > 1;
           p.entry = ep.stats;
-          p.entry.sync = ep.sync;
-          if (!ep.sync && own.demonstrations < 2) continue;  // nothing to compare on its own
-          if (ep.sync) {
+          if (!p.entry.sync && own.demonstrations < 2) continue;  // nothing to compare on its own
+          if (p.entry.sync) {
             const int ga = offset[fa] + static_cast<int>(ka), gb = offset[fb] + static_cast<int>(kb);
             components.join(ga, gb);
             in_sp[ga] = in_sp[gb] = true;
