@@ -48,6 +48,10 @@ TimingSummary summarise_times(std::vector<double> times);
 
 // Subcommands: each registers itself on `app` and returns the function that runs it.
 using Runner = std::function<void()>;
+
+// The help of a SCENE argument or --scene option: the built-in scenes' names, or a path
+// (cmd_teach.cpp; built with the simulator).
+std::string scene_option_help();
 Runner add_sync_points(CLI::App& app);
 Runner add_learn(CLI::App& app);
 Runner add_replay(CLI::App& app);

@@ -134,7 +134,7 @@ Runner add_bench(CLI::App& app) {
     log("bench: generating " + std::to_string(demos) + " box demonstrations");
 #ifdef SEQSYNC_WITH_SIM
     sim::TeacherConfig teacher;
-    teacher.scene = sim::SceneKind::box;
+    teacher.scene = sim::load_scene("box");
     teacher.demonstrations = demos;
     teacher.seed = opt->seed;
     const DemoSet set = sim::teach(teacher).set;
@@ -193,7 +193,7 @@ Runner add_bench(CLI::App& app) {
     int runs = 0, successes = 0;
 #ifdef SEQSYNC_WITH_SIM
     log("bench: closed-loop simulation");
-    sim::Simulation simulation(sim::load_scene(sim::SceneKind::box));
+    sim::Simulation simulation(sim::load_scene("box"));
     for (int r = 0; r < std::max(3, opt->repeats); ++r) {
       eval::ReproduceConfig rc;
       rc.noise = 0.002;

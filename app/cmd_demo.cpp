@@ -1,5 +1,5 @@
-// seqsync demo [-o DIR] [--trials N] [--demos K] [--seed S] [--force]: the main job. On the box and
-// the simple scene: teach, segment, find synchronisation points, learn every approach, reproduce,
+// seqsync demo [-o DIR] [--scene S]... [--trials N] [--demos K] [--seed S] [--force]: the main job.
+// On the box and the simple scene (or the scenes given): teach, segment, find synchronisation points, learn every approach, reproduce,
 // evaluate, and write one self-contained HTML report.
 #include <chrono>
 #include <cstdio>
@@ -23,12 +23,14 @@ struct Options {
   int trials = 10, demos = 10, threads = 0;
   std::uint64_t seed = 1;
   bool force = false;
+  std::vector<std::string> scenes = {"box", "simple"};
 };
 
 
 // One scene of the demo; writes its sets and models under dir/<scene>.
-eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std::filesystem::path& dir) {
-  const std::string name = sim::to_string(kind);
+eval::SceneReport demo_scene(const std::string& scene_name, const Options& opt, const std::filesystem::path& dir) {
+  const auto scene = sim::SceneModel::load(scene_name);
+  const std::string name = scene->name();
   eval::SceneReport report;
   report.scene = name;
   report.approaches = {"sync", "sync-nogate", "implicit", "local", "hierarchical"};
@@ -36,7 +38,7 @@ eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std:
   auto elapsed = [&]() { return std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()).substr(0, 5) + " s"; };
 
   sim::TeacherConfig tc;
-  tc.scene = kind;
+  tc.scene = scene;
   tc.demonstrations = opt.demos;
   tc.seed = opt.seed;
   const DemoSet truth = sim::teach(tc).set;
@@ -58,7 +60,6 @@ eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std:
       find_sync_points(report.segmented_graphs, static_cast<int>(segmented.demos.size()), SyncConfig{});
 
   std::filesystem::create_directories(dir / name / "models");
-  const auto scene = sim::SceneModel::load(kind);
   sim::Simulation simulation(scene);
   // Pictures of the sync run at its switches and at the end (software OpenGL; the report goes
   // without them when no off-screen context can be made).
@@ -71,10 +72,11 @@ eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std:
   sim::RenderConfig camera;
   camera.width = 360;
   camera.height = 270;
-  if (kind == sim::SceneKind::box) {  // close on the table, the box and the drawer
-    camera.lookat = Eigen::Vector3d(0.0, 0.0, 0.8);
-    camera.distance = 1.9;
-    camera.elevation = -30;
+  if (const sim::CameraSpec& c = scene->spec().camera; c.set) {  // the scene file's camera
+    camera.lookat = c.lookat;
+    camera.distance = c.distance;
+    camera.azimuth = c.azimuth;
+    camera.elevation = c.elevation;
   }
   auto picture = [&](const sim::Simulation& s, const std::string& caption) {
     if (renderer && report.pictures.size() < 6) {
@@ -102,7 +104,7 @@ eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std:
   log(name + ": learned and reproduced " + std::to_string(report.approaches.size()) + " approaches (" + elapsed() + ")");
 
   eval::EvalConfig ec;
-  ec.scene = kind;
+  ec.scene = scene_name;
   ec.trials = opt.trials;
   ec.demos = opt.demos;
   ec.seed = opt.seed;
@@ -117,7 +119,8 @@ eval::SceneReport demo_scene(sim::SceneKind kind, const Options& opt, const std:
 Runner add_demo(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
-      "demo", "The whole pipeline on the box and simple scenes, with an HTML report (the main job)");
+      "demo", "The whole pipeline on the box and simple scenes (or others), with an HTML report (the main job)");
+  sub->add_option("--scene", opt->scenes, "Scenes to run, in order: " + scene_option_help())->capture_default_str();
   sub->add_option("-o,--output", opt->output, "Folder to write (demonstrations, models, report.html)")->capture_default_str();
   sub->add_option("--trials", opt->trials, "Evaluation trials per scene")->check(CLI::Range(1, 10000))->capture_default_str();
   sub->add_option("--demos", opt->demos, "Demonstrations per set")->check(CLI::Range(2, 1000))->capture_default_str();
@@ -127,7 +130,7 @@ Runner add_demo(CLI::App& app) {
   return [opt]() {
     std::vector<eval::SceneReport> scenes;
     write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
-      for (sim::SceneKind kind : {sim::SceneKind::box, sim::SceneKind::simple}) scenes.push_back(demo_scene(kind, *opt, dir));
+      for (const std::string& name : opt->scenes) scenes.push_back(demo_scene(name, *opt, dir));
       write_text(dir / "report.html", eval::report_html(scenes, "seqsync: synchronisation points for bimanual skills"));
     });
     for (const auto& s : scenes) {

@@ -1,4 +1,4 @@
-// seqsync eval --scene box|simple --trials N [--approaches LIST] [--labels truth|segmented] [--demos K]
+// seqsync eval --scene SCENE --trials N [--approaches LIST] [--labels truth|segmented] [--demos K]
 //              [--threads T] [--seed S] [--json] [-o DIR] [--force]
 #include <unistd.h>
 
@@ -54,7 +54,7 @@ std::string eval_table(const eval::EvalResult& r) {
 Runner add_eval(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("eval", "Compare the approaches over many closed-loop trials in a scene");
-  sub->add_option("--scene", opt->scene, "box | simple")->check(CLI::IsMember({"box", "simple"}))->capture_default_str();
+  sub->add_option("--scene", opt->scene, scene_option_help())->capture_default_str();
   sub->add_option("--trials", opt->config.trials, "Number of trials")->required();
   sub->add_option("--approaches", opt->approaches, "Comma-separated: sync,sync-nogate,implicit,local,hierarchical,mixed")
       ->capture_default_str();
@@ -70,7 +70,7 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("-o,--output", opt->output, "Also write results.json and trials.csv to this folder");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
-    sim::parse_scene_kind(opt->scene, opt->config.scene);
+    opt->config.scene = opt->scene;
     opt->config.approaches = split(opt->approaches);
     opt->config.segmented = opt->labels == "segmented";
     if (const std::string s = eval::check(opt->config); !s.empty()) throw InputError("", 0, s);

@@ -38,7 +38,7 @@ Runner add_reproduce(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "Run a model in closed loop with a simulated scene");
   sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
-  sub->add_option("--scene", opt->scene, "box | simple")->required()->check(CLI::IsMember({"box", "simple"}));
+  sub->add_option("--scene", opt->scene, scene_option_help())->required();
   sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS");
   sub->add_option("--seed", opt->seed, "Seed of the sensor noise")->check(non_negative_integer())->capture_default_str();
   sub->add_option("--noise", opt->noise, "Gaussian noise (m) on the position features the executor sees")
@@ -48,15 +48,13 @@ Runner add_reproduce(CLI::App& app) {
   return [opt]() {
     if (!(opt->noise >= 0.0)) throw InputError("--noise", 0, "must be a non-negative number of metres");
     const SkillModel model = load_model(opt->model);
-    sim::SceneKind kind;
-    sim::parse_scene_kind(opt->scene, kind);
     eval::ReproduceConfig config;
     config.start_offsets = parse_start_offsets(opt->starts, model.task);
     config.seed = opt->seed;
     config.noise = opt->noise;
-    sim::Simulation simulation(sim::SceneModel::load(kind));
+    sim::Simulation simulation(sim::SceneModel::load(opt->scene));
     if (const std::string s = check_feature_names(model, simulation.task().features); !s.empty())
-      throw InputError(opt->model, 0, "the model does not fit the " + opt->scene + " scene: " + s);
+      throw InputError(opt->model, 0, "the model does not fit the " + simulation.scene().name() + " scene: " + s);
     const eval::ReproduceRun run = eval::reproduce(model, simulation, config);
 
     const nlohmann::json result = eval::run_json(model, run);
@@ -78,7 +76,7 @@ Runner add_reproduce(CLI::App& app) {
       recorded.mp_names = model.mp_names();
       write_text(dir / "features.csv", demo_to_csv(recorded, run.features));
       write_text(dir / "activations.svg", eval::activation_svg(run.t, activation_rows(model, run),
-                                                               std::string(to_string(model.approach)) + " on " + opt->scene));
+                                                               std::string(to_string(model.approach)) + " on " + simulation.scene().name()));
       write_text(dir / "result.json", result.dump(2) + "\n");
     });
     log(std::string("reproduced ") + (run.outcome.success() ? "successfully" : "with failure") + " in " +

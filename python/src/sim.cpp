@@ -19,23 +19,16 @@ struct SceneHandle {
   std::shared_ptr<const sim::SceneModel> model;
 };
 
-sim::SceneKind scene_kind(const std::string& name) {
-  sim::SceneKind kind;
-  if (!sim::parse_scene_kind(name, kind)) throw py::value_error("scene must be 'box' or 'simple', got '" + name + "'");
-  return kind;
-}
-
-// A Scene object or a scene name.
+// A Scene object, a built-in scene's name or a scene file's path (str or os.PathLike).
 std::shared_ptr<const sim::SceneModel> scene_of(py::handle obj) {
   if (py::isinstance<SceneHandle>(obj)) return obj.cast<const SceneHandle&>().model;
-  if (py::isinstance<py::str>(obj)) {
-    const sim::SceneKind kind = scene_kind(obj.cast<std::string>());
+  if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
+    const std::string name = py::str(py::module_::import("os").attr("fspath")(obj)).cast<std::string>();
     py::gil_scoped_release release;
-    return sim::load_scene(kind);
+    return sim::load_scene(name);
   }
-  throw py::type_error("scene must be a seqsync.Scene or 'box' | 'simple'");
+  throw py::type_error("scene must be a seqsync.Scene, a built-in scene's name or a scene file's path");
 }
-
 
 // result.json's object (docs/formats.md) plus the run's activations and features as arrays.
 py::dict run_dict(const SkillModel& model, const eval::ReproduceRun& run) {
@@ -83,35 +76,28 @@ py::dict eval_dict(const eval::EvalResult& result) {
 }  // namespace
 
 void bind_sim(py::module_& m) {
-  py::class_<SceneHandle>(m, "Scene", "A MuJoCo scene of the thesis: 'box' (two-arm box picking) or 'simple'.")
-      .def(py::init([](const std::string& kind, const py::object& file) {
-             const sim::SceneKind k = scene_kind(kind);
-             const std::string path = file.is_none()
-                                          ? std::string()
-                                          : py::str(py::module_::import("os").attr("fspath")(file)).cast<std::string>();
-             py::gil_scoped_release release;
-             return SceneHandle{sim::SceneModel::load(k, path)};
-           }),
-           py::arg("kind"), py::arg("file") = py::none(),
-           "Loads and checks the scene's MJCF file (default: models_dir()).")
-      .def_property_readonly("kind", [](const SceneHandle& s) { return std::string(sim::to_string(s.model->kind())); })
+  py::class_<SceneHandle>(m, "Scene",
+                          "A MuJoCo scene: a built-in one by name ('box', 'simple', ...) or a scene file (docs/formats.md).")
+      .def(py::init([](const py::object& scene) { return SceneHandle{scene_of(scene)}; }), py::arg("scene"),
+           "Loads and checks the scene file and its robot.")
+      .def_property_readonly("name", [](const SceneHandle& s) { return s.model->name(); })
       .def_property_readonly("file", [](const SceneHandle& s) { return s.model->file().string(); })
+      .def_property_readonly("robot", [](const SceneHandle& s) { return s.model->spec().robot.string(); })
       .def_property_readonly(
-          "task",
-          [](const SceneHandle& s) { return sim::scene_task(s.model->kind(), sim::SimConfig{}.control_rate_hz); })
-      .def("__repr__",
-           [](const SceneHandle& s) { return std::string("Scene('") + sim::to_string(s.model->kind()) + "')"; });
+          "task", [](const SceneHandle& s) { return sim::scene_task(s.model->spec(), sim::SimConfig{}.control_rate_hz); })
+      .def("__repr__", [](const SceneHandle& s) { return "Scene('" + s.model->name() + "')"; });
+  m.def("builtin_scenes", &sim::builtin_scenes, "The names of the built-in scenes.");
 
   const sim::TeacherConfig teacher;
   m.def(
       "teach",
       [](py::handle scene, int demos, std::uint64_t seed, double rate) {
         sim::TeacherConfig c;
-        c.scene = py::isinstance<py::str>(scene) ? scene_kind(scene.cast<std::string>()) : scene_of(scene)->kind();
+        c.scene = scene_of(scene);
         c.demonstrations = demos;
         c.seed = seed;
         c.control_rate_hz = rate;
-        if (const std::string s = sim::check(c); !s.empty()) throw InputError("", 0, s);
+        if (const std::string s = sim::check(c); !s.empty()) throw ConfigError(s);
         auto h = std::make_shared<DemoSetHandle>();
         {
           py::gil_scoped_release release;
@@ -121,7 +107,7 @@ void bind_sim(py::module_& m) {
             const sim::Outcome& o = run.outcomes[k];
             if (!o.success())
               throw std::runtime_error("demonstration " + run.set.demos[k].name +
-                                       " failed: " + sim::to_string(o.reason) + " at " + std::to_string(o.time) +
+                                       " failed: " + o.reason + " at " + std::to_string(o.time) +
                                        " s (" + o.detail + ")");
           }
           h->set = std::move(run.set);
@@ -154,7 +140,7 @@ void bind_sim(py::module_& m) {
           if (const std::string s = check_feature_names(model->model, simulation.task().features); !s.empty())
             throw InputError(
                 model->source, 0,
-                std::string("the model does not fit the ") + sim::to_string(scene_model->kind()) + " scene: " + s);
+                "the model does not fit the " + scene_model->name() + " scene: " + s);
           run = eval::reproduce(model->model, simulation, config);
         }
         return run_dict(model->model, run);
@@ -171,7 +157,7 @@ void bind_sim(py::module_& m) {
          int demos, int threads, std::uint64_t seed, double noise, double max_start_offset,
          const std::string& classifier) {
         eval::EvalConfig c;
-        c.scene = scene_kind(scene);
+        c.scene = scene;
         c.trials = trials;
         c.approaches = approaches;
         if (labels != "truth" && labels != "segmented")

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
-#include <random>
+
+#include "seqsync/data/random.hpp"
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/parallel.hpp"
@@ -42,10 +43,8 @@ std::string check(const EvalConfig& config) {
 }
 
 std::uint64_t trial_seed(std::uint64_t seed, int trial) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(trial) + 1;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return (z ^ (z >> 31)) & 0x7FFFFFFFFFFFULL;  // keeps seeds readable in reports
+  constexpr std::uint64_t kTrialStream = 0x747269616cULL;  // "trial"
+  return derive_seed(seed, kTrialStream, static_cast<std::uint64_t>(trial)) & 0x7FFFFFFFFFFFULL;  // readable in reports
 }
 
 std::pair<double, double> wilson95(int k, int n) {
@@ -65,7 +64,7 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
                                 const std::shared_ptr<const sim::SceneModel>& scene) {
   const std::uint64_t seed = trial_seed(config.seed, trial);
   sim::TeacherConfig tc;
-  tc.scene = config.scene;
+  tc.scene = scene;
   tc.demonstrations = config.demos;
   tc.seed = seed;
   DemoSet set = sim::teach(tc).set;
@@ -74,13 +73,12 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
     sc.hmm.seed = seed;
     set = apply_segmentation(set, segment(set, sc));
   }
-  // The start offset: one flow (box: drawn at random; simple: alternating, so each start order
-  // gets half the trials) starts up to max_start_offset later.
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, config.max_start_offset);
-  const int late_flow = config.scene == sim::SceneKind::simple ? trial % 2 : static_cast<int>(rng() % 2);
+  // The start offset: one flow (in turn, so each start order gets its share of the trials) starts
+  // up to max_start_offset later.
+  SeededRandom rng(seed);
+  const int late_flow = trial % static_cast<int>(set.task.flows.size());
   std::vector<double> offsets(set.task.flows.size(), 0.0);
-  offsets[late_flow] = u(rng);
+  offsets[static_cast<size_t>(late_flow)] = rng.uniform(0.0, config.max_start_offset);
 
   const auto graphs = build_sequence_graphs(set);
   std::vector<TrialRun> runs;
@@ -115,7 +113,7 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
 }  // namespace
 
 EvalResult evaluate(const EvalConfig& config) {
-  if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
+  if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   const auto scene = sim::SceneModel::load(config.scene);
   std::vector<std::vector<TrialRun>> per_trial(config.trials);
   int done = 0;
@@ -137,6 +135,7 @@ EvalResult evaluate(const EvalConfig& config) {
 
   EvalResult result;
   result.config = config;
+  result.scene = scene->name();
   for (const auto& name : config.approaches) result.approaches[name];
   for (auto& runs : per_trial) {
     for (TrialRun& r : runs) {

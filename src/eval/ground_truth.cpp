@@ -5,24 +5,16 @@
 
 namespace seqsync::eval {
 
-const GroundTruth& ground_truth(sim::SceneKind scene) {
-  static const GroundTruth box = [] {
-    GroundTruth g;
-    g.scene = sim::SceneKind::box;
-    g.flows = {"wam", "schunk"};
-    g.order = {{"Init", "Push", "Lift", "MoveLeft", "LetGo"}, {"Init", "Lift", "MoveLeft", "LetGo"}};
-    g.sync_points = {{{0, 1}, {1, 0}}, {{0, 2}, {1, 1}}, {{0, 3}, {1, 2}}};
-    return g;
-  }();
-  static const GroundTruth simple = [] {
-    GroundTruth g;
-    g.scene = sim::SceneKind::simple;
-    g.flows = {"left", "right"};
-    g.order = {{"Init", "FrontOfChest", "AboveHead", "Sideways"}, {"Init", "FrontOfChest", "AboveHead", "Sideways"}};
-    g.sync_points = {{{0, 1}, {1, 1}}};
-    return g;
-  }();
-  return scene == sim::SceneKind::box ? box : simple;
+GroundTruth ground_truth(const sim::SceneSpec& scene) {
+  GroundTruth g;
+  for (size_t c = 0; c < scene.arms.size(); ++c) {
+    g.flows.push_back(scene.arms[c].flow);
+    std::vector<std::string> order;
+    for (int mp : scene.order[c]) order.push_back(scene.arms[c].mps[static_cast<size_t>(mp)].name);
+    g.order.push_back(std::move(order));
+  }
+  g.sync_points = scene.sync_points;
+  return g;
 }
 
 std::vector<std::vector<int>> map_to_truth(const SkillModel& model, const GroundTruth& truth) {
@@ -58,47 +50,19 @@ std::vector<std::vector<int>> map_to_truth(const SkillModel& model, const Ground
   return map;
 }
 
-namespace {
-
-constexpr double kReachTolerance = 0.02;  // m: the hand is this close to its MP's goal...
-constexpr double kReachSpeed = 0.1;       // m/s: ...and this slow
-
-bool reached(const sim::Simulation& sim, int flow) {
-  return (sim.hand_position(flow) - sim.goal(flow)).norm() < kReachTolerance &&
-         sim.hand_velocity(flow).norm() < kReachSpeed;
-}
-
-}  // namespace
-
-bool switch_condition(const GroundTruth& truth, const sim::Simulation& sim, const std::vector<int>& active, int flow) {
-  const int mp = active[flow];
-  if (mp < 0 || mp + 1 >= static_cast<int>(truth.order[flow].size())) return false;
-  const int other = 1 - flow;
-  if (truth.scene == sim::SceneKind::box) {
-    constexpr int kWam = 0, kSchunk = 1;
-    const std::string& name = truth.order[flow][mp];
-    if (flow == kWam && name == "Init") return reached(sim, kWam);
-    // Push -> Lift and Init -> Lift of the schunk: the box rests on the schunk hand, waiting there.
-    if ((flow == kWam && name == "Push") || (flow == kSchunk && name == "Init")) {
-      // (The schunk hand is not required to be at its goal: the pushed box presses it aside.)
-      return active[kWam] == 1 && active[kSchunk] == 0 && sim.hand_touches_box(kSchunk);
-    }
-    // Lift -> MoveLeft and MoveLeft -> LetGo: both arms have reached the MP they share.
-    const int other_mp = active[other];
-    return other_mp >= 0 && truth.order[other][other_mp] == name && reached(sim, flow) && reached(sim, other);
-  }
-  // Simple task (left = 0, right = 1).
-  constexpr int kLeft = 0, kRight = 1;
-  const int other_mp = active[other];
-  switch (mp) {
-    case 0:  // Init -> FrontOfChest: the first hand any time, the second once the first is there.
-      return other_mp == 0 || (other_mp == 1 && reached(sim, other));
-    case 1:  // FrontOfChest -> AboveHead: both hands in front of the chest.
-      return other_mp == 1 && reached(sim, flow) && reached(sim, other);
-    default:  // AboveHead -> Sideways: the right hand first, then the left.
-      if (flow == kRight) return reached(sim, kRight);
-      return active[kRight] == 3 && reached(sim, kLeft);
-  }
+bool ErrorJudge::switch_condition(const sim::Simulation& sim, int flow, double t) {
+  const int k = active_[static_cast<size_t>(flow)];
+  const auto& conditions = scene_.switch_conditions[static_cast<size_t>(flow)];
+  if (k < 0 || k + 1 >= static_cast<int>(conditions.size())) return false;
+  sim::ConditionInputs in = sim.condition_inputs();
+  in.active = active_mp_.data();
+  in.started = started_.data();
+  in.max_mps = max_mps_;
+  in.t = t;
+  in.judge = true;
+  in.judge_tolerance = scene_.judge.reach_tolerance;
+  in.judge_speed = scene_.judge.reach_speed;
+  return state_.evaluate(scene_.conditions, conditions[static_cast<size_t>(k) + 1], in);
 }
 
 ErrorCases& ErrorCases::operator+=(const ErrorCases& o) {
@@ -110,9 +74,16 @@ ErrorCases& ErrorCases::operator+=(const ErrorCases& o) {
   return *this;
 }
 
-ErrorJudge::ErrorJudge(const GroundTruth& truth, std::vector<std::vector<int>> node_to_truth, double control_period)
-    : truth_(truth), node_to_truth_(std::move(node_to_truth)), period_(control_period) {
+ErrorJudge::ErrorJudge(const sim::SceneSpec& scene, std::vector<std::vector<int>> node_to_truth, double control_period)
+    : scene_(scene),
+      truth_(ground_truth(scene)),
+      state_(scene.conditions),
+      node_to_truth_(std::move(node_to_truth)),
+      period_(control_period) {
   const size_t flows = truth_.order.size();
+  for (const auto& arm : scene.arms) max_mps_ = std::max(max_mps_, static_cast<int>(arm.mps.size()));
+  active_mp_.assign(flows, -1);
+  started_.assign(flows * static_cast<size_t>(max_mps_), -1.0);
   node_.assign(flows, -1);
   active_.assign(flows, -1);
   held_since_.assign(flows, -1);
@@ -151,6 +122,9 @@ void ErrorJudge::observe(long tick, const sim::Simulation& sim, const std::vecto
     if (to >= 0 && switch_tick_[c][to] < 0) switch_tick_[c][to] = tick;
     node_[c] = nodes[c];
     active_[c] = to;
+    active_mp_[c] = to >= 0 ? scene_.order[c][static_cast<size_t>(to)] : -1;
+    if (to >= 0 && started_[c * static_cast<size_t>(max_mps_) + static_cast<size_t>(active_mp_[c])] < 0.0)
+      started_[c * static_cast<size_t>(max_mps_) + static_cast<size_t>(active_mp_[c])] = static_cast<double>(tick) * period_;
     held_since_[c] = -1;
     held_ever_[c] = false;
     late_counted_[c] = false;
@@ -158,7 +132,7 @@ void ErrorJudge::observe(long tick, const sim::Simulation& sim, const std::vecto
   // Conditions for leaving the current MPs, judged on the state this tick.
   for (size_t c = 0; c < flows; ++c) {
     if (active_[c] < 0) continue;
-    if (switch_condition(truth_, sim, active_, static_cast<int>(c))) {
+    if (switch_condition(sim, static_cast<int>(c), static_cast<double>(tick) * period_)) {
       if (held_since_[c] < 0) held_since_[c] = tick;
       held_ever_[c] = true;
       if (!late_counted_[c] && (tick - held_since_[c]) * period_ > 1.0) {

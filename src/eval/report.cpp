@@ -147,7 +147,7 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
         row.nodes = run.nodes[c];
         rows.push_back(std::move(row));
       }
-      const std::string verdict = run.outcome.success() ? "success" : std::string("failure: ") + sim::to_string(run.outcome.reason);
+      const std::string verdict = run.outcome.success() ? "success" : std::string("failure: ") + run.outcome.reason;
       h += activation_svg(run.t, rows, name + " (" + verdict + ")");
     }
     if (!s.pictures.empty()) {

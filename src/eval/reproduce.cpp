@@ -21,8 +21,8 @@ std::string check(const ReproduceConfig& config, const SkillModel& model) {
 
 std::string failure_reason(const ReproduceRun& run) {
   if (run.outcome.success()) return "";
-  if (run.rejected_steps > 0 && run.outcome.reason == sim::FailureReason::timeout) return "invalid_input";
-  return sim::to_string(run.outcome.reason);
+  if (run.rejected_steps > 0 && run.outcome.reason == sim::kTimeout) return "invalid_input";
+  return run.outcome.reason;
 }
 
 sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node) {
@@ -36,10 +36,10 @@ sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node)
 
 namespace {
 
-// Gives the box a sudden velocity (a knock), through MuJoCo's state.
-void knock_box(sim::Simulation& sim, const Eigen::Vector3d& velocity) {
-  const int dof = sim.scene().box().dof;
-  if (dof < 0) return;
+// Gives the scene's first object a sudden velocity (a knock), through MuJoCo's state.
+void knock_object(sim::Simulation& sim, const Eigen::Vector3d& velocity) {
+  if (sim.scene().objects().empty()) return;
+  const int dof = sim.scene().objects()[0].dof;
   mjData* d = sim.mujoco_data();
   for (int a = 0; a < 3; ++a) d->qvel[dof + a] = velocity[a];
 }
@@ -47,13 +47,12 @@ void knock_box(sim::Simulation& sim, const Eigen::Vector3d& velocity) {
 }  // namespace
 
 ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const ReproduceConfig& config) {
-  if (const std::string s = check(config, model); !s.empty()) throw InputError("", 0, s);
+  if (const std::string s = check(config, model); !s.empty()) throw ConfigError(s);
   if (const std::string s = check_feature_names(model, sim.task().features); !s.empty())
-    throw InputError("", 0, "the model does not fit the " + std::string(sim::to_string(sim.scene().kind())) +
-                                " scene: " + s);
+    throw ConfigError("the model does not fit the " + sim.scene().name() + " scene: " + s);
   for (const ModelFlow& f : model.flows)
     for (const ModelNode& n : f.nodes)
-      if (n.goal.size() != 3) throw InputError("", 0, "flow " + f.name + ": MP goals must be 3-D hand positions");
+      if (n.goal.size() != 3) throw ConfigError("flow " + f.name + ": MP goals must be 3-D hand positions");
 
   sim.reset();
   ExecutorState state(model);
@@ -61,8 +60,8 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   for (size_t c = 0; c < config.start_offsets.size(); ++c) starts[c] = config.start_offsets[c];
   reset(model, state, starts);
 
-  const GroundTruth& truth = ground_truth(sim.scene().kind());
-  ErrorJudge judge(truth, map_to_truth(model, truth), sim.control_period());
+  const sim::SceneSpec& scene = sim.scene().spec();
+  ErrorJudge judge(scene, map_to_truth(model, ground_truth(scene)), sim.control_period());
 
   // Position features get noise; contacts do not.
   const int d = static_cast<int>(model.task.features.size());
@@ -78,7 +77,7 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   std::vector<double> truth_x(d), seen(d);
   std::vector<std::vector<double>> columns;
   std::vector<int> nodes(model.flows.size(), -1);
-  const double timeout = sim.config().timeout;
+  const double timeout = sim.timeout();
   while (!sim.outcome().decided() && sim.time() < timeout + 1e-9) {
     const double t = sim.time();
     sim.features(truth_x.data(), d);
@@ -105,14 +104,14 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
     columns.push_back(truth_x);
     judge.observe(run.ticks, sim, nodes);
     if (config.knock_at >= 0.0 && t >= config.knock_at && t < config.knock_at + sim.control_period() / 2)
-      knock_box(sim, config.knock_velocity);
+      knock_object(sim, config.knock_velocity);
     ++run.ticks;
     if (sim.control_tick() != sim::SimStatus::ok) break;
   }
   run.outcome = sim.outcome();
   if (!run.outcome.decided()) {
     run.outcome.status = sim::OutcomeStatus::failure;
-    run.outcome.reason = sim.error().empty() ? sim::FailureReason::timeout : sim::FailureReason::sim_error;
+    run.outcome.reason = sim.error().empty() ? sim::kTimeout : sim::kSimError;
     run.outcome.time = sim.time();
     run.outcome.detail = sim.error().empty() ? "not finished within the time limit" : sim.error();
   }

@@ -43,7 +43,7 @@ nlohmann::json eval_json(const EvalResult& result) {
                         {"sync_gap_ticks",
                          {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}}};
   }
-  return {{"scene", sim::to_string(result.config.scene)},
+  return {{"scene", result.scene},
           {"trials", result.config.trials},
           {"labels", result.config.segmented ? "segmented" : "truth"},
           {"seed", result.config.seed},

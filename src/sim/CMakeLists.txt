@@ -10,6 +10,8 @@ find_package(PNG REQUIRED)
 
 seqsync_add_stage(sim
   SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/condition.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/scene_file.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/scene.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/primitive.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/controller.cpp
@@ -24,7 +26,7 @@ target_include_directories(seqsync_sim PRIVATE ${OSMESA_INCLUDE_DIRS} ${PNG_INCL
 target_compile_definitions(seqsync_sim PRIVATE SEQSYNC_MODELS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/models")
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsync/models
-  FILES_MATCHING PATTERN "*.xml")
+  FILES_MATCHING PATTERN "*.xml" PATTERN "*.json" PATTERN "*.urdf")
 
 if(TARGET seqsync)
   target_sources(seqsync PRIVATE ${PROJECT_SOURCE_DIR}/app/cmd_teach.cpp)

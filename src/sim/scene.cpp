@@ -1,12 +1,16 @@
-// Scene specifications, lookup of the MJCF files, loading and validation.
+// Finding scene files, loading their robots (MJCF, or URDF with added servos) and validating
+// them against the scene file.
 #include "seqsync/sim/scene.hpp"
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <mutex>
 #include <stdexcept>
+#include <unistd.h>
 
 #include "seqsync/data/error.hpp"
 
@@ -16,83 +20,9 @@
 
 namespace seqsync::sim {
 
-const char* to_string(SceneKind kind) { return kind == SceneKind::box ? "box" : "simple"; }
-
-bool parse_scene_kind(const std::string& s, SceneKind& out) {
-  if (s == "box") {
-    out = SceneKind::box;
-  } else if (s == "simple") {
-    out = SceneKind::simple;
-  } else {
-    return false;
-  }
-  return true;
-}
-
 namespace {
 
-Eigen::Matrix3d columns(const Eigen::Vector3d& x, const Eigen::Vector3d& y, const Eigen::Vector3d& z) {
-  Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = y;
-  r.col(2) = z;
-  return r;
-}
-
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  int i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
-
-ArmSpec six_dof_arm(const std::string& flow, std::vector<std::string> geoms, double facing,
-                    const Eigen::Vector3d& start) {
-  ArmSpec a;
-  a.flow = flow;
-  for (int j = 1; j <= 6; ++j) a.joints.push_back(flow + "_j" + std::to_string(j));
-  a.hand_site = flow + "_hand";
-  a.hand_geoms = std::move(geoms);
-  a.hold_orientation = true;
-  // The hand points horizontally toward the table (+y for the wam, -y for the schunk), its x axis
-  // along world x: R_x(-90 deg) and R_x(+90 deg).
-  a.hand_orientation = columns({1, 0, 0}, {0, 0, -facing}, {0, facing, 0});
-  a.start = start;
-  // Elbow-up posture reaching forward; the sign follows the direction the arm faces.
-  a.home = vec({0.0, -0.5 * facing, -1.4 * facing, 0.0, 0.33 * facing, 0.0});
-  return a;
-}
-
-ArmSpec op2_arm(const std::string& flow, double side) {
-  ArmSpec a;
-  a.flow = flow;
-  a.joints = {flow + "_shoulder_pitch", flow + "_shoulder_roll", flow + "_elbow"};
-  a.hand_site = flow + "_hand";
-  a.start = Eigen::Vector3d(0.02, side * 0.12, 0.18);
-  a.home = vec({0.3, 0.15 * side, -0.8});
-  return a;
-}
-
-SceneSpec make_box_spec() {
-  SceneSpec s;
-  s.kind = SceneKind::box;
-  s.file = "box_picking.xml";
-  s.task_name = "box_picking";
-  s.has_box = true;
-  s.arms.push_back(six_dof_arm("wam", {"wam_paddle"}, 1.0, {-0.05, -0.28, 0.95}));
-  s.arms.push_back(six_dof_arm("schunk", {"schunk_palm", "schunk_fence"}, -1.0, {0.05, 0.40, 0.92}));
-  return s;
-}
-
-SceneSpec make_simple_spec() {
-  SceneSpec s;
-  s.kind = SceneKind::simple;
-  s.file = "simple_task.xml";
-  s.task_name = "simple_task";
-  s.arms.push_back(op2_arm("left", 1.0));
-  s.arms.push_back(op2_arm("right", -1.0));
-  return s;
-}
+namespace fs = std::filesystem;
 
 // ---- MuJoCo message handlers ----
 
@@ -106,35 +36,17 @@ void on_mujoco_warning(const char* msg) {
   warning_text = msg;
 }
 
+// The built-in scenes every models folder holds.
+constexpr const char* kBuiltinScenes[] = {"box", "simple"};
+
+bool holds_scenes(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* s : kBuiltinScenes)
+    if (!fs::is_regular_file(dir / (std::string(s) + ".json"), ec)) return false;
+  return true;
+}
+
 }  // namespace
-
-const SceneSpec& scene_spec(SceneKind kind) {
-  static const SceneSpec box = make_box_spec();
-  static const SceneSpec simple = make_simple_spec();
-  return kind == SceneKind::box ? box : simple;
-}
-
-Task scene_task(SceneKind kind, double rate_hz) {
-  const SceneSpec& spec = scene_spec(kind);
-  Task task;
-  task.name = spec.task_name;
-  task.rate_hz = rate_hz;
-  for (const auto& arm : spec.arms)
-    for (const char* axis : {".x", ".y", ".z"}) task.features.push_back(arm.flow + axis);
-  if (spec.has_box) {
-    for (const char* axis : {"box.x", "box.y", "box.z"}) task.features.push_back(axis);
-    for (const auto& arm : spec.arms) task.features.push_back(arm.flow + ".contact");
-  }
-  const int n = static_cast<int>(spec.arms.size());
-  for (int c = 0; c < n; ++c) {
-    FlowSpec f;
-    f.name = spec.arms[c].flow;
-    f.controls = {3 * c, 3 * c + 1, 3 * c + 2};
-    if (spec.has_box) f.contacts = {3 * n + 3 + c};
-    task.flows.push_back(f);
-  }
-  return task;
-}
 
 void install_mujoco_handlers() {
   static std::once_flag once;
@@ -149,16 +61,9 @@ std::string last_mujoco_warning() {
   return warning_text;
 }
 
-std::filesystem::path models_dir() {
-  namespace fs = std::filesystem;
-  auto holds_scenes = [](const fs::path& dir) {
-    std::error_code ec;
-    return fs::is_regular_file(dir / scene_spec(SceneKind::box).file, ec) &&
-           fs::is_regular_file(dir / scene_spec(SceneKind::simple).file, ec);
-  };
+fs::path models_dir() {
   if (const char* env = std::getenv("SEQSYNC_MODELS_DIR"); env && *env) {
-    if (!holds_scenes(env))
-      throw InputError(env, 0, "SEQSYNC_MODELS_DIR does not hold the scene files box_picking.xml and simple_task.xml");
+    if (!holds_scenes(env)) throw InputError(env, 0, "SEQSYNC_MODELS_DIR does not hold the scene files box.json and simple.json");
     return env;
   }
   // Installed: <prefix>/bin/<exe> -> <prefix>/share/seqsync/models.
@@ -171,38 +76,135 @@ std::filesystem::path models_dir() {
   const fs::path source = SEQSYNC_MODELS_SOURCE_DIR;
   if (!source.empty() && holds_scenes(source)) return source;
   throw InputError("models", 0,
-                   "cannot find the MuJoCo scene files (looked in <prefix>/share/seqsync/models next to the "
+                   "cannot find the built-in scene files (looked in <prefix>/share/seqsync/models next to the "
                    "executable and in the source tree); set SEQSYNC_MODELS_DIR");
+}
+
+std::vector<std::string> builtin_scenes() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(models_dir(), ec)) {
+    if (entry.path().extension() == ".json" && entry.is_regular_file(ec)) names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+fs::path resolve_scene(const std::string& name_or_path) {
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       (name_or_path.size() > 5 && name_or_path.compare(name_or_path.size() - 5, 5, ".json") == 0);
+  if (is_path) return name_or_path;
+  const fs::path file = models_dir() / (name_or_path + ".json");
+  std::error_code ec;
+  if (name_or_path.empty() || name_or_path[0] == '.' || !fs::is_regular_file(file, ec)) {
+    std::string list;
+    for (const auto& n : builtin_scenes()) list += (list.empty() ? "" : ", ") + n;
+    throw InputError(name_or_path, 0, "no such scene (built-in scenes: " + list + "; or give a scene file's path)");
+  }
+  return file;
 }
 
 namespace {
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-
-int require_id(const mjModel* m, int type, const std::string& name, const char* what, const std::string& file) {
-  const int id = mj_name2id(m, type, name.c_str());
-  if (id < 0) throw InputError(file, 0, std::string("scene has no ") + what + " named '" + name + "'");
-  return id;
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
-void validate_arm(const mjModel* m, const ArmSpec& spec, SceneModel::ArmIndex& arm, const std::string& file) {
-  const int n = static_cast<int>(spec.joints.size());
-  if (n < 3 || n > 8) throw InputError(file, 0, "arm '" + spec.flow + "' must have 3 to 8 joints");
-  if (spec.hold_orientation && n < 6)
-    throw InputError(file, 0, "arm '" + spec.flow + "' holds its hand orientation and needs at least 6 joints");
-  for (const auto& jn : spec.joints) {
-    const int j = require_id(m, mjOBJ_JOINT, jn, "joint", file);
-    if (m->jnt_type[j] != mjJNT_HINGE) throw InputError(file, 0, "joint '" + jn + "' must be a hinge");
-    if (!m->jnt_limited[j]) throw InputError(file, 0, "joint '" + jn + "' must have a range");
-    const int a = require_id(m, mjOBJ_ACTUATOR, jn, "actuator", file);
+mjModel* load_xml(const fs::path& path, const std::string& scene_file, const std::string& what) {
+  char err[1024] = "";
+  mjModel* raw = nullptr;
+  try {
+    raw = mj_loadXML(path.string().c_str(), nullptr, err, sizeof(err));
+  } catch (const std::exception& e) {
+    throw InputError(scene_file, 0, what + ": " + e.what());
+  }
+  if (!raw) throw InputError(scene_file, 0, what + ": MuJoCo cannot load " + path.string() + ": " + err);
+  return raw;
+}
+
+// A scratch folder for a URDF's conversion, removed when done.
+struct ScratchDir {
+  fs::path path;
+  ScratchDir() {
+    static std::mutex mutex;
+    static int counter = 0;
+    std::lock_guard<std::mutex> lock(mutex);
+    path = fs::temp_directory_path() / ("seqsync-urdf-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    std::error_code ec;
+    fs::remove_all(path, ec);
+    if (!fs::create_directories(path, ec)) throw MachineError("cannot create the scratch folder " + path.string());
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+// A URDF robot: MuJoCo compiles it, writes it back as MJCF, and a wrapper adds the environment
+// and a position servo per flow joint (gain kp, affine bias 0 -kp -kv: what validation expects).
+mjModel* load_urdf(const SceneSpec& spec) {
+  const std::string scene_file = spec.file.string();
+  mjModel* urdf = load_xml(spec.robot, scene_file, "robot.urdf");
+  ScratchDir dir;
+  char err[1024] = "";
+  const fs::path robot = dir.path / "robot.xml";
+  const int saved = mj_saveLastXML(robot.string().c_str(), urdf, err, sizeof(err));
+  mj_deleteModel(urdf);
+  if (!saved) throw MachineError("cannot write the URDF's MJCF conversion to " + robot.string() + ": " + err);
+  std::string xml = "<mujoco model=\"" + xml_escape(spec.name) + "\">\n  <include file=\"robot.xml\"/>\n";
+  if (!spec.environment.empty()) {
+    std::error_code ec;
+    fs::copy_file(spec.environment, dir.path / "environment.xml", ec);
+    if (ec) throw MachineError("cannot copy " + spec.environment.string() + ": " + ec.message());
+    xml += "  <include file=\"environment.xml\"/>\n";
+  }
+  xml += "  <actuator>\n";
+  char gains[160];
+  std::snprintf(gains, sizeof(gains), "gainprm=\"%.17g\" biastype=\"affine\" biasprm=\"0 %.17g %.17g\"", spec.servo_kp,
+                -spec.servo_kp, -spec.servo_kv);
+  for (const ArmSpec& arm : spec.arms)
+    for (const std::string& j : arm.joints)
+      xml += "    <general name=\"" + xml_escape(j) + "\" joint=\"" + xml_escape(j) + "\" " + gains + "/>\n";
+  xml += "  </actuator>\n</mujoco>\n";
+  const fs::path wrapper = dir.path / "scene.xml";
+  {
+    std::ofstream out(wrapper);
+    out << xml;
+    if (!out) throw MachineError("cannot write " + wrapper.string());
+  }
+  return load_xml(wrapper, scene_file, "robot.urdf with its servos");
+}
+
+std::string at(const std::string& path, const std::string& what) { return path + ": " + what; }
+
+void validate_arm(const mjModel* m, const ArmSpec& spec, size_t c, SceneModel::ArmIndex& arm,
+                  const std::string& file, const std::string& robot) {
+  const std::string base = "flows[" + std::to_string(c) + "]";
+  for (size_t i = 0; i < spec.joints.size(); ++i) {
+    const std::string& jn = spec.joints[i];
+    const std::string path = base + ".joints[" + std::to_string(i) + "]";
+    const int j = mj_name2id(m, mjOBJ_JOINT, jn.c_str());
+    if (j < 0) throw InputError(file, 0, at(path, "no joint '" + jn + "' in " + robot));
+    if (m->jnt_type[j] != mjJNT_HINGE) throw InputError(file, 0, at(path, "joint '" + jn + "' must be a hinge"));
+    if (!m->jnt_limited[j]) throw InputError(file, 0, at(path, "joint '" + jn + "' must have a range"));
+    const int a = mj_name2id(m, mjOBJ_ACTUATOR, jn.c_str());
+    if (a < 0) throw InputError(file, 0, at(path, "no actuator named '" + jn + "' (a position servo of the joint) in " + robot));
     if (m->actuator_trntype[a] != mjTRN_JOINT || m->actuator_trnid[2 * a] != j)
-      throw InputError(file, 0, "actuator '" + jn + "' must drive joint '" + jn + "'");
+      throw InputError(file, 0, at(path, "actuator '" + jn + "' must drive joint '" + jn + "'"));
     const double kp = m->actuator_gainprm[a * mjNGAIN];
     if (m->actuator_biastype[a] != mjBIAS_AFFINE || !(kp > 0.0) ||
         std::abs(m->actuator_biasprm[a * mjNBIAS + 1] + kp) > 1e-9 * kp || m->actuator_dyntype[a] != mjDYN_NONE)
-      throw InputError(file, 0, "actuator '" + jn + "' must be a position servo (gain kp, affine bias 0 -kp -kv)");
+      throw InputError(file, 0, at(path, "actuator '" + jn + "' must be a position servo (gain kp, affine bias 0 -kp -kv)"));
     arm.joints.push_back(j);
     arm.qpos.push_back(m->jnt_qposadr[j]);
     arm.dofs.push_back(m->jnt_dofadr[j]);
@@ -210,58 +212,8 @@ void validate_arm(const mjModel* m, const ArmSpec& spec, SceneModel::ArmIndex& a
     arm.lower.push_back(m->jnt_range[2 * j]);
     arm.upper.push_back(m->jnt_range[2 * j + 1]);
   }
-  arm.site = require_id(m, mjOBJ_SITE, spec.hand_site, "site", file);
-  for (const auto& g : spec.hand_geoms) {
-    const int id = require_id(m, mjOBJ_GEOM, g, "geom", file);
-    if (m->geom_conaffinity[id] == 0 && m->geom_contype[id] == 0)
-      throw InputError(file, 0, "hand geom '" + g + "' must be able to touch the box (contype/conaffinity)");
-    arm.hand_geoms.push_back(id);
-  }
-}
-
-// A world geom's axis-aligned bounds.
-void world_box(const mjModel* m, int g, const std::string& name, const std::string& file, Eigen::Vector3d& lo,
-               Eigen::Vector3d& hi) {
-  if (m->geom_bodyid[g] != 0 || m->geom_type[g] != mjGEOM_BOX || std::abs(m->geom_quat[4 * g] - 1.0) > 1e-9)
-    throw InputError(file, 0, "geom '" + name + "' must be an axis-aligned box of the world body");
-  for (int k = 0; k < 3; ++k) {
-    lo[k] = m->geom_pos[3 * g + k] - m->geom_size[3 * g + k];
-    hi[k] = m->geom_pos[3 * g + k] + m->geom_size[3 * g + k];
-  }
-}
-
-void validate_box(const mjModel* m, SceneModel::BoxIndex& box, const std::string& file) {
-  box.body = require_id(m, mjOBJ_BODY, "box", "body", file);
-  box.geom = require_id(m, mjOBJ_GEOM, "box", "geom", file);
-  const int j = m->body_jntadr[box.body];
-  if (m->body_jntnum[box.body] != 1 || m->jnt_type[j] != mjJNT_FREE)
-    throw InputError(file, 0, "body 'box' must have exactly one free joint");
-  if (m->geom_type[box.geom] != mjGEOM_BOX || m->geom_bodyid[box.geom] != box.body)
-    throw InputError(file, 0, "geom 'box' must be a box of body 'box'");
-  box.qpos = m->jnt_qposadr[j];
-  box.dof = m->jnt_dofadr[j];
-  for (int k = 0; k < 3; ++k) box.half_size[k] = m->geom_size[3 * box.geom + k];
-  box.table = require_id(m, mjOBJ_GEOM, "table", "geom", file);
-  box.floor = require_id(m, mjOBJ_GEOM, "floor", "geom", file);
-  Eigen::Vector3d lo, hi;
-  world_box(m, box.table, "table", file, lo, hi);
-  box.table_top = hi.z();
-  const char* parts[] = {"drawer_bottom", "drawer_left", "drawer_right", "drawer_front", "drawer_back"};
-  Eigen::Vector3d b[5][2];
-  for (int i = 0; i < 5; ++i) {
-    const int g = require_id(m, mjOBJ_GEOM, parts[i], "geom", file);
-    box.drawer.push_back(g);
-    world_box(m, g, parts[i], file, b[i][0], b[i][1]);
-  }
-  box.drawer_min = Eigen::Vector3d(b[1][1].x(), b[3][1].y(), b[0][1].z());
-  box.drawer_max = Eigen::Vector3d(b[2][0].x(), b[4][0].y(), std::min(b[1][1].z(), b[3][1].z()));
-  if (!(box.drawer_min.array() < box.drawer_max.array()).all())
-    throw InputError(file, 0, "the drawer walls do not enclose a volume (left < right, front < back, bottom < top)");
-  const int box_contype = m->geom_contype[box.geom];
-  for (int g : {box.table, box.floor}) {
-    if (!(box_contype & m->geom_conaffinity[g]) && !(m->geom_contype[g] & m->geom_conaffinity[box.geom]))
-      throw InputError(file, 0, "the box cannot touch geom '" + std::string(mj_id2name(m, mjOBJ_GEOM, g)) + "'");
-  }
+  arm.site = mj_name2id(m, mjOBJ_SITE, spec.hand_site.c_str());
+  if (arm.site < 0) throw InputError(file, 0, at(base + ".hand_site", "no site '" + spec.hand_site + "' in " + robot));
 }
 
 }  // namespace
@@ -270,46 +222,81 @@ SceneModel::~SceneModel() {
   if (model_) mj_deleteModel(model_);
 }
 
-std::shared_ptr<const SceneModel> SceneModel::load(SceneKind kind, const std::filesystem::path& file) {
+std::shared_ptr<const SceneModel> SceneModel::load(const std::string& name_or_path) {
+  return load(read_scene_file(resolve_scene(name_or_path)));
+}
+
+std::shared_ptr<const SceneModel> SceneModel::load(SceneSpec spec) {
   install_mujoco_handlers();
-  const SceneSpec& spec = scene_spec(kind);
-  const std::filesystem::path path = file.empty() ? models_dir() / spec.file : file;
-  const std::string name = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(name, 0, "scene file not found");
-  char err[1024] = "";
-  mjModel* raw = nullptr;
-  try {
-    raw = mj_loadXML(name.c_str(), nullptr, err, sizeof(err));
-  } catch (const std::exception& e) {
-    throw InputError(name, 0, e.what());
-  }
-  if (!raw) throw InputError(name, 0, std::string("MuJoCo cannot load the scene: ") + err);
+  const std::string file = spec.file.string();
+  const std::string robot = spec.robot.filename().string();
   std::shared_ptr<SceneModel> scene(new SceneModel());
-  scene->model_ = raw;
-  scene->spec_ = &spec;
-  scene->file_ = path;
-  const mjModel* m = raw;
-  if (std::abs(m->opt.timestep - spec.timestep) > 1e-12)
-    throw InputError(name, 0, "the physics timestep must be " + std::to_string(spec.timestep) + " s");
+  scene->model_ = spec.urdf ? load_urdf(spec) : load_xml(spec.robot, file, "robot.mjcf");
+  const mjModel* m = scene->model_;
+  std::vector<char> claimed(static_cast<size_t>(m->njnt), 0);
   int joints = 0;
-  for (const auto& arm_spec : spec.arms) {
+  for (size_t c = 0; c < spec.arms.size(); ++c) {
     SceneModel::ArmIndex arm;
-    validate_arm(m, arm_spec, arm, name);
+    validate_arm(m, spec.arms[c], c, arm, file, robot);
+    for (int j : arm.joints) {
+      if (claimed[static_cast<size_t>(j)])
+        throw InputError(file, 0, at("flows[" + std::to_string(c) + "].joints", "joint '" +
+                                                                                   std::string(mj_id2name(m, mjOBJ_JOINT, j)) +
+                                                                                   "' belongs to two flows"));
+      claimed[static_cast<size_t>(j)] = 1;
+    }
     joints += static_cast<int>(arm.joints.size());
     scene->arms_.push_back(std::move(arm));
   }
-  if (spec.has_box) validate_box(m, scene->box_, name);
-  const int expected_nq = joints + (spec.has_box ? 7 : 0);
-  if (m->nq != expected_nq || m->nu != joints)
-    throw InputError(name, 0,
-                     "scene must have exactly the arms' joints" + std::string(spec.has_box ? " and the box" : "") +
-                         " (expected " + std::to_string(expected_nq) + " position coordinates and " +
-                         std::to_string(joints) + " actuators, found " + std::to_string(m->nq) + " and " +
-                         std::to_string(m->nu) + ")");
+  for (size_t o = 0; o < spec.objects.size(); ++o) {
+    const ObjectSpec& os = spec.objects[o];
+    const std::string path = "objects[" + std::to_string(o) + "].body";
+    ObjectIndex idx;
+    idx.body = mj_name2id(m, mjOBJ_BODY, os.body.c_str());
+    if (idx.body < 0) throw InputError(file, 0, at(path, "no body '" + os.body + "' in " + robot));
+    const int j = m->body_jntadr[idx.body];
+    if (m->body_jntnum[idx.body] != 1 || m->jnt_type[j] != mjJNT_FREE)
+      throw InputError(file, 0, at(path, "body '" + os.body + "' must have exactly one free joint"));
+    claimed[static_cast<size_t>(j)] = 1;
+    idx.qpos = m->jnt_qposadr[j];
+    idx.dof = m->jnt_dofadr[j];
+    scene->objects_.push_back(idx);
+  }
+  for (size_t p = 0; p < spec.passive_joints.size(); ++p) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, spec.passive_joints[p].c_str());
+    if (j < 0)
+      throw InputError(file, 0, at("robot.passive_joints[" + std::to_string(p) + "]",
+                                   "no joint '" + spec.passive_joints[p] + "' in " + robot));
+    claimed[static_cast<size_t>(j)] = 1;
+  }
+  for (int j = 0; j < m->njnt; ++j) {
+    if (claimed[static_cast<size_t>(j)]) continue;
+    const char* name = mj_id2name(m, mjOBJ_JOINT, j);
+    throw InputError(file, 0, "joint '" + std::string(name ? name : "(unnamed)") + "' of " + robot +
+                                  " belongs to no flow and no object (list it in robot.passive_joints to leave it unactuated)");
+  }
+  if (m->nu != joints)
+    throw InputError(file, 0, robot + " has " + std::to_string(m->nu) + " actuators; expected one position servo per flow joint (" +
+                                  std::to_string(joints) + ")");
+  scene->membership_.assign(static_cast<size_t>(m->ngeom), 0);
+  for (size_t g = 0; g < spec.geom_groups.size(); ++g) {
+    std::vector<int> ids;
+    for (size_t i = 0; i < spec.geom_groups[g].geoms.size(); ++i) {
+      const std::string& gn = spec.geom_groups[g].geoms[i];
+      const int id = mj_name2id(m, mjOBJ_GEOM, gn.c_str());
+      if (id < 0)
+        throw InputError(file, 0, at("geom_groups." + spec.geom_groups[g].name + "[" + std::to_string(i) + "]",
+                                     "no geom '" + gn + "' in " + robot));
+      ids.push_back(id);
+      scene->membership_[static_cast<size_t>(id)] |= std::uint64_t{1} << g;
+    }
+    std::sort(ids.begin(), ids.end());
+    scene->groups_.push_back(std::move(ids));
+  }
+  scene->spec_ = std::move(spec);
   return scene;
 }
 
-std::shared_ptr<const SceneModel> load_scene(SceneKind kind) { return SceneModel::load(kind); }
+std::shared_ptr<const SceneModel> load_scene(const std::string& name_or_path) { return SceneModel::load(name_or_path); }
 
 }  // namespace seqsync::sim

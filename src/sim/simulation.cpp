@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <exception>
 
 #include "seqsync/data/error.hpp"
@@ -20,9 +21,9 @@ std::string check(const SimConfig& config, double physics_timestep) {
     return "control period must be a whole number of physics steps (" + std::to_string(physics_timestep) + " s)";
   if (std::string s = check(config.attractor); !s.empty()) return s;
   if (std::string s = check(config.ik); !s.empty()) return s;
-  if (!config.box_offset.allFinite() || config.box_offset.norm() > 0.1)
-    return "box offset must be finite and below 0.1 m";
-  if (!(config.timeout > 0.0 && config.timeout <= 3600.0)) return "timeout must be in (0, 3600] s";
+  for (const Eigen::Vector3d& o : config.object_offsets)
+    if (!o.allFinite() || o.norm() > 0.1) return "object offsets must be finite and below 0.1 m";
+  if (!(config.timeout >= 0.0 && config.timeout <= 3600.0)) return "timeout must be in [0, 3600] s (0: the scene's)";
   return "";
 }
 
@@ -74,10 +75,18 @@ const char* warning_name(int w) {
 Simulation::Simulation(std::shared_ptr<const SceneModel> scene, const SimConfig& config)
     : scene_(std::move(scene)), config_(config) {
   const mjModel* m = scene_->mujoco_model();
-  if (const std::string s = check(config_, m->opt.timestep); !s.empty()) throw InputError("", 0, s);
-  task_ = scene_task(scene_->kind(), config_.control_rate_hz);
+  if (const std::string s = check(config_, m->opt.timestep); !s.empty()) throw ConfigError(s);
+  const SceneSpec& spec = scene_->spec();
+  if (config_.object_offsets.size() > spec.objects.size()) throw ConfigError("more object offsets than objects");
+  task_ = scene_task(spec, config_.control_rate_hz);
   data_ = mj_makeData(m);
   warning_counts_.assign(mjNWARNING, 0);
+  for (const ArmSpec& arm : spec.arms) max_mps_ = std::max(max_mps_, static_cast<int>(arm.mps.size()));
+  started_.assign(spec.arms.size() * static_cast<size_t>(max_mps_), -1.0);
+  active_.assign(spec.arms.size(), -1);
+  order_broken_.assign(spec.arms.size(), 0);
+  object_start_.assign(spec.objects.size(), Eigen::Vector3d::Zero());
+  outcome_state_.reset(spec.conditions);
   reset(config_);
 }
 
@@ -91,7 +100,8 @@ double Simulation::time() const { return data_->time; }
 
 void Simulation::reset(const SimConfig& config) {
   const mjModel* m = scene_->mujoco_model();
-  if (const std::string s = check(config, m->opt.timestep); !s.empty()) throw InputError("", 0, s);
+  if (const std::string s = check(config, m->opt.timestep); !s.empty()) throw ConfigError(s);
+  if (config.object_offsets.size() > scene_->spec().objects.size()) throw ConfigError("more object offsets than objects");
   const bool new_ik = flows_.empty() || config.ik.damping != config_.ik.damping ||
                       config.ik.orientation_weight != config_.ik.orientation_weight ||
                       config.ik.max_joint_speed != config_.ik.max_joint_speed ||
@@ -130,15 +140,20 @@ void Simulation::reset() {
       d->ctrl[idx.actuators[i]] = f.q_target[i];
     }
     f.mp = MovementPrimitive{};
-    f.simple = SimpleMp::Init;
+    f.mp_index = -1;
+    f.order_pos = -1;
     f.has_mp = false;
     f.joint_mode = false;
+    active_[a] = -1;
+    order_broken_[a] = 0;
   }
-  if (scene_->spec().has_box) {
-    const int q = scene_->box().qpos;
-    for (int k = 0; k < 3; ++k) d->qpos[q + k] = m->qpos0[q + k] + config_.box_offset[k];
+  std::fill(started_.begin(), started_.end(), -1.0);
+  for (size_t o = 0; o < config_.object_offsets.size(); ++o) {
+    const int q = scene_->objects()[o].qpos;
+    for (int k = 0; k < 3; ++k) d->qpos[q + k] = m->qpos0[q + k] + config_.object_offsets[o][k];
   }
   mj_forward(m, d);
+  for (size_t o = 0; o < object_start_.size(); ++o) object_start_[o] = object_position(static_cast<int>(o));
   for (int a = 0; a < num_flows(); ++a) {
     flows_[a].attractor.reset(hand_position(a));
     flows_[a].goal = flows_[a].attractor.x;
@@ -148,13 +163,7 @@ void Simulation::reset() {
   stopped_ = false;
   error_.clear();
   outcome_ = Outcome{};
-  if (scene_->spec().has_box) {
-    const auto& b = scene_->box();
-    box_rules_ = BoxOutcomeRules(config_.box_outcome, box_position(), b.drawer_min, b.drawer_max, config_.timeout,
-                                 {scene_->spec().arms[0].flow, scene_->spec().arms[1].flow});
-  } else {
-    simple_rules_ = SimpleOutcomeRules(config_.simple_outcome, config_.timeout);
-  }
+  outcome_state_.reset(scene_->spec().conditions);
 }
 
 bool Simulation::features(double* out, int size) const {
@@ -164,11 +173,14 @@ bool Simulation::features(double* out, int size) const {
     const double* p = data_->site_xpos + 3 * scene_->arms()[a].site;
     for (int i = 0; i < 3; ++i) out[k++] = p[i];
   }
-  if (scene_->spec().has_box) {
-    const double* p = data_->xpos + 3 * scene_->box().body;
-    for (int i = 0; i < 3; ++i) out[k++] = p[i];
-    for (int a = 0; a < num_flows(); ++a) out[k++] = hand_touches_box(a) ? 1.0 : 0.0;
+  const SceneSpec& spec = scene_->spec();
+  for (size_t o = 0; o < spec.objects.size(); ++o) {
+    const int body = scene_->objects()[o].body;
+    for (int i = 0; i < 3; ++i) out[k++] = data_->xpos[3 * body + i];
+    if (spec.objects[o].orientation)
+      for (int i = 0; i < 4; ++i) out[k++] = data_->xquat[4 * body + i];
   }
+  for (const ContactSpec& c : spec.contacts) out[k++] = touching(c.a, c.b) ? 1.0 : 0.0;
   return true;
 }
 
@@ -184,19 +196,32 @@ SimStatus Simulation::set_primitive(int flow, const MovementPrimitive& mp) {
   if (!mp.goal.allFinite() || !std::isfinite(mp.omega) || !std::isfinite(mp.max_speed) || mp.omega < 0.0 ||
       mp.max_speed < 0.0)
     return SimStatus::bad_primitive;
+  const SceneSpec& spec = scene_->spec();
   Eigen::Vector3d goal;
   if (mp.frame == kWorldFrame) {
     goal = mp.goal;
-  } else if (mp.frame == kBoxFrame && scene_->spec().has_box) {
-    goal = box_position() + mp.goal;
   } else {
-    return SimStatus::bad_primitive;
+    const int o = spec.object_index(mp.frame);
+    if (o < 0) return SimStatus::bad_primitive;
+    goal = object_position(o) + mp.goal;
   }
   Flow& f = flows_[flow];
   f.mp = mp;
-  f.simple = simple_mp(mp.name);
   f.goal = goal;
   f.has_mp = true;
+  const int index = spec.mp_index(flow, mp.name);
+  if (index != f.mp_index) {
+    f.mp_index = index;
+    active_[flow] = index;
+    if (index >= 0 && started_[static_cast<size_t>(flow * max_mps_ + index)] < 0.0)
+      started_[static_cast<size_t>(flow * max_mps_ + index)] = time();
+    const auto& order = spec.order[static_cast<size_t>(flow)];
+    if (f.order_pos + 1 < static_cast<int>(order.size()) && index == order[static_cast<size_t>(f.order_pos + 1)]) {
+      ++f.order_pos;
+    } else {
+      order_broken_[flow] = 1;
+    }
+  }
   if (f.joint_mode) {
     // Leaving joint mode: the reference starts from where the commanded hand is.
     f.attractor.reset(f.controller.hand_position(f.q_target));
@@ -225,7 +250,7 @@ SimStatus Simulation::stop(SimStatus s, const std::string& why) {
   error_ = why;
   if (!outcome_.decided()) {
     outcome_.status = OutcomeStatus::failure;
-    outcome_.reason = FailureReason::sim_error;
+    outcome_.reason = kSimError;
     outcome_.time = time();
     outcome_.detail = why;
   }
@@ -238,7 +263,7 @@ bool Simulation::physics_step() {
   mj_step1(m, d);
   if (config_.gravity_compensation) {
     // The arms' controllers cancel their own gravity and velocity-product torques (as the real
-    // WAM and SCHUNK controllers do); the box's weight is not compensated.
+    // WAM and SCHUNK controllers do); the objects' weights are not compensated.
     for (const auto& arm : scene_->arms())
       for (int dof : arm.dofs) d->qfrc_applied[dof] = d->qfrc_bias[dof];
   }
@@ -292,51 +317,48 @@ SimStatus Simulation::control_tick() {
   return SimStatus::ok;
 }
 
-void Simulation::contacts(bool& floor, bool& table, bool& drawer, bool& held) const {
-  floor = table = drawer = held = false;
-  if (!scene_->spec().has_box) return;
-  const auto& b = scene_->box();
+ConditionInputs Simulation::condition_inputs() const {
+  ConditionInputs in;
+  in.sim = this;
+  in.active = active_.data();
+  in.started = started_.data();
+  in.max_mps = max_mps_;
+  in.order_broken = order_broken_.data();
+  in.t = time();
+  return in;
+}
+
+bool Simulation::touching(int a, int b) const {
+  const auto& member = scene_->geom_membership();
+  const std::uint64_t A = std::uint64_t{1} << a, B = std::uint64_t{1} << b;
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& c = data_->contact[i];
-    int other;
-    if (c.geom1 == b.geom) {
-      other = c.geom2;
-    } else if (c.geom2 == b.geom) {
-      other = c.geom1;
-    } else {
-      continue;
-    }
-    if (other == b.floor) floor = true;
-    if (other == b.table) table = true;
-    for (int g : b.drawer) drawer = drawer || other == g;
-    for (const auto& arm : scene_->arms())
-      for (int g : arm.hand_geoms) held = held || other == g;
+    const std::uint64_t g1 = member[static_cast<size_t>(c.geom1)], g2 = member[static_cast<size_t>(c.geom2)];
+    if (((g1 & A) && (g2 & B)) || ((g1 & B) && (g2 & A))) return true;
   }
+  return false;
 }
 
 void Simulation::observe() {
   if (outcome_.decided()) return;
-  const Outcome* o = nullptr;
-  if (scene_->spec().has_box) {
-    BoxObservation ob;
-    ob.t = time();
-    ob.box = box_position();
-    ob.speed = box_velocity().norm();
-    ob.angular_speed = vec3(data_->qvel + scene_->box().dof + 3).norm();
-    contacts(ob.on_floor, ob.on_table, ob.on_drawer, ob.held);
-    for (int a = 0; a < num_flows() && a < 2; ++a) ob.tracking_error[a] = (commanded_hand(a) - hand_position(a)).norm();
-    o = &box_rules_.observe(ob);
-  } else {
-    SimpleObservation ob;
-    ob.t = time();
-    for (int a = 0; a < num_flows() && a < 2; ++a) {
-      const Flow& f = flows_[a];
-      ob.mp[a] = f.has_mp ? f.simple : SimpleMp::Init;
-      ob.reached[a] = f.has_mp && (hand_position(a) - f.goal).norm() < config_.simple_outcome.reach_tolerance;
-    }
-    o = &simple_rules_.observe(ob);
+  const SceneSpec& spec = scene_->spec();
+  const ConditionInputs in = condition_inputs();
+  for (const OutcomeRule& rule : spec.outcome) {
+    if (!outcome_state_.evaluate(spec.conditions, rule.when, in)) continue;
+    outcome_.status = rule.success ? OutcomeStatus::success : OutcomeStatus::failure;
+    outcome_.reason = rule.reason;
+    outcome_.time = in.t;
+    outcome_.detail = rule.detail;
+    return;
   }
-  if (o->decided()) outcome_ = *o;
+  if (in.t >= timeout() - 1e-9) {
+    char detail[96];
+    std::snprintf(detail, sizeof(detail), "the task was not finished within %.1f s", timeout());
+    outcome_.status = OutcomeStatus::failure;
+    outcome_.reason = kTimeout;
+    outcome_.time = in.t;
+    outcome_.detail = detail;
+  }
 }
 
 const MovementPrimitive* Simulation::active_primitive(int flow) const {
@@ -368,28 +390,16 @@ Eigen::VectorXd Simulation::joint_positions(int flow) const {
   return q;
 }
 
-bool Simulation::hand_touches_box(int flow) const {
-  if (!scene_->spec().has_box) return false;
-  const int box = scene_->box().geom;
-  const auto& geoms = scene_->arms()[flow].hand_geoms;
-  for (int i = 0; i < data_->ncon; ++i) {
-    const mjContact& c = data_->contact[i];
-    if (c.geom1 != box && c.geom2 != box) continue;
-    const int other = c.geom1 == box ? c.geom2 : c.geom1;
-    for (int g : geoms)
-      if (g == other) return true;
-  }
-  return false;
+Eigen::Vector3d Simulation::object_position(int object) const {
+  return vec3(data_->xpos + 3 * scene_->objects()[object].body);
 }
 
-Eigen::Vector3d Simulation::box_position() const {
-  if (!scene_->spec().has_box) return Eigen::Vector3d::Zero();
-  return vec3(data_->xpos + 3 * scene_->box().body);
+Eigen::Vector3d Simulation::object_velocity(int object) const {
+  return vec3(data_->qvel + scene_->objects()[object].dof);
 }
 
-Eigen::Vector3d Simulation::box_velocity() const {
-  if (!scene_->spec().has_box) return Eigen::Vector3d::Zero();
-  return vec3(data_->qvel + scene_->box().dof);
+Eigen::Vector3d Simulation::object_angular_velocity(int object) const {
+  return vec3(data_->qvel + scene_->objects()[object].dof + 3);
 }
 
 bool Simulation::settled(int flow, double tol, double hand_speed) const {

@@ -1,4 +1,5 @@
-// Scripted teachers: state machines driving the Simulation, recording labelled demonstrations.
+// The scripted teacher: the scene file's steps driving the Simulation, recording labelled
+// demonstrations.
 #include "seqsync/sim/teacher.hpp"
 
 #include <algorithm>
@@ -7,94 +8,23 @@
 #include <stdexcept>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/random.hpp"
 #include "seqsync/sim/simulation.hpp"
 
 namespace seqsync::sim {
 
 std::string check(const TeacherConfig& config) {
+  if (!config.scene) return "no scene";
   if (config.demonstrations < 1 || config.demonstrations > 10000) return "demonstrations must be in [1, 10000]";
   if (!(config.control_rate_hz >= 10.0 && config.control_rate_hz <= 500.0))
     return "control rate must be in [10, 500] Hz";
-  if (!(config.box_jitter >= 0.0 && config.box_jitter <= 0.03)) return "box jitter must be in [0, 0.03] m";
   if (!(config.max_duration >= 0.0 && config.max_duration <= 600.0)) return "max duration must be in [0, 600] s";
   return "";
 }
 
 namespace {
 
-// ---- randomness: explicit and portable, so the same seed gives the same files everywhere ----
-
-std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-struct Random {
-  std::uint64_t state;
-  // One independent stream per demonstration, so demonstration m can be rerun alone.
-  Random(std::uint64_t seed, int demo) : state(seed * 0x100000001B3ull + static_cast<std::uint64_t>(demo) + 1) {
-    splitmix64(state);
-  }
-  double uniform(double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53;
-  }
-  int pick(int n) { return static_cast<int>(splitmix64(state) % static_cast<std::uint64_t>(n)); }
-};
-
-// ---- the box script (thesis 5.2) ----
-
-// Geometry of the scene file (models/box_picking.xml), in world coordinates (m).
-constexpr double kBoxZ = 0.80;              // box centre on the table
-constexpr double kPalmY = 0.238;            // schunk palm centre beside the table's far edge (y = 0.20)
-constexpr double kPalmZ = 0.748;            // palm top, 2 mm below the table top
-constexpr double kFenceY = kPalmY + 0.035;  // the fence's inner face
-constexpr double kBoxHalfY = 0.10;
-constexpr double kSqueeze = 0.010;  // the wam pushes this far past the box's face: the grip force
-constexpr double kPaddleY = kFenceY - 2.0 * kBoxHalfY + kSqueeze;
-constexpr double kLift = 0.20;
-constexpr double kDrawerX = -0.55;
-
-enum BoxPhase { kInitPhase, kPushPhase, kLiftPhase, kMoveLeftPhase, kLetGoPhase, kNumBoxPhases };
-
-std::vector<std::vector<MovementPrimitive>> box_primitives() {
-  auto mp = [](const char* name, Eigen::Vector3d goal, const char* frame = kWorldFrame) {
-    MovementPrimitive p;
-    p.name = name;
-    p.goal = goal;
-    p.frame = frame;
-    return p;
-  };
-  const Eigen::Vector3d wam_carry(0.0, kPaddleY, kBoxZ + kLift), schunk_carry(0.0, kPalmY, kPalmZ + kLift);
-  const Eigen::Vector3d left(kDrawerX, 0.0, 0.0);
-  return {
-      {mp("Init", {0.0, -(kBoxHalfY + 0.03), 0.0}, kBoxFrame),  // 3 cm before the box's near face
-       mp("Push", {0.0, kPaddleY, kBoxZ}), mp("Lift", wam_carry), mp("MoveLeft", wam_carry + left),
-       mp("LetGo", wam_carry + left + Eigen::Vector3d(0.0, 0.0, 0.15))},  // up
-      {mp("Init", {0.0, kPalmY, kPalmZ}),                                 // beside the table, under the box's edge
-       mp("Lift", schunk_carry), mp("MoveLeft", schunk_carry + left),
-       mp("LetGo", schunk_carry + left + Eigen::Vector3d(0.15, 0.0, 0.0))},  // sideways
-  };
-}
-
-// ---- the simple script (thesis 5.1) ----
-
-std::vector<std::vector<MovementPrimitive>> simple_primitives() {
-  std::vector<std::vector<MovementPrimitive>> out;
-  for (double side : {1.0, -1.0}) {  // left (+y), right (-y): mirror images
-    auto mp = [side](const char* name, double x, double y, double z) {
-      MovementPrimitive p;
-      p.name = name;
-      p.goal = Eigen::Vector3d(x, side * y, z);
-      return p;
-    };
-    // Goals in reach and away from the arm's singular postures (upper arm along the pitch axis).
-    out.push_back({mp("Init", 0.03, 0.13, 0.19), mp("FrontOfChest", 0.14, 0.05, 0.40),
-                   mp("AboveHead", 0.03, 0.05, 0.62), mp("Sideways", 0.09, 0.30, 0.38)});
-  }
-  return out;
-}
+constexpr std::uint64_t kTeacherStream = 0x7465616368ULL;  // "teach"
 
 // Recording and running one demonstration: the script decides, the simulation executes.
 class Recorder {
@@ -137,155 +67,78 @@ class Recorder {
   std::vector<double> times_, values_;
 };
 
-// The box teacher's state machine for one demonstration.
-void run_box(Simulation& sim, Recorder& rec, Random& rng, const BoxPerturbation& perturbation, double max_duration) {
-  const auto plan = box_primitives();
-  // The flows' MP index per phase (-1: the flow keeps its MP).
-  const int mp_of[kNumBoxPhases][2] = {{0, 0}, {1, -1}, {2, 1}, {3, 2}, {4, 3}};
-  const char* names[kNumBoxPhases] = {"Init", "Push", "Lift", "MoveLeft", "LetGo"};
-  // Random waits before the transitions (s): Push needs no synchronisation and gets the widest.
-  const double delay[kNumBoxPhases] = {0.0, rng.uniform(0.5, 2.5), rng.uniform(0.3, 1.5), rng.uniform(0.2, 1.0),
-                                       rng.uniform(0.2, 1.0)};
-  int phase = kInitPhase;
-  rec.activate(0, plan[0][0]);
-  rec.activate(1, plan[1][0]);
-  double ready_at = -1.0;  // when the current phase's end condition first held
-  double late_at = -1.0;   // perturbation: when the late flow switches
-  int late_flow = -1, late_mp = -1;
+// One demonstration: the variant's steps, flow by flow, until the outcome is decided.
+void run_script(const SceneSpec& spec, Simulation& sim, Recorder& rec, SeededRandom& rng, const TeacherVariant& variant,
+                const Perturbation& perturbation, double max_duration) {
+  const int flows = sim.num_flows();
+  const TeacherSpec& teacher = spec.teacher;
+  // The waits, drawn up front so a perturbation does not change them.
+  std::vector<std::vector<double>> wait(static_cast<size_t>(flows));
+  for (int c = 0; c < flows; ++c)
+    for (const TeacherStep& s : variant.flows[static_cast<size_t>(c)])
+      wait[static_cast<size_t>(c)].push_back(rng.uniform(s.wait_min, s.wait_max));
+  auto human = [&](MovementPrimitive mp) {
+    if (teacher.goal_scatter > 0.0)
+      for (int k = 0; k < 3; ++k) mp.goal[k] += rng.uniform(-teacher.goal_scatter, teacher.goal_scatter);
+    if (teacher.omega_max > 0.0) mp.omega = rng.uniform(teacher.omega_min, teacher.omega_max);
+    if (teacher.max_speed_max > 0.0) mp.max_speed = rng.uniform(teacher.max_speed_min, teacher.max_speed_max);
+    return mp;
+  };
+  // The script's own view: when each flow's step fired (a perturbed activation comes later).
+  std::vector<double> started(static_cast<size_t>(flows * sim.max_mps()), -1.0);
+  std::vector<size_t> next(static_cast<size_t>(flows), 0);
+  std::vector<double> ready_at(static_cast<size_t>(flows), -1.0);
+  for (int c = 0; c < flows; ++c)  // a first step without a condition counts its wait from t = 0
+    if (variant.flows[static_cast<size_t>(c)][0].when < 0) ready_at[static_cast<size_t>(c)] = 0.0;
+  std::vector<double> late_at(static_cast<size_t>(flows), -1.0);
+  std::vector<int> late_mp(static_cast<size_t>(flows), -1);
+  ConditionState state(spec.conditions);
+  const double half_tick = 0.5 / sim.config().control_rate_hz;
   double done_at = -1.0;
   while (true) {
     const double t = rec.t();
-    if (late_flow >= 0 && t >= late_at - 1e-9) {
-      rec.activate(late_flow, plan[late_flow][late_mp]);
-      late_flow = -1;
+    for (int c = 0; c < flows; ++c) {
+      if (late_mp[static_cast<size_t>(c)] >= 0 && t >= late_at[static_cast<size_t>(c)] - 1e-9) {
+        rec.activate(c, human(spec.arms[static_cast<size_t>(c)].mps[static_cast<size_t>(late_mp[static_cast<size_t>(c)])]));
+        late_mp[static_cast<size_t>(c)] = -1;
+      }
     }
-    if (phase < kLetGoPhase && late_flow < 0) {
-      bool done = false;
-      switch (phase) {
-        case kInitPhase:
-          done = sim.settled(0) && sim.settled(1);
-          break;
-        case kPushPhase:
-          // The reference has arrived (its goal is inside the box: the hand presses) and the box
-          // rests against the schunk hand.
-          done = sim.reference(0).converged(sim.goal(0), 0.003) && sim.hand_touches_box(1) &&
-                 sim.box_velocity().norm() < 0.01;
-          break;
-        default:
-          done = sim.settled(0, 0.003, 0.02) && sim.settled(1, 0.003, 0.02);
-          break;
-      }
-      if (!done) {
-        ready_at = -1.0;
-      } else if (ready_at < 0.0) {
-        ready_at = t;
-      }
-      if (ready_at >= 0.0 && t >= ready_at + delay[phase + 1] - 1e-9) {
-        ++phase;
-        ready_at = -1.0;
-        const bool perturbed = perturbation.lag_mp == names[phase] && perturbation.lead > 0.0;
-        for (int c = 0; c < 2; ++c) {
-          const int k = mp_of[phase][c];
-          if (k < 0) continue;
-          if (perturbed && c != perturbation.early_flow) {
-            late_flow = c;
-            late_mp = k;
-            late_at = t + perturbation.lead;
-          } else {
-            rec.activate(c, plan[c][k]);
-          }
+    ConditionInputs in = sim.condition_inputs();
+    in.started = started.data();
+    in.t = t;
+    // Steps fire until none does: a flow that follows another's start switches on the same tick.
+    for (bool fired = true; fired;) {
+      fired = false;
+      for (int c = 0; c < flows; ++c) {
+        const auto& steps = variant.flows[static_cast<size_t>(c)];
+        size_t& k = next[static_cast<size_t>(c)];
+        if (k >= steps.size() || late_mp[static_cast<size_t>(c)] >= 0) continue;
+        const TeacherStep& s = steps[k];
+        double& ready = ready_at[static_cast<size_t>(c)];
+        if (!state.evaluate(spec.conditions, s.when, in)) {
+          ready = -1.0;
+          continue;
         }
+        if (ready < 0.0) ready = t;
+        // Waits are rounded to the nearest control tick.
+        if (t < ready + wait[static_cast<size_t>(c)][k] - half_tick - 1e-9) continue;
+        const MovementPrimitive& mp = spec.arms[static_cast<size_t>(c)].mps[static_cast<size_t>(s.mp)];
+        started[static_cast<size_t>(c * sim.max_mps() + s.mp)] = t;
+        const bool late = perturbation.lead > 0.0 && mp.name == perturbation.mp && c != perturbation.early_flow;
+        if (late) {
+          late_mp[static_cast<size_t>(c)] = s.mp;
+          late_at[static_cast<size_t>(c)] = t + perturbation.lead;
+        } else {
+          rec.activate(c, human(mp));
+        }
+        ++k;
+        // A next step without a condition counts its wait from now.
+        ready = k < steps.size() && steps[k].when < 0 ? t : -1.0;
+        fired = true;
       }
     }
     if (sim.outcome().decided() && done_at < 0.0) done_at = t;
-    if (done_at >= 0.0 && t >= done_at + 0.5) return;
-    if (t >= max_duration) return;
-    rec.record_and_tick();
-  }
-}
-
-// The simple teacher: a human-like demonstration of the thesis's two variations.
-void run_simple(Simulation& sim, Recorder& rec, Random& rng, bool left_first, double max_duration) {
-  const auto plan = simple_primitives();
-  // Human-like movements: each MP with its own speed and a few millimetres of goal scatter.
-  auto human = [&rng](MovementPrimitive mp) {
-    for (int k = 0; k < 3; ++k) mp.goal[k] += rng.uniform(-0.004, 0.004);
-    mp.omega = rng.uniform(3.5, 6.0);
-    mp.max_speed = rng.uniform(0.25, 0.45);
-    return mp;
-  };
-  enum { kLeft = 0, kRight = 1 };
-  const int first = left_first ? kLeft : kRight, second = 1 - first;
-  const double t_first = rng.uniform(0.8, 1.6);
-  const double wait_second = rng.uniform(0.5, 1.5);
-  const double wait_above = rng.uniform(0.6, 1.4);
-  const int above_skew = rng.pick(3) - 1;  // the right hand starts AboveHead -1, 0 or +1 tick after the left
-  const double wait_right_side = rng.uniform(0.5, 1.5);
-  const double wait_left_side = rng.uniform(1.5, 3.0);
-  rec.activate(kLeft, human(plan[kLeft][0]));
-  rec.activate(kRight, human(plan[kRight][0]));
-  int stage = 0;
-  double ready_at = -1.0, mark = -1.0, done_at = -1.0;
-  const double tick = 1.0 / sim.config().control_rate_hz;
-  auto wait = [&](bool cond, double t, double delay) {
-    if (!cond) {
-      ready_at = -1.0;
-      return false;
-    }
-    if (ready_at < 0.0) ready_at = t;
-    if (t >= ready_at + delay - 1e-9) {
-      ready_at = -1.0;
-      return true;
-    }
-    return false;
-  };
-  while (true) {
-    const double t = rec.t();
-    switch (stage) {
-      case 0:  // the first hand goes to the chest
-        if (t >= t_first - 1e-9) {
-          rec.activate(first, human(plan[first][1]));
-          ++stage;
-        }
-        break;
-      case 1:  // ... the second follows once the first is there
-        if (wait(sim.settled(first, 0.004, 0.03), t, wait_second)) {
-          rec.activate(second, human(plan[second][1]));
-          ++stage;
-        }
-        break;
-      case 2:  // both above the head, together
-        if (wait(sim.settled(first, 0.004, 0.03) && sim.settled(second, 0.004, 0.03), t, wait_above)) {
-          mark = t;
-          if (above_skew <= 0) rec.activate(kRight, human(plan[kRight][2]));
-          if (above_skew >= 0) rec.activate(kLeft, human(plan[kLeft][2]));
-          stage = above_skew == 0 ? 4 : 3;
-        }
-        break;
-      case 3:  // the other hand, one tick later
-        if (t >= mark + tick - 1e-9) {
-          rec.activate(above_skew < 0 ? kLeft : kRight, human(plan[above_skew < 0 ? kLeft : kRight][2]));
-          ++stage;
-        }
-        break;
-      case 4:  // the right hand goes sideways first
-        if (wait(sim.settled(kLeft, 0.004, 0.03) && sim.settled(kRight, 0.004, 0.03), t, wait_right_side)) {
-          rec.activate(kRight, human(plan[kRight][3]));
-          mark = t;
-          ++stage;
-        }
-        break;
-      case 5:  // ... then the left
-        if (t >= mark + wait_left_side - 1e-9) {
-          rec.activate(kLeft, human(plan[kLeft][3]));
-          ++stage;
-        }
-        break;
-      default:
-        break;
-    }
-    if (sim.outcome().decided() && done_at < 0.0) done_at = t;
-    if (done_at >= 0.0 && t >= done_at + 0.5) return;
+    if (done_at >= 0.0 && t >= done_at + teacher.end_delay - 1e-9) return;
     if (t >= max_duration) return;
     rec.record_and_tick();
   }
@@ -304,28 +157,26 @@ struct Trial {
   Outcome outcome;
 };
 
-Trial run_trial(const std::shared_ptr<const SceneModel>& scene, const TeacherConfig& config, int m, int count,
-                DemoSet& set, const BoxPerturbation& perturbation) {
-  Random rng(config.seed, m);
+Trial run_demonstration(const TeacherConfig& config, int m, int count, DemoSet& set, const Perturbation& perturbation) {
+  const SceneSpec& spec = config.scene->spec();
+  SeededRandom rng(derive_seed(config.seed, kTeacherStream, static_cast<std::uint64_t>(m)));
   SimConfig sc;
   sc.control_rate_hz = config.control_rate_hz;
-  const bool box = config.scene == SceneKind::box;
-  const double max_duration = config.max_duration > 0.0 ? config.max_duration : (box ? 30.0 : 20.0);
+  const double max_duration = config.max_duration > 0.0 ? config.max_duration : spec.teacher.max_duration;
   sc.timeout = max_duration;
-  if (box)
-    sc.box_offset =
-        Eigen::Vector3d(rng.uniform(-1.0, 1.0) * config.box_jitter, rng.uniform(-1.0, 1.0) * config.box_jitter, 0.0);
-  Simulation sim(scene, sc);
-  Recorder rec(sim, set, demo_name(m, count));
-  if (box) {
-    run_box(sim, rec, rng, perturbation, max_duration);
-  } else {
-    run_simple(sim, rec, rng, m % 2 == 0, max_duration);
+  for (const ObjectSpec& o : spec.objects) {
+    Eigen::Vector3d offset;
+    for (int k = 0; k < 3; ++k) offset[k] = o.jitter[k] > 0.0 ? rng.uniform(-o.jitter[k], o.jitter[k]) : 0.0;
+    sc.object_offsets.push_back(offset);
   }
+  Simulation sim(config.scene, sc);
+  Recorder rec(sim, set, demo_name(m, count));
+  const auto& variants = spec.teacher.variants;
+  run_script(spec, sim, rec, rng, variants[static_cast<size_t>(m) % variants.size()], perturbation, max_duration);
   Outcome outcome = sim.outcome();
   if (!outcome.decided()) {
     outcome.status = OutcomeStatus::failure;
-    outcome.reason = FailureReason::timeout;
+    outcome.reason = kTimeout;
     outcome.time = sim.time();
     outcome.detail = "not finished within " + std::to_string(max_duration) + " s";
   }
@@ -333,55 +184,44 @@ Trial run_trial(const std::shared_ptr<const SceneModel>& scene, const TeacherCon
 }
 
 DemoSet empty_set(const TeacherConfig& config) {
+  const SceneSpec& spec = config.scene->spec();
   DemoSet set;
-  set.task = scene_task(config.scene, config.control_rate_hz);
+  set.task = scene_task(spec, config.control_rate_hz);
   set.mp_names.resize(set.task.flows.size());
   // MP ids in script order, whatever happens first in the recordings.
-  const auto plan = scripted_primitives(config.scene);
-  for (int c = 0; c < static_cast<int>(plan.size()); ++c)
-    for (const auto& mp : plan[c]) set.intern_mp(c, mp.name);
+  for (size_t c = 0; c < spec.order.size(); ++c)
+    for (int mp : spec.order[c]) set.intern_mp(static_cast<int>(c), spec.arms[c].mps[static_cast<size_t>(mp)].name);
   return set;
 }
 
 }  // namespace
 
-std::vector<std::vector<MovementPrimitive>> scripted_primitives(SceneKind kind) {
-  return kind == SceneKind::box ? box_primitives() : simple_primitives();
-}
-
-GoalSet scripted_goals(SceneKind kind) {
-  GoalSet goals;
-  const SceneSpec& spec = scene_spec(kind);
-  const auto plan = scripted_primitives(kind);
-  for (size_t c = 0; c < plan.size(); ++c)
-    for (const auto& mp : plan[c]) goals.flows[spec.arms[c].flow][mp.name] = MpGoal{mp.frame, mp.goal};
-  return goals;
-}
-
 TeacherRun teach(const TeacherConfig& config) {
-  if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
-  const auto scene = load_scene(config.scene);
+  if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   TeacherRun run;
   run.set = empty_set(config);
   for (int m = 0; m < config.demonstrations; ++m) {
-    Trial trial = run_trial(scene, config, m, config.demonstrations, run.set, {});
+    Trial trial = run_demonstration(config, m, config.demonstrations, run.set, {});
     run.set.demos.push_back(std::move(trial.demo));
     run.outcomes.push_back(trial.outcome);
   }
   return run;
 }
 
-Outcome run_box_trial(const TeacherConfig& config, int index, const BoxPerturbation& perturbation) {
-  if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
-  if (config.scene != SceneKind::box) throw InputError("", 0, "run_box_trial needs the box scene");
-  if (!perturbation.lag_mp.empty() && perturbation.lag_mp != "Lift" && perturbation.lag_mp != "MoveLeft" &&
-      perturbation.lag_mp != "LetGo")
-    throw InputError("", 0, "a perturbation delays Lift, MoveLeft or LetGo");
-  if (perturbation.early_flow < 0 || perturbation.early_flow > 1 || !(perturbation.lead >= 0.0))
-    throw InputError("", 0, "a perturbation needs early_flow 0 or 1 and a non-negative lead");
-  const auto scene = load_scene(SceneKind::box);
+Outcome run_trial(const TeacherConfig& config, int index, const Perturbation& perturbation) {
+  if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
+  const SceneSpec& spec = config.scene->spec();
+  if (!perturbation.mp.empty()) {
+    int flows = 0;
+    for (size_t c = 0; c < spec.arms.size(); ++c)
+      flows += spec.mp_index(static_cast<int>(c), perturbation.mp) >= 0 ? 1 : 0;
+    if (flows < 2) throw ConfigError("a perturbation delays an MP that more than one flow runs ('" + perturbation.mp + "' is not)");
+  }
+  if (perturbation.early_flow < 0 || perturbation.early_flow >= static_cast<int>(spec.arms.size()) ||
+      !(perturbation.lead >= 0.0))
+    throw ConfigError("a perturbation needs an early flow of the scene and a non-negative lead");
   DemoSet set = empty_set(config);
-  return run_trial(scene, config, index, config.demonstrations, set, perturbation).outcome;
+  return run_demonstration(config, index, config.demonstrations, set, perturbation).outcome;
 }
 
 }  // namespace seqsync::sim

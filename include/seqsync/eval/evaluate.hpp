@@ -22,7 +22,7 @@ const std::vector<std::string>& approach_names();
 bool approach_config(const std::string& name, LearnerConfig& out);
 
 struct EvalConfig {
-  sim::SceneKind scene = sim::SceneKind::box;
+  std::string scene = "box";  // a built-in scene's name or a scene file's path
   int trials = 10;
   std::vector<std::string> approaches = {"sync", "sync-nogate", "implicit", "local", "hierarchical"};
   bool segmented = false;            // learn from the Segmenter's labels instead of the teacher's
@@ -64,6 +64,7 @@ struct ApproachSummary {
 
 struct EvalResult {
   EvalConfig config;
+  std::string scene;  // the scene's name
   std::map<std::string, ApproachSummary> approaches;
   std::vector<TrialRun> runs;  // by trial, then approach order
 };

@@ -1,6 +1,6 @@
-// The scenes' own ground truth, to judge a reproduction by (thesis 3.1's error cases): the MP
-// order of every flow, the synchronisation points the teacher demonstrates, and the conditions the
-// teacher uses to switch (an MP has reached its goal; for Push, the box rests on the schunk hand).
+// A scene's ground truth, to judge a reproduction by (thesis 3.1's error cases): the MP order of
+// every flow, the synchronisation points the teacher demonstrates, and the conditions the teacher
+// switches on, all derived from the scene file (sim::SceneSpec).
 #pragma once
 
 #include <optional>
@@ -12,31 +12,21 @@
 
 namespace seqsync::eval {
 
-// A ground-truth transition: flow c switches from order[c][from] to order[c][from + 1].
-struct TruthTransition {
-  int flow = 0;
-  int from = 0;  // index into GroundTruth::order[flow]
-};
+using sim::TruthTransition;
 
 struct GroundTruth {
-  sim::SceneKind scene = sim::SceneKind::box;
   std::vector<std::string> flows;               // flow names, task order
   std::vector<std::vector<std::string>> order;  // per flow: its MPs in execution order
   // The demonstrated synchronisation points (box: Lift, MoveLeft, LetGo; simple: AboveHead).
   std::vector<std::pair<TruthTransition, TruthTransition>> sync_points;
 };
 
-const GroundTruth& ground_truth(sim::SceneKind scene);
+GroundTruth ground_truth(const sim::SceneSpec& scene);
 
 // For every model node, the index of the ground-truth MP it stands for (-1: none). Nodes named like
 // the scene's MPs map by name; generated names (a segmented set's `<flow>_mp<k>`) map by their
 // position along the model's most frequent path from the initial node.
 std::vector<std::vector<int>> map_to_truth(const SkillModel& model, const GroundTruth& truth);
-
-// Whether the teacher's condition for leaving MP order[flow][from] holds in the simulation now.
-// active[c]: the ground-truth MP index each flow runs now (-1 before its start).
-bool switch_condition(const GroundTruth& truth, const sim::Simulation& sim, const std::vector<int>& active,
-                      int flow);
 
 // The thesis's error cases (3.1), counted over one run.
 struct ErrorCases {
@@ -50,9 +40,12 @@ struct ErrorCases {
 
 // Judges a run tick by tick: feed every tick's active MPs (after the executor's decision) and the
 // simulation state; finish() at the end.
+// The condition for leaving an MP is the teacher's for entering its successor (any variant), a
+// follower's `started` expanded into its leader's condition, measured with the scene's judge
+// tolerances (sim::SceneSpec::switch_conditions).
 class ErrorJudge {
  public:
-  ErrorJudge(const GroundTruth& truth, std::vector<std::vector<int>> node_to_truth, double control_period);
+  ErrorJudge(const sim::SceneSpec& scene, std::vector<std::vector<int>> node_to_truth, double control_period);
   // nodes[c]: the model node flow c runs at this tick (-1 before its start).
   void observe(long tick, const sim::Simulation& sim, const std::vector<int>& nodes);
   void finish(bool success);
@@ -63,7 +56,13 @@ class ErrorJudge {
   std::vector<std::optional<long>> sync_gaps() const;
 
  private:
-  const GroundTruth& truth_;
+  bool switch_condition(const sim::Simulation& sim, int flow, double t);
+  const sim::SceneSpec& scene_;
+  GroundTruth truth_;
+  sim::ConditionState state_;
+  std::vector<int> active_mp_;    // per flow: the scene MP index of active_ (-1: none)
+  std::vector<double> started_;   // per flow and scene MP: when the judge saw it entered (s; < 0: not)
+  int max_mps_ = 1;
   std::vector<std::vector<int>> node_to_truth_;
   double period_;
   std::vector<int> node_, active_;           // per flow: model node, truth MP index

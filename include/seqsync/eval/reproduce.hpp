@@ -22,7 +22,7 @@ struct ReproduceConfig {
   // Robustness experiments: from this time (s) on, feature `nan_feature` reads NaN (-1: never).
   double nan_from = -1.0;
   int nan_feature = 0;
-  // Knock the box away at this time (s; -1: never) with this velocity (m/s).
+  // Knock the scene's first object away at this time (s; -1: never) with this velocity (m/s).
   double knock_at = -1.0;
   Eigen::Vector3d knock_velocity = Eigen::Vector3d(0.0, 1.5, 0.5);
   // Called after every tick on which a flow switched (not for starts), with the simulation and a
@@ -56,7 +56,7 @@ struct ReproduceRun {
 };
 
 // Runs `model` in `sim` (reset first) until the outcome is decided or the simulation's timeout.
-// The model's features must be the scene's (throws InputError otherwise). Never throws on bad
+// The model's features must be the scene's (throws ConfigError otherwise). Never throws on bad
 // simulation states: a MuJoCo warning ends the run with outcome sim_error.
 ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const ReproduceConfig& config);
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "seqsync/data/demo_set.hpp"
+#include "seqsync/sim/condition.hpp"
 #include "seqsync/sim/controller.hpp"
 #include "seqsync/sim/outcome.hpp"
 #include "seqsync/sim/primitive.hpp"
@@ -28,14 +29,13 @@ struct mjData_;
 namespace seqsync::sim {
 
 struct SimConfig {
-  double control_rate_hz = 100.0;  // executor, MPs and IK; must divide the physics rate (500 Hz)
+  double control_rate_hz = 100.0;  // executor, MPs and IK; must divide the physics rate
   AttractorConfig attractor;
   IkConfig ik;
   bool gravity_compensation = true;  // the arms' servos get their own gravity (and Coriolis) torques
-  Eigen::Vector3d box_offset = Eigen::Vector3d::Zero();  // m: box start relative to the scene file's
-  double timeout = 60.0;                                 // s: an undecided run fails with `timeout` at this time
-  BoxOutcomeConfig box_outcome;
-  SimpleOutcomeConfig simple_outcome;
+  // m: per object of the scene, its start relative to the robot file's (missing: none).
+  std::vector<Eigen::Vector3d> object_offsets;
+  double timeout = 0.0;  // s: an undecided run fails with `timeout` at this time (0: the scene's time limit)
 };
 
 // Returns "" when valid, otherwise what is wrong (for the given scene's physics timestep).
@@ -61,7 +61,8 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   // Back to time 0: the arms at rest with the hands at their start positions (scene spec), the
-  // box at its start (plus config.box_offset), every flow without an MP (holding its hand still).
+  // objects at their starts (plus config.object_offsets), every flow without an MP (holding its
+  // hand still).
   void reset();
   void reset(const SimConfig& config);  // with a new config (throws InputError when invalid)
 
@@ -90,6 +91,25 @@ class Simulation {
 
   const Outcome& outcome() const { return outcome_; }
   const std::string& error() const { return error_; }
+  double timeout() const { return config_.timeout > 0.0 ? config_.timeout : scene_->spec().time_limit; }
+
+  // ---- what conditions look at ----
+  // The scene MP index of the flow's active MP (-1: none yet, or an MP the scene does not have).
+  int active_mp(int flow) const { return flows_[flow].mp_index; }
+  // started_times()[flow * max_mps() + mp]: when the flow first activated the scene MP (s; < 0: not).
+  const double* started_times() const { return started_.data(); }
+  int max_mps() const { return max_mps_; }
+  // Whether the flow has left the teacher's MP order (skipped or gone back to an MP).
+  bool order_broken(int flow) const { return order_broken_[flow] != 0; }
+  // Inputs for evaluating the scene's conditions on this simulation's own MPs and start times.
+  ConditionInputs condition_inputs() const;
+  // Whether a geom of group a touches a geom of group b (indices into the scene's geom_groups).
+  bool touching(int a, int b) const;
+  Eigen::Vector3d object_position(int object) const;
+  Eigen::Vector3d object_velocity(int object) const;          // linear, m/s
+  Eigen::Vector3d object_angular_velocity(int object) const;  // rad/s
+  Eigen::Vector3d object_start(int object) const { return object_start_[object]; }
+  double tracking_error(int flow) const { return (commanded_hand(flow) - hand_position(flow)).norm(); }
 
   // ---- inspection (world frame, m) ----
   const MovementPrimitive* active_primitive(int flow) const;  // nullptr before the first
@@ -100,9 +120,6 @@ class Simulation {
   const Attractor& reference(int flow) const { return flows_[flow].attractor; }
   Eigen::VectorXd joint_positions(int flow) const;  // measured (rad)
   const Eigen::VectorXd& joint_targets(int flow) const { return flows_[flow].q_target; }
-  bool hand_touches_box(int flow) const;
-  Eigen::Vector3d box_position() const;
-  Eigen::Vector3d box_velocity() const;
   // Whether the flow's reference has converged on its goal (within tol) and the hand is slow.
   bool settled(int flow, double tol = 0.003, double hand_speed = 0.03) const;
 
@@ -117,7 +134,8 @@ class Simulation {
     Attractor attractor;
     Eigen::VectorXd q_target;
     MovementPrimitive mp;
-    SimpleMp simple = SimpleMp::Init;  // mp as a simple-task MP (simple scene)
+    int mp_index = -1;  // mp among the scene's MPs of the flow
+    int order_pos = -1; // position in the teacher's MP order reached so far
     bool has_mp = false;
     bool joint_mode = false;
     Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // world
@@ -125,7 +143,6 @@ class Simulation {
   SimStatus stop(SimStatus s, const std::string& why);
   bool physics_step();
   void observe();
-  void contacts(bool& floor, bool& table, bool& drawer, bool& held) const;
 
   std::shared_ptr<const SceneModel> scene_;
   SimConfig config_;
@@ -139,8 +156,12 @@ class Simulation {
   std::vector<Eigen::VectorXd> start_postures_;  // solved once per IK config
   std::string error_;
   Outcome outcome_;
-  BoxOutcomeRules box_rules_;
-  SimpleOutcomeRules simple_rules_;
+  ConditionState outcome_state_;
+  std::vector<int> active_;  // per flow: mp_index (for ConditionInputs)
+  std::vector<double> started_;
+  std::vector<char> order_broken_;  // per flow
+  int max_mps_ = 1;
+  std::vector<Eigen::Vector3d> object_start_;
 };
 
 }  // namespace seqsync::sim

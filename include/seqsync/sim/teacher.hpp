@@ -1,45 +1,39 @@
-// Simulated teachers (thesis 4.2.1: "a finite state machine is used to define the sequence"):
-// scripted state machines that activate the scene's MPs in MuJoCo and record labelled
+// Simulated teachers (thesis 4.2.1: "a finite state machine is used to define the sequence"): the
+// scene file's scripted teacher activates the scene's MPs in MuJoCo and records labelled
 // demonstrations in the core format, at the control rate, with the ground-truth MP labels.
 //
-// Box picking (thesis 5.2): wam Init, Push, Lift, MoveLeft, LetGo; schunk Init, Lift, MoveLeft,
-// LetGo. An MP ends when it has reached its goal (Push: when the box rests against the schunk
-// hand); transitions that need no synchronisation get a random delay, Lift, MoveLeft and LetGo
-// switch in both arms on the same tick. The box start is jittered a little.
-// Simple task (thesis 5.1), standing in for kinesthetic teaching: human-like movements (random
-// speeds and pauses, millimetres of goal scatter); in even-numbered demonstrations the left hand
-// goes to FrontOfChest first and waits for the right, in odd ones the right goes first; both go to
-// AboveHead together (within a tick); the right hand goes Sideways before the left.
+// Per flow the script is a list of steps: activate an MP once a condition has held for a random
+// wait (goal reached, another flow's MP reached or started, a contact made, an object at rest).
+// Demonstration m follows variant m % variants; waits, object start jitter and the human-like
+// scatter of goals and speeds are drawn from the seed, one stream per demonstration.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "seqsync/data/demo_set.hpp"
-#include "seqsync/data/goals.hpp"
 #include "seqsync/sim/outcome.hpp"
-#include "seqsync/sim/primitive.hpp"
 #include "seqsync/sim/scene.hpp"
 
 namespace seqsync::sim {
 
 struct TeacherConfig {
-  SceneKind scene = SceneKind::box;
+  std::shared_ptr<const SceneModel> scene;  // required
   int demonstrations = 10;
   std::uint64_t seed = 1;
   double control_rate_hz = 100.0;  // also the recording rate
-  double box_jitter = 0.015;       // m: uniform jitter of the box start in x and y
-  double max_duration = 0.0;       // s: a demonstration longer than this fails (0: 30 box, 20 simple)
+  double max_duration = 0.0;       // s: a demonstration longer than this fails (0: the scene's)
 };
 
 // Returns "" when valid, otherwise what is wrong.
 std::string check(const TeacherConfig& config);
 
-// Deliberate desynchronisation of the box script, for the experiments of thesis figs 5.9/5.11:
-// `flow` (0 wam, 1 schunk) starts the MP `lag_mp` this many seconds before the other flow.
-struct BoxPerturbation {
-  std::string lag_mp;  // "Lift" | "MoveLeft" | "LetGo"; empty: none
+// Deliberate desynchronisation, for the experiments of thesis figs 5.9/5.11: every flow but
+// `early_flow` starts the MP named `mp` this many seconds after its script says so.
+struct Perturbation {
+  std::string mp;  // an MP more than one flow runs; empty: none
   int early_flow = 0;
   double lead = 0.0;  // s
 };
@@ -49,21 +43,12 @@ struct TeacherRun {
   std::vector<Outcome> outcomes;  // per demonstration
 };
 
-// Runs the teacher of config.scene. Same config, same set (byte-identical files).
-// Throws InputError when the config is invalid.
+// Runs the scene's teacher. Same config, same set (byte-identical files).
+// Throws ConfigError when the config is invalid.
 TeacherRun teach(const TeacherConfig& config);
 
-// One box demonstration with a perturbation, for experiments: the outcome of demonstration `index`
-// of `config` (same jitter and delays as teach() would use) when `perturbation` is applied.
-Outcome run_box_trial(const TeacherConfig& config, int index, const BoxPerturbation& perturbation);
-
-// The teacher's MPs of every flow (task flow order, in execution order): goals and frames as
-// scripted (the simple teacher scatters its goals by a few millimetres around these).
-std::vector<std::vector<MovementPrimitive>> scripted_primitives(SceneKind kind);
-
-// The same as the core's goal set (goals[flow][mp], frames "world" or "box"), to compare learned
-// goals with the ground truth. The teacher does not write it into its demonstration sets: there,
-// goals are for the Segmenter to find.
-GoalSet scripted_goals(SceneKind kind);
+// The outcome of demonstration `index` of `config` (same waits and jitter as teach() would use)
+// when `perturbation` is applied. Throws ConfigError for a perturbation the scene cannot have.
+Outcome run_trial(const TeacherConfig& config, int index, const Perturbation& perturbation);
 
 }  // namespace seqsync::sim
