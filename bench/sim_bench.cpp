@@ -13,9 +13,9 @@ using namespace seqsync::sim;
 // One scripted demonstration per iteration (MuJoCo physics at 500 Hz, control at 100 Hz, the
 // teacher's state machine, recording), seed = iteration index.
 void BM_TeachDemonstration(benchmark::State& state) {
-  const SceneKind kind = state.range(0) == 0 ? SceneKind::box : SceneKind::simple;
+  const std::string kind = state.range(0) == 0 ? "box" : "simple";
   TeacherConfig config;
-  config.scene = kind;
+  config.scene = load_scene(kind);
   config.demonstrations = 1;
   double simulated = 0.0;
   std::uint64_t seed = 1;
@@ -27,16 +27,17 @@ void BM_TeachDemonstration(benchmark::State& state) {
     benchmark::DoNotOptimize(run.outcomes[0].status);
   }
   state.counters["sim_rate"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
-  state.SetLabel(to_string(kind));
+  state.SetLabel(kind);
 }
 BENCHMARK(BM_TeachDemonstration)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The closed loop's cost without the teacher: every control tick reads the features and runs
 // MPs, IK and 5 physics steps. The box scene carries the box (the contact-heaviest phase).
 void BM_BoxControlTick(benchmark::State& state) {
-  const auto scene = load_scene(SceneKind::box);
+  const auto scene = load_scene("box");
   Simulation sim(scene);
-  const auto plan = scripted_primitives(SceneKind::box);
+  std::vector<std::vector<MovementPrimitive>> plan;
+  for (const auto& arm : scene->spec().arms) plan.push_back(arm.mps);
   double features[11];
   auto setup = [&] {
     sim.reset();

@@ -16,12 +16,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s OUT_DIR\n", argv[0]);
     return 2;
   }
-  seqsync::sim::TeacherConfig teacher;  // box scene, 10 demonstrations at 100 Hz
+  const auto scene = seqsync::sim::load_scene("box");  // or a scene file's path
+  seqsync::sim::TeacherConfig teacher;                  // 100 Hz
+  teacher.scene = scene;
   teacher.demonstrations = 8;
   const seqsync::DemoSet demos = seqsync::sim::teach(teacher).set;
   const seqsync::SkillModel model = seqsync::learn(demos, seqsync::LearnerConfig{});
 
-  seqsync::sim::Simulation simulation(seqsync::sim::load_scene(seqsync::sim::SceneKind::box));
+  seqsync::sim::Simulation simulation(scene);
   seqsync::eval::ReproduceConfig config;
   config.start_offsets = {0.0, 1.0};  // schunk starts 1 s late
   config.noise = 0.002;               // m of sensor noise, as in the evaluation

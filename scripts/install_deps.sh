@@ -9,6 +9,8 @@ packages=(
   # C++ toolchain (g++ 12 for the main build, clang 14 + libc++ 14 + libFuzzer for the fuzzers)
   build-essential cmake g++
   clang-14 libc++-14-dev libc++abi-14-dev libclang-rt-14-dev
+  # the formatting check of make test (clang-format 14, the .clang-format of the tree)
+  clang-format-14
   # libraries
   libeigen3-dev libsvm-dev liblinear-dev nlohmann-json3-dev libcli11-dev libmujoco-dev
   # bookworm's libmujoco-dev CMake target names /usr/include/libqhull_r/ without depending on it

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Everything CI checks, in order, stopping at the first failure (make test runs this after
 # installing the dependencies; .ci/run runs make test):
+#   format   clang-format 14 --dry-run -Werror on every C++ source (.clang-format): no difference
 #   release  Release build in build/, ctest
 #   asan     ASan + UBSan build in build-asan/, ctest with leak detection and abort on error
 #   fuzz     the libFuzzer harnesses, FUZZ_SECONDS (default 30) each (scripts/run_fuzzers.sh)
@@ -16,7 +17,21 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 jobs="${JOBS:-2}"
 fuzz_seconds="${FUZZ_SECONDS:-30}"
-all_stages=(release asan fuzz python)
+all_stages=(format release asan fuzz python)
+
+stage_format() {
+  local clang_format
+  clang_format="$(command -v clang-format-14 || command -v clang-format || true)"
+  if [[ -z "$clang_format" ]]; then
+    echo "format: clang-format-14 is not installed (scripts/install_deps.sh installs it)" >&2
+    return 1
+  fi
+  # The files `make format` formats; a difference is an error naming file and line.
+  local files
+  mapfile -t files < <(find include src app tests bench examples python -type f \
+    \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.cc' \) -not -path 'tests/fuzz/corpus/*' | sort)
+  "$clang_format" --dry-run -Werror --style=file "${files[@]}"
+}
 
 stage_release() {
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release

@@ -6,6 +6,7 @@
 #include "common.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/text_fields.hpp"
+#include "seqsync/eval/demo.hpp"
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/reproduce.hpp"
 #include "seqsync/eval/results_json.hpp"
@@ -28,6 +29,12 @@ std::shared_ptr<const sim::SceneModel> scene_of(py::handle obj) {
     return sim::load_scene(name);
   }
   throw py::type_error("scene must be a seqsync.Scene, a built-in scene's name or a scene file's path");
+}
+
+// What EvalConfig::scene takes: a Scene's file, a name or a path.
+std::string scene_name(py::handle obj) {
+  if (py::isinstance<SceneHandle>(obj)) return obj.cast<const SceneHandle&>().model->file().string();
+  return py::str(py::module_::import("os").attr("fspath")(obj)).cast<std::string>();
 }
 
 // result.json's object (docs/formats.md) plus the run's activations and features as arrays.
@@ -153,11 +160,11 @@ void bind_sim(py::module_& m) {
   const eval::EvalConfig e;
   m.def(
       "evaluate",
-      [](const std::string& scene, int trials, const std::vector<std::string>& approaches, const std::string& labels,
+      [](py::handle scene, int trials, const std::vector<std::string>& approaches, const std::string& labels,
          int demos, int threads, std::uint64_t seed, double noise, double max_start_offset,
          const std::string& classifier) {
         eval::EvalConfig c;
-        c.scene = scene;
+        c.scene = scene_name(scene);
         c.trials = trials;
         c.approaches = approaches;
         if (labels != "truth" && labels != "segmented")
@@ -183,6 +190,44 @@ void bind_sim(py::module_& m) {
       py::arg("noise") = e.noise, py::arg("max_start_offset") = e.max_start_offset, py::arg("classifier") = "svm",
       "Compares approaches over closed-loop trials (as `seqsync eval --json`), plus 'runs': one dict per trial and "
       "approach (trials.csv's columns), e.g. for pandas.DataFrame(result['runs']).");
+
+  const eval::DemoConfig d;
+  m.def(
+      "demo",
+      [](const py::object& output, const std::vector<py::object>& scenes, int trials, int demos, std::uint64_t seed,
+         int threads, bool force, const py::object& log) {
+        eval::DemoConfig c;
+        c.scenes.clear();
+        for (const auto& s : scenes) c.scenes.push_back(scene_name(s));
+        c.trials = trials;
+        c.demos = demos;
+        c.seed = seed;
+        c.threads = threads;
+        if (!log.is_none()) {
+          c.log = [log](const std::string& line) {
+            py::gil_scoped_acquire acquire;
+            log(line);
+          };
+        }
+        const std::string out = py::str(py::module_::import("os").attr("fspath")(output)).cast<std::string>();
+        eval::DemoResult result;
+        {
+          py::gil_scoped_release release;
+          result = eval::run_demo(c, out, force);
+        }
+        py::dict r;
+        r["report"] = result.report.string();
+        py::dict per_scene;
+        for (const auto& s : result.scenes) per_scene[py::str(s.scene)] = eval_dict(s.eval);
+        r["scenes"] = per_scene;
+        return r;
+      },
+      py::arg("output") = "seqsync-demo", py::arg("scenes") = std::vector<std::string>(d.scenes),
+      py::arg("trials") = d.trials, py::arg("demos") = d.demos, py::arg("seed") = d.seed, py::arg("threads") = d.threads,
+      py::arg("force") = false, py::arg("log") = py::none(),
+      "The main job (as `seqsync demo`): teach, segment, learn every approach, reproduce, evaluate and write the "
+      "HTML report into `output`. Returns {'report': path, 'scenes': {name: evaluate()'s dict}}. log: called with "
+      "each progress line.");
 }
 
 }  // namespace seqsync::python

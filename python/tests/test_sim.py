@@ -1,8 +1,10 @@
 """Scene, teach(), reproduce(), evaluate(): the same results as the CLI's teach, reproduce and eval."""
 import csv
 import json
+import pathlib
 
 import numpy as np
+
 import pytest
 
 import seqsync
@@ -21,12 +23,15 @@ def taught(cli, tmp_path_factory):
 
 def test_scene(taught):
     s = seqsync.Scene("box")
-    assert s.kind == "box" and s.file.endswith(".xml")
+    assert s.name == "box" and s.file.endswith("box.json") and s.robot.endswith("box_picking.xml")
     assert s.task.features == seqsync.DemoSet.load(taught[0]).task.features
-    with pytest.raises(ValueError, match="scene must be"):
+    assert seqsync.builtin_scenes() == ["box", "simple"]
+    # A scene file by path (str or os.PathLike) is the same scene.
+    assert seqsync.Scene(pathlib.Path(s.file)).task.features == s.task.features
+    with pytest.raises(seqsync.InputError, match="built-in scenes: box, simple"):
         seqsync.Scene("kitchen")
-    with pytest.raises(seqsync.InputError):
-        seqsync.Scene("box", file="/nonexistent/box.xml")
+    with pytest.raises(seqsync.InputError, match="scene file not found"):
+        seqsync.Scene("/nonexistent/box.json")
 
 
 def test_teach_matches_the_cli(taught, tmp_path):
@@ -83,3 +88,20 @@ def test_evaluate_matches_the_cli(cli):
     with pytest.raises(seqsync.InputError) as e:
         seqsync.evaluate("box", trials=1, approaches=["psychic"])
     assert str(e.value) == cli.error("eval", "--trials", 1, "--approaches", "psychic")
+
+
+def test_demo_writes_what_the_cli_writes(cli, tmp_path):
+    lines = []
+    r = seqsync.demo(tmp_path / "py", scenes=["simple"], trials=1, demos=4, seed=3, threads=1, log=lines.append)
+    cli.run("demo", "-o", tmp_path / "cli", "--scene", "simple", "--trials", 1, "--demos", 4, "--seed", 3, "--threads", 1)
+    assert pathlib.Path(r["report"]) == (tmp_path / "py" / "report.html").absolute()
+    assert list(r["scenes"]) == ["simple"] and r["scenes"]["simple"]["scene"] == "simple"
+    assert any(line.startswith("simple: taught 4 demonstrations") for line in lines)
+    for sub in ["demos", "segmented", "models"]:
+        py_files = sorted(p.relative_to(tmp_path / "py") for p in (tmp_path / "py" / "simple" / sub).iterdir())
+        cli_files = sorted(p.relative_to(tmp_path / "cli") for p in (tmp_path / "cli" / "simple" / sub).iterdir())
+        assert py_files == cli_files and py_files
+        for f in py_files:
+            assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
+    with pytest.raises(seqsync.InputError, match="not empty|exists|--force|force"):
+        seqsync.demo(tmp_path / "py", scenes=["simple"], trials=1, demos=4)

@@ -25,8 +25,8 @@ double started_at(const ConditionInputs& in, int flow, int mp) {
 }
 
 bool reached(const Condition& c, const ConditionInputs& in) {
-  const Simulation& sim = *in.sim;
   if (in.active[c.flow] != c.mp) return false;
+  const Simulation& sim = *in.sim;
   if (in.judge) {
     const double tol = std::max(c.tolerance, in.judge_tolerance);
     const double speed = std::max(c.hand_speed, in.judge_speed);
@@ -41,7 +41,7 @@ bool reached(const Condition& c, const ConditionInputs& in) {
 
 bool ConditionState::node(const std::vector<Condition>& table, int i, const ConditionInputs& in) {
   const Condition& c = table[static_cast<size_t>(i)];
-  const Simulation& sim = *in.sim;
+  const Simulation* sim = in.sim;  // only the physical kinds look at it
   bool raw = false;
   switch (c.kind) {
     case ConditionKind::always:
@@ -70,30 +70,30 @@ bool ConditionState::node(const std::vector<Condition>& table, int i, const Cond
       raw = reached(c, in);
       break;
     case ConditionKind::contact:
-      raw = sim.touching(c.a, c.b);
+      raw = sim->touching(c.a, c.b);
       break;
     case ConditionKind::object_speed:
-      raw = sim.object_velocity(c.object).norm() < c.value &&
-            (c.value2 <= 0.0 || sim.object_angular_velocity(c.object).norm() < c.value2);
+      raw = sim->object_velocity(c.object).norm() < c.value &&
+            (c.value2 <= 0.0 || sim->object_angular_velocity(c.object).norm() < c.value2);
       break;
     case ConditionKind::inside: {
-      const RegionSpec& r = sim.scene().spec().regions[static_cast<size_t>(c.region)];
-      const Eigen::Vector3d p = sim.object_position(c.object);
+      const RegionSpec& r = sim->scene().spec().regions[static_cast<size_t>(c.region)];
+      const Eigen::Vector3d p = sim->object_position(c.object);
       raw = (p.array() > r.min.array()).all() && (p.array() < r.max.array()).all();
       break;
     }
     case ConditionKind::object_above:
     case ConditionKind::object_below: {
-      const double z = sim.object_position(c.object).z();
-      const double ref = c.value + (c.from_start ? sim.object_start(c.object).z() : 0.0);
+      const double z = sim->object_position(c.object).z();
+      const double ref = c.value + (c.from_start ? sim->object_start(c.object).z() : 0.0);
       raw = c.kind == ConditionKind::object_above ? z > ref : z < ref;
       break;
     }
     case ConditionKind::tracking_error:
       if (c.flow >= 0) {
-        raw = sim.tracking_error(c.flow) > c.value;
+        raw = sim->tracking_error(c.flow) > c.value;
       } else {
-        for (int f = 0; f < sim.num_flows(); ++f) raw = raw || sim.tracking_error(f) > c.value;
+        for (int f = 0; f < sim->num_flows(); ++f) raw = raw || sim->tracking_error(f) > c.value;
       }
       break;
     case ConditionKind::started_apart: {
@@ -107,7 +107,7 @@ bool ConditionState::node(const std::vector<Condition>& table, int i, const Cond
       if (c.flow >= 0) {
         raw = in.order_broken[c.flow] != 0;
       } else {
-        for (int f = 0; f < sim.num_flows(); ++f) raw = raw || in.order_broken[f] != 0;
+        for (int f = 0; f < in.flows; ++f) raw = raw || in.order_broken[f] != 0;
       }
       break;
   }

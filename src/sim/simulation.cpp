@@ -320,6 +320,7 @@ SimStatus Simulation::control_tick() {
 ConditionInputs Simulation::condition_inputs() const {
   ConditionInputs in;
   in.sim = this;
+  in.flows = num_flows();
   in.active = active_.data();
   in.started = started_.data();
   in.max_mps = max_mps_;

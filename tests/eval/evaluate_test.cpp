@@ -40,7 +40,7 @@ TEST(Evaluate, SyncSucceedsOnTheBoxSceneAndKeepsItsSyncPoints) {
 
 TEST(Evaluate, SimpleSceneKeepsAboveHeadOnOneTickInBothStartOrders) {
   EvalConfig config;
-  config.scene = sim::SceneKind::simple;
+  config.scene = "simple";
   config.trials = kTrials >= 4 ? 4 : 2;
   config.approaches = {"sync"};
   const EvalResult r = evaluate(config);
@@ -74,7 +74,7 @@ TEST(Evaluate, ConfigIsChecked) {
   EvalConfig config;
   config.approaches = {"sync", "magic"};
   EXPECT_NE(check(config).find("unknown approach 'magic'"), std::string::npos);
-  EXPECT_THROW(evaluate(config), InputError);
+  EXPECT_THROW(evaluate(config), ConfigError);
   config = EvalConfig{};
   config.trials = 0;
   EXPECT_NE(check(config), "");

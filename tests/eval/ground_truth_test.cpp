@@ -23,7 +23,7 @@ SkillModel chain_model(const std::vector<std::string>& names) {
 }
 
 TEST(GroundTruth, ScenesHaveTheThesisOrderAndSyncPoints) {
-  const GroundTruth& box = ground_truth(sim::SceneKind::box);
+  const GroundTruth box = ground_truth(sim::load_scene("box")->spec());
   EXPECT_EQ(box.order[0], (std::vector<std::string>{"Init", "Push", "Lift", "MoveLeft", "LetGo"}));
   EXPECT_EQ(box.order[1], (std::vector<std::string>{"Init", "Lift", "MoveLeft", "LetGo"}));
   ASSERT_EQ(box.sync_points.size(), 3u);
@@ -31,13 +31,13 @@ TEST(GroundTruth, ScenesHaveTheThesisOrderAndSyncPoints) {
     const auto& [a, b] = box.sync_points[k];
     EXPECT_EQ(box.order[a.flow][a.from + 1], box.order[b.flow][b.from + 1]);
   }
-  const GroundTruth& simple = ground_truth(sim::SceneKind::simple);
+  const GroundTruth simple = ground_truth(sim::load_scene("simple")->spec());
   ASSERT_EQ(simple.sync_points.size(), 1u);
   EXPECT_EQ(simple.order[0][simple.sync_points[0].first.from + 1], "AboveHead");
 }
 
 TEST(GroundTruth, NodesMapByNameOrByPath) {
-  const GroundTruth& box = ground_truth(sim::SceneKind::box);
+  const GroundTruth box = ground_truth(sim::load_scene("box")->spec());
   // Named like the scene: by name, whatever the node order.
   SkillModel named = chain_model({"Lift", "Init", "Bogus"});
   EXPECT_EQ(map_to_truth(named, box)[0], (std::vector<int>{2, 0, -1}));

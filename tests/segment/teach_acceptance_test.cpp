@@ -17,9 +17,9 @@ const std::vector<std::uint64_t> kSeeds = {1};
 const std::vector<std::uint64_t> kSeeds = {1, 2};
 #endif
 
-DemoSet taught(sim::SceneKind scene, std::uint64_t seed) {
+DemoSet taught(const std::string& scene, std::uint64_t seed) {
   sim::TeacherConfig config;
-  config.scene = scene;
+  config.scene = sim::load_scene(scene);
   config.demonstrations = 10;
   config.seed = seed;
   const sim::TeacherRun run = sim::teach(config);
@@ -30,7 +30,7 @@ DemoSet taught(sim::SceneKind scene, std::uint64_t seed) {
 TEST(TeachAcceptance, BoxScene) {
   for (std::uint64_t seed : kSeeds) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const test::SegmenterCheck r = test::check_against_truth(taught(sim::SceneKind::box, seed), SegmenterConfig{});
+    const test::SegmenterCheck r = test::check_against_truth(taught("box", seed), SegmenterConfig{});
     EXPECT_EQ(r.mps, (std::vector<int>{5, 4}));
     EXPECT_EQ(r.truth_sync_points, 3u);
     EXPECT_TRUE(r.same_sync_points) << r.report;
@@ -40,7 +40,7 @@ TEST(TeachAcceptance, BoxScene) {
 TEST(TeachAcceptance, SimpleScene) {
   for (std::uint64_t seed : kSeeds) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const test::SegmenterCheck r = test::check_against_truth(taught(sim::SceneKind::simple, seed), SegmenterConfig{});
+    const test::SegmenterCheck r = test::check_against_truth(taught("simple", seed), SegmenterConfig{});
     EXPECT_EQ(r.mps, (std::vector<int>{4, 4}));
     EXPECT_TRUE(r.same_sync_points) << r.report;
   }

@@ -12,7 +12,14 @@
 namespace seqsync::sim {
 namespace {
 
-class ControllerTest : public testing::TestWithParam<SceneKind> {};
+class ControllerTest : public testing::TestWithParam<std::string> {};
+
+// The scene's MPs per flow.
+std::vector<std::vector<MovementPrimitive>> scripted_mps(const SceneModel& scene) {
+  std::vector<std::vector<MovementPrimitive>> out;
+  for (const auto& arm : scene.spec().arms) out.push_back(arm.mps);
+  return out;
+}
 
 // The measured joint positions stay inside the model's ranges (servo overshoot included).
 double limit_violation(const SceneModel& scene, int flow, const Eigen::VectorXd& q) {
@@ -29,17 +36,17 @@ TEST_P(ControllerTest, PhysicalHandReachesReachableGoalsWithin5mm) {
   // previous goal (as the MPs are used); the measured hand is compared, after the servos settle.
   const auto scene = load_scene(GetParam());
   Simulation sim(scene);
-  const auto plan = scripted_primitives(GetParam());
+  const auto plan = scripted_mps(*scene);
   std::mt19937 rng(17);
   // Up to 3 cm off for the 0.9 m box arms, 1.5 cm for the 0.25 m humanoid arms.
-  const double offset = GetParam() == SceneKind::box ? 0.03 : 0.015;
+  const double offset = GetParam() == "box" ? 0.03 : 0.015;
   std::uniform_real_distribution<double> u(-offset, offset);
   double worst_error = 0.0;
   for (int round = 0; round < 3; ++round) {
     sim.reset();
     for (int flow = 0; flow < sim.num_flows(); ++flow) {
       for (const auto& scripted : plan[flow]) {
-        if (GetParam() == SceneKind::box && (scripted.frame != kWorldFrame || scripted.goal.z() < 0.9)) continue;
+        if (GetParam() == "box" && (scripted.frame != kWorldFrame || scripted.goal.z() < 0.9)) continue;
         MovementPrimitive mp = scripted;
         mp.goal += Eigen::Vector3d(u(rng), u(rng), u(rng));
         ASSERT_EQ(sim.set_primitive(flow, mp), SimStatus::ok);
@@ -137,8 +144,8 @@ TEST_P(ControllerTest, NonFiniteReferencesAreRejected) {
   EXPECT_EQ(c.track(Eigen::Vector3d(0, 0, 1), 0.01, q), IkStatus::bad_target);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, ControllerTest, testing::Values(SceneKind::box, SceneKind::simple),
-                         [](const testing::TestParamInfo<SceneKind>& p) { return std::string(to_string(p.param)); });
+INSTANTIATE_TEST_SUITE_P(Scenes, ControllerTest, testing::Values("box", "simple"),
+                         [](const testing::TestParamInfo<std::string>& p) { return p.param; });
 
 TEST(IkConfig, IsChecked) {
   IkConfig c;

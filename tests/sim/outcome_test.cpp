@@ -1,175 +1,187 @@
+// The built-in scenes' outcome rules (scene files), on states set up in MuJoCo: each rule fires
+// for the situation it names and for no other.
 #include "seqsync/sim/outcome.hpp"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <functional>
+
+#include "seqsync/sim/simulation.hpp"
 
 namespace seqsync::sim {
 namespace {
 
-// Synthetic box trajectories: the rules see only observations.
-const Eigen::Vector3d kStart(0.0, 0.0, 0.80), kDrawerMin(-0.75, -0.05, 0.40), kDrawerMax(-0.35, 0.39, 0.58);
-
-BoxOutcomeRules box_rules(double timeout = 30.0) {
-  return BoxOutcomeRules(BoxOutcomeConfig{}, kStart, kDrawerMin, kDrawerMax, timeout, {"wam", "schunk"});
+// Moves the box (free joint) to `p` at rest; the arms stay where they are.
+void place_box(Simulation& sim, const Eigen::Vector3d& p) {
+  mjData* d = sim.mujoco_data();
+  const auto& box = sim.scene().objects()[0];
+  for (int k = 0; k < 3; ++k) d->qpos[box.qpos + k] = p[k];
+  for (int k = 0; k < 6; ++k) d->qvel[box.dof + k] = 0.0;
+  mj_forward(sim.mujoco_model(), d);
 }
 
-BoxObservation at(double t, const Eigen::Vector3d& box, double speed = 0.0) {
-  BoxObservation o;
-  o.t = t;
-  o.box = box;
-  o.speed = speed;
-  return o;
+// Ticks until the outcome is decided (or `seconds` pass).
+const Outcome& run(Simulation& sim, double seconds) {
+  while (!sim.outcome().decided() && sim.time() < seconds) EXPECT_EQ(sim.control_tick(), SimStatus::ok);
+  return sim.outcome();
 }
 
 TEST(BoxOutcome, BoxAtRestInTheDrawerIsASuccess) {
-  auto rules = box_rules();
-  BoxObservation o = at(1.0, {-0.55, 0.17, 1.0}, 0.5);
-  o.held = true;
-  EXPECT_FALSE(rules.observe(o).decided());
-  // Falling: not at rest.
-  EXPECT_FALSE(rules.observe(at(2.0, {-0.55, 0.17, 0.7}, 2.0)).decided());
-  BoxObservation in = at(2.5, {-0.55, 0.17, 0.45});
-  in.on_drawer = true;
-  EXPECT_FALSE(rules.observe(in).decided());  // not yet at rest long enough
-  in.t = 2.95;
-  const Outcome& out = rules.observe(in);
-  EXPECT_TRUE(out.success());
-  EXPECT_EQ(out.reason, FailureReason::none);
-  EXPECT_DOUBLE_EQ(out.time, 2.95);
-  // Latched.
-  EXPECT_TRUE(rules.observe(at(5.0, {0, 0, 0.05}, 0.0)).success());
+  Simulation sim(load_scene("box"));
+  place_box(sim, {-0.55, 0.17, 0.48});  // above the drawer's bottom (z = 0.40)
+  const Outcome& o = run(sim, 5.0);
+  EXPECT_TRUE(o.success()) << o.reason << " " << o.detail;
+  EXPECT_EQ(o.detail, "the box rests in the drawer");
+  EXPECT_GE(o.time, 0.4);  // at rest for 0.4 s first
 }
 
 TEST(BoxOutcome, TouchingTheFloorIsADrop) {
-  auto rules = box_rules();
-  BoxObservation o = at(3.0, {0.1, 0.3, 0.05}, 1.0);
-  o.on_floor = true;
-  const Outcome& out = rules.observe(o);
-  EXPECT_EQ(out.status, OutcomeStatus::failure);
-  EXPECT_EQ(out.reason, FailureReason::dropped_on_floor);
-  EXPECT_STREQ(to_string(out.reason), "dropped_on_floor");
+  Simulation sim(load_scene("box"));
+  place_box(sim, {0.6, 0.0, 0.2});  // beside the table
+  const Outcome& o = run(sim, 5.0);
+  EXPECT_EQ(o.reason, "dropped_on_floor");
+  EXPECT_LT(o.time, 0.5);
 }
 
 TEST(BoxOutcome, TableRestCountsOnlyAfterALift) {
-  auto rules = box_rules();
-  BoxObservation still = at(0.0, kStart);
-  still.on_table = true;
-  for (int k = 0; k < 100; ++k) {
-    still.t = 0.01 * k;
-    ASSERT_FALSE(rules.observe(still).decided());  // the box waiting at its start
+  {
+    // Left where it starts: nothing is decided until the time limit.
+    SimConfig config;
+    config.timeout = 2.0;
+    Simulation sim(load_scene("box"), config);
+    const Outcome& o = run(sim, 5.0);
+    EXPECT_EQ(o.reason, kTimeout);
+    EXPECT_NEAR(o.time, 2.0, 0.011);
   }
-  BoxObservation up = at(2.0, kStart + Eigen::Vector3d(0, 0, 0.2), 0.3);
-  up.held = true;
-  rules.observe(up);
-  BoxObservation fallen = at(3.0, kStart + Eigen::Vector3d(0.05, 0, 0));
-  fallen.on_table = true;
-  rules.observe(fallen);
-  fallen.t = 3.5;
-  EXPECT_EQ(rules.observe(fallen).reason, FailureReason::left_on_table);
+  {
+    // Lifted 10 cm and dropped back on the table.
+    Simulation sim(load_scene("box"));
+    place_box(sim, sim.object_start(0) + Eigen::Vector3d(0.0, 0.0, 0.10));
+    const Outcome& o = run(sim, 5.0);
+    EXPECT_EQ(o.reason, "left_on_table") << o.detail;
+  }
 }
 
 TEST(BoxOutcome, RestingElsewhereIsOutsideTheDrawer) {
-  auto rules = box_rules();
-  BoxObservation rim = at(4.0, {-0.34, 0.17, 0.63});  // on the drawer's right wall
-  rim.on_drawer = true;
-  rules.observe(rim);
-  rim.t = 4.5;
-  EXPECT_EQ(rules.observe(rim).reason, FailureReason::outside_drawer);
+  // The same drop into the drawer, with the drawer region moved away from where the box lands.
+  SceneSpec spec = read_scene_file(resolve_scene("box"));
+  spec.regions[0].max.x() = -0.65;
+  Simulation sim(SceneModel::load(std::move(spec)));
+  place_box(sim, {-0.55, 0.17, 0.48});
+  const Outcome& o = run(sim, 5.0);
+  EXPECT_EQ(o.reason, "outside_drawer") << o.detail;
 }
 
 TEST(BoxOutcome, AHandFarFromItsCommandIsStuck) {
-  auto rules = box_rules();
-  BoxObservation o = at(1.0, kStart, 0.0);
-  o.held = true;
-  o.tracking_error = {0.0, 0.12};
-  rules.observe(o);
-  o.t = 1.5;
-  o.tracking_error = {0.0, 0.02};  // recovered: the clock restarts
-  rules.observe(o);
-  o.tracking_error = {0.0, 0.12};
-  for (double t = 2.0; t < 2.95; t += 0.1) {
-    o.t = t;
-    ASSERT_FALSE(rules.observe(o).decided());
+  // With a zero tolerance every hand is "far" from its command: stuck after the rule's 1 s.
+  SceneSpec spec = read_scene_file(resolve_scene("box"));
+  for (Condition& c : spec.conditions)
+    if (c.kind == ConditionKind::tracking_error) c.value = 0.0;
+  Simulation sim(SceneModel::load(std::move(spec)));
+  const Outcome& o = run(sim, 5.0);
+  EXPECT_EQ(o.reason, "arm_stuck");
+  EXPECT_NEAR(o.time, 1.0, 0.011);
+}
+
+TEST(BoxOutcome, ReasonsAreTheSceneFilesAndDetailsExplain) {
+  const auto scene = load_scene("box");
+  std::vector<std::string> reasons;
+  for (const OutcomeRule& r : scene->spec().outcome) reasons.push_back(r.success ? "success" : r.reason);
+  EXPECT_EQ(reasons, (std::vector<std::string>{"dropped_on_floor", "arm_stuck", "success", "left_on_table",
+                                               "outside_drawer"}));
+  EXPECT_STREQ(to_string(OutcomeStatus::failure), "failure");
+  EXPECT_STREQ(kTimeout, "timeout");
+  EXPECT_STREQ(kSimError, "sim_error");
+}
+
+// ---- the simple task: order rules on MP activations ----
+
+class SimpleOutcome : public testing::Test {
+ protected:
+  SimpleOutcome() : sim_(load_scene("simple")) {}
+  void go(int flow, const char* mp) {
+    const auto& mps = sim_.scene().spec().arms[flow].mps;
+    for (const auto& p : mps) {
+      if (p.name == mp) {
+        ASSERT_EQ(sim_.set_primitive(flow, p), SimStatus::ok);
+      }
+    }
   }
-  o.t = 3.0;
-  const Outcome& out = rules.observe(o);
-  EXPECT_EQ(out.reason, FailureReason::arm_stuck);
-  EXPECT_NE(out.detail.find("schunk"), std::string::npos) << out.detail;
+  // Ticks for `seconds` (or until decided).
+  void wait(double seconds) {
+    const double until = sim_.time() + seconds;
+    while (!sim_.outcome().decided() && sim_.time() < until - 1e-9) ASSERT_EQ(sim_.control_tick(), SimStatus::ok);
+  }
+  Simulation sim_;
+};
+
+TEST_F(SimpleOutcome, TheDemonstratedOrderSucceeds) {
+  go(0, "Init");
+  go(1, "Init");
+  go(0, "FrontOfChest");
+  wait(2.0);
+  go(1, "FrontOfChest");
+  wait(2.0);
+  go(0, "AboveHead");
+  go(1, "AboveHead");
+  wait(2.0);
+  go(1, "Sideways");
+  wait(1.0);
+  go(0, "Sideways");
+  wait(3.0);
+  EXPECT_TRUE(sim_.outcome().success()) << sim_.outcome().reason << " " << sim_.outcome().detail;
+  EXPECT_EQ(sim_.outcome().detail, "both hands reached Sideways in the demonstrated order");
 }
 
-TEST(BoxOutcome, UndecidedRunsTimeOut) {
-  auto rules = box_rules(10.0);
-  BoxObservation o = at(9.99, kStart + Eigen::Vector3d(0, 0, 0.2), 0.0);
-  o.held = true;
-  EXPECT_FALSE(rules.observe(o).decided());
-  o.t = 10.0;
-  EXPECT_EQ(rules.observe(o).reason, FailureReason::timeout);
+TEST_F(SimpleOutcome, AboveHeadBeforeTheOtherHandReachedTheChestIsAViolation) {
+  go(0, "Init");
+  go(1, "Init");
+  go(0, "FrontOfChest");
+  go(1, "FrontOfChest");
+  wait(0.1);  // the right hand is on its way
+  go(0, "AboveHead");
+  wait(0.05);
+  EXPECT_EQ(sim_.outcome().reason, "order_violated");
+  EXPECT_EQ(sim_.outcome().detail,
+            "the left hand started AboveHead before the right hand had reached FrontOfChest");
 }
 
-// ---- simple task ----
-
-SimpleObservation simple_at(double t, SimpleMp left, SimpleMp right, bool left_reached = false,
-                            bool right_reached = false) {
-  SimpleObservation o;
-  o.t = t;
-  o.mp = {left, right};
-  o.reached = {left_reached, right_reached};
-  return o;
+TEST_F(SimpleOutcome, AboveHeadMustStartTogether) {
+  go(0, "Init");
+  go(1, "Init");
+  go(0, "FrontOfChest");
+  go(1, "FrontOfChest");
+  wait(2.0);
+  go(0, "AboveHead");
+  wait(0.25);
+  EXPECT_FALSE(sim_.outcome().decided());  // within 0.3 s
+  wait(0.1);
+  EXPECT_EQ(sim_.outcome().reason, "order_violated");
+  EXPECT_EQ(sim_.outcome().detail, "the hands started AboveHead more than 0.3 s apart");
 }
 
-using M = SimpleMp;
-
-TEST(SimpleOutcome, TheDemonstratedOrderSucceeds) {
-  SimpleOutcomeRules rules(SimpleOutcomeConfig{}, 30.0);
-  EXPECT_FALSE(rules.observe(simple_at(0.0, M::Init, M::Init)).decided());
-  rules.observe(simple_at(1.0, M::FrontOfChest, M::Init));
-  rules.observe(simple_at(2.0, M::FrontOfChest, M::Init, true));
-  rules.observe(simple_at(3.0, M::FrontOfChest, M::FrontOfChest, true));
-  rules.observe(simple_at(4.0, M::FrontOfChest, M::FrontOfChest, true, true));
-  rules.observe(simple_at(5.0, M::AboveHead, M::AboveHead));
-  rules.observe(simple_at(7.0, M::AboveHead, M::Sideways));
-  rules.observe(simple_at(9.0, M::Sideways, M::Sideways, false, true));
-  const Outcome& out = rules.observe(simple_at(10.0, M::Sideways, M::Sideways, true, true));
-  EXPECT_TRUE(out.success()) << out.detail;
-}
-
-TEST(SimpleOutcome, AboveHeadBeforeTheOtherHandReachedTheChestIsAViolation) {
-  // Thesis 5.1.3: with the implicit approach the first hand switches to AboveHead too early.
-  SimpleOutcomeRules rules(SimpleOutcomeConfig{}, 30.0);
-  rules.observe(simple_at(1.0, M::FrontOfChest, M::Init));
-  rules.observe(simple_at(2.0, M::FrontOfChest, M::FrontOfChest, true));
-  const Outcome& out = rules.observe(simple_at(2.5, M::AboveHead, M::FrontOfChest));
-  EXPECT_EQ(out.reason, FailureReason::order_violated);
-  EXPECT_NE(out.detail.find("left hand started AboveHead before the right"), std::string::npos) << out.detail;
-}
-
-TEST(SimpleOutcome, AboveHeadMustStartTogether) {
-  SimpleOutcomeRules rules(SimpleOutcomeConfig{}, 30.0);
-  rules.observe(simple_at(1.0, M::FrontOfChest, M::FrontOfChest, true, true));
-  rules.observe(simple_at(2.0, M::FrontOfChest, M::AboveHead, true, false));
-  EXPECT_FALSE(rules.observe(simple_at(2.2, M::FrontOfChest, M::AboveHead, true, false)).decided());
-  EXPECT_EQ(rules.observe(simple_at(2.4, M::FrontOfChest, M::AboveHead, true, false)).reason,
-            FailureReason::order_violated);
-}
-
-TEST(SimpleOutcome, LeftSidewaysFirstAndSkippedMpsAreViolations) {
-  SimpleOutcomeRules rules(SimpleOutcomeConfig{}, 30.0);
-  rules.observe(simple_at(1.0, M::FrontOfChest, M::FrontOfChest, true, true));
-  rules.observe(simple_at(2.0, M::AboveHead, M::AboveHead));
-  const Outcome& out = rules.observe(simple_at(3.0, M::Sideways, M::AboveHead));
-  EXPECT_EQ(out.reason, FailureReason::order_violated);
-  EXPECT_NE(out.detail.find("left hand went Sideways before the right"), std::string::npos);
-
-  SimpleOutcomeRules skip(SimpleOutcomeConfig{}, 30.0);
-  EXPECT_EQ(skip.observe(simple_at(1.0, M::AboveHead, M::Init)).reason, FailureReason::order_violated);
-}
-
-TEST(SimpleOutcome, ReasonNamesAreStable) {
-  EXPECT_STREQ(to_string(FailureReason::order_violated), "order_violated");
-  EXPECT_STREQ(to_string(FailureReason::left_on_table), "left_on_table");
-  EXPECT_STREQ(to_string(FailureReason::outside_drawer), "outside_drawer");
-  EXPECT_STREQ(to_string(FailureReason::arm_stuck), "arm_stuck");
-  EXPECT_STREQ(to_string(FailureReason::timeout), "timeout");
-  EXPECT_STREQ(to_string(OutcomeStatus::success), "success");
+TEST_F(SimpleOutcome, LeftSidewaysFirstAndSkippedMpsAreViolations) {
+  go(0, "Init");
+  go(1, "Init");
+  go(0, "FrontOfChest");
+  go(1, "FrontOfChest");
+  wait(2.0);
+  go(0, "AboveHead");
+  go(1, "AboveHead");
+  wait(2.0);
+  go(0, "Sideways");
+  wait(0.05);
+  EXPECT_EQ(sim_.outcome().detail, "the left hand went Sideways before the right hand");
+  sim_.reset();
+  go(0, "Init");
+  go(1, "Init");
+  go(1, "AboveHead");  // skips FrontOfChest
+  wait(0.05);
+  EXPECT_EQ(sim_.outcome().reason, "order_violated");
+  EXPECT_NE(sim_.outcome().detail.find("left the demonstrated MP order"), std::string::npos);
+  EXPECT_TRUE(sim_.order_broken(1));
+  EXPECT_FALSE(sim_.order_broken(0));
 }
 
 }  // namespace

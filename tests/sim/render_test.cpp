@@ -61,7 +61,7 @@ const unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '
 class RenderTest : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = load_scene(SceneKind::box);
+    scene_ = load_scene("box");
     renderer_ = std::make_unique<Renderer>(*scene_);
   }
   static void TearDownTestSuite() {
@@ -70,8 +70,8 @@ class RenderTest : public testing::Test {
   }
   // Activates every flow's first scripted MP (Init) and runs `ticks` control ticks.
   static void run_init(Simulation& sim, int ticks) {
-    const auto primitives = scripted_primitives(SceneKind::box);
-    for (int f = 0; f < sim.num_flows(); ++f) ASSERT_EQ(sim.set_primitive(f, primitives[f][0]), SimStatus::ok);
+    const auto& arms = sim.scene().spec().arms;
+    for (int f = 0; f < sim.num_flows(); ++f) ASSERT_EQ(sim.set_primitive(f, arms[f].mps[0]), SimStatus::ok);
     for (int i = 0; i < ticks; ++i) ASSERT_EQ(sim.control_tick(), SimStatus::ok) << sim.error();
   }
   static std::shared_ptr<const SceneModel> scene_;
@@ -139,7 +139,7 @@ TEST_F(RenderTest, CameraLooksWhereItIsTold) {
   top.height = 90;
   top.elevation = -90;
   top.distance = 0.6;
-  top.lookat = sim.box_position();
+  top.lookat = sim.object_position(0);
   const Image box = renderer_->render(sim, top);
   const Eigen::Vector3i on_box = centre_pixel(box);
   EXPECT_GT(on_box[0] - on_box[2], 60) << on_box.transpose();
@@ -192,12 +192,12 @@ TEST_F(RenderTest, InvalidConfigsAndScenesAreRejected) {
   EXPECT_THROW(renderer_->render(sim, bad), InputError);
   EXPECT_THROW(render_png(sim, bad), InputError);
 
-  Simulation other(load_scene(SceneKind::simple));
+  Simulation other(load_scene("simple"));
   EXPECT_THROW(renderer_->render(other, {}), InputError);
 }
 
 TEST_F(RenderTest, SimpleSceneRenders) {
-  Simulation sim(load_scene(SceneKind::simple));
+  Simulation sim(load_scene("simple"));
   const Image image = decode_png(render_png(sim));
   EXPECT_EQ(image.width, 480);
   EXPECT_GE(distinct_colours(image).size(), 50u);

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "../file_util.hpp"
 #include "seqsync/data/error.hpp"
 #include "sim_test_util.hpp"
-#include "../file_util.hpp"
 
 namespace seqsync::sim {
 namespace {
@@ -17,22 +17,34 @@ namespace {
 namespace fs = std::filesystem;
 using seqsync::test::read;
 
+const fs::path kModels = SEQSYNC_MODELS_SOURCE_DIR;
+
 void write_text(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
-// The source-tree scene with substrings replaced (every occurrence), written to `dir`.
-fs::path edited_scene(const fs::path& dir, SceneKind kind, const std::string& from, const std::string& to) {
-  std::string text = read(fs::path(SEQSYNC_MODELS_SOURCE_DIR) / scene_spec(kind).file);
+// Replaces every occurrence of `from` in `text` (which must hold it).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
   EXPECT_NE(text.find(from), std::string::npos) << from;
   for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
     text.replace(at, from.size(), to);
-  const fs::path p = dir / scene_spec(kind).file;
-  write_text(p, text);
-  return p;
+  return text;
 }
 
-std::string load_error(SceneKind kind, const fs::path& file) {
+// A copy of a built-in scene (its scene file and robot file) in `dir`, with substrings of the
+// scene file (json) or of the robot file (xml) replaced. Returns the scene file's path.
+fs::path edited(const fs::path& dir, const std::string& scene, const std::string& from, const std::string& to,
+                bool in_robot = false) {
+  const std::string robot = scene == "box" ? "box_picking.xml" : "simple_task.xml";
+  std::string json = read(kModels / (scene + ".json")), xml = read(kModels / robot);
+  if (in_robot) xml = replaced(xml, from, to);
+  else json = replaced(json, from, to);
+  write_text(dir / robot, xml);
+  write_text(dir / (scene + ".json"), json);
+  return dir / (scene + ".json");
+}
+
+std::string load_error(const fs::path& file) {
   try {
-    SceneModel::load(kind, file);
+    SceneModel::load(file.string());
   } catch (const InputError& e) {
     return e.what();
   }
@@ -40,8 +52,9 @@ std::string load_error(SceneKind kind, const fs::path& file) {
 }
 
 TEST(Scene, BoxSceneHasTheThesisArmsAndObjects) {
-  const auto scene = load_scene(SceneKind::box);
+  const auto scene = load_scene("box");
   const SceneSpec& spec = scene->spec();
+  EXPECT_EQ(scene->name(), "box");
   ASSERT_EQ(spec.arms.size(), 2u);
   EXPECT_EQ(spec.arms[0].flow, "wam");
   EXPECT_EQ(spec.arms[1].flow, "schunk");
@@ -50,22 +63,45 @@ TEST(Scene, BoxSceneHasTheThesisArmsAndObjects) {
     EXPECT_EQ(arm.actuators.size(), arm.joints.size());
     for (size_t i = 0; i < arm.joints.size(); ++i) EXPECT_LT(arm.lower[i], arm.upper[i]);
   }
-  const auto& box = scene->box();
-  EXPECT_GE(box.body, 0);
-  EXPECT_NEAR(box.table_top, 0.75, 1e-9);
-  // The drawer is to the left of the table, below it, and wide enough for the box.
-  EXPECT_LT(box.drawer_max.x(), -0.25);
-  EXPECT_LT(box.drawer_max.z(), box.table_top);
-  for (int k = 0; k < 2; ++k) EXPECT_GT(box.drawer_max[k] - box.drawer_min[k], 2.5 * box.half_size.maxCoeff());
-  EXPECT_EQ(scene->mujoco_model()->opt.timestep, 0.002);
-  EXPECT_EQ(scene->mujoco_model()->opt.cone, mjCONE_ELLIPTIC);
+  ASSERT_EQ(scene->objects().size(), 1u);
+  EXPECT_GE(scene->objects()[0].body, 0);
+  // The drawer region (scene file) is the inner volume of the drawer's walls (MJCF).
+  const mjModel* m = scene->mujoco_model();
+  auto hi = [&](const char* g, int k) {
+    const int id = mj_name2id(m, mjOBJ_GEOM, g);
+    return m->geom_pos[3 * id + k] + m->geom_size[3 * id + k];
+  };
+  auto lo = [&](const char* g, int k) {
+    const int id = mj_name2id(m, mjOBJ_GEOM, g);
+    return m->geom_pos[3 * id + k] - m->geom_size[3 * id + k];
+  };
+  ASSERT_EQ(spec.regions.size(), 1u);
+  const RegionSpec& drawer = spec.regions[0];
+  EXPECT_NEAR(drawer.min.x(), hi("drawer_left", 0), 1e-9);
+  EXPECT_NEAR(drawer.max.x(), lo("drawer_right", 0), 1e-9);
+  EXPECT_NEAR(drawer.min.y(), hi("drawer_front", 1), 1e-9);
+  EXPECT_NEAR(drawer.max.y(), lo("drawer_back", 1), 1e-9);
+  EXPECT_NEAR(drawer.min.z(), hi("drawer_bottom", 2), 1e-9);
+  EXPECT_NEAR(drawer.max.z(), hi("drawer_front", 2), 1e-9);
+  EXPECT_EQ(m->opt.timestep, 0.002);
+  EXPECT_EQ(m->opt.cone, mjCONE_ELLIPTIC);
+  // The teacher's order and the synchronisation points it demonstrates: Lift, MoveLeft, LetGo.
+  EXPECT_EQ(spec.order[0], (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(spec.order[1], (std::vector<int>{0, 1, 2, 3}));
+  ASSERT_EQ(spec.sync_points.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(spec.sync_points[k].first.flow, 0);
+    EXPECT_EQ(spec.sync_points[k].first.from, k + 1);
+    EXPECT_EQ(spec.sync_points[k].second.flow, 1);
+    EXPECT_EQ(spec.sync_points[k].second.from, k);
+  }
 }
 
 TEST(Scene, OnlyTheBoxCollides) {
   // Contact filtering keeps the physics cheap: no geom pair without the box can touch.
-  const auto scene = load_scene(SceneKind::box);
+  const auto scene = load_scene("box");
   const mjModel* m = scene->mujoco_model();
-  const int box = scene->box().geom;
+  const int box = mj_name2id(m, mjOBJ_GEOM, "box");
   for (int a = 0; a < m->ngeom; ++a)
     for (int b = a + 1; b < m->ngeom; ++b) {
       const bool can_touch =
@@ -76,19 +112,24 @@ TEST(Scene, OnlyTheBoxCollides) {
     }
 }
 
-TEST(Scene, SimpleSceneHasTwoThreeJointArms) {
-  const auto scene = load_scene(SceneKind::simple);
+TEST(Scene, SimpleSceneHasTwoThreeJointArmsAndTwoVariants) {
+  const auto scene = load_scene("simple");
   ASSERT_EQ(scene->arms().size(), 2u);
   EXPECT_EQ(scene->spec().arms[0].flow, "left");
   EXPECT_EQ(scene->spec().arms[1].flow, "right");
   EXPECT_EQ(scene->spec().arms[0].joints,
             (std::vector<std::string>{"left_shoulder_pitch", "left_shoulder_roll", "left_elbow"}));
   for (const auto& arm : scene->arms()) EXPECT_EQ(arm.joints.size(), 3u);
-  EXPECT_FALSE(scene->spec().has_box);
+  EXPECT_TRUE(scene->objects().empty());
+  EXPECT_EQ(scene->spec().teacher.variants.size(), 2u);
+  // AboveHead is the one synchronisation point (Sideways follows after a long wait).
+  ASSERT_EQ(scene->spec().sync_points.size(), 1u);
+  EXPECT_EQ(scene->spec().sync_points[0].first.from, 1);
+  EXPECT_EQ(scene->spec().sync_points[0].second.from, 1);
 }
 
 TEST(Scene, TaskFeaturesAreTheIssuesNames) {
-  const Task box = scene_task(SceneKind::box, 100.0);
+  const Task box = scene_task(load_scene("box")->spec(), 100.0);
   EXPECT_EQ(box.name, "box_picking");
   EXPECT_EQ(box.rate_hz, 100.0);
   EXPECT_EQ(box.features, (std::vector<std::string>{"wam.x", "wam.y", "wam.z", "schunk.x", "schunk.y", "schunk.z",
@@ -98,28 +139,31 @@ TEST(Scene, TaskFeaturesAreTheIssuesNames) {
   EXPECT_EQ(box.flows[0].contacts, (std::vector<int>{9}));
   EXPECT_EQ(box.flows[1].controls, (std::vector<int>{3, 4, 5}));
   EXPECT_EQ(box.flows[1].contacts, (std::vector<int>{10}));
-  const Task simple = scene_task(SceneKind::simple, 50.0);
+  const Task simple = scene_task(load_scene("simple")->spec(), 50.0);
   EXPECT_EQ(simple.features, (std::vector<std::string>{"left.x", "left.y", "left.z", "right.x", "right.y", "right.z"}));
   EXPECT_TRUE(simple.flows[0].contacts.empty());
 }
 
-TEST(Scene, ParsesSceneNames) {
-  SceneKind k = SceneKind::box;
-  EXPECT_TRUE(parse_scene_kind("simple", k));
-  EXPECT_EQ(k, SceneKind::simple);
-  EXPECT_TRUE(parse_scene_kind("box", k));
-  EXPECT_EQ(k, SceneKind::box);
-  EXPECT_FALSE(parse_scene_kind("Box", k));
-  EXPECT_STREQ(to_string(SceneKind::simple), "simple");
+TEST(Scene, ScenesAreNamedOrGivenByPath) {
+  EXPECT_EQ(builtin_scenes(), (std::vector<std::string>{"box", "simple"}));
+  EXPECT_EQ(resolve_scene("box"), kModels / "box.json");
+  EXPECT_EQ(resolve_scene("some/where.json"), fs::path("some/where.json"));
+  try {
+    resolve_scene("Box");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("built-in scenes: box, simple"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(load_scene((kModels / "simple.json").string())->name(), "simple");
 }
 
 TEST(Scene, ModelsDirHonoursTheEnvironment) {
   test::ScratchDir dir;
-  for (SceneKind k : {SceneKind::box, SceneKind::simple})
-    fs::copy_file(fs::path(SEQSYNC_MODELS_SOURCE_DIR) / scene_spec(k).file, dir.path() / scene_spec(k).file);
+  for (const char* f : {"box.json", "box_picking.xml", "simple.json", "simple_task.xml"})
+    fs::copy_file(kModels / f, dir.path() / f);
   ::setenv("SEQSYNC_MODELS_DIR", dir.path().c_str(), 1);
   EXPECT_EQ(models_dir(), dir.path());
-  EXPECT_EQ(load_scene(SceneKind::simple)->file(), dir.path() / "simple_task.xml");
+  EXPECT_EQ(load_scene("simple")->file(), dir.path() / "simple.json");
   ::setenv("SEQSYNC_MODELS_DIR", (dir.path() / "missing").c_str(), 1);
   EXPECT_THROW(models_dir(), InputError);
   ::unsetenv("SEQSYNC_MODELS_DIR");
@@ -127,30 +171,57 @@ TEST(Scene, ModelsDirHonoursTheEnvironment) {
   EXPECT_TRUE(fs::exists(models_dir() / "box_picking.xml"));
 }
 
-TEST(Scene, ValidationSaysWhatIsWrong) {
+// Every error names the scene file, the field path and what is wrong.
+TEST(Scene, SceneFileErrorsNameFileFieldAndProblem) {
   test::ScratchDir dir;
-  std::string e = load_error(SceneKind::box, edited_scene(dir.path(), SceneKind::box, "\"wam_j3\"", "\"wam_elbow\""));
-  EXPECT_NE(e.find("joint named 'wam_j3'"), std::string::npos) << e;
-  e = load_error(SceneKind::box, edited_scene(dir.path(), SceneKind::box, "timestep=\"0.002\"", "timestep=\"0.001\""));
-  EXPECT_NE(e.find("timestep"), std::string::npos) << e;
-  e = load_error(SceneKind::box, edited_scene(dir.path(), SceneKind::box, "<site name=\"schunk_hand\"",
-                                              "<site name=\"schunk_palm_site\""));
-  EXPECT_NE(e.find("site named 'schunk_hand'"), std::string::npos) << e;
-  e = load_error(SceneKind::box, edited_scene(dir.path(), SceneKind::box, "<general name=\"wam_j5\" joint=\"wam_j5\"",
-                                              "<general name=\"wam_j5\" joint=\"wam_j4\""));
-  EXPECT_NE(e.find("actuator 'wam_j5' must drive joint 'wam_j5'"), std::string::npos) << e;
-  e = load_error(SceneKind::box,
-                 edited_scene(dir.path(), SceneKind::box, "<geom name=\"drawer_back\"", "<geom name=\"drawer_rear\""));
-  EXPECT_NE(e.find("drawer_back"), std::string::npos) << e;
-  e = load_error(SceneKind::simple, edited_scene(dir.path(), SceneKind::simple,
-                                                 "<general name=\"right_elbow\" joint=\"right_elbow\"/>", ""));
-  EXPECT_NE(e.find("actuator named 'right_elbow'"), std::string::npos) << e;
-  e = load_error(SceneKind::simple, edited_scene(dir.path(), SceneKind::simple, "</mujoco>", ""));
-  EXPECT_NE(e.find("MuJoCo cannot load the scene"), std::string::npos) << e;
-  e = load_error(SceneKind::box, dir.path() / "nothing.xml");
-  EXPECT_NE(e.find("scene file not found"), std::string::npos) << e;
-  // The error names the file.
-  EXPECT_EQ(e.rfind((dir.path() / "nothing.xml").string(), 0), 0u) << e;
+  const std::string file = (dir.path() / "box.json").string();
+  auto expect_error = [&](const fs::path& scene, const std::string& what) {
+    const std::string e = load_error(scene);
+    EXPECT_EQ(e.rfind(scene.string() + ": ", 0), 0u) << e;
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+  };
+  // A joint name not in the MJCF.
+  expect_error(edited(dir.path(), "box", "\"wam_j3\"", "\"wam_elbow\""),
+               "flows[0].joints[2]: no joint 'wam_elbow' in box_picking.xml");
+  // A goal frame naming no object.
+  expect_error(edited(dir.path(), "box", "\"frame\": \"box\"", "\"frame\": \"crate\""),
+               "flows[0].mps[0].frame: goal frame 'crate' is neither \"world\" nor an object of the scene");
+  // Conditions naming an unknown MP or flow.
+  expect_error(edited(dir.path(), "box", "{\"started\": \"wam.Lift\"}", "{\"started\": \"wam.Lfit\"}"),
+               "teacher.flows.schunk[1].when.started: flow 'wam' has no MP 'Lfit'");
+  expect_error(edited(dir.path(), "box", "{\"started\": \"wam.MoveLeft\"}", "{\"started\": \"barrett.MoveLeft\"}"),
+               "teacher.flows.schunk[2].when.started: no flow named 'barrett'");
+  expect_error(edited(dir.path(), "box", "{\"condition\": \"both_at_Lift\"}", "{\"condition\": \"both_at_lift\"}"),
+               "teacher.flows.wam[3].when.condition: no condition named 'both_at_lift'");
+  // Malformed values.
+  expect_error(edited(dir.path(), "box", "\"start\": [-0.05, -0.28, 0.95]", "\"start\": [-0.05, -0.28]"),
+               "flows[0].start: expected 3 finite numbers [x, y, z]");
+  expect_error(edited(dir.path(), "box", "\"wait\": [0.5, 2.5]", "\"wait\": [2.5, 0.5]"),
+               "teacher.flows.wam[1].wait: expected an interval [lo, hi] with lo <= hi");
+  expect_error(edited(dir.path(), "box", "\"time_limit\": 60", "\"time_limit\": \"60\""),
+               "outcome.time_limit: expected a number, found a string");
+  expect_error(edited(dir.path(), "box", "\"hand_site\": \"wam_hand\"", "\"hand_site\": \"wam_hand\", \"hand_sight\": 1"),
+               "flows[0].hand_sight: unknown field");
+  expect_error(edited(dir.path(), "box", "\"format\": \"seqsync-scene\"", "\"format\": \"seqsync-model\""),
+               "format: is 'seqsync-model', expected 'seqsync-scene'");
+  expect_error(edited(dir.path(), "box", "\"mjcf\": \"box_picking.xml\"", "\"mjcf\": \"nothing.xml\""),
+               "robot.mjcf: no such file");
+  expect_error(edited(dir.path(), "box", "\"between\": [\"wam_hand\", \"box\"]", "\"between\": [\"wam_hand\", \"crate\"]"),
+               "contacts[0].between[1]: no geom group named 'crate'");
+  expect_error(edited(dir.path(), "box", "\"schunk_hand\": [\"schunk_palm\", \"schunk_fence\"]",
+                      "\"schunk_hand\": [\"schunk_palm\", \"schunk_fingers\"]"),
+               "geom_groups.schunk_hand[1]: no geom 'schunk_fingers' in box_picking.xml");
+  // A robot file that does not match: an actuator driving the wrong joint, a missing site.
+  expect_error(edited(dir.path(), "box", "<general name=\"wam_j5\" joint=\"wam_j5\"",
+                      "<general name=\"wam_j5\" joint=\"wam_j4\"", true),
+               "flows[0].joints[4]: actuator 'wam_j5' must drive joint 'wam_j5'");
+  expect_error(edited(dir.path(), "box", "<site name=\"schunk_hand\"", "<site name=\"schunk_palm_site\"", true),
+               "flows[1].hand_site: no site 'schunk_hand' in box_picking.xml");
+  expect_error(edited(dir.path(), "simple", "<general name=\"right_elbow\" joint=\"right_elbow\"/>", "", true),
+               "flows[1].joints[2]: no actuator named 'right_elbow'");
+  expect_error(edited(dir.path(), "simple", "</mujoco>", "", true), "MuJoCo cannot load");
+  expect_error(dir.path() / "nothing.json", "scene file not found");
+  (void)file;
 }
 
 TEST(Scene, MujocoErrorsThrowInsteadOfExiting) {

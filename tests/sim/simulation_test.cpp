@@ -26,7 +26,7 @@ MovementPrimitive mp(const std::string& name, const Eigen::Vector3d& goal, const
 }
 
 TEST(Simulation, FeaturesFollowTheTaskOrder) {
-  const auto scene = load_scene(SceneKind::box);
+  const auto scene = load_scene("box");
   Simulation sim(scene);
   const Eigen::VectorXd f = sim.features();
   ASSERT_EQ(f.size(), 11);
@@ -37,16 +37,16 @@ TEST(Simulation, FeaturesFollowTheTaskOrder) {
   EXPECT_EQ(f[10], 0.0);
   double small[3];
   EXPECT_FALSE(sim.features(small, 3));
-  EXPECT_EQ(sim.task().features, scene_task(SceneKind::box, 100.0).features);
+  EXPECT_EQ(sim.task().features, scene_task(scene->spec(), 100.0).features);
 }
 
 TEST(Simulation, ArmsHoldStillWithoutPrimitives) {
   // Gravity compensation and the servos keep the start posture.
-  for (SceneKind kind : {SceneKind::box, SceneKind::simple}) {
+  for (const char* kind : {"box", "simple"}) {
     Simulation sim(load_scene(kind));
     const Eigen::VectorXd start = sim.features();
     for (int k = 0; k < 200; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok);
-    EXPECT_LT((sim.features() - start).cwiseAbs().maxCoeff(), 1e-3) << to_string(kind);
+    EXPECT_LT((sim.features() - start).cwiseAbs().maxCoeff(), 1e-3) << kind;
     EXPECT_NEAR(sim.time(), 2.0, 1e-9);
     EXPECT_EQ(sim.ticks(), 200);
   }
@@ -54,11 +54,12 @@ TEST(Simulation, ArmsHoldStillWithoutPrimitives) {
 
 TEST(Simulation, BoxFrameGoalsAreRelativeToTheBoxAtActivation) {
   SimConfig config;
-  config.box_offset = Eigen::Vector3d(0.01, -0.01, 0.0);
-  Simulation sim(load_scene(SceneKind::box), config);
-  const Eigen::Vector3d box = sim.box_position();
+  config.object_offsets = {Eigen::Vector3d(0.01, -0.01, 0.0)};
+  Simulation sim(load_scene("box"), config);
+  const Eigen::Vector3d box = sim.object_position(0);
+  EXPECT_EQ(sim.object_start(0), box);
   EXPECT_LT((box - Eigen::Vector3d(0.01, -0.03, 0.80)).norm(), 1e-6);
-  ASSERT_EQ(sim.set_primitive(0, mp("Init", {0.0, -0.13, 0.0}, kBoxFrame)), SimStatus::ok);
+  ASSERT_EQ(sim.set_primitive(0, mp("Init", {0.0, -0.13, 0.0}, "box")), SimStatus::ok);
   EXPECT_LT((sim.goal(0) - (box + Eigen::Vector3d(0.0, -0.13, 0.0))).norm(), 1e-12);
   for (int k = 0; k < 200; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok);
   EXPECT_LT((sim.hand_position(0) - sim.goal(0)).norm(), 0.005);
@@ -68,10 +69,10 @@ TEST(Simulation, BoxFrameGoalsAreRelativeToTheBoxAtActivation) {
 }
 
 TEST(Simulation, BadPrimitivesAreRejectedAndTheFlowKeepsItsMp) {
-  Simulation sim(load_scene(SceneKind::simple));
+  Simulation sim(load_scene("simple"));
   ASSERT_EQ(sim.set_primitive(0, mp("Init", {0.03, 0.13, 0.19})), SimStatus::ok);
   EXPECT_EQ(sim.set_primitive(0, mp("Bad", {std::nan(""), 0, 0})), SimStatus::bad_primitive);
-  EXPECT_EQ(sim.set_primitive(0, mp("Bad", {0, 0, 0}, kBoxFrame)), SimStatus::bad_primitive);  // no box here
+  EXPECT_EQ(sim.set_primitive(0, mp("Bad", {0, 0, 0}, "box")), SimStatus::bad_primitive);  // no box here
   EXPECT_EQ(sim.set_primitive(0, mp("Bad", {0, 0, 0}, "table")), SimStatus::bad_primitive);
   MovementPrimitive fast = mp("Bad", {0, 0, 0});
   fast.max_speed = -1.0;
@@ -82,20 +83,20 @@ TEST(Simulation, BadPrimitivesAreRejectedAndTheFlowKeepsItsMp) {
 }
 
 TEST(Simulation, NonFiniteJointTargetsStopTheSimulation) {
-  Simulation sim(load_scene(SceneKind::box));
+  Simulation sim(load_scene("box"));
   Eigen::VectorXd q = sim.joint_targets(1);
   q[2] = std::nan("");
   EXPECT_EQ(sim.command_joints(1, q), SimStatus::bad_target);
   EXPECT_NE(sim.error().find("schunk"), std::string::npos) << sim.error();
   EXPECT_EQ(sim.control_tick(), SimStatus::stopped);
-  EXPECT_EQ(sim.outcome().reason, FailureReason::sim_error);
+  EXPECT_EQ(sim.outcome().reason, kSimError);
   sim.reset();
   EXPECT_EQ(sim.control_tick(), SimStatus::ok);
   EXPECT_EQ(sim.command_joints(0, Eigen::VectorXd::Zero(3)), SimStatus::bad_target);  // wrong size
 }
 
 TEST(Simulation, JointCommandsAreTracked) {
-  Simulation sim(load_scene(SceneKind::simple));
+  Simulation sim(load_scene("simple"));
   Eigen::VectorXd q(3);
   q << -0.8, 0.3, -0.5;
   ASSERT_EQ(sim.command_joints(0, q), SimStatus::ok);
@@ -110,18 +111,18 @@ TEST(Simulation, MujocoWarningsStopWithAClearErrorAndNoLogFile) {
   test::ScratchDir dir;
   const auto cwd = std::filesystem::current_path();
   std::filesystem::current_path(dir.path());
-  Simulation sim(load_scene(SceneKind::box));
+  Simulation sim(load_scene("box"));
   ASSERT_EQ(sim.control_tick(), SimStatus::ok);
   mjData* d = sim.mujoco_data();
-  d->qvel[sim.scene().box().dof] = std::nan("");
+  d->qvel[sim.scene().objects()[0].dof] = std::nan("");
   EXPECT_EQ(sim.control_tick(), SimStatus::physics_warning);
   EXPECT_NE(sim.error().find("MuJoCo: bad number"), std::string::npos) << sim.error();
-  EXPECT_EQ(sim.outcome().reason, FailureReason::sim_error);
+  EXPECT_EQ(sim.outcome().reason, kSimError);
   EXPECT_EQ(sim.control_tick(), SimStatus::stopped);
   // A huge velocity makes the state blow up: MuJoCo's bad-qacc check.
   sim.reset();
   ASSERT_EQ(sim.control_tick(), SimStatus::ok);
-  d->qvel[sim.scene().box().dof + 2] = 1e20;
+  d->qvel[sim.scene().objects()[0].dof + 2] = 1e20;
   EXPECT_EQ(sim.control_tick(), SimStatus::physics_warning);
   EXPECT_NE(sim.error().find("bad number"), std::string::npos) << sim.error();
   sim.reset();
@@ -131,13 +132,13 @@ TEST(Simulation, MujocoWarningsStopWithAClearErrorAndNoLogFile) {
 
 TEST(Simulation, ResetReproducesTheRunExactly) {
   auto run = [](Simulation& sim) {
-    const auto plan = scripted_primitives(SceneKind::box);
-    sim.set_primitive(0, plan[0][0]);
-    sim.set_primitive(1, plan[1][0]);
+    const auto& arms = sim.scene().spec().arms;
+    sim.set_primitive(0, arms[0].mps[0]);
+    sim.set_primitive(1, arms[1].mps[0]);
     for (int k = 0; k < 150; ++k) sim.control_tick();
     return sim.features();
   };
-  Simulation sim(load_scene(SceneKind::box));
+  Simulation sim(load_scene("box"));
   const Eigen::VectorXd a = run(sim);
   sim.reset();
   const Eigen::VectorXd b = run(sim);
@@ -147,12 +148,12 @@ TEST(Simulation, ResetReproducesTheRunExactly) {
 TEST(Simulation, ControlRateIsConfigurable) {
   SimConfig config;
   config.control_rate_hz = 50.0;
-  Simulation sim(load_scene(SceneKind::simple), config);
+  Simulation sim(load_scene("simple"), config);
   for (int k = 0; k < 25; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok);
   EXPECT_NEAR(sim.time(), 0.5, 1e-9);
   config.control_rate_hz = 300.0;  // not a whole number of 2 ms physics steps
   EXPECT_NE(check(config), "");
-  EXPECT_THROW(Simulation(load_scene(SceneKind::simple), config), InputError);
+  EXPECT_THROW(Simulation(load_scene("simple"), config), ConfigError);
   config.control_rate_hz = 1000.0;
   EXPECT_NE(check(config), "");
   EXPECT_EQ(check(SimConfig{}), "");
@@ -162,18 +163,18 @@ TEST(Simulation, ControlTickDoesNotAllocate) {
 #if !SEQSYNC_COUNT_MALLOC
   GTEST_SKIP() << "allocation counting is off under sanitizers";
 #else
-  Simulation sim(load_scene(SceneKind::box));
-  const auto plan = scripted_primitives(SceneKind::box);
+  Simulation sim(load_scene("box"));
+  const auto& arms = sim.scene().spec().arms;
   double features[11];
-  sim.set_primitive(0, plan[0][0]);
-  sim.set_primitive(1, plan[1][0]);
+  sim.set_primitive(0, arms[0].mps[0]);
+  sim.set_primitive(1, arms[1].mps[0]);
   for (int k = 0; k < 10; ++k) sim.control_tick();
   seqsync::test::g_allocations = 0;
   seqsync::test::g_counting = true;
   for (int k = 0; k < 300; ++k) {
     sim.features(features, 11);
     sim.control_tick();
-    if (k == 100) sim.set_primitive(0, plan[0][1]);  // MP names fit the short-string buffer
+    if (k == 100) sim.set_primitive(0, arms[0].mps[1]);  // MP names fit the short-string buffer
   }
   seqsync::test::g_counting = false;
   EXPECT_EQ(seqsync::test::g_allocations.load(), 0);

@@ -23,9 +23,9 @@ double onset(const DemoSet& set, const Demonstration& d, int c, const std::strin
   return -1.0;
 }
 
-TeacherConfig config(SceneKind scene, int demos, std::uint64_t seed) {
+TeacherConfig config(const std::string& scene, int demos, std::uint64_t seed) {
   TeacherConfig c;
-  c.scene = scene;
+  c.scene = load_scene(scene);
   c.demonstrations = demos;
   c.seed = seed;
   return c;
@@ -51,9 +51,9 @@ TEST(BoxTeacher, EveryScriptedDemonstrationSucceedsOver20Seeds) {
   const int seeds = test::trials(20, 6);
   int successes = 0;
   for (int s = 1; s <= seeds; ++s) {
-    const TeacherRun run = teach(config(SceneKind::box, 1, static_cast<std::uint64_t>(s)));
+    const TeacherRun run = teach(config("box", 1, static_cast<std::uint64_t>(s)));
     const Outcome& o = run.outcomes[0];
-    EXPECT_TRUE(o.success()) << "seed " << s << ": " << to_string(o.reason) << " " << o.detail;
+    EXPECT_TRUE(o.success()) << "seed " << s << ": " << o.reason << " " << o.detail;
     successes += o.success();
     const Demonstration& d = run.set.demos[0];
     EXPECT_LE(d.t[d.num_samples() - 1], 30.0);
@@ -62,7 +62,7 @@ TEST(BoxTeacher, EveryScriptedDemonstrationSucceedsOver20Seeds) {
 }
 
 TEST(BoxTeacher, DemonstrationsFollowTheThesisScript) {
-  const TeacherRun run = teach(config(SceneKind::box, 3, 7));
+  const TeacherRun run = teach(config("box", 3, 7));
   const DemoSet& set = run.set;
   ASSERT_EQ(set.demos.size(), 3u);
   EXPECT_EQ(set.demos[0].name, "demo_000.csv");
@@ -93,7 +93,7 @@ TEST(BoxTeacher, DemonstrationsFollowTheThesisScript) {
 }
 
 TEST(BoxTeacher, SyncPointsAreExactlyLiftMoveLeftLetGo) {
-  const TeacherRun run = teach(config(SceneKind::box, 10, 1));
+  const TeacherRun run = teach(config("box", 10, 1));
   EXPECT_EQ(sync_point_names(run.set), (std::set<std::string>{"Lift-Lift", "MoveLeft-MoveLeft", "LetGo-LetGo"}));
 }
 
@@ -103,16 +103,15 @@ TEST(BoxTeacher, DesynchronisedMoveLeftDropsTheBoxInMostTrials) {
   for (int early : {0, 1}) {
     int failures = 0, drops = 0;
     for (int m = 0; m < n; ++m) {
-      const Outcome o = run_box_trial(config(SceneKind::box, n, 21), m, {"MoveLeft", early, 0.5});
+      const Outcome o = run_trial(config("box", n, 21), m, {"MoveLeft", early, 0.5});
       failures += !o.success();
-      drops += o.reason == FailureReason::dropped_on_floor || o.reason == FailureReason::left_on_table ||
-               o.reason == FailureReason::outside_drawer;
+      drops += o.reason == "dropped_on_floor" || o.reason == "left_on_table" || o.reason == "outside_drawer";
     }
     EXPECT_GE(failures, (7 * n + 9) / 10) << (early == 0 ? "wam" : "schunk") << " early";
     EXPECT_EQ(drops, failures);  // the box falls, the arms do not jam
   }
   // The same trials in sync succeed.
-  for (int m = 0; m < n; ++m) EXPECT_TRUE(run_box_trial(config(SceneKind::box, n, 21), m, {}).success());
+  for (int m = 0; m < n; ++m) EXPECT_TRUE(run_trial(config("box", n, 21), m, {}).success());
 }
 
 TEST(BoxTeacher, LiftToleranceIsAsMeasured) {
@@ -121,7 +120,7 @@ TEST(BoxTeacher, LiftToleranceIsAsMeasured) {
   const int n = test::trials(6, 2);
   auto failures = [&](int early, double lead) {
     int f = 0;
-    for (int m = 0; m < n; ++m) f += !run_box_trial(config(SceneKind::box, n, 33), m, {"Lift", early, lead}).success();
+    for (int m = 0; m < n; ++m) f += !run_trial(config("box", n, 33), m, {"Lift", early, lead}).success();
     return f;
   };
   EXPECT_EQ(failures(0, 0.3), 0);
@@ -130,13 +129,14 @@ TEST(BoxTeacher, LiftToleranceIsAsMeasured) {
 }
 
 TEST(BoxTeacher, PerturbationsAreChecked) {
-  EXPECT_THROW(run_box_trial(config(SceneKind::box, 1, 1), 0, {"Push", 0, 0.5}), InputError);
-  EXPECT_THROW(run_box_trial(config(SceneKind::box, 1, 1), 0, {"Lift", 2, 0.5}), InputError);
-  EXPECT_THROW(run_box_trial(config(SceneKind::simple, 1, 1), 0, {}), InputError);
+  EXPECT_THROW(run_trial(config("box", 1, 1), 0, {"Push", 0, 0.5}), ConfigError);  // the wam's alone
+  EXPECT_THROW(run_trial(config("box", 1, 1), 0, {"Lift", 2, 0.5}), ConfigError);
+  EXPECT_THROW(run_trial(config("box", 1, 1), 0, {"Lift", 0, -1.0}), ConfigError);
+  EXPECT_TRUE(run_trial(config("simple", 1, 1), 0, {"AboveHead", 1, 0.0}).success());
 }
 
 TEST(SimpleTeacher, TwoVariationsInTheThesisOrder) {
-  const TeacherRun run = teach(config(SceneKind::simple, 4, 3));
+  const TeacherRun run = teach(config("simple", 4, 3));
   const DemoSet& set = run.set;
   for (size_t m = 0; m < set.demos.size(); ++m) {
     const auto& d = set.demos[m];
@@ -153,14 +153,14 @@ TEST(SimpleTeacher, TwoVariationsInTheThesisOrder) {
 }
 
 TEST(SimpleTeacher, SyncPointIsExactlyAboveHead) {
-  const TeacherRun run = teach(config(SceneKind::simple, 10, 1));
+  const TeacherRun run = teach(config("simple", 10, 1));
   for (const auto& o : run.outcomes) EXPECT_TRUE(o.success()) << o.detail;
   EXPECT_EQ(sync_point_names(run.set), (std::set<std::string>{"AboveHead-AboveHead"}));
 }
 
 TEST(SimpleTeacher, HumanLikeScatterAndTiming) {
   // Goals scatter by millimetres and the movements differ between demonstrations.
-  const TeacherRun run = teach(config(SceneKind::simple, 2, 9));
+  const TeacherRun run = teach(config("simple", 2, 9));
   const auto& a = run.set.demos[0];
   const auto& b = run.set.demos[1];
   const Eigen::Vector3d end_a = a.F.col(a.num_samples() - 1).head<3>(), end_b = b.F.col(b.num_samples() - 1).head<3>();
@@ -171,7 +171,7 @@ TEST(SimpleTeacher, HumanLikeScatterAndTiming) {
 }
 
 TEST(Teacher, SameSeedSameFilesDifferentSeedDifferentFiles) {
-  for (SceneKind kind : {SceneKind::box, SceneKind::simple}) {
+  for (const char* kind : {"box", "simple"}) {
     const TeacherRun a = teach(config(kind, 2, 5));
     const TeacherRun b = teach(config(kind, 2, 5));
     ASSERT_EQ(a.set.demos.size(), b.set.demos.size());
@@ -186,37 +186,39 @@ TEST(Teacher, SameSeedSameFilesDifferentSeedDifferentFiles) {
   }
 }
 
-TEST(Teacher, ScriptedPrimitivesNameTheTasksMps) {
-  const auto box = scripted_primitives(SceneKind::box);
+TEST(Teacher, SceneMpsNameTheTasksMps) {
+  const auto scene = load_scene("box");
+  const auto& box = scene->spec().arms;
   ASSERT_EQ(box.size(), 2u);
   std::vector<std::string> wam, schunk;
-  for (const auto& p : box[0]) wam.push_back(p.name);
-  for (const auto& p : box[1]) schunk.push_back(p.name);
+  for (const auto& p : box[0].mps) wam.push_back(p.name);
+  for (const auto& p : box[1].mps) schunk.push_back(p.name);
   EXPECT_EQ(wam, (std::vector<std::string>{"Init", "Push", "Lift", "MoveLeft", "LetGo"}));
   EXPECT_EQ(schunk, (std::vector<std::string>{"Init", "Lift", "MoveLeft", "LetGo"}));
-  EXPECT_EQ(box[0][0].frame, kBoxFrame);
-  EXPECT_EQ(box[0][2].frame, kWorldFrame);
+  EXPECT_EQ(box[0].mps[0].frame, "box");
+  EXPECT_EQ(box[0].mps[2].frame, kWorldFrame);
   // LetGo: the wam moves up, the schunk sideways.
-  EXPECT_GT(box[0][4].goal.z(), box[0][3].goal.z() + 0.1);
-  EXPECT_GT(box[1][3].goal.x(), box[1][2].goal.x() + 0.1);
-  const auto simple = scripted_primitives(SceneKind::simple);
+  EXPECT_GT(box[0].mps[4].goal.z(), box[0].mps[3].goal.z() + 0.1);
+  EXPECT_GT(box[1].mps[3].goal.x(), box[1].mps[2].goal.x() + 0.1);
+  const auto simple_scene = load_scene("simple");
+  const auto& simple = simple_scene->spec().arms;
   for (int c = 0; c < 2; ++c) {
-    ASSERT_EQ(simple[c].size(), 4u);
-    EXPECT_EQ(simple[c][2].name, "AboveHead");
+    ASSERT_EQ(simple[c].mps.size(), 4u);
+    EXPECT_EQ(simple[c].mps[2].name, "AboveHead");
   }
   // Mirror images.
-  EXPECT_DOUBLE_EQ(simple[0][3].goal.y(), -simple[1][3].goal.y());
+  EXPECT_DOUBLE_EQ(simple[0].mps[3].goal.y(), -simple[1].mps[3].goal.y());
 }
 
-TEST(Teacher, ScriptedGoalsAreAValidGoalSetOfTheTask) {
-  for (SceneKind kind : {SceneKind::box, SceneKind::simple}) {
-    const GoalSet goals = scripted_goals(kind);
-    const Task task = scene_task(kind, 100.0);
+TEST(Teacher, SceneGoalsAreAValidGoalSetOfTheTask) {
+  for (const char* kind : {"box", "simple"}) {
+    const auto scene = load_scene(kind);
+    const GoalSet goals = scene_goals(scene->spec());
+    const Task task = scene_task(scene->spec(), 100.0);
     // The core's own parser accepts them for the task (flows, sizes, frames).
     const GoalSet parsed = parse_goals_json(goals_to_json(goals), "goals.json", &task);
-    const auto plan = scripted_primitives(kind);
-    for (size_t c = 0; c < plan.size(); ++c)
-      for (const auto& mp : plan[c]) {
+    for (size_t c = 0; c < scene->spec().arms.size(); ++c)
+      for (const auto& mp : scene->spec().arms[c].mps) {
         const MpGoal* g = parsed.find(task.flows[c].name, mp.name);
         ASSERT_NE(g, nullptr) << mp.name;
         EXPECT_EQ(g->frame, mp.frame);
@@ -227,15 +229,17 @@ TEST(Teacher, ScriptedGoalsAreAValidGoalSetOfTheTask) {
 
 TEST(Teacher, ConfigIsChecked) {
   TeacherConfig c;
+  EXPECT_EQ(check(c), "no scene");
+  c.scene = load_scene("simple");
   EXPECT_EQ(check(c), "");
   c.demonstrations = 0;
   EXPECT_NE(check(c), "");
-  EXPECT_THROW(teach(c), InputError);
-  c = TeacherConfig{};
+  EXPECT_THROW(teach(c), ConfigError);
+  c.demonstrations = 1;
   c.control_rate_hz = 1000.0;
   EXPECT_NE(check(c), "");
-  c = TeacherConfig{};
-  c.box_jitter = 0.5;
+  c.control_rate_hz = 100.0;
+  c.max_duration = -1.0;
   EXPECT_NE(check(c), "");
 }
 

@@ -46,7 +46,8 @@ struct Condition {
 
 // What a condition is evaluated on, besides the simulation's physical state.
 struct ConditionInputs {
-  const Simulation* sim = nullptr;
+  const Simulation* sim = nullptr;  // needed by the physical kinds only
+  int flows = 0;                    // number of flows
   // Per flow: the index of the MP it runs among its scene MPs (-1: none, or one the scene lacks).
   const int* active = nullptr;
   // started[flow][mp] (flattened with stride max_mps): the time (s) the flow started the MP, < 0 if not.

@@ -1,0 +1,144 @@
+#include "seqsync/eval/demo.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+#include "seqsync/data/atomic_output.hpp"
+#include "seqsync/data/error.hpp"
+#include "seqsync/learn/skill_model.hpp"
+#include "seqsync/segment/segmenter.hpp"
+#include "seqsync/sim/render.hpp"
+
+namespace seqsync::eval {
+
+std::string check(const DemoConfig& config) {
+  if (config.scenes.empty()) return "no scenes";
+  if (config.trials < 1 || config.trials > 10000) return "trials must be in [1, 10000]";
+  if (config.demos < 2 || config.demos > 1000) return "demos must be in [2, 1000]";
+  if (config.threads < 0) return "threads must be >= 0";
+  for (const auto& a : config.approaches) {
+    LearnerConfig lc;
+    if (!approach_config(a, lc)) return "unknown approach '" + a + "'";
+  }
+  return "";
+}
+
+namespace {
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw MachineError("cannot write " + path.string());
+}
+
+// One scene of the demo; writes its sets and models under dir/<scene>.
+SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, const std::filesystem::path& dir) {
+  const auto scene = sim::SceneModel::load(scene_name);
+  const std::string name = scene->name();
+  SceneReport report;
+  report.scene = name;
+  report.approaches = config.approaches;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto log = [&](const std::string& what) {
+    if (!config.log) return;
+    char elapsed[32];
+    std::snprintf(elapsed, sizeof(elapsed), " (%.1f s)",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    config.log(name + ": " + what + elapsed);
+  };
+
+  sim::TeacherConfig tc;
+  tc.scene = scene;
+  tc.demonstrations = config.demos;
+  tc.seed = config.seed;
+  const DemoSet truth = sim::teach(tc).set;
+  report.demonstrations = static_cast<int>(truth.demos.size());
+  save_demo_set(truth, dir / name / "demos", false);
+  log("taught " + std::to_string(truth.demos.size()) + " demonstrations");
+
+  SegmenterConfig sc;
+  sc.hmm.seed = config.seed;
+  const DemoSet segmented = apply_segmentation(truth, segment(truth, sc));
+  save_demo_set(segmented, dir / name / "segmented", false);
+  report.segmentation = score_segmentation(segmented, truth, ScoreConfig{});
+  log("segmented");
+
+  report.graphs = build_sequence_graphs(truth);
+  report.analysis = find_sync_points(report.graphs, static_cast<int>(truth.demos.size()), SyncConfig{});
+  report.segmented_graphs = build_sequence_graphs(segmented);
+  report.segmented_analysis =
+      find_sync_points(report.segmented_graphs, static_cast<int>(segmented.demos.size()), SyncConfig{});
+
+  std::filesystem::create_directories(dir / name / "models");
+  sim::Simulation simulation(scene);
+  // Pictures of the sync run at its switches and at the end (software OpenGL; the report goes
+  // without them when no off-screen context can be made).
+  std::unique_ptr<sim::Renderer> renderer;
+  try {
+    renderer = std::make_unique<sim::Renderer>(*scene);
+  } catch (const std::exception& e) {
+    log(std::string("no scene pictures: ") + e.what());
+  }
+  sim::RenderConfig camera;
+  camera.width = 360;
+  camera.height = 270;
+  if (const sim::CameraSpec& c = scene->spec().camera; c.set) {  // the scene file's camera
+    camera.lookat = c.lookat;
+    camera.distance = c.distance;
+    camera.azimuth = c.azimuth;
+    camera.elevation = c.elevation;
+  }
+  auto picture = [&](const sim::Simulation& s, const std::string& caption) {
+    if (renderer && report.pictures.size() < 6) {
+      char time[32];
+      std::snprintf(time, sizeof(time), "%.2f s: ", s.time());
+      report.pictures.push_back({time + caption, renderer->render_png(s, camera)});
+    }
+  };
+  report.run_offsets.assign(truth.task.flows.size(), 0.0);
+  report.run_offsets.back() = 1.0;  // the last flow starts a second later
+  for (const std::string& approach : report.approaches) {
+    LearnerConfig lc;
+    approach_config(approach, lc);
+    lc.seed = config.seed;
+    const SkillModel model = learn(truth, report.graphs, report.analysis, lc);
+    write_text(dir / name / "models" / (approach + ".json"), model_to_json(model));
+    ReproduceConfig rc;
+    rc.noise = 0.002;
+    rc.seed = config.seed;
+    if (lc.approach != Approach::hierarchical) rc.start_offsets = report.run_offsets;
+    if (approach == "sync") rc.on_switch = picture;
+    report.runs.emplace(approach, reproduce(model, simulation, rc));
+    if (approach == "sync") picture(simulation, report.runs.at(approach).outcome.detail);
+    report.models.emplace(approach, model);
+  }
+  log("learned and reproduced " + std::to_string(report.approaches.size()) + " approaches");
+
+  EvalConfig ec;
+  ec.scene = scene_name;
+  ec.trials = config.trials;
+  ec.demos = config.demos;
+  ec.seed = config.seed;
+  ec.threads = config.threads;
+  ec.approaches = report.approaches;
+  report.eval = evaluate(ec);
+  log("evaluated " + std::to_string(config.trials) + " trials");
+  return report;
+}
+
+}  // namespace
+
+DemoResult run_demo(const DemoConfig& config, const std::filesystem::path& output, bool force) {
+  if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
+  DemoResult result;
+  write_folder_atomically(output, force, [&](const std::filesystem::path& dir) {
+    for (const std::string& name : config.scenes) result.scenes.push_back(demo_scene(name, config, dir));
+    write_text(dir / "report.html", report_html(result.scenes, "seqsync: synchronisation points for bimanual skills"));
+  });
+  result.report = std::filesystem::absolute(output) / "report.html";
+  return result;
+}
+
+}  // namespace seqsync::eval
