@@ -6,8 +6,8 @@
 #
 #   scripts/run_fuzzers.sh [SECONDS]
 #
-# Environment: FUZZ_CXX (default clang++-14), FUZZERS (default: all five, "fuzz_csv
-# fuzz_task_json fuzz_model fuzz_goals fuzz_tsv"), JOBS (build parallelism, default 2),
+# Environment: FUZZ_CXX (default clang++-14), FUZZERS (default: all six, "fuzz_csv
+# fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene"), JOBS (build parallelism, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).
 # Reproduce a crash:  build-fuzz/fuzz_model build-fuzz/artifacts/fuzz_model/crash-...
 set -euo pipefail
@@ -19,7 +19,7 @@ if ! [[ "$duration" =~ ^[0-9]+$ ]] || [[ "$duration" -lt 1 ]]; then
   exit 2
 fi
 cxx="${FUZZ_CXX:-clang++-14}"
-fuzzers="${FUZZERS:-fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv}"
+fuzzers="${FUZZERS:-fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene}"
 jobs="${JOBS:-2}"
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
 
@@ -69,7 +69,7 @@ for name in $fuzzers; do
   dict=()
   case "$name" in
     fuzz_csv) dict=(-dict="$root/tests/fuzz/csv.dict") ;;
-    fuzz_task_json | fuzz_model | fuzz_goals) dict=(-dict="$root/tests/fuzz/json.dict") ;;
+    fuzz_task_json | fuzz_model | fuzz_goals | fuzz_scene) dict=(-dict="$root/tests/fuzz/json.dict") ;;
   esac
 
   echo "run_fuzzers: $name for ${duration}s (log: $log)" >&2

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 #ifndef SEQSYNC_MODELS_SOURCE_DIR
 #define SEQSYNC_MODELS_SOURCE_DIR ""
@@ -105,20 +106,6 @@ fs::path resolve_scene(const std::string& name_or_path) {
 }
 
 namespace {
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 mjModel* load_xml(const fs::path& path, const std::string& scene_file, const std::string& what) {
   char err[1024] = "";

@@ -544,6 +544,16 @@ class SceneReader {
 
 }  // namespace
 
+SceneSpec parse_scene_text(const std::string& text, const std::filesystem::path& file) {
+  const std::string name = file.string();
+  const nlohmann::json j = parse_json_text(text, name);
+  SceneSpec spec;
+  spec.file = std::filesystem::absolute(file);
+  spec.name = file.stem().string();
+  SceneReader(JsonField(j, name), spec).read();
+  return spec;
+}
+
 SceneSpec read_scene_file(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::error_code ec;
@@ -553,12 +563,7 @@ SceneSpec read_scene_file(const std::filesystem::path& file) {
   std::stringstream text;
   text << in.rdbuf();
   if (!in.good() && !in.eof()) throw InputError(name, 0, "cannot read the scene file");
-  const nlohmann::json j = parse_json_text(text.str(), name);
-  SceneSpec spec;
-  spec.file = std::filesystem::absolute(file);
-  spec.name = file.stem().string();
-  SceneReader(JsonField(j, name), spec).read();
-  return spec;
+  return parse_scene_text(text.str(), file);
 }
 
 Task scene_task(const SceneSpec& spec, double rate_hz) {

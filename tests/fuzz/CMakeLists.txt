@@ -67,7 +67,8 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_ROOT}/src/sync/sync_points.cpp
   ${SEQSYNC_ROOT}/src/sync/sync_json.cpp
   ${SEQSYNC_ROOT}/src/sequence/sequence_graph.cpp
-  ${SEQSYNC_ROOT}/src/segment/qualisys.cpp)
+  ${SEQSYNC_ROOT}/src/segment/qualisys.cpp
+  ${SEQSYNC_ROOT}/src/sim/scene_file.cpp)
 target_include_directories(seqsync_fuzz_core PUBLIC ${SEQSYNC_ROOT}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(seqsync_fuzz_core PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
 target_compile_options(seqsync_fuzz_core PRIVATE -fsanitize=fuzzer-no-link,${SEQSYNC_FUZZ_SANITIZERS})
@@ -76,7 +77,7 @@ target_link_libraries(seqsync_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nloh
 
 # One executable per harness: fuzz_NAME.cpp defines LLVMFuzzerTestOneInput; its seed corpus is
 # corpus/fuzz_NAME/ (scripts/run_fuzzers.sh runs them all).
-set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv)
+set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene)
 foreach(harness IN LISTS SEQSYNC_FUZZERS)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE seqsync_fuzz_core)
@@ -87,3 +88,5 @@ foreach(harness IN LISTS SEQSYNC_FUZZERS)
   # (clang rewrites -lstdc++ to -lc++ under -stdlib=libc++, hence the -l: form.)
   target_link_libraries(${harness} PRIVATE -l:libstdc++.so.6)
 endforeach()
+# fuzz_scene reads its input as models/box.json (relative robot paths resolve there).
+target_compile_definitions(fuzz_scene PRIVATE SEQSYNC_FUZZ_MODELS_DIR="${SEQSYNC_ROOT}/models")

@@ -108,6 +108,14 @@ class SimpleOutcome : public testing::Test {
       }
     }
   }
+  // Both hands at Init, then both at FrontOfChest (2 s: arrived).
+  void both_to_chest() {
+    go(0, "Init");
+    go(1, "Init");
+    go(0, "FrontOfChest");
+    go(1, "FrontOfChest");
+    wait(2.0);
+  }
   // Ticks for `seconds` (or until decided).
   void wait(double seconds) {
     const double until = sim_.time() + seconds;
@@ -148,11 +156,7 @@ TEST_F(SimpleOutcome, AboveHeadBeforeTheOtherHandReachedTheChestIsAViolation) {
 }
 
 TEST_F(SimpleOutcome, AboveHeadMustStartTogether) {
-  go(0, "Init");
-  go(1, "Init");
-  go(0, "FrontOfChest");
-  go(1, "FrontOfChest");
-  wait(2.0);
+  both_to_chest();
   go(0, "AboveHead");
   wait(0.25);
   EXPECT_FALSE(sim_.outcome().decided());  // within 0.3 s
@@ -162,11 +166,7 @@ TEST_F(SimpleOutcome, AboveHeadMustStartTogether) {
 }
 
 TEST_F(SimpleOutcome, LeftSidewaysFirstAndSkippedMpsAreViolations) {
-  go(0, "Init");
-  go(1, "Init");
-  go(0, "FrontOfChest");
-  go(1, "FrontOfChest");
-  wait(2.0);
+  both_to_chest();
   go(0, "AboveHead");
   go(1, "AboveHead");
   wait(2.0);

@@ -19,6 +19,9 @@ bool parse_decimal(std::string_view field, double& value);
 // writes numbers to files and into messages.
 std::string number_text(double v);
 
+// Escapes & < > " for XML and HTML text and attribute values (SVG, the report, MJCF).
+std::string xml_escape(const std::string& s);
+
 // Iterates over the lines of a text with 1-based numbers, dropping a trailing '\r'. A text ending
 // in '\n' has no extra empty line after it.
 class LineReader {

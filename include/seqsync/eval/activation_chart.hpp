@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "seqsync/data/text_fields.hpp"
+
 namespace seqsync::eval {
 
 struct ActivationRow {
@@ -13,8 +15,7 @@ struct ActivationRow {
   std::vector<int> nodes;        // per tick: index into mps, -1 = not started
 };
 
-// Escapes &, <, > and " for XML and HTML text and attributes.
-std::string xml_escape(const std::string& s);
+using seqsync::xml_escape;  // data/text_fields.hpp
 
 // t: tick times (s), one per entry of every row's nodes. title: a heading ("" for none).
 // MPs with the same name get the same colour in every row.

@@ -154,6 +154,8 @@ struct SceneSpec {
 // Reads and resolves a scene file. Throws InputError naming the scene file and the field path
 // ("box.json: teacher.flows.wam[2].when.reached: unknown MP 'Lfit' of flow 'wam'").
 SceneSpec read_scene_file(const std::filesystem::path& file);
+// The same on the file's text (relative paths resolve against `file`'s folder).
+SceneSpec parse_scene_text(const std::string& text, const std::filesystem::path& file);
 
 // The task description (features, flows with controls and contacts) the scene's teacher writes
 // and Simulation::features() fills: per flow `<flow>.x, .y, .z` (hand position, world frame, m);
