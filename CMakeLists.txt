@@ -96,6 +96,23 @@ if(SEQSYNC_BUILD_SIM)
   add_subdirectory(src/eval)
 endif()
 
+# seqsync-bench: the program behind `seqsync bench` (app/cmd_bench.cpp runs it from the folder of
+# the seqsync executable). It replaces malloc to count allocations (bench/malloc_counter.hpp), so it
+# is a program of its own: the shipped seqsync keeps the system allocator
+# (tests/app/no_malloc_override_test.sh checks it). Built with the CLI, whatever SEQSYNC_BUILD_BENCH.
+if(SEQSYNC_BUILD_CLI)
+  add_executable(seqsync-bench bench/seqsync_bench.cpp app/cli_common.cpp)
+  target_link_libraries(seqsync-bench PRIVATE seqsync::execute seqsync::teach seqsync::segment CLI11::CLI11
+    nlohmann_json::nlohmann_json seqsync_warnings)
+  if(TARGET seqsync_eval)
+    target_link_libraries(seqsync-bench PRIVATE seqsync::sim seqsync::eval)
+    target_compile_definitions(seqsync-bench PRIVATE SEQSYNC_WITH_SIM=1)
+  endif()
+  # Building seqsync builds the program its bench subcommand runs.
+  add_dependencies(seqsync seqsync-bench)
+  install(TARGETS seqsync-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
 if(SEQSYNC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -40,16 +40,16 @@ std::vector<double> parse_start_offsets(const std::vector<std::string>& entries,
   std::vector<bool> given(task.flows.size(), false);
   for (const std::string& e : entries) {
     const size_t eq = e.find('=');
-    if (eq == std::string::npos) throw InputError("--start", 0, "'" + e + "' is not FLOW=SECONDS");
+    if (eq == std::string::npos) throw ConfigError("--start: '" + e + "' is not FLOW=SECONDS");
     const std::string flow = e.substr(0, eq);
     const int c = task.flow_index(flow);
-    if (c < 0) throw InputError("--start", 0, "unknown flow '" + flow + "'");
-    if (given[c]) throw InputError("--start", 0, "flow '" + flow + "' given twice");
+    if (c < 0) throw ConfigError("--start: unknown flow '" + flow + "'");
+    if (given[c]) throw ConfigError("--start: flow '" + flow + "' given twice");
     const std::string value = e.substr(eq + 1);
     char* end = nullptr;
     const double s = std::strtod(value.c_str(), &end);
     if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(s) || s < 0.0)
-      throw InputError("--start", 0, "'" + value + "' is not a non-negative number of seconds");
+      throw ConfigError("--start: '" + value + "' is not a non-negative number of seconds");
     offsets[c] = s;
     given[c] = true;
   }
@@ -96,14 +96,15 @@ void add_sync_options(CLI::App* sub, SyncConfig& config, SyncOptions& options) {
 void apply_sync_options(SyncConfig& config, const SyncOptions& options) {
   parse_threshold_method(options.method, config.method);
   if (config.method == ThresholdMethod::auto_ && (options.mean->count() > 0 || options.var->count() > 0))
-    throw InputError("--thresholds", 0, "auto chooses the thresholds: do not give --mean-threshold or --var-threshold with it");
+    throw ConfigError(
+        "--thresholds: auto chooses the thresholds: do not give --mean-threshold or --var-threshold with it");
 }
 
 void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
   out.close();
-  if (!out) throw InputError(path.string(), 0, "cannot write");
+  if (!out) throw MachineError(path.string() + ": cannot write");
 }
 
 TimingSummary summarise_times(std::vector<double> times) {
@@ -120,6 +121,25 @@ TimingSummary summarise_times(std::vector<double> times) {
   for (double v : times) sum += v;
   s.mean = sum / static_cast<double>(times.size());
   return s;
+}
+
+int run_reporting_errors(const Runner& run) {
+  try {
+    run();
+  } catch (const InputError& e) {
+    std::cerr << "seqsync: error: " << e.what() << "\n";
+    return 2;
+  } catch (const ConfigError& e) {
+    std::cerr << "seqsync: error: " << e.what() << "\n";
+    return 2;
+  } catch (const MachineError& e) {
+    std::cerr << "seqsync: machine error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "seqsync: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace seqsync::cli

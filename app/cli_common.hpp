@@ -19,7 +19,7 @@ void log(const std::string& line);
 CLI::Validator positive_number();
 CLI::Validator non_negative_integer();
 
-// Parses FLOW=SECONDS entries into per-flow offsets (0 where not given). Throws InputError.
+// Parses FLOW=SECONDS entries into per-flow offsets (0 where not given). Throws ConfigError.
 std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task);
 
 // T of docs/formats.md for a transition of a model.
@@ -33,9 +33,9 @@ struct SyncOptions {
   CLI::Option* var = nullptr;
 };
 void add_sync_options(CLI::App* sub, SyncConfig& config, SyncOptions& options);
-// Sets config.method; refuses explicit thresholds with --thresholds auto. Throws InputError.
+// Sets config.method; refuses explicit thresholds with --thresholds auto. Throws ConfigError.
 void apply_sync_options(SyncConfig& config, const SyncOptions& options);
-// Writes a file inside an output folder being filled (write_folder_atomically); throws InputError.
+// Writes a file inside an output folder being filled (write_folder_atomically); throws MachineError.
 void write_text(const std::filesystem::path& path, const std::string& text);
 
 // A summary of measured times (any unit): count, median, 99th percentile, mean, maximum.
@@ -61,5 +61,10 @@ Runner add_reproduce(CLI::App& app);
 Runner add_eval(CLI::App& app);
 Runner add_demo(CLI::App& app);
 Runner add_bench(CLI::App& app);
+
+// Runs a subcommand and turns its error into a message on stderr and an exit code (the CLI's one
+// mapping of the error kinds, data/error.hpp): InputError and ConfigError "seqsync: error: ..." 2,
+// MachineError "seqsync: machine error: ..." 1, anything else "seqsync: error: ..." 1; 0 on success.
+int run_reporting_errors(const Runner& run);
 
 }  // namespace seqsync::cli

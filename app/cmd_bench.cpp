@@ -1,257 +1,53 @@
 // seqsync bench [--json] [--repeats N] [--steps N] [--seed N]
-// The headline performance figures (docs/performance.md), measured on generated data of the box
-// task: the MuJoCo scene's scripted teacher when the simulation stage is built, the kinematic
-// teacher otherwise.
-//   executor step (both flows), RBF SVM and sparse LR: p50, p99, mean over every timed step, and
-//     heap allocations per step (malloc interposed, bench/malloc_counter.hpp);
-//   learning (approach sync, hyper-parameter search included, reading the files included, all
-//     cores) on 20 demonstrations, median of the repeats;
-//   segmentation of the 20 demonstrations (labels ignored), median of the repeats;
-//   closed-loop simulation of the box scene with the learned SVM model, control included, on one
-//     thread: simulated seconds per wall second.
+// The shipped CLI is not a benchmark harness: counting allocations needs a replaced malloc, which
+// only the separate seqsync-bench program has (bench/seqsync_bench.cpp). This subcommand checks
+// the options and then runs seqsync-bench from the folder of the running executable (installed and
+// build trees both keep the two side by side), so output, --json contract and exit code are
+// seqsync-bench's own.
 #include <unistd.h>
 
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
-#include <thread>
 
+#include "bench_options.hpp"
 #include "cli_common.hpp"
 #include "seqsync/data/error.hpp"
-#include "seqsync/execute/executor.hpp"
-#include "seqsync/learn/learner.hpp"
-#include "seqsync/segment/segmenter.hpp"
-#include "seqsync/teach/kinematic_teacher.hpp"
-#ifdef SEQSYNC_WITH_SIM
-#include "seqsync/eval/reproduce.hpp"
-#include "seqsync/sim/teacher.hpp"
-#endif
-// Last: it defines malloc and friends, after every header has declared them.
-#include "../bench/malloc_counter.hpp"
 
 namespace seqsync::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-struct Options {
-  bool json = false;
-  int repeats = 5;
-  long steps = 500000;
-  std::uint64_t seed = 1;
-};
-
-// The targets of the performance issue (docs/performance.md).
-constexpr double kTargetStepSvmUs = 20.0, kTargetStepLrUs = 2.0;
-constexpr double kTargetLearnSvmS = 5.0, kTargetLearnLrS = 1.0, kTargetSegmentS = 2.0, kTargetSimFactor = 50.0;
-
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-// A temporary folder removed on scope exit.
-struct TemporaryFolder {
-  fs::path path;
-  TemporaryFolder() {
-    std::string pattern = (fs::temp_directory_path() / "seqsync-bench-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot create a temporary folder in " + fs::temp_directory_path().string());
-    path = pattern;
-  }
-  ~TemporaryFolder() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  TemporaryFolder(const TemporaryFolder&) = delete;
-  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
-};
-
-struct StepFigures {
-  TimingSummary us;
-  long allocations = 0;
-};
-
-// Feeds every demonstration through the executor, from its start, until `steps` steps are timed.
-StepFigures time_steps(const SkillModel& model, const DemoSet& set, long steps) {
-  ExecutorState state(model);
-  std::vector<double> us;
-  us.reserve(static_cast<size_t>(steps));
-  test::g_allocations = 0;
-  while (static_cast<long>(us.size()) < steps) {
-    for (const Demonstration& d : set.demos) {
-      reset(model, state, std::vector<double>(model.flows.size(), d.t[0]));
-      const int rows = static_cast<int>(d.F.rows());
-      test::g_counting = true;
-      for (int i = 0; i < d.num_samples() && static_cast<long>(us.size()) < steps; ++i) {
-        const auto t0 = Clock::now();
-        const StepResult r = step(model, state, d.t[i], d.F.col(i).data(), rows);
-        const auto t1 = Clock::now();
-        if (r != StepResult::ok) {
-          test::g_counting = false;
-          throw std::runtime_error(std::string("executor rejected a generated sample: ") + to_string(r));
-        }
-        us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-      }
-      test::g_counting = false;
-      if (static_cast<long>(us.size()) >= steps) break;
-    }
-  }
-  return {summarise_times(std::move(us)), test::g_allocations.load()};
-}
-
-std::string cpu_name() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) {
-      const size_t colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
-    }
-  return "unknown";
-}
-
-nlohmann::json timing_json(const TimingSummary& s) {
-  return {{"p50", s.p50}, {"p99", s.p99}, {"mean", s.mean}, {"max", s.max}, {"steps", s.count}};
+// seqsync-bench next to the running executable.
+fs::path bench_program() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw MachineError("cannot find the running executable (/proc/self/exe): " + ec.message());
+  return exe.parent_path() / "seqsync-bench";
 }
 
 }  // namespace
 
 Runner add_bench(CLI::App& app) {
-  auto opt = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("bench", "Measure the headline performance figures on generated box-task data (under a minute)");
-  sub->add_flag("--json", opt->json, "Print one JSON object");
-  sub->add_option("--repeats", opt->repeats, "Timed repeats of learning and segmentation (median reported)")
-      ->check(CLI::Range(1, 100))
-      ->capture_default_str();
-  sub->add_option("--steps", opt->steps, "Executor steps timed per classifier")
-      ->check(CLI::Range(1000L, 100000000L))
-      ->capture_default_str();
-  sub->add_option("--seed", opt->seed, "Seed of the generated demonstrations")
-      ->check(non_negative_integer())
-      ->capture_default_str();
+  auto opt = std::make_shared<BenchOptions>();
+  CLI::App* sub = app.add_subcommand("bench", kBenchDescription);
+  add_bench_options(sub, *opt);
   return [opt]() {
-    const int demos = 20;
-    log("bench: generating " + std::to_string(demos) + " box demonstrations");
-#ifdef SEQSYNC_WITH_SIM
-    sim::TeacherConfig teacher;
-    teacher.scene = sim::SceneKind::box;
-    teacher.demonstrations = demos;
-    teacher.seed = opt->seed;
-    const DemoSet set = sim::teach(teacher).set;
-    const std::string data = "box scene, MuJoCo scripted teacher (seqsync teach box), 100 Hz";
-#else
-    KinematicTeacherConfig teacher;
-    teacher.demonstrations = demos;
-    teacher.rate_hz = 100.0;
-    teacher.seed = opt->seed;
-    const DemoSet set = teach_kinematic(teacher);
-    const std::string data = "box task, kinematic teacher (seqsync generate --task box), 100 Hz";
-#endif
-    long samples = 0;
-    for (const auto& d : set.demos) samples += d.num_samples();
-
-    // Learning reads the files, as `seqsync learn` does.
-    TemporaryFolder tmp;
-    const fs::path dir = tmp.path / "demos";
-    save_demo_set(set, dir.string(), false);
-    auto learn_from_files = [&](ClassifierType type, SkillModel* out) {
-      LearnerConfig config;
-      config.classifier.type = type;
-      std::vector<double> seconds;
-      for (int r = 0; r < opt->repeats; ++r) {
-        const auto start = Clock::now();
-        SkillModel m = learn(load_demo_set(dir.string()), config, dir.string());
-        seconds.push_back(seconds_since(start));
-        if (r == 0) *out = std::move(m);
-      }
-      return summarise_times(std::move(seconds)).p50;
-    };
-    log("bench: learning (svm, sparse-lr)");
-    SkillModel svm, lr;
-    const double learn_svm = learn_from_files(ClassifierType::svm, &svm);
-    const double learn_lr = learn_from_files(ClassifierType::sparse_lr, &lr);
-
-    log("bench: executor steps");
-    const StepFigures step_svm = time_steps(svm, set, opt->steps);
-    const StepFigures step_lr = time_steps(lr, set, opt->steps);
-    const long steps = step_svm.us.count + step_lr.us.count;
-    const nlohmann::json allocations =
-        SEQSYNC_COUNT_MALLOC ? nlohmann::json(static_cast<double>(step_svm.allocations + step_lr.allocations) / static_cast<double>(steps))
-                             : nlohmann::json(nullptr);
-
-    log("bench: segmentation");
-    std::vector<double> segment_seconds;
-    for (int r = 0; r < opt->repeats; ++r) {
-      const auto start = Clock::now();
-      const Segmentation s = segment(set, SegmenterConfig{});
-      segment_seconds.push_back(seconds_since(start));
-    }
-    const double segment_s = summarise_times(std::move(segment_seconds)).p50;
-
-    nlohmann::json sim_factor = nullptr;
-    double simulated = 0.0, wall = 0.0;
-    int runs = 0, successes = 0;
-#ifdef SEQSYNC_WITH_SIM
-    log("bench: closed-loop simulation");
-    sim::Simulation simulation(sim::load_scene(sim::SceneKind::box));
-    for (int r = 0; r < std::max(3, opt->repeats); ++r) {
-      eval::ReproduceConfig rc;
-      rc.noise = 0.002;
-      rc.seed = opt->seed + static_cast<std::uint64_t>(r);
-      const auto start = Clock::now();
-      const eval::ReproduceRun run = eval::reproduce(svm, simulation, rc);
-      wall += seconds_since(start);
-      simulated += run.duration;
-      successes += run.outcome.success() ? 1 : 0;
-      ++runs;
-    }
-    sim_factor = simulated / wall;
-#endif
-
-    const unsigned cores = std::thread::hardware_concurrency();
-    nlohmann::json out{
-        {"executor_step_us", {{"sync_svm", timing_json(step_svm.us)}, {"sync_sparse_lr", timing_json(step_lr.us)}}},
-        {"allocations_per_step", allocations},
-        {"learn_seconds", {{"svm_20", learn_svm}, {"sparse_lr_20", learn_lr}}},
-        {"segment_seconds_20", segment_s},
-        {"sim_realtime_factor", sim_factor},
-        {"data", {{"description", data}, {"demonstrations", demos}, {"samples", samples}, {"seed", opt->seed}}},
-        {"repeats", opt->repeats},
-        {"closed_loop", {{"runs", runs}, {"successes", successes}, {"simulated_seconds", simulated}, {"wall_seconds", wall}}},
-        {"machine", {{"cores", cores}, {"cpu", cpu_name()}}},
-        {"targets",
-         {{"executor_step_p99_us", {{"sync_svm", kTargetStepSvmUs}, {"sync_sparse_lr", kTargetStepLrUs}}},
-          {"allocations_per_step", 0},
-          {"learn_seconds", {{"svm_20", kTargetLearnSvmS}, {"sparse_lr_20", kTargetLearnLrS}}},
-          {"segment_seconds_20", kTargetSegmentS},
-          {"sim_realtime_factor", kTargetSimFactor}}}};
-    if (opt->json) {
-      std::cout << out.dump(2) << "\n";
-      return;
-    }
-    auto verdict = [](bool ok) { return ok ? "ok" : "MISSED"; };
-    std::printf("seqsync bench: %s, %d demonstrations (%ld samples), %u cores (%s)\n", data.c_str(), demos, samples, cores,
-                cpu_name().c_str());
-    std::printf("%-36s %12s %12s   %s\n", "figure", "value", "target", "");
-    auto row = [&](const char* name, double value, const char* op, double target, bool ok, const char* unit) {
-      std::printf("%-36s %12.3f %10s%g %s  %s\n", name, value, op, target, unit, verdict(ok));
-    };
-    std::printf("%-36s %12.3f\n", "executor step, svm, p50 (us)", step_svm.us.p50);
-    row("executor step, svm, p99 (us)", step_svm.us.p99, "<= ", kTargetStepSvmUs, step_svm.us.p99 <= kTargetStepSvmUs, "us");
-    std::printf("%-36s %12.3f\n", "executor step, sparse-lr, p50 (us)", step_lr.us.p50);
-    row("executor step, sparse-lr, p99 (us)", step_lr.us.p99, "<= ", kTargetStepLrUs, step_lr.us.p99 <= kTargetStepLrUs, "us");
-    if (allocations.is_null())
-      std::printf("%-36s %12s\n", "allocations per step", "n/a (sanitizer build)");
-    else
-      row("allocations per step", allocations.get<double>(), "= ", 0, allocations.get<double>() == 0.0, "");
-    row("learn 20 demos, svm (s)", learn_svm, "<= ", kTargetLearnSvmS, learn_svm <= kTargetLearnSvmS, "s");
-    row("learn 20 demos, sparse-lr (s)", learn_lr, "<= ", kTargetLearnLrS, learn_lr <= kTargetLearnLrS, "s");
-    row("segment 20 demos (s)", segment_s, "<= ", kTargetSegmentS, segment_s <= kTargetSegmentS, "s");
-    if (sim_factor.is_null())
-      std::printf("%-36s %12s\n", "closed-loop sim (sim s / wall s)", "n/a (built without the simulation stage)");
-    else
-      row("closed-loop sim (sim s / wall s)", sim_factor.get<double>(), ">= ", kTargetSimFactor,
-          sim_factor.get<double>() >= kTargetSimFactor, "x");
+    const fs::path program = bench_program();
+    std::string name = program.string();
+    std::vector<std::string> args = bench_arguments(*opt);
+    std::vector<char*> argv{name.data()};
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::cout.flush();
+    std::cerr.flush();
+    ::execv(name.c_str(), argv.data());
+    // Only reached when the program could not be started.
+    throw MachineError("cannot run " + name + ": " + std::strerror(errno) +
+                       " (seqsync bench needs the seqsync-bench program installed next to seqsync)");
   };
 }
 

@@ -49,8 +49,8 @@ Runner add_generate(CLI::App& app) {
     opt->config.task = find_kinematic_task(opt->task)->task;  // a member: checked by the parser
     // Named by its option, as a validator's message would be (check() says the same without it).
     if (opt->config.variants && opt->config.task != KinematicTask::box)
-      throw InputError("", 0, "--variants: only the box task has variants, not the " + opt->task + " task");
-    if (const std::string s = check(opt->config); !s.empty()) throw InputError("", 0, s);
+      throw ConfigError("--variants: only the box task has variants, not the " + opt->task + " task");
+    if (const std::string s = check(opt->config); !s.empty()) throw ConfigError(s);
     const DemoSet set = teach_kinematic(opt->config);
     save_demo_set(set, opt->dir, opt->force);
     log("wrote " + std::to_string(set.demos.size()) + " demonstrations of the " + opt->task + " task to " + opt->dir);

@@ -22,7 +22,7 @@ Runner add_graph(CLI::App& app) {
   return [opt]() {
     const SkillModel model = load_model(opt->model);
     if (!opt->flow.empty() && model.task.flow_index(opt->flow) < 0)
-      throw InputError("--flow", 0, "unknown flow '" + opt->flow + "'");
+      throw ConfigError("--flow: unknown flow '" + opt->flow + "'");
     std::cout << graph_dot(model, opt->flow);
   };
 }

@@ -24,14 +24,14 @@ std::map<std::string, int> parse_num_mps(const std::vector<std::string>& entries
   std::map<std::string, int> out;
   for (const std::string& e : entries) {
     const size_t eq = e.find('=');
-    if (eq == std::string::npos) throw InputError("--num-mps", 0, "'" + e + "' is not FLOW=K");
+    if (eq == std::string::npos) throw ConfigError("--num-mps: '" + e + "' is not FLOW=K");
     const std::string flow = e.substr(0, eq), value = e.substr(eq + 1);
-    if (task.flow_index(flow) < 0) throw InputError("--num-mps", 0, "unknown flow '" + flow + "'");
-    if (out.count(flow) != 0) throw InputError("--num-mps", 0, "flow '" + flow + "' given twice");
+    if (task.flow_index(flow) < 0) throw ConfigError("--num-mps: unknown flow '" + flow + "'");
+    if (out.count(flow) != 0) throw ConfigError("--num-mps: flow '" + flow + "' given twice");
     char* end = nullptr;
     const long k = std::strtol(value.c_str(), &end, 10);
     if (value.empty() || end != value.c_str() + value.size() || k < 1 || k > 100)
-      throw InputError("--num-mps", 0, "'" + value + "' is not a number of MPs in [1, 100]");
+      throw ConfigError("--num-mps: '" + value + "' is not a number of MPs in [1, 100]");
     out[flow] = static_cast<int>(k);
   }
   return out;
@@ -102,7 +102,7 @@ Runner add_segment(CLI::App& app) {
   sub->add_flag("--json", opt->json, "Print the report as JSON, with the consistency of the MP names");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
-    if (std::string s = check(opt->config); !s.empty()) throw InputError("", 0, s);
+    if (std::string s = check(opt->config); !s.empty()) throw ConfigError(s);
     const DemoSet set = load_demo_set(opt->dir);
     // task.json is copied byte for byte (annotations and formatting kept); read it before the
     // output, which may replace the input folder, is written.

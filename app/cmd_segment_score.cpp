@@ -33,7 +33,7 @@ Runner add_segment_score(CLI::App& app) {
                   "label rule), e.g. 'rest' of an imported human segmentation");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   return [opt]() {
-    if (std::string s = check(opt->config); !s.empty()) throw InputError("--tolerance", 0, s);
+    if (std::string s = check(opt->config); !s.empty()) throw ConfigError("--tolerance: " + s);
     const DemoSet found = load_demo_set(opt->dir);
     const DemoSet reference = load_demo_set(opt->reference);
     const SegmentationScore score = score_segmentation(found, reference, opt->config, opt->dir, opt->reference);

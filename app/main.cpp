@@ -1,5 +1,6 @@
 // seqsync: the command-line tool, a thin layer over the library.
-// Exit codes: 0 success, 2 bad usage or bad input, 1 any other failure.
+// Exit codes: 0 success, 2 bad input or configuration, 1 a failing machine or any other failure
+// (run_reporting_errors, cli_common.hpp).
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -43,15 +44,8 @@ int main(int argc, char** argv) {
     std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
     return 2;
   }
-  try {
+  return cli::run_reporting_errors([&]() {
     for (auto& [sub, run] : commands)
       if (sub->parsed()) run();
-  } catch (const InputError& e) {
-    std::cerr << "seqsync: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "seqsync: error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  });
 }

@@ -18,6 +18,7 @@ seqsync_test(task_json_test data/task_json_test.cpp seqsync::data)
 seqsync_test(json_field_test data/json_field_test.cpp seqsync::data)
 seqsync_test(atomic_output_test data/atomic_output_test.cpp seqsync::data)
 seqsync_test(speed_test data/speed_test.cpp seqsync::data)
+seqsync_test(parallel_test data/parallel_test.cpp seqsync::data)
 seqsync_test(sequence_graph_test sequence/sequence_graph_test.cpp seqsync::sequence)
 seqsync_test(sync_points_test sync/sync_points_test.cpp seqsync::sync seqsync::teach)
 seqsync_test(sync_real_demonstrations_test sync/real_demonstrations_test.cpp seqsync::sync seqsync::teach)
@@ -33,6 +34,15 @@ seqsync_test(model_io_test learn/model_io_test.cpp seqsync::learn seqsync::teach
 seqsync_test(executor_test execute/executor_test.cpp seqsync::execute seqsync::teach)
 seqsync_test(kinematic_teacher_test teach/kinematic_teacher_test.cpp seqsync::teach seqsync::sync)
 seqsync_test(cli_test app/cli_test.cpp seqsync::data)
+# The shipped seqsync keeps the system allocator; only seqsync-bench replaces malloc.
+if(SEQSYNC_SANITIZE)
+  set(seqsync_sanitized 1)
+else()
+  set(seqsync_sanitized 0)
+endif()
+add_test(NAME Cli.SeqsyncDoesNotReplaceMalloc
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/no_malloc_override_test.sh $<TARGET_FILE:seqsync>
+    $<TARGET_FILE:seqsync-bench> ${seqsync_sanitized})
 
 add_subdirectory(segment)
 if(SEQSYNC_BUILD_SIM)

@@ -466,7 +466,7 @@ void bind_data(py::module_& m) {
         c.variants = variants;
         c.regrasp_probability = regrasp_probability;
         c.cut_short_probability = cut_short_probability;
-        if (const std::string s = check(c); !s.empty()) throw InputError("", 0, s);
+        if (const std::string s = check(c); !s.empty()) throw ConfigError(s);
         auto h = std::make_shared<DemoSetHandle>();
         py::gil_scoped_release release;
         h->set = teach_kinematic(c);

@@ -14,10 +14,9 @@ std::map<std::string, int> num_mps_of(const py::handle obj, const Task& task) {
   if (!py::isinstance<py::dict>(obj)) throw py::type_error("num_mps must be a dict flow -> number of MPs");
   for (auto [key, value] : py::reinterpret_borrow<py::dict>(obj)) {
     const std::string flow = py::cast<std::string>(key);
-    if (task.flow_index(flow) < 0) throw InputError("num_mps", 0, "unknown flow '" + flow + "'");
+    if (task.flow_index(flow) < 0) throw ConfigError("num_mps: unknown flow '" + flow + "'");
     const int k = py::cast<int>(value);
-    if (k < 1 || k > 100)
-      throw InputError("num_mps", 0, "'" + std::to_string(k) + "' is not a number of MPs in [1, 100]");
+    if (k < 1 || k > 100) throw ConfigError("num_mps: '" + std::to_string(k) + "' is not a number of MPs in [1, 100]");
     out[flow] = k;
   }
   return out;
@@ -44,7 +43,7 @@ void bind_segment(py::module_& m) {
         config.cuts.dip_fraction = dip_fraction;
         config.cuts.min_segment_s = min_segment;
         // As `seqsync segment`: the config is checked before anything else.
-        if (std::string s = check(config); !s.empty()) throw InputError("", 0, s);
+        if (std::string s = check(config); !s.empty()) throw ConfigError(s);
         config.num_mps = num_mps_of(num_mps, demos->set.task);
         auto out = std::make_shared<DemoSetHandle>();
         py::gil_scoped_release release;

@@ -160,7 +160,7 @@ def test_generate_matches_the_cli(cli, tmp_path):
     seqsync.generate("simple", demos=3, seed=5, rate=20).save(tmp_path / "py")
     for f in sorted((tmp_path / "cli").iterdir()):
         assert (tmp_path / "py" / f.name).read_bytes() == f.read_bytes()
-    assert cli.error("generate", tmp_path / "x", "--demos", 0) == str(pytest.raises(seqsync.InputError, seqsync.generate, demos=0).value)
+    assert cli.error("generate", tmp_path / "x", "--demos", 0) == str(pytest.raises(seqsync.ConfigError, seqsync.generate, demos=0).value)
 
 
 def test_generate_sawing_and_box_variants_match_the_cli(cli, tmp_path):
@@ -171,6 +171,6 @@ def test_generate_sawing_and_box_variants_match_the_cli(cli, tmp_path):
     for name in ("saw", "var"):
         for f in sorted((tmp_path / f"{name}-cli").iterdir()):
             assert (tmp_path / f"{name}-py" / f.name).read_bytes() == f.read_bytes()
-    assert "box task only" in str(pytest.raises(seqsync.InputError, seqsync.generate, "simple", variants=True).value)
+    assert "box task only" in str(pytest.raises(seqsync.ConfigError, seqsync.generate, "simple", variants=True).value)
     with pytest.raises(ValueError, match="'sawing'"):
         seqsync.generate("bogus")

@@ -28,9 +28,9 @@ def test_same_segmentation_as_the_cli(cli, box_dir, tmp_path, args, kwargs):
 
 def test_bad_settings_have_the_cli_message(cli, box_dir, tmp_path):
     demos = seqsync.DemoSet.load(box_dir)
-    with pytest.raises(seqsync.InputError) as e:
+    with pytest.raises(seqsync.ConfigError) as e:
         seqsync.segment(demos, num_mps={"nobody": 2})
     assert str(e.value) == cli.error("segment", box_dir, "-o", tmp_path / "x", "--num-mps", "nobody=2").replace("--num-mps", "num_mps")
-    with pytest.raises(seqsync.InputError) as e:
+    with pytest.raises(seqsync.ConfigError) as e:
         seqsync.segment(demos, min_mps=5, max_mps=2)
     assert str(e.value) == cli.error("segment", box_dir, "-o", tmp_path / "x", "--min-mps", 5, "--max-mps", 2)

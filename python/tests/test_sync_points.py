@@ -55,7 +55,7 @@ def test_errors_have_the_cli_message(cli, box_dir, tmp_path):
         with pytest.raises(seqsync.InputError) as e:
             seqsync.sync_points(seqsync.DemoSet.load(d))
         assert str(e.value) == cli.error("sync-points", d)
-    with pytest.raises(seqsync.InputError, match="threshold"):
+    with pytest.raises(seqsync.ConfigError, match="threshold"):
         seqsync.sync_points(seqsync.DemoSet.load(box_dir), mean_threshold=-1.0)
     with pytest.raises(KeyError):
         seqsync.sync_points(seqsync.DemoSet.load(box_dir)).matrix("wam", "nobody")

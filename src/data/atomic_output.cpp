@@ -1,4 +1,5 @@
 // Atomic outputs: temporary sibling + rename, so a failure never leaves a half-written result.
+// A refused output path is an InputError naming it; a failing write or rename is a MachineError.
 #include "seqsync/data/atomic_output.hpp"
 
 #include <unistd.h>
@@ -51,14 +52,14 @@ void write_file_atomically(const fs::path& given, const std::string& content, bo
     out.close();
     if (!out) {
       fs::remove(tmp, ec);
-      throw InputError(path.string(), 0, "cannot write output");
+      throw MachineError(path.string() + ": cannot write output");
     }
   }
   fs::rename(tmp, path, ec);
   if (ec) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
-    throw InputError(path.string(), 0, "cannot write output: " + ec.message());
+    throw MachineError(path.string() + ": cannot write output: " + ec.message());
   }
 }
 
@@ -74,10 +75,11 @@ void write_folder_atomically(const fs::path& given, bool force,
   // Like mkdir -p for the parents; the output folder itself appears only complete.
   fs::create_directories(parent, ec);
   if (!fs::is_directory(parent, ec))
-    throw InputError(dir.string(), 0, "cannot create parent folder '" + parent.string() + "'");
+    throw MachineError(dir.string() + ": cannot create parent folder '" + parent.string() + "'" +
+                       (ec ? ": " + ec.message() : std::string()));
   const fs::path tmp = temporary_sibling(dir);
   fs::create_directory(tmp, ec);
-  if (ec) throw InputError(dir.string(), 0, "cannot create output folder: " + ec.message());
+  if (ec) throw MachineError(dir.string() + ": cannot create output folder: " + ec.message());
   try {
     fill(tmp);
   } catch (...) {
@@ -93,7 +95,7 @@ void write_folder_atomically(const fs::path& given, bool force,
     if (ec) {
       std::error_code ignored;
       fs::remove_all(tmp, ignored);
-      throw InputError(dir.string(), 0, "cannot replace output folder: " + ec.message());
+      throw MachineError(dir.string() + ": cannot replace output folder: " + ec.message());
     }
   }
   fs::rename(tmp, dir, ec);
@@ -101,7 +103,7 @@ void write_folder_atomically(const fs::path& given, bool force,
     std::error_code ignored;
     if (!old.empty()) fs::rename(old, dir, ignored);
     fs::remove_all(tmp, ignored);
-    throw InputError(dir.string(), 0, "cannot write output folder: " + ec.message());
+    throw MachineError(dir.string() + ": cannot write output folder: " + ec.message());
   }
   if (!old.empty()) fs::remove_all(old, ec);
 }

@@ -161,7 +161,7 @@ void save_demo_set(const DemoSet& set, const fs::path& dir, bool force) {
       std::ofstream out(path, std::ios::binary);
       out << content;
       out.close();
-      if (!out) throw InputError(path.string(), 0, "cannot write");
+      if (!out) throw MachineError(path.string() + ": cannot write");
     };
     write(tmp / "task.json", task_to_json(set.task));
     for (const auto& demo : set.demos) write(tmp / demo.name, demo_to_csv(set, demo));

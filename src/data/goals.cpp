@@ -5,6 +5,7 @@
 
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
 
 namespace seqsync {
@@ -31,48 +32,39 @@ bool valid_goal_frame(const Task& task, const std::string& frame) {
 
 GoalSet parse_goals_json(const std::string& text, const std::string& file, const Task* task) {
   const nlohmann::json j = parse_json_text(text, file);
-  if (!j.is_object()) throw InputError(file, 0, "expected a JSON object");
-  check_format_and_version(j, file, "seqsync-goals", /*required=*/true);
-  for (const auto& item : j.items())
-    if (item.key() != "format" && item.key() != "version" && item.key() != "flows")
-      throw InputError(file, 0, "unknown field \"" + item.key() + "\"");
-  const nlohmann::json& flows = get_member(j, "flows", file);
-  if (!flows.is_object()) throw InputError(file, 0, "\"flows\" must be an object: {FLOW: {MP: goal}}");
+  const JsonField doc(j, file);
+  if (!j.is_object()) doc.fail("expected a JSON object");
+  doc.check_format("seqsync-goals");
+  doc.allow_only({"format", "version", "flows"});
+  const JsonField flows = doc["flows"];
+  if (!flows.value().is_object()) flows.fail("must be an object: {FLOW: {MP: goal}}");
   GoalSet out;
-  for (const auto& flow : flows.items()) {
-    const std::string& name = flow.key();
+  for (const auto& [name, flow] : flows.members()) {  // flows.FLOW
     int controls = -1;
     if (task != nullptr) {
       const int c = task->flow_index(name);
-      if (c < 0) throw InputError(file, 0, "flows: unknown flow '" + name + "'");
+      if (c < 0) flows.fail("unknown flow '" + name + "'");
       controls = static_cast<int>(task->flows[c].controls.size());
     }
-    if (!flow.value().is_object()) throw InputError(file, 0, "flows." + name + ": must be an object {MP: goal}");
-    for (const auto& mp : flow.value().items()) {
-      const std::string where = "flows." + name + "." + mp.key();
-      if (!valid_mp_name(mp.key())) throw InputError(file, 0, where + ": invalid MP name");
-      const nlohmann::json& g = mp.value();
-      if (!g.is_object()) throw InputError(file, 0, where + ": expected {\"frame\": ..., \"goal\": [...]}");
-      for (const auto& item : g.items())
-        if (item.key() != "frame" && item.key() != "goal")
-          throw InputError(file, 0, where + ": unknown field \"" + item.key() + "\"");
+    if (!flow.value().is_object()) flow.fail("must be an object {MP: goal}");
+    for (const auto& [mp, g] : flow.members()) {  // flows.FLOW.MP
+      if (!valid_mp_name(mp)) g.fail("invalid MP name");
+      if (!g.value().is_object()) g.fail("expected {\"frame\": ..., \"goal\": [...]}");
+      g.allow_only({"frame", "goal"});
       MpGoal goal;
-      goal.frame = get_string(g, "frame", file);
+      goal.frame = g["frame"].string();
       if (task != nullptr && !valid_goal_frame(*task, goal.frame))
-        throw InputError(file, 0, where + ": frame '" + goal.frame + "' is neither \"world\" nor an object with .x/.y/.z features");
-      const nlohmann::json& v = get_member(g, "goal", file);
-      if (!v.is_array() || v.empty()) throw InputError(file, 0, where + ": \"goal\" must be a non-empty array of numbers");
-      goal.goal.resize(static_cast<Eigen::Index>(v.size()));
-      for (size_t i = 0; i < v.size(); ++i) {
-        if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
-          throw InputError(file, 0, where + ": goal values must be finite numbers");
-        goal.goal[static_cast<Eigen::Index>(i)] = v[i].get<double>();
-      }
+        g["frame"].fail("'" + goal.frame + "' is neither \"world\" nor an object with .x/.y/.z features");
+      const JsonField v = g["goal"];
+      if (!v.value().is_array() || v.value().empty()) v.fail("must be a non-empty array of numbers");
+      const std::vector<JsonField> values = v.items();
+      goal.goal.resize(static_cast<Eigen::Index>(values.size()));
+      for (size_t i = 0; i < values.size(); ++i) goal.goal[static_cast<Eigen::Index>(i)] = values[i].number();
       if (controls >= 0 && goal.goal.size() != controls) {
-        throw InputError(file, 0, where + ": goal has " + std::to_string(goal.goal.size()) + " values, the flow has " +
-                                      std::to_string(controls) + " controls");
+        v.fail("goal has " + std::to_string(goal.goal.size()) + " values, the flow has " + std::to_string(controls) +
+               " controls");
       }
-      out.flows[name][mp.key()] = goal;
+      out.flows[name][mp] = goal;
     }
   }
   return out;

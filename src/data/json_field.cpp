@@ -58,6 +58,14 @@ std::vector<std::string> JsonField::keys() const {
   return out;
 }
 
+std::vector<std::pair<std::string, JsonField>> JsonField::members() const {
+  if (!value_->is_object()) fail("expected an object, found " + type_name());
+  std::vector<std::pair<std::string, JsonField>> out;
+  for (const auto& item : value_->items())
+    out.emplace_back(item.key(), child(item.value(), path_.empty() ? item.key() : path_ + "." + item.key()));
+  return out;
+}
+
 std::vector<JsonField> JsonField::items() const {
   if (!value_->is_array()) fail("expected an array, found " + type_name());
   std::vector<JsonField> out;
@@ -164,13 +172,18 @@ std::pair<double, double> JsonField::interval(double min, double max) const {
   return {lo, hi};
 }
 
-void JsonField::check_format(const char* expected) const {
-  const std::string format = (*this)["format"].string();
-  if (format != expected) (*this)["format"].fail("is '" + format + "', expected '" + expected + "'");
-  const JsonField version = (*this)["version"];
-  if (!version.value().is_number_integer() && !version.value().is_number_unsigned()) version.fail("expected an integer");
-  if (version.value().get<long long>() != 1)
-    version.fail("unsupported version " + version.value().dump() + " (this seqsync reads version 1)");
+void JsonField::check_format(const char* expected, bool required) const {
+  if (required || has("format")) {
+    const std::string format = (*this)["format"].string();
+    if (format != expected) (*this)["format"].fail("is '" + format + "', expected '" + expected + "'");
+  }
+  if (required || has("version")) {
+    const JsonField version = (*this)["version"];
+    if (!version.value().is_number_integer() && !version.value().is_number_unsigned())
+      version.fail("expected an integer");
+    if (version.value().get<long long>() != 1)
+      version.fail("unsupported version " + version.value().dump() + " (this seqsync reads version 1)");
+  }
 }
 
 }  // namespace seqsync

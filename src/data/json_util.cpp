@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/json_field.hpp"
 
 namespace seqsync {
 
@@ -25,52 +26,33 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file)
   }
 }
 
+// The helpers below are the JsonField reader under their older names (one reader: json_field.hpp).
+
 void check_format_and_version(const nlohmann::json& j, const std::string& file, const char* expected,
                               bool required) {
-  if (j.contains("format") || required) {
-    const std::string format = get_string(j, "format", file);
-    if (format != expected)
-      throw InputError(file, 0, "\"format\" is '" + format + "', expected '" + expected + "'");
-  }
-  if (j.contains("version") || required) {
-    const auto& v = get_member(j, "version", file);
-    if (!v.is_number_integer() && !v.is_number_unsigned())
-      throw InputError(file, 0, "\"version\" must be an integer");
-    if (v.get<long long>() != 1)
-      throw InputError(file, 0, "unsupported version " + v.dump() + " (this seqsync reads version 1)");
-  }
+  JsonField(j, file).check_format(expected, required);
 }
 
 const nlohmann::json& get_member(const nlohmann::json& j, const char* key, const std::string& file) {
-  if (!j.is_object() || !j.contains(key)) throw InputError(file, 0, std::string("missing \"") + key + "\"");
-  return j.at(key);
+  return JsonField(j, file)[key].value();
 }
 
 std::string get_string(const nlohmann::json& j, const char* key, const std::string& file) {
-  const auto& v = get_member(j, key, file);
-  if (!v.is_string()) throw InputError(file, 0, std::string("\"") + key + "\" must be a string");
-  return v.get<std::string>();
+  return JsonField(j, file)[key].string();
 }
 
 double get_number(const nlohmann::json& j, const char* key, const std::string& file) {
-  const auto& v = get_member(j, key, file);
-  if (!v.is_number()) throw InputError(file, 0, std::string("\"") + key + "\" must be a number");
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) throw InputError(file, 0, std::string("\"") + key + "\" must be finite");
-  return x;
+  return JsonField(j, file)[key].number();
 }
 
 long long get_integer(const nlohmann::json& j, const char* key, const std::string& file) {
-  const auto& v = get_member(j, key, file);
-  if (!v.is_number_integer() && !v.is_number_unsigned())
-    throw InputError(file, 0, std::string("\"") + key + "\" must be an integer");
-  return v.get<long long>();
+  const JsonField v = JsonField(j, file)[key];
+  if (!v.value().is_number_integer() && !v.value().is_number_unsigned()) v.fail("expected an integer");
+  return v.value().get<long long>();
 }
 
 bool get_bool(const nlohmann::json& j, const char* key, const std::string& file) {
-  const auto& v = get_member(j, key, file);
-  if (!v.is_boolean()) throw InputError(file, 0, std::string("\"") + key + "\" must be true or false");
-  return v.get<bool>();
+  return JsonField(j, file)[key].boolean();
 }
 
 }  // namespace seqsync

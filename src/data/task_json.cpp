@@ -5,70 +5,70 @@
 
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
 
 namespace seqsync {
 
 namespace {
 
-std::vector<int> parse_feature_list(const nlohmann::json& flow, const char* key, const Task& task,
-                                    const std::string& flow_name, const std::string& file,
-                                    bool required) {
+// flows[i].controls or .contacts: feature names, each known and listed once.
+std::vector<int> parse_feature_list(const JsonField& flow, const char* key, const Task& task, bool required) {
   std::vector<int> out;
-  if (!flow.contains(key)) {
-    if (required) throw InputError(file, 0, "flow '" + flow_name + "': missing \"" + key + "\"");
+  if (!flow.has(key)) {
+    if (required) flow.fail(std::string("missing \"") + key + "\"");
     return out;
   }
-  const auto& list = flow.at(key);
-  if (!list.is_array()) throw InputError(file, 0, "flow '" + flow_name + "': \"" + key + "\" must be an array of feature names");
+  const JsonField list = flow[key];
   std::set<int> seen;
-  for (const auto& item : list) {
-    if (!item.is_string()) throw InputError(file, 0, "flow '" + flow_name + "': \"" + key + "\" must hold feature names (strings)");
-    const std::string name = item.get<std::string>();
+  for (const JsonField& item : list.items()) {
+    const std::string name = item.string();
     const int index = task.feature_index(name);
-    if (index < 0) throw InputError(file, 0, "flow '" + flow_name + "': " + key + " names unknown feature '" + name + "'");
-    if (!seen.insert(index).second) throw InputError(file, 0, "flow '" + flow_name + "': " + key + " names feature '" + name + "' twice");
+    if (index < 0) item.fail("unknown feature '" + name + "'");
+    if (!seen.insert(index).second) item.fail("feature '" + name + "' is listed twice");
     out.push_back(index);
   }
-  if (required && out.empty()) throw InputError(file, 0, "flow '" + flow_name + "': \"" + key + "\" must not be empty");
+  if (required && out.empty()) list.fail("must not be empty");
   return out;
 }
 
 }  // namespace
 
-Task task_from_json(const nlohmann::json& j, const std::string& file, const char* expected_format) {
-  if (!j.is_object()) throw InputError(file, 0, "expected a JSON object");
-  check_format_and_version(j, file, expected_format, /*required=*/false);
+Task task_from_json(const JsonField& j, const char* expected_format) {
+  if (!j.value().is_object()) j.fail("expected a JSON object");
+  j.check_format(expected_format, /*required=*/false);
   Task task;
-  task.name = get_string(j, "name", file);
-  task.rate_hz = get_number(j, "rate_hz", file);
-  if (!(task.rate_hz > 0.0)) throw InputError(file, 0, "\"rate_hz\" must be a positive number");
-  if (!j.contains("features") || !j.at("features").is_array())
-    throw InputError(file, 0, "missing \"features\": an array of feature names");
-  for (const auto& f : j.at("features")) {
-    if (!f.is_string()) throw InputError(file, 0, "\"features\" must hold strings");
-    const std::string name = f.get<std::string>();
+  task.name = j["name"].string();
+  task.rate_hz = j["rate_hz"].positive();
+  if (!j.has("features")) j.fail("missing \"features\": an array of feature names");
+  const JsonField features = j["features"];
+  for (const JsonField& f : features.items()) {
+    const std::string name = f.string();
     if (!valid_feature_name(name))
-      throw InputError(file, 0, "invalid feature name '" + name + "' (non-empty, no comma, double quote or newline)");
-    if (name == "t" || name.rfind("label:", 0) == 0)
-      throw InputError(file, 0, "feature name '" + name + "' is reserved");
-    if (task.feature_index(name) >= 0) throw InputError(file, 0, "feature '" + name + "' is listed twice");
+      f.fail("invalid feature name '" + name + "' (non-empty, no comma, double quote or newline)");
+    if (name == "t" || name.rfind("label:", 0) == 0) f.fail("feature name '" + name + "' is reserved");
+    if (task.feature_index(name) >= 0) f.fail("feature '" + name + "' is listed twice");
     task.features.push_back(name);
   }
-  if (task.features.empty()) throw InputError(file, 0, "\"features\" must not be empty");
-  if (!j.contains("flows") || !j.at("flows").is_array() || j.at("flows").empty())
-    throw InputError(file, 0, "missing \"flows\": a non-empty array of flows");
-  for (const auto& f : j.at("flows")) {
-    if (!f.is_object()) throw InputError(file, 0, "each flow must be an object");
+  if (task.features.empty()) features.fail("must not be empty");
+  if (!j.has("flows")) j.fail("missing \"flows\": a non-empty array of flows");
+  const JsonField flows = j["flows"];
+  if (flows.size() == 0) flows.fail("expected a non-empty array of flows");
+  for (const JsonField& f : flows.items()) {
     FlowSpec flow;
-    flow.name = get_string(f, "name", file);
-    if (!valid_flow_name(flow.name)) throw InputError(file, 0, "invalid flow name '" + flow.name + "' (must match [A-Za-z0-9_]+)");
-    if (task.flow_index(flow.name) >= 0) throw InputError(file, 0, "flow '" + flow.name + "' is listed twice");
-    flow.controls = parse_feature_list(f, "controls", task, flow.name, file, true);
-    flow.contacts = parse_feature_list(f, "contacts", task, flow.name, file, false);
+    const JsonField name = f["name"];
+    flow.name = name.string();
+    if (!valid_flow_name(flow.name)) name.fail("invalid flow name '" + flow.name + "' (must match [A-Za-z0-9_]+)");
+    if (task.flow_index(flow.name) >= 0) name.fail("flow '" + flow.name + "' is listed twice");
+    flow.controls = parse_feature_list(f, "controls", task, true);
+    flow.contacts = parse_feature_list(f, "contacts", task, false);
     task.flows.push_back(std::move(flow));
   }
   return task;
+}
+
+Task task_from_json(const nlohmann::json& j, const std::string& file, const char* expected_format) {
+  return task_from_json(JsonField(j, file), expected_format);
 }
 
 Task parse_task_json(const std::string& text, const std::string& file) {

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
 #include "seqsync/data/text_fields.hpp"
 
@@ -208,35 +209,30 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
 
 std::vector<ManualSegment> parse_vmci_segmentation(const std::string& text, const std::string& file) {
   const nlohmann::json j = parse_json_text(text, file);
-  if (!j.is_array()) throw InputError(file, 0, "expected a JSON list of {\"start index\", \"end index\", \"label\"}");
+  const JsonField doc(j, file);
+  if (!j.is_array()) doc.fail("expected a JSON list of {\"start index\", \"end index\", \"label\"}");
   std::vector<ManualSegment> out;
-  for (size_t e = 0; e < j.size(); ++e) {
-    const std::string where = "entry " + std::to_string(e);
-    const nlohmann::json& item = j[e];
-    if (!item.is_object())
-      throw InputError(file, 0, where + ": expected an object {\"start index\", \"end index\", \"label\"}");
+  for (const JsonField& item : doc.items()) {  // "[e]"
+    if (!item.value().is_object()) item.fail("expected an object {\"start index\", \"end index\", \"label\"}");
     auto index = [&](const char* key) {
-      if (!item.contains(key)) throw InputError(file, 0, where + ": missing \"" + key + "\"");
-      const nlohmann::json& v = item.at(key);
+      const JsonField f = item[key];
+      const nlohmann::json& v = f.value();
       const bool fits =
           (v.is_number_unsigned() && v.get<unsigned long long>() <= static_cast<unsigned long long>(INT_MAX)) ||
           (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() >= INT_MIN &&
            v.get<long long>() <= INT_MAX);
-      if (!fits) throw InputError(file, 0, where + ": \"" + key + "\" must be an integer frame number");
+      if (!fits) f.fail("must be an integer frame number");
       return static_cast<int>(v.get<long long>());
     };
     ManualSegment s;
     s.start = index("start index");
     s.end = index("end index");
-    if (!item.contains("label") || !item.at("label").is_string())
-      throw InputError(file, 0, where + ": \"label\" must be a string");
-    s.label = item.at("label").get<std::string>();
-    if (!valid_mp_name(s.label))
-      throw InputError(file, 0, where + ": label " + in_quotes(s.label) + " is not a valid MP name ([A-Za-z0-9_-]+)");
+    const JsonField label = item["label"];
+    s.label = label.string();
+    if (!valid_mp_name(s.label)) label.fail(in_quotes(s.label) + " is not a valid MP name ([A-Za-z0-9_-]+)");
     if (!(s.start < s.end))
-      throw InputError(file, 0,
-                       where + " (" + s.label + "): start index " + std::to_string(s.start) +
-                           " is not before end index " + std::to_string(s.end));
+      item.fail("segment " + in_quotes(s.label) + ": start index " + std::to_string(s.start) +
+                " is not before end index " + std::to_string(s.end));
     out.push_back(std::move(s));
   }
   return out;
@@ -280,8 +276,8 @@ std::string check(const QualisysImportConfig& config) {
 }
 
 DemoSet import_qualisys(const std::vector<std::filesystem::path>& files, const QualisysImportConfig& config) {
-  if (std::string s = check(config); !s.empty()) throw InputError("", 0, s);
-  if (files.empty()) throw InputError("", 0, "no TSV files to import");
+  if (std::string s = check(config); !s.empty()) throw ConfigError(s);
+  if (files.empty()) throw ConfigError("no TSV files to import");
   std::vector<std::filesystem::path> sorted = files;
   std::sort(sorted.begin(), sorted.end(),
             [](const auto& a, const auto& b) { return a.stem().string() + ".csv" < b.stem().string() + ".csv"; });

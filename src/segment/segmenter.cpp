@@ -191,10 +191,10 @@ FlowSegmentation segment_flow(const DemoSet& set, int c, const SegmenterConfig& 
 }  // namespace
 
 Segmentation segment(const DemoSet& set, const SegmenterConfig& config) {
-  if (set.demos.empty()) throw InputError("", 0, "no demonstrations to segment");
+  if (set.demos.empty()) throw ConfigError("no demonstrations to segment");
   for (const auto& entry : config.num_mps)
     if (set.task.flow_index(entry.first) < 0)
-      throw InputError("", 0, "number of MPs given for unknown flow '" + entry.first + "'");
+      throw ConfigError("number of MPs given for unknown flow '" + entry.first + "'");
   Segmentation out;
   const int flows = static_cast<int>(set.task.flows.size());
   out.flows.resize(static_cast<size_t>(flows));

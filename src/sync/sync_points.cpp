@@ -199,7 +199,9 @@ void accumulate(PairStatistics& s, const std::vector<double>& diffs, int demonst
 
 SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_demos, const SyncConfig& given,
                               const std::string& where) {
-  if (const std::string problem = check(given); !problem.empty()) throw InputError(where, 0, problem);
+  // The message keeps the input's name in front, as before (the CLI's text is unchanged).
+  if (const std::string problem = check(given); !problem.empty())
+    throw ConfigError(where.empty() ? problem : where + ": " + problem);
   if (num_demos < 2) {
     throw InputError(where, 0, "synchronisation points need at least two demonstrations, found " +
                                    std::to_string(num_demos));

@@ -171,6 +171,35 @@ TEST_F(CliTest, UsageErrorsExit2) {
 
 // DISABLED: fails; CLI11 2.1 converts "-3" to an unsigned seed by wrapping (the model gets
 // seed 18446744073709551613) instead of refusing it. See the report.
+// A failing machine is its own message and exit code: a file system that refuses the output
+// (/proc takes no new entries, even from root) is "seqsync: machine error: ...", exit 1.
+TEST_F(CliTest, FailingWriteIsMachineErrorExit1) {
+  const Result r = run("generate /proc/seqsync-cli-test --demos 2 --rate 20");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto ls = lines(r.err);
+  ASSERT_FALSE(ls.empty());
+  EXPECT_EQ(ls.back().rfind("seqsync: machine error: /proc/seqsync-cli-test: cannot create output folder", 0), 0u)
+      << r.err;
+  EXPECT_FALSE(fs::exists("/proc/seqsync-cli-test"));
+}
+
+// More threads than the machine starts is not a crash ("terminate called without an active
+// exception" before): the work runs on the threads there are.
+TEST_F(CliTest, ManyThreadsDoNotAbort) {
+  const fs::path set = generate_box(3);
+  const Result r =
+      run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()) + " --threads 600");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(root_ / "out" / "m.json"));
+}
+
+// Configuration that cannot work is exit 2 with the error line, like bad input.
+TEST_F(CliTest, ConfigErrorsExit2) {
+  expect_error(run("generate " + quote((root_ / "g").string()) + " --task simple --variants"),
+               "seqsync: error: ", "--variants: only the box task has variants");
+  EXPECT_FALSE(fs::exists(root_ / "g"));
+}
+
 TEST_F(CliTest, NegativeSeedRefused) {
   const fs::path set = make_set(kGoodSet);
   const Result l = run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()) + " --seed -3");
@@ -264,46 +293,71 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         BadSet{"MissingColumn", {{"b.csv", "t,l x,label:l,label:r\n0,0,A,A\n"}}, "b.csv:1", "missing column 'r.x'"},
         BadSet{"UnknownColumn", {{"b.csv", "t,l x,r.x,z\n0,0,0,0\n"}}, "b.csv:1", "unknown column 'z'"},
-        BadSet{"UnknownLabelColumn", {{"b.csv", "t,l x,r.x,label:l,label:q\n0,0,0,A,A\n"}}, "b.csv:1",
+        BadSet{"UnknownLabelColumn",
+               {{"b.csv", "t,l x,r.x,label:l,label:q\n0,0,0,A,A\n"}},
+               "b.csv:1",
                "unknown column 'label:q'"},
         BadSet{"WrongFieldCount", {{"b.csv", H + "0,0,0,A,A\n0.1,0,0,A\n"}}, "b.csv:3", "expected 5 fields, found 4"},
         BadSet{"NotFinite", {{"c.csv", H + "0,0,0,A,A\n0.1,inf,0,A,A\n"}}, "c.csv:3", "is not a finite number"},
         BadSet{"NotANumber", {{"a.csv", H + "0,zero,0,A,A\n"}}, "a.csv:2", "is not a finite number"},
-        BadSet{"TimeNotIncreasing", {{"b.csv", H + "0,0,0,A,A\n0.2,0,0,A,A\n0.1,0,0,B,B\n"}}, "b.csv:4",
+        BadSet{"TimeNotIncreasing",
+               {{"b.csv", H + "0,0,0,A,A\n0.2,0,0,A,A\n0.1,0,0,B,B\n"}},
+               "b.csv:4",
                "t is not strictly increasing"},
         BadSet{"EmptyLabel", {{"b.csv", H + "0,0,0,A,A\n0.1,0,0,,B\n"}}, "b.csv:3", "empty label for flow 'l'"},
         BadSet{"InvalidLabel", {{"b.csv", H + "0,0,0,A,A\n0.1,0,0,B.1,B\n"}}, "b.csv:3", "not a valid MP name"},
-        BadSet{"LabelsForSomeFlows", {{"b.csv", "t,l x,r.x,label:l\n0,0,0,A\n"}}, "b.csv:1",
+        BadSet{"LabelsForSomeFlows",
+               {{"b.csv", "t,l x,r.x,label:l\n0,0,0,A\n"}},
+               "b.csv:1",
                "labels for some flows but not others"},
-        BadSet{"LabelsForSomeDemonstrations", {{"b.csv", "t,l x,r.x\n0,0,0\n0.1,1,1\n"}}, "b.csv:1",
+        BadSet{"LabelsForSomeDemonstrations",
+               {{"b.csv", "t,l x,r.x\n0,0,0\n0.1,1,1\n"}},
+               "b.csv:1",
                "labels for some demonstrations but not others"},
         BadSet{"EmptyLineInside", {{"b.csv", H + "0,0,0,A,A\n\n0.1,0,0,A,A\n"}}, "b.csv:3", "empty line"},
         BadSet{"HeaderOnly", {{"b.csv", H}}, "b.csv:2", "no samples"},
         BadSet{"OneDemonstration", {{"b.csv", std::nullopt}, {"c.csv", std::nullopt}}, "", "at least 2 demonstrations"},
-        BadSet{"Unlabelled", {{"a.csv", "t,l x,r.x\n0,0,0\n"}, {"b.csv", "t,r.x,l x\n0,0,0\n"}, {"c.csv", std::nullopt}},
-               "a.csv:1", "no label columns"},
-        BadSet{"NoDemonstrations", {{"a.csv", std::nullopt}, {"b.csv", std::nullopt}, {"c.csv", std::nullopt}}, "",
+        BadSet{"Unlabelled",
+               {{"a.csv", "t,l x,r.x\n0,0,0\n"}, {"b.csv", "t,r.x,l x\n0,0,0\n"}, {"c.csv", std::nullopt}},
+               "a.csv:1",
+               "no label columns"},
+        BadSet{"NoDemonstrations",
+               {{"a.csv", std::nullopt}, {"b.csv", std::nullopt}, {"c.csv", std::nullopt}},
+               "",
                "no demonstrations"},
         BadSet{"MissingTaskJson", {{"task.json", std::nullopt}}, "task.json", "missing task.json"},
         BadSet{"ControlsUnknownFeature",
-               {{"task.json", kTaskPrefix + R"("flows": [{"name": "l", "controls": ["lx"]}, {"name": "r", "controls": ["r.x"]}]})"}},
-               "task.json", "controls names unknown feature 'lx'"},
+               {{"task.json",
+                 kTaskPrefix + R"("flows": [{"name": "l", "controls": ["lx"]}, {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json",
+               "flows[0].controls[0]: unknown feature 'lx'"},
         BadSet{"ContactsUnknownFeature",
                {{"task.json", kTaskPrefix + R"("flows": [{"name": "l", "controls": ["l x"], "contacts": ["grip"]},
                                                         {"name": "r", "controls": ["r.x"]}]})"}},
-               "task.json", "contacts names unknown feature 'grip'"},
+               "task.json",
+               "flows[0].contacts[0]: unknown feature 'grip'"},
         BadSet{"UnsupportedVersion",
-               {{"task.json", R"({"format": "seqsync-demoset", "version": 2, )" + kTaskPrefix.substr(1) +
-                                  R"("flows": [{"name": "l", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
-               "task.json", "unsupported version 2"},
+               {{"task.json",
+                 R"({"format": "seqsync-demoset", "version": 2, )" + kTaskPrefix.substr(1) +
+                     R"("flows": [{"name": "l", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json",
+               "unsupported version 2"},
         BadSet{"WrongFormat",
-               {{"task.json", R"({"format": "seqsync-model", )" + kTaskPrefix.substr(1) +
-                                  R"("flows": [{"name": "l", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
-               "task.json", "\"format\" is 'seqsync-model'"},
+               {{"task.json",
+                 R"({"format": "seqsync-model", )" + kTaskPrefix.substr(1) +
+                     R"("flows": [{"name": "l", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json",
+               "format: is 'seqsync-model'"},
         BadSet{"InvalidFlowName",
-               {{"task.json", kTaskPrefix + R"("flows": [{"name": "l-arm", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
-               "task.json", "invalid flow name 'l-arm'"},
-        BadSet{"JsonSyntax", {{"task.json", "{\n  \"name\": \"tiny\"\n  \"rate_hz\": 10\n}\n"}}, "task.json:3", "invalid JSON"}),
+               {{"task.json",
+                 kTaskPrefix +
+                     R"("flows": [{"name": "l-arm", "controls": ["l x"]}, {"name": "r", "controls": ["r.x"]}]})"}},
+               "task.json",
+               "invalid flow name 'l-arm'"},
+        BadSet{"JsonSyntax",
+               {{"task.json", "{\n  \"name\": \"tiny\"\n  \"rate_hz\": 10\n}\n"}},
+               "task.json:3",
+               "invalid JSON"}),
     [](const testing::TestParamInfo<BadSet>& info) { return std::string(info.param.name); });
 
 TEST_F(CliTest, MissingSetFolder) {
@@ -676,6 +730,24 @@ TEST_F(CliTest, BenchJsonContract) {
   const Result r = run("bench --json --repeats 1 --steps 2000");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
+  // Exactly the documented keys (docs/formats.md), whichever program measures them.
+  auto keys = [](const json& object) {
+    std::vector<std::string> out;
+    for (const auto& item : object.items()) out.push_back(item.key());
+    return out;
+  };
+  EXPECT_EQ(keys(j), (std::vector<std::string>{"allocations_per_step", "closed_loop", "data", "executor_step_us",
+                                               "learn_seconds", "machine", "repeats", "segment_seconds_20",
+                                               "sim_realtime_factor", "targets"}));
+  EXPECT_EQ(keys(j.at("closed_loop")),
+            (std::vector<std::string>{"runs", "simulated_seconds", "successes", "wall_seconds"}));
+  EXPECT_EQ(keys(j.at("data")), (std::vector<std::string>{"demonstrations", "description", "samples", "seed"}));
+  EXPECT_EQ(keys(j.at("machine")), (std::vector<std::string>{"cores", "cpu"}));
+  EXPECT_EQ(keys(j.at("targets")),
+            (std::vector<std::string>{"allocations_per_step", "executor_step_p99_us", "learn_seconds",
+                                      "segment_seconds_20", "sim_realtime_factor"}));
+  EXPECT_EQ(keys(j.at("executor_step_us").at("sync_svm")),
+            (std::vector<std::string>{"max", "mean", "p50", "p99", "steps"}));
   for (const char* approach : {"sync_svm", "sync_sparse_lr"}) {
     const json& s = j.at("executor_step_us").at(approach);
     EXPECT_GT(s.at("p50").get<double>(), 0.0) << approach;

@@ -81,6 +81,26 @@ TEST_F(AtomicOutputTest, FileRefusesFolderAndMissingParent) {
   EXPECT_TRUE(fs::is_empty(dir_ / "sub"));
 }
 
+// A file system that refuses the write is the machine's failure, not the input's: MachineError
+// naming the output, and nothing left behind. (/proc refuses new entries even for root.)
+TEST_F(AtomicOutputTest, FailingWriteIsMachineError) {
+  try {
+    write_file_atomically("/proc/seqsync-atomic-output-test.json", "x", false);
+    ADD_FAILURE() << "wrote into /proc";
+  } catch (const MachineError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/proc/seqsync-atomic-output-test.json: cannot write output", 0), 0u)
+        << e.what();
+  }
+  try {
+    write_folder_atomically("/proc/seqsync-atomic-output-test", false, [](const fs::path&) {});
+    ADD_FAILURE() << "created a folder in /proc";
+  } catch (const MachineError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/proc/seqsync-atomic-output-test: cannot create output folder", 0), 0u)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists("/proc/seqsync-atomic-output-test"));
+}
+
 TEST_F(AtomicOutputTest, FolderAppearsOnlyComplete) {
   const fs::path out = dir_ / "out";
   fs::path seen;

@@ -148,7 +148,7 @@ TEST_F(DemoSetTest, TaskErrorsNameTaskJson) {
   e = load_error();
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(e->file(), task_path);
-  EXPECT_NE(e->message().find("contacts names unknown feature 'grip'"), std::string::npos) << e->message();
+  EXPECT_NE(e->message().find("flows[0].contacts[0]: unknown feature 'grip'"), std::string::npos) << e->message();
 }
 
 TEST_F(DemoSetTest, FolderErrors) {

@@ -51,5 +51,31 @@ TEST(JsonField, RefusesUnknownMembersAndReadsDefaults) {
   EXPECT_EQ(doc["wait"].items().size(), 2u);
 }
 
+// members(): every member with its path, whatever its name (a NUL inside one too).
+TEST(JsonField, MembersNameTheirPath) {
+  const nlohmann::json j = nlohmann::json::parse(R"({"flows": {"a": 1, "a\u0000b": "x"}})");
+  const JsonField doc(j, "g.json");
+  const auto members = doc["flows"].members();
+  ASSERT_EQ(members.size(), 2u);
+  EXPECT_EQ(members[0].first, "a");
+  EXPECT_EQ(members[1].first, std::string("a\0b", 3));
+  EXPECT_EQ(members[1].second.value(), "x");
+  EXPECT_EQ(error_of([&] { members[0].second.string(); }), "g.json: flows.a: expected a string, found a number");
+  EXPECT_EQ(error_of([&] { doc["flows"]["a"].members(); }), "g.json: flows.a: expected an object, found a number");
+}
+
+// check_format(expected, false): each of "format" and "version" checked only when present.
+TEST(JsonField, OptionalFormatAndVersion) {
+  const nlohmann::json none = nlohmann::json::object();
+  EXPECT_EQ(error_of([&] { JsonField(none, "t.json").check_format("x", false); }), "");
+  EXPECT_EQ(error_of([&] { JsonField(none, "t.json").check_format("x"); }), "t.json: missing \"format\"");
+  const nlohmann::json v2 = {{"version", 2}};
+  EXPECT_EQ(error_of([&] { JsonField(v2, "t.json").check_format("x", false); }),
+            "t.json: version: unsupported version 2 (this seqsync reads version 1)");
+  const nlohmann::json vs = {{"version", "1"}};
+  EXPECT_EQ(error_of([&] { JsonField(vs, "t.json").check_format("x", false); }),
+            "t.json: version: expected an integer");
+}
+
 }  // namespace
 }  // namespace seqsync

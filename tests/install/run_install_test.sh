@@ -10,3 +10,4 @@ cmake -S "$source_dir" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMA
 cmake --build "$work/build" -j2 > /dev/null
 "$work/build/consumer"
 test -x "$work/prefix/bin/seqsync"
+test -x "$work/prefix/bin/seqsync-bench"  # what `seqsync bench` runs, next to seqsync

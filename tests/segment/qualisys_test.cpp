@@ -129,12 +129,16 @@ TEST(Qualisys, ManualSegmentations) {
   };
   EXPECT_EQ(error("{}"), "seg.json: expected a JSON list of {\"start index\", \"end index\", \"label\"}");
   EXPECT_EQ(error("[{\"start index\": 5, \"end index\": 5, \"label\": \"a\"}]"),
-            "seg.json: entry 0 (a): start index 5 is not before end index 5");
+            "seg.json: [0]: segment 'a': start index 5 is not before end index 5");
   EXPECT_EQ(error("[{\"start index\": 1.5, \"end index\": 5, \"label\": \"a\"}]"),
-            "seg.json: entry 0: \"start index\" must be an integer frame number");
-  EXPECT_EQ(error("[{\"start index\": 1, \"end index\": 5}]"), "seg.json: entry 0: \"label\" must be a string");
+            "seg.json: [0].start index: must be an integer frame number");
+  EXPECT_EQ(error("[{\"start index\": 1, \"end index\": 5}]"), "seg.json: [0]: missing \"label\"");
+  EXPECT_EQ(error("[{\"start index\": 1, \"end index\": 5, \"label\": 3}]"),
+            "seg.json: [0].label: expected a string, found a number");
+  EXPECT_EQ(error("[{\"start index\": 1, \"end index\": 5, \"label\": \"a\"}, {\"start index\": 6}]"),
+            "seg.json: [1]: missing \"end index\"");
   EXPECT_EQ(error("[{\"start index\": 1, \"end index\": 5, \"label\": \"a b\"}]"),
-            "seg.json: entry 0: label 'a b' is not a valid MP name ([A-Za-z0-9_-]+)");
+            "seg.json: [0].label: 'a b' is not a valid MP name ([A-Za-z0-9_-]+)");
   EXPECT_EQ(error("[{\"start index\": 1, \"end index\": 5, \"label\": \"a\"}, {\"start index\": 4, \"end index\": 8, "
                   "\"label\": \"b\"}]"),
             "seg.json: segments 'a' [1, 5) and 'b' [4, 8) overlap");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace seqsync {
@@ -32,6 +33,9 @@ class JsonField {
   // Refuses members not in `keys` (a misspelt option is an error, not silently ignored).
   void allow_only(std::initializer_list<const char*> keys) const;
   std::vector<std::string> keys() const;  // member names (sorted: nlohmann::json keeps no order)
+  // The members as (name, field at "<path>.<name>"), in keys() order; this must be an object.
+  // (Unlike operator[], it finds any name, one holding a NUL character too.)
+  std::vector<std::pair<std::string, JsonField>> members() const;
 
   // ---- arrays ----
   std::vector<JsonField> items() const;  // the elements; this must be an array
@@ -59,8 +63,9 @@ class JsonField {
     return has(key) ? (*this)[key].string() : fallback;
   }
 
-  // Checks "format" == expected and "version" == 1 (both required).
-  void check_format(const char* expected) const;
+  // Checks "format" == expected and "version" == 1 (both required unless !required; then each is
+  // checked when present).
+  void check_format(const char* expected, bool required = true) const;
 
  private:
   JsonField child(const nlohmann::json& v, std::string path) const { return JsonField(v, file_, std::move(path)); }

@@ -1,11 +1,14 @@
-// Shared helpers of seqsync's JSON readers (task.json, model files): typed access that throws
-// InputError naming the file, and the format/version check every versioned file has.
+// Shared helpers of seqsync's JSON readers (task.json, model files): parsing with the line of a
+// syntax error, and the task part every file shares. The get_* helpers are JsonField
+// (json_field.hpp) under older names, kept for readers not yet written with JsonField: a new
+// reader uses JsonField, which names the whole field path.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "seqsync/data/demo_set.hpp"
+#include "seqsync/data/json_field.hpp"
 
 namespace seqsync {
 
@@ -13,6 +16,7 @@ namespace seqsync {
 nlohmann::json parse_json_text(const std::string& text, const std::string& file);
 
 // Checks "format" (== expected) and "version" (== 1). When !required both may be absent.
+// (JsonField::check_format.)
 void check_format_and_version(const nlohmann::json& j, const std::string& file, const char* expected,
                               bool required);
 
@@ -22,7 +26,9 @@ double get_number(const nlohmann::json& j, const char* key, const std::string& f
 long long get_integer(const nlohmann::json& j, const char* key, const std::string& file);
 bool get_bool(const nlohmann::json& j, const char* key, const std::string& file);
 
-// The task part of a demonstration set or model file.
+// The task part of a demonstration set or model file ("format" and "version" optional); errors
+// name the field path from `j` ("flows[1].controls[0]: unknown feature 'x'").
+Task task_from_json(const JsonField& j, const char* expected_format);
 Task task_from_json(const nlohmann::json& j, const std::string& file, const char* expected_format);
 nlohmann::json task_to_json_value(const Task& task, bool with_format);
 

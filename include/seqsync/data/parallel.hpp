@@ -8,7 +8,8 @@ namespace seqsync {
 
 // Runs job(0) ... job(count - 1) on up to `threads` threads (0: hardware concurrency; never more
 // threads than jobs; the calling thread is one of them). Every job runs even when one throws;
-// the first failure is rethrown after all have finished.
+// the first failure is rethrown after all have finished. When the machine cannot start as many
+// threads as asked, the jobs run on those that did start (at least the calling thread).
 void run_parallel(int count, int threads, const std::function<void(int)>& job);
 
 }  // namespace seqsync

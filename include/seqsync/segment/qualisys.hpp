@@ -64,7 +64,8 @@ std::string check(const QualisysImportConfig& config);
 
 // One demonstration `<stem>.csv` per TSV file (in byte-wise name order); features `<marker>.x/.y/.z`
 // of every marker (the first file's marker order; every file must hold the same markers), then
-// each flow's `<name>.x/.y/.z`; t is the Time column. Throws InputError naming the file at fault.
+// each flow's `<name>.x/.y/.z`; t is the Time column. Throws InputError naming the file at fault;
+// ConfigError when `config` fails check() or `files` is empty.
 DemoSet import_qualisys(const std::vector<std::filesystem::path>& files, const QualisysImportConfig& config);
 
 }  // namespace seqsync

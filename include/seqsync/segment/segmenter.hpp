@@ -53,7 +53,7 @@ struct Segmentation {
 
 // Segments every flow of `set` (labels it may have are ignored): each flow on its own, then the
 // synchronisation-aware second pass over all flows (config.sync, sync_pass.hpp), then each MP's
-// goal from its final labels. Throws InputError when the set has no demonstrations or
+// goal from its final labels. Throws ConfigError when the set has no demonstrations or
 // config.num_mps names an unknown flow.
 Segmentation segment(const DemoSet& set, const SegmenterConfig& config);
 

@@ -1,0 +1,52 @@
+// The options of `seqsync bench`, shared by the `seqsync` subcommand (which validates them and runs
+// the seqsync-bench program) and by seqsync-bench itself (which measures): one definition, so the
+// two cannot drift apart.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+
+namespace seqsync::cli {
+
+struct BenchOptions {
+  bool json = false;
+  int repeats = 5;
+  long steps = 500000;
+  std::uint64_t seed = 1;
+};
+
+// Registers --json, --repeats, --steps and --seed on `sub`, writing into `opt`.
+inline void add_bench_options(CLI::App* sub, BenchOptions& opt) {
+  sub->add_flag("--json", opt.json, "Print one JSON object");
+  sub->add_option("--repeats", opt.repeats, "Timed repeats of learning and segmentation (median reported)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  sub->add_option("--steps", opt.steps, "Executor steps timed per classifier")
+      ->check(CLI::Range(1000L, 100000000L))
+      ->capture_default_str();
+  sub->add_option("--seed", opt.seed, "Seed of the generated demonstrations")
+      ->check(non_negative_integer())
+      ->capture_default_str();
+}
+
+// The command line that gives seqsync-bench the same options (program name excluded).
+inline std::vector<std::string> bench_arguments(const BenchOptions& opt) {
+  std::vector<std::string> args;
+  if (opt.json) args.push_back("--json");
+  for (const auto& [name, value] : {std::pair<const char*, std::string>{"--repeats", std::to_string(opt.repeats)},
+                                    {"--steps", std::to_string(opt.steps)},
+                                    {"--seed", std::to_string(opt.seed)}}) {
+    args.push_back(name);
+    args.push_back(value);
+  }
+  return args;
+}
+
+inline constexpr const char* kBenchDescription =
+    "Measure the headline performance figures on generated box-task data (under a minute)";
+
+}  // namespace seqsync::cli
