@@ -174,3 +174,21 @@ def test_generate_sawing_and_box_variants_match_the_cli(cli, tmp_path):
     assert "box task only" in str(pytest.raises(seqsync.ConfigError, seqsync.generate, "simple", variants=True).value)
     with pytest.raises(ValueError, match="'sawing'"):
         seqsync.generate("bogus")
+
+
+def test_error_kinds_are_their_own_exceptions(cli, tmp_path):
+    # Bad data, bad settings and a failing machine: three exceptions, with the CLI's messages.
+    assert issubclass(seqsync.InputError, ValueError)
+    assert issubclass(seqsync.ConfigError, ValueError)
+    assert issubclass(seqsync.MachineError, OSError)
+    assert not issubclass(seqsync.ConfigError, seqsync.InputError)
+    with pytest.raises(seqsync.InputError):
+        seqsync.DemoSet.load(tmp_path / "nowhere")
+    with pytest.raises(seqsync.ConfigError):
+        seqsync.generate(demos=0)
+    # /proc takes no new entries, even from root: the write fails, not the input.
+    with pytest.raises(seqsync.MachineError) as e:
+        seqsync.generate("simple", demos=2, rate=20).save("/proc/seqsync-python-test")
+    r = cli.run("generate", "/proc/seqsync-python-test", "--task", "simple", "--demos", 2, "--rate", 20, check=False)
+    assert r.returncode == 1
+    assert r.stderr.strip().splitlines()[-1] == "seqsync: machine error: " + str(e.value)

@@ -130,7 +130,7 @@ std::vector<std::pair<int, int>> match_nearest(const std::vector<double>& a, con
 
 // Compares every pair of transitions of different flows that occur in at least min_support of
 // the demonstrations (and in two). Needs at least two demonstrations (throws InputError otherwise;
-// `where` names the input).
+// `where` names the input); throws ConfigError when `config` fails check().
 SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_demos,
                               const SyncConfig& config, const std::string& where = "");
 
