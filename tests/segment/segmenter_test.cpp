@@ -98,7 +98,7 @@ TEST(Segmenter, NamesLabelsAndOptions) {
   EXPECT_TRUE(three.flows[1].bic.empty());
   EXPECT_EQ(three.flows[0].bic.size(), 10u);
   fixed.num_mps = {{"nope", 2}};
-  EXPECT_THROW(segment(truth, fixed), InputError);
+  EXPECT_THROW(segment(truth, fixed), ConfigError);  // a setting that cannot work, not bad data
   fixed.num_mps = {{"left", 0}};
   EXPECT_NE(check(fixed), "");
   EXPECT_EQ(check(SegmenterConfig{}), "");
