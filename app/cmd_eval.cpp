@@ -73,7 +73,7 @@ Runner add_eval(CLI::App& app) {
     opt->config.scene = opt->scene;
     opt->config.approaches = split(opt->approaches);
     opt->config.segmented = opt->labels == "segmented";
-    if (const std::string s = eval::check(opt->config); !s.empty()) throw InputError("", 0, s);
+    if (const std::string s = eval::check(opt->config); !s.empty()) throw ConfigError(s);
     if (!opt->output.empty() && std::filesystem::exists(opt->output) && !std::filesystem::is_empty(opt->output) && !opt->force)
       throw InputError(opt->output, 0, "output folder exists and is not empty; use --force to replace it");
     const bool tty = isatty(STDERR_FILENO) != 0;

@@ -177,7 +177,7 @@ void bind_sim(py::module_& m) {
         c.max_start_offset = max_start_offset;
         if (!parse_classifier_type(classifier, c.classifier))
           throw py::value_error("classifier must be 'svm' or 'sparse-lr', got '" + classifier + "'");
-        if (const std::string s = eval::check(c); !s.empty()) throw InputError("", 0, s);
+        if (const std::string s = eval::check(c); !s.empty()) throw ConfigError(s);
         eval::EvalResult result;
         {
           py::gil_scoped_release release;

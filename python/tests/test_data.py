@@ -160,7 +160,7 @@ def test_generate_matches_the_cli(cli, tmp_path):
     seqsync.generate("simple", demos=3, seed=5, rate=20).save(tmp_path / "py")
     for f in sorted((tmp_path / "cli").iterdir()):
         assert (tmp_path / "py" / f.name).read_bytes() == f.read_bytes()
-    assert cli.error("generate", tmp_path / "x", "--demos", 0) == str(pytest.raises(seqsync.InputError, seqsync.generate, demos=0).value)
+    assert cli.error("generate", tmp_path / "x", "--demos", 0) == str(pytest.raises(seqsync.ConfigError, seqsync.generate, demos=0).value)
 
 
 def test_generate_sawing_and_box_variants_match_the_cli(cli, tmp_path):
@@ -171,6 +171,24 @@ def test_generate_sawing_and_box_variants_match_the_cli(cli, tmp_path):
     for name in ("saw", "var"):
         for f in sorted((tmp_path / f"{name}-cli").iterdir()):
             assert (tmp_path / f"{name}-py" / f.name).read_bytes() == f.read_bytes()
-    assert "box task only" in str(pytest.raises(seqsync.InputError, seqsync.generate, "simple", variants=True).value)
+    assert "box task only" in str(pytest.raises(seqsync.ConfigError, seqsync.generate, "simple", variants=True).value)
     with pytest.raises(ValueError, match="'sawing'"):
         seqsync.generate("bogus")
+
+
+def test_error_kinds_are_their_own_exceptions(cli, tmp_path):
+    # Bad data, bad settings and a failing machine: three exceptions, with the CLI's messages.
+    assert issubclass(seqsync.InputError, ValueError)
+    assert issubclass(seqsync.ConfigError, ValueError)
+    assert issubclass(seqsync.MachineError, OSError)
+    assert not issubclass(seqsync.ConfigError, seqsync.InputError)
+    with pytest.raises(seqsync.InputError):
+        seqsync.DemoSet.load(tmp_path / "nowhere")
+    with pytest.raises(seqsync.ConfigError):
+        seqsync.generate(demos=0)
+    # /proc takes no new entries, even from root: the write fails, not the input.
+    with pytest.raises(seqsync.MachineError) as e:
+        seqsync.generate("simple", demos=2, rate=20).save("/proc/seqsync-python-test")
+    r = cli.run("generate", "/proc/seqsync-python-test", "--task", "simple", "--demos", 2, "--rate", 20, check=False)
+    assert r.returncode == 1
+    assert r.stderr.strip().splitlines()[-1] == "seqsync: machine error: " + str(e.value)

@@ -45,8 +45,8 @@ bool finite(const Eigen::Ref<const Eigen::VectorXd>& v) { return v.allFinite(); 
 
 TaskSpaceController::TaskSpaceController(std::shared_ptr<const SceneModel> scene, int arm, const IkConfig& config)
     : scene_(std::move(scene)), arm_(arm), config_(config) {
-  if (const std::string s = check(config_); !s.empty()) throw InputError("", 0, s);
-  if (arm_ < 0 || arm_ >= static_cast<int>(scene_->arms().size())) throw InputError("", 0, "no such arm");
+  if (const std::string s = check(config_); !s.empty()) throw ConfigError(s);
+  if (arm_ < 0 || arm_ >= static_cast<int>(scene_->arms().size())) throw ConfigError("no such arm");
   const mjModel* m = scene_->mujoco_model();
   data_ = mj_makeData(m);
   const auto& idx = scene_->arms()[arm_];

@@ -34,8 +34,7 @@ std::string check(const RenderConfig& config) {
 std::vector<unsigned char> encode_png(const Image& image) {
   if (image.width < 1 || image.height < 1 ||
       image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
-    throw InputError("", 0,
-                     "image of " + std::to_string(image.width) + " x " + std::to_string(image.height) + " pixels has " +
+    throw ConfigError("image of " + std::to_string(image.width) + " x " + std::to_string(image.height) + " pixels has " +
                          std::to_string(image.rgb.size()) + " bytes of RGB");
   // libpng's simplified API: no setjmp/longjmp through C++ frames. One pass into a buffer of the
   // worst-case size (stored blocks), shrunk afterwards.
@@ -50,7 +49,7 @@ std::vector<unsigned char> encode_png(const Image& image) {
   const int ok = png_image_write_to_memory(&png, out.data(), &size, 0, image.rgb.data(), 0, nullptr);
   const std::string message = png.message;
   png_image_free(&png);
-  if (!ok) throw InputError("", 0, "PNG encoding failed: " + message);
+  if (!ok) throw MachineError("PNG encoding failed: " + message);
   out.resize(size);
   return out;
 }
@@ -103,7 +102,7 @@ struct Renderer::Impl {
     } catch (const std::exception& e) {
       mjr_freeContext(&context);
       off_width = off_height = 0;  // the next render tries again
-      throw InputError("", 0, std::string("MuJoCo cannot render with the off-screen OpenGL context: ") + e.what());
+      throw MachineError(std::string("MuJoCo cannot render with the off-screen OpenGL context: ") + e.what());
     }
     context_made = true;
     off_width = context.offWidth;
@@ -117,8 +116,8 @@ Renderer::Renderer(const SceneModel& scene) : scene_(&scene), impl_(std::make_un
   r.model = scene.mujoco_model();
   // RGBA, 24-bit depth and 8-bit stencil (MuJoCo's shadows and reflections use the stencil).
   r.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
-  if (!r.gl) throw InputError("", 0, "cannot create an off-screen OpenGL context (OSMesaCreateContextExt failed)");
-  if (!r.make_current()) throw InputError("", 0, "cannot make the off-screen OpenGL context current (OSMesa)");
+  if (!r.gl) throw MachineError("cannot create an off-screen OpenGL context (OSMesaCreateContextExt failed)");
+  if (!r.make_current()) throw MachineError("cannot make the off-screen OpenGL context current (OSMesa)");
   mjv_defaultScene(&r.scene);
   mjv_makeScene(r.model, &r.scene, kMaxGeoms);
   r.scene_made = true;
@@ -132,11 +131,11 @@ Renderer::Renderer(const SceneModel& scene) : scene_(&scene), impl_(std::make_un
 Renderer::~Renderer() = default;
 
 Image Renderer::render(const Simulation& sim, const RenderConfig& config) {
-  if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
+  if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   if (&sim.scene() != scene_)
-    throw InputError("", 0, "the simulation's scene is not the one this renderer was made for");
+    throw ConfigError("the simulation's scene is not the one this renderer was made for");
   Impl& r = *impl_;
-  if (!r.make_current()) throw InputError("", 0, "cannot make the off-screen OpenGL context current (OSMesa)");
+  if (!r.make_current()) throw MachineError("cannot make the off-screen OpenGL context current (OSMesa)");
   if (!r.context_made || config.width > r.off_width || config.height > r.off_height)
     r.make_context(config.width, config.height);
 
@@ -160,7 +159,7 @@ Image Renderer::render(const Simulation& sim, const RenderConfig& config) {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);  // rows of 3 * width bytes, unpadded, as `pixels` holds them
   mjr_readPixels(r.pixels.data(), nullptr, viewport, &r.context);
   if (const int error = mjr_getError(); error != 0)
-    throw InputError("", 0, "OpenGL error " + std::to_string(error) + " while rendering");
+    throw MachineError("OpenGL error " + std::to_string(error) + " while rendering");
 
   // OpenGL's rows start at the bottom; images' at the top.
   Image image;
@@ -178,7 +177,7 @@ std::vector<unsigned char> Renderer::render_png(const Simulation& sim, const Ren
 }
 
 std::vector<unsigned char> render_png(const Simulation& sim, const RenderConfig& config) {
-  if (const std::string s = check(config); !s.empty()) throw InputError("", 0, s);
+  if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   Renderer renderer(sim.scene());
   return renderer.render_png(sim, config);
 }

@@ -189,11 +189,11 @@ TEST_F(RenderTest, InvalidConfigsAndScenesAreRejected) {
   Simulation sim(scene_);
   RenderConfig bad;
   bad.width = -3;
-  EXPECT_THROW(renderer_->render(sim, bad), InputError);
-  EXPECT_THROW(render_png(sim, bad), InputError);
+  EXPECT_THROW(renderer_->render(sim, bad), ConfigError);
+  EXPECT_THROW(render_png(sim, bad), ConfigError);
 
   Simulation other(load_scene("simple"));
-  EXPECT_THROW(renderer_->render(other, {}), InputError);
+  EXPECT_THROW(renderer_->render(other, {}), ConfigError);
 }
 
 TEST_F(RenderTest, SimpleSceneRenders) {
@@ -208,14 +208,14 @@ TEST(EncodePngTest, RejectsPixelsThatDoNotMatchTheSize) {
   image.width = 2;
   image.height = 2;
   image.rgb.assign(11, 0);
-  EXPECT_THROW(encode_png(image), InputError);
+  EXPECT_THROW(encode_png(image), ConfigError);
   image.rgb.assign(12, 0);
   image.rgb[3] = 255;  // one red pixel
   const Image decoded = decode_png(encode_png(image));
   EXPECT_TRUE(decoded.rgb == image.rgb);
   image.width = 0;
   image.rgb.clear();
-  EXPECT_THROW(encode_png(image), InputError);
+  EXPECT_THROW(encode_png(image), ConfigError);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ struct Image {
 };
 
 // Encodes an image as a PNG file (8-bit RGB, no interlacing); returns the file's bytes.
-// Throws InputError("", 0, reason) when the image's size does not match its pixels.
+// Throws ConfigError when the image's size does not match its pixels, MachineError when libpng fails.
 std::vector<unsigned char> encode_png(const Image& image);
 
 // A reusable off-screen rendering context for one scene: the OSMesa context and MuJoCo's rendering
@@ -49,7 +49,7 @@ std::vector<unsigned char> encode_png(const Image& image);
 // calling thread, so several Renderers may take turns in one thread.
 class Renderer {
  public:
-  // `scene` must outlive the Renderer. Throws InputError("", 0, reason) when no off-screen OpenGL
+  // `scene` must outlive the Renderer. Throws MachineError when no off-screen OpenGL
   // context can be created (or MuJoCo cannot use it).
   explicit Renderer(const SceneModel& scene);
   ~Renderer();
@@ -59,8 +59,8 @@ class Renderer {
   const SceneModel& scene() const { return *scene_; }
 
   // The current state of `sim` (a simulation of this Renderer's scene) as seen by the config's
-  // camera. Throws InputError("", 0, reason) when the config is invalid, the simulation is of
-  // another scene, or OpenGL fails.
+  // camera. Throws ConfigError when the config is invalid or the simulation is of
+  // another scene, MachineError when OpenGL fails.
   Image render(const Simulation& sim, const RenderConfig& config = {});
   // render(), encoded as a PNG file.
   std::vector<unsigned char> render_png(const Simulation& sim, const RenderConfig& config = {});
@@ -73,7 +73,7 @@ class Renderer {
 
 // Renders the current state of `sim` off-screen and returns a PNG file's bytes: a one-off
 // Renderer for the simulation's scene (its setup costs more than a frame; use a Renderer for
-// several pictures). Throws InputError("", 0, reason) when no off-screen GL context can be created
+// several pictures). Throws MachineError when no off-screen GL context can be created
 // or the config is invalid.
 std::vector<unsigned char> render_png(const Simulation& sim, const RenderConfig& config = {});
 
