@@ -1,5 +1,5 @@
 // seqsync eval --scene box|simple --trials N [--approaches LIST] [--labels truth|segmented] [--demos K]
-//              [--threads T] [--seed S] [--json] [-o DIR] [--force]
+//              [--classifier svm|sparse-lr|progress] [--threads T] [--seed S] [--json] [-o DIR] [--force]
 #include <unistd.h>
 
 #include <cstdio>
@@ -12,12 +12,14 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/results_json.hpp"
+#include "seqsync/learn/classifier_registry.hpp"
 
 namespace seqsync::cli {
 
 namespace {
 struct Options {
   std::string scene = "box", approaches = "sync,sync-nogate,implicit,local,hierarchical", labels = "truth", output;
+  std::string classifier = "svm";
   eval::EvalConfig config;
   bool json = false, force = false;
 };
@@ -61,6 +63,9 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("--labels", opt->labels, "Learn from the teacher's labels (truth) or the Segmenter's (segmented)")
       ->check(CLI::IsMember({"truth", "segmented"}))
       ->capture_default_str();
+  sub->add_option("--classifier", opt->classifier, "Classifier of every approach: " + classifier_help())
+      ->check(CLI::IsMember(classifier_names()))
+      ->capture_default_str();
   sub->add_option("--demos", opt->config.demos, "Demonstrations per trial")->capture_default_str();
   sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")
       ->check(non_negative_integer())
@@ -72,6 +77,7 @@ Runner add_eval(CLI::App& app) {
   return [opt]() {
     sim::parse_scene_kind(opt->scene, opt->config.scene);
     opt->config.approaches = split(opt->approaches);
+    parse_classifier_type(opt->classifier, opt->config.classifier);
     opt->config.segmented = opt->labels == "segmented";
     if (const std::string s = eval::check(opt->config); !s.empty()) throw InputError("", 0, s);
     if (!opt->output.empty() && std::filesystem::exists(opt->output) && !std::filesystem::is_empty(opt->output) && !opt->force)

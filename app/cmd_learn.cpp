@@ -5,6 +5,7 @@
 #include "cli_common.hpp"
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/learn/learner.hpp"
 
 namespace seqsync::cli {
@@ -26,8 +27,8 @@ Runner add_learn(CLI::App& app) {
   sub->add_option("--approach", opt->approach, "sync | implicit | local | mixed | hierarchical")
       ->check(CLI::IsMember({"sync", "implicit", "local", "mixed", "hierarchical"}))
       ->capture_default_str();
-  sub->add_option("--classifier", opt->classifier, "svm (RBF SVM, libsvm) | sparse-lr (L1 logistic regression, liblinear)")
-      ->check(CLI::IsMember({"svm", "sparse-lr"}))
+  sub->add_option("--classifier", opt->classifier, classifier_help())
+      ->check(CLI::IsMember(classifier_names()))
       ->capture_default_str();
   add_sync_options(sub, opt->config.sync, opt->sync);
   sub->add_flag("--no-joint-gate", opt->no_joint_gate,
@@ -56,7 +57,7 @@ Runner add_learn(CLI::App& app) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     int classifiers = 0;
     auto trained = [](const TransitionClassifier& c) {
-      return c.kind == ClassifierKind::svm || c.kind == ClassifierKind::sparse_lr ? 1 : 0;
+      return is_trained(c.kind) ? 1 : 0;
     };
     for (const auto& f : model.flows)
       for (const auto& n : f.nodes) classifiers += trained(n.classifier);

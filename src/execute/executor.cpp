@@ -33,11 +33,11 @@ ExecutorState::ExecutorState(const SkillModel& model) {
     const auto n = static_cast<Eigen::Index>(f.nodes.size());
     counts.push_back(Eigen::MatrixXi::Zero(n, n));
     for (const ModelNode& node : f.nodes)
-      if (node.classifier.kind == ClassifierKind::svm || node.classifier.kind == ClassifierKind::sparse_lr)
+      if (is_trained(node.classifier.kind))
         scratch.reserve(node.classifier);
   }
   for (const HierarchyNode& h : model.hierarchy)
-    if (h.classifier.kind == ClassifierKind::svm || h.classifier.kind == ClassifierKind::sparse_lr)
+    if (is_trained(h.classifier.kind))
       scratch.reserve(h.classifier);
   // Flow starts cannot be gated: a flow's start is set by reset(), not by a classifier.
   if (model.joint_gate) {

@@ -8,6 +8,7 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/parallel.hpp"
+#include "seqsync/data/random.hpp"
 #include "seqsync/data/speed.hpp"
 #include "seqsync/learn/hierarchy.hpp"
 #include "seqsync/version.hpp"
@@ -151,20 +152,6 @@ SkillModel learn(const DemoSet& set, const LearnerConfig& config, const std::str
   return learn(set, graphs, analysis, config);
 }
 
-namespace {
-
-// A per-node seed: splitmix64 of (seed, flow, node), so each classifier's folds are independent
-// of training order and thread count.
-std::uint64_t node_seed(std::uint64_t seed, int flow, int node) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (1 + static_cast<std::uint64_t>(flow + 1) * 1000003ULL +
-                                                     static_cast<std::uint64_t>(node));
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
-
 Eigen::VectorXd noise_levels(const DemoSet& set) {
   const Eigen::Index d = static_cast<Eigen::Index>(set.task.features.size());
   Eigen::VectorXd out = Eigen::VectorXd::Zero(d);
@@ -210,6 +197,7 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& input, 
   Eigen::MatrixXd X(static_cast<Eigen::Index>(set.task.features.size()), n);
   std::vector<int> y;
   y.reserve(n);
+  SamplePhase phase{std::vector<double>(static_cast<size_t>(n), NAN), std::vector<int>(static_cast<size_t>(n), kStay)};
   int col = 0;
   for (size_t r = 0; r < data.ranges.size(); ++r) {
     const SampleRange& range = data.ranges[r];
@@ -219,6 +207,14 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& input, 
     const bool switch_follows = r + 1 < data.ranges.size() && data.classes[r] == kStay &&
                                 data.classes[r + 1] != kStay && data.ranges[r + 1].demo == range.demo &&
                                 data.ranges[r + 1].begin == range.end;
+    if (data.classes[r] == kStay) {
+      // The MP's phase over its (stay) range, towards the successor that follows, if any.
+      const int last = range.size() - 1;
+      for (int k = 0; k <= last; ++k) {
+        phase.progress[static_cast<size_t>(col + k)] = last > 0 ? static_cast<double>(k) / last : 1.0;
+        phase.toward[static_cast<size_t>(col + k)] = switch_follows ? data.classes[r + 1] : kStay;
+      }
+    }
     if (switch_follows && lc.quiet_tolerance > 0.0) {
       const int at = range.end;  // the first sample of the new MP
       for (int i = range.end - 1; i > range.begin; --i) {
@@ -228,7 +224,7 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& input, 
     }
     col += range.size();
   }
-  if (lc.quiet_tolerance <= 0.0) return {std::move(X), std::move(y)};
+  if (lc.quiet_tolerance <= 0.0) return {std::move(X), std::move(y), std::move(phase)};
 
   // A state from which the flow switched in one demonstration (a quiet tail) is a state where
   // switching was demonstrated; stay samples indistinguishable from it (another demonstration
@@ -242,7 +238,7 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& input, 
   std::vector<int> quiet_switch;  // relabelled columns: their range's class was stay
   for (int i : tail)
     if (data.classes[static_cast<size_t>(owner[static_cast<size_t>(i)])] == kStay) quiet_switch.push_back(i);
-  if (quiet_switch.empty()) return {std::move(X), std::move(y)};
+  if (quiet_switch.empty()) return {std::move(X), std::move(y), std::move(phase)};
   // At most 200 reference states, evenly spaced, bound the cost.
   std::vector<int> refs;
   const size_t stride = std::max<size_t>(1, quiet_switch.size() / 200);
@@ -262,15 +258,18 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& input, 
     }
     if (!drop) keep.push_back(i);
   }
-  if (static_cast<int>(keep.size()) == n) return {std::move(X), std::move(y)};
+  if (static_cast<int>(keep.size()) == n) return {std::move(X), std::move(y), std::move(phase)};
   Eigen::MatrixXd Xk(X.rows(), static_cast<Eigen::Index>(keep.size()));
   std::vector<int> yk;
+  SamplePhase pk;
   yk.reserve(keep.size());
   for (size_t k = 0; k < keep.size(); ++k) {
     Xk.col(static_cast<Eigen::Index>(k)) = X.col(keep[k]);
     yk.push_back(y[static_cast<size_t>(keep[k])]);
+    pk.progress.push_back(phase.progress[static_cast<size_t>(keep[k])]);
+    pk.toward.push_back(phase.toward[static_cast<size_t>(keep[k])]);
   }
-  return {std::move(Xk), std::move(yk)};
+  return {std::move(Xk), std::move(yk), std::move(pk)};
 }
 
 namespace {
@@ -279,7 +278,7 @@ TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, 
                               const LearnerConfig& lc, std::uint64_t seed, const FeatureScaling& spread,
                               const Eigen::VectorXd& noise, const FeatureScaling* scaling) {
   const LabelledSamples s = node_samples(set, data, features, lc, spread, &noise);
-  return train_classifier(s.X, s.y, features, lc.classifier, seed, scaling);
+  return train_classifier(s.X, s.y, features, lc.classifier, seed, scaling, &s.phase);
 }
 
 
@@ -305,6 +304,69 @@ std::string hex64(std::uint64_t v) {
 
 }  // namespace
 
+// ---- goal estimation ----
+
+MpGoal estimate_goal(const DemoSet& set, const SequenceGraph& g, const SequenceNode& n) {
+  const std::vector<int>& controls = set.task.flows[g.flow].controls;
+  if (set.goals) {
+    if (const MpGoal* learned = set.goals->find(g.flow_name, g.mp_names[n.mp])) return *learned;
+  }
+  MpGoal goal;
+  goal.goal = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(controls.size()));
+  for (const auto& s : n.segments) {
+    const Demonstration& demo = set.demos[s.demo];
+    goal.goal += settled_position(demo.t.segment(s.begin, s.size()),
+                                  feature_rows(demo.F.middleCols(s.begin, s.size()), controls));
+  }
+  if (!n.segments.empty()) goal.goal /= static_cast<double>(n.segments.size());
+  return goal;
+}
+
+// ---- feature choice per approach ----
+
+bool reads_global_state(Approach approach, bool leaves_through_sync_group) {
+  switch (approach) {
+    case Approach::sync:
+    case Approach::implicit:
+    case Approach::hierarchical:
+      return true;
+    case Approach::local:
+      return false;
+    case Approach::mixed:
+      return leaves_through_sync_group;
+  }
+  return true;
+}
+
+// ---- training plan ----
+
+std::vector<TrainingJob> training_plan(const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis,
+                                       const LearnerConfig& config) {
+  std::vector<TrainingJob> plan;
+  if (config.approach == Approach::hierarchical) return plan;  // the higher level decides
+  const bool with_sync = uses_sync_points(config.approach);
+  for (const auto& g : graphs) {
+    for (const auto& n : g.nodes) {
+      if (n.successors.empty()) continue;
+      TrainingJob job;
+      job.flow = g.flow;
+      job.node = n.mp;
+      if (with_sync) {
+        for (const auto& t : g.transitions)
+          if (t.id.from == n.mp && job.sync_group < 0) job.sync_group = analysis.group_of(t.id);
+      }
+      // A node leaving through a sync group trains with the group's seed: members with the same
+      // data then get the very same classifier, not just the same data.
+      job.seed = job.sync_group >= 0
+                     ? derive_seed(config.seed, kSyncGroupSeeds, static_cast<std::uint64_t>(job.sync_group))
+                     : derive_seed(config.seed, kNodeSeeds, static_cast<std::uint64_t>(g.flow),
+                                   static_cast<std::uint64_t>(n.mp));
+      plan.push_back(job);
+    }
+  }
+  return plan;
+}
+
 SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis,
                  const LearnerConfig& config) {
   SkillModel model;
@@ -325,53 +387,27 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   const Eigen::VectorXd noise = noise_levels(set);
   const FeatureScaling* fixed = config.classifier.set_scaling ? &scaling : nullptr;
 
-  // Graph structure and goals; one training job per node that has successors.
-  std::vector<std::function<void()>> jobs;
-  const bool hierarchical = config.approach == Approach::hierarchical;
+  // Graph structure, goals and each node's features; every classifier starts terminal.
+  const std::vector<TrainingJob> plan = training_plan(graphs, analysis, config);
   for (const auto& g : graphs) {
     ModelFlow flow;
     flow.name = g.flow_name;
-    const std::vector<int>& controls = set.task.flows[g.flow].controls;
     int best_initial = 0;
     for (const auto& n : g.nodes) {
       ModelNode node;
       node.mp = g.mp_names[n.mp];
       node.initial_count = n.initial_count;
       node.successors = n.successors;
-      node.goal = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(controls.size()));
-      for (const auto& s : n.segments) {
-        const Demonstration& demo = set.demos[s.demo];
-        node.goal += settled_position(demo.t.segment(s.begin, s.size()),
-                                      feature_rows(demo.F.middleCols(s.begin, s.size()), controls));
-      }
-      if (!n.segments.empty()) node.goal /= static_cast<double>(n.segments.size());
-      if (set.goals) {
-        if (const MpGoal* learned = set.goals->find(g.flow_name, node.mp)) {
-          node.goal = learned->goal;
-          node.goal_frame = learned->frame;
-        }
-      }
+      const MpGoal goal = estimate_goal(set, g, n);
+      node.goal = goal.goal;
+      node.goal_frame = goal.frame;
       if (n.initial_count > g.nodes[best_initial].initial_count) best_initial = n.mp;
-      // A node leaving through a sync group trains with the group's seed: members with the same
-      // data then get the very same classifier, not just the same data.
-      int group = -1;
-      if (with_sync) {
-        for (const auto& t : g.transitions)
-          if (t.id.from == n.mp && group < 0) group = analysis.group_of(t.id);
-      }
-      const bool global = config.approach != Approach::local && (config.approach != Approach::mixed || group >= 0);
+      bool in_group = false;
+      for (const TrainingJob& job : plan)
+        if (job.flow == g.flow && job.node == n.mp) in_group = job.sync_group >= 0;
       node.classifier.kind = ClassifierKind::terminal;
-      node.classifier.features = classifier_features(set.task, g.flow, global);
+      node.classifier.features = classifier_features(set.task, g.flow, reads_global_state(config.approach, in_group));
       flow.nodes.push_back(std::move(node));
-      if (n.successors.empty() || hierarchical) continue;  // the higher level decides for hierarchical
-      const std::uint64_t seed =
-          group >= 0 ? node_seed(config.seed, -1, group) : node_seed(config.seed, g.flow, n.mp);
-      const int c = g.flow, mp = n.mp;
-      jobs.emplace_back([&, c, mp, seed]() {
-        TransitionClassifier& out = model.flows[c].nodes[mp].classifier;
-        const NodeTrainingData data = node_training_data(graphs[c], mp, graphs, with_sync ? &analysis : nullptr);
-        out = train_on(set, data, out.features, config, seed, scaling, noise, fixed);
-      });
     }
     flow.initial_node = best_initial;
     for (const auto& t : g.transitions)
@@ -380,8 +416,10 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   }
 
   // The hierarchical baseline: one classifier per combination, on the global state.
-  if (hierarchical) {
-    const CombinationGraph cg = build_combination_graph(set);
+  std::vector<CombinationGraph> combination;  // empty unless hierarchical
+  if (config.approach == Approach::hierarchical) {
+    combination.push_back(build_combination_graph(set));
+    const CombinationGraph& cg = combination.front();
     const std::vector<int> global = classifier_features(set.task, 0, true);
     for (size_t h = 0; h < cg.combinations.size(); ++h) {
       HierarchyNode node;
@@ -394,18 +432,28 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
     }
     for (size_t h = 0; h < cg.combinations.size(); ++h)
       if (cg.initial_count[h] > cg.initial_count[model.hierarchy_initial]) model.hierarchy_initial = static_cast<int>(h);
-    for (size_t h = 0; h < cg.combinations.size(); ++h) {
-      if (cg.successors[h].empty()) continue;
-      const std::uint64_t seed = node_seed(config.seed, -2, static_cast<int>(h));
-      jobs.emplace_back([&, h, seed]() {
-        TransitionClassifier& out = model.hierarchy[h].classifier;
-        out = train_on(set, cg.training[h], out.features, config, seed, scaling, noise, fixed);
-      });
-    }
-    run_parallel(static_cast<int>(jobs.size()), config.threads, [&](int j) { jobs[j](); });
-    return model;
   }
-  run_parallel(static_cast<int>(jobs.size()), config.threads, [&](int j) { jobs[j](); });
+
+  // Training: the flow nodes' jobs, then the hierarchy's, in parallel; each result depends only
+  // on its job's data and seed.
+  const int hierarchy_jobs = combination.empty() ? 0 : static_cast<int>(combination.front().combinations.size());
+  const int jobs = static_cast<int>(plan.size()) + hierarchy_jobs;
+  run_parallel(jobs, config.threads, [&](int j) {
+    if (j < static_cast<int>(plan.size())) {
+      const TrainingJob& job = plan[static_cast<size_t>(j)];
+      TransitionClassifier& out = model.flows[job.flow].nodes[job.node].classifier;
+      const NodeTrainingData data =
+          node_training_data(graphs[job.flow], job.node, graphs, with_sync ? &analysis : nullptr);
+      out = train_on(set, data, out.features, config, job.seed, scaling, noise, fixed);
+      return;
+    }
+    const size_t h = static_cast<size_t>(j) - plan.size();
+    const CombinationGraph& cg = combination.front();
+    if (cg.successors[h].empty()) return;
+    TransitionClassifier& out = model.hierarchy[h].classifier;
+    out = train_on(set, cg.training[h], out.features, config, derive_seed(config.seed, kHierarchySeeds, h), scaling,
+                   noise, fixed);
+  });
   return model;
 }
 

@@ -8,9 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
+#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_json.hpp"
+#include "classifiers/cross_validation.hpp"
 
 namespace seqsync {
 
@@ -20,17 +23,8 @@ namespace {
 
 // ---------------------------------------------------------------- writing
 
-json vector_json(const Eigen::VectorXd& v) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-
-json matrix_json(const Eigen::MatrixXd& m) {
-  json a = json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(vector_json(m.row(r).transpose()));
-  return a;
-}
+using classifier_detail::matrix_json;
+using classifier_detail::vector_json;
 
 json mp_or_null(const ModelFlow& flow, int mp) { return mp == kNoMp ? json(nullptr) : json(flow.nodes[mp].mp); }
 
@@ -40,6 +34,8 @@ json model_transition_json(const SkillModel& model, const TransitionId& id) {
                          flow.nodes[id.to].mp, model.repeats(id));
 }
 
+// A classifier's fields: kind (and for constant its class), then what every trained classifier
+// has, then its row's own fields (classifier_registry.hpp).
 json classifier_json(const Task& task, const TransitionClassifier& c) {
   json j;
   j["kind"] = to_string(c.kind);
@@ -56,16 +52,7 @@ json classifier_json(const Task& task, const TransitionClassifier& c) {
   j["labels"] = c.labels;
   j["C"] = c.C;
   j["cv_accuracy"] = c.cv_accuracy;
-  if (c.kind == ClassifierKind::svm) {
-    j["gamma"] = c.gamma;
-    j["n_sv"] = c.n_sv;
-    j["rho"] = vector_json(c.rho);
-    j["sv"] = matrix_json(c.sv);
-    j["sv_coef"] = matrix_json(c.sv_coef);
-  } else {
-    j["w"] = matrix_json(c.w);
-    j["bias"] = vector_json(c.bias_w);
-  }
+  classifier_row(c.kind)->write(c, j);
   return j;
 }
 
@@ -237,74 +224,75 @@ struct Reader {
   }
 };
 
-TransitionClassifier read_classifier(const Reader& rd, const json& j, const std::string& where, const Task& task,
-                                     int num_successors) {
+// Refuses a value that is not an object, a missing required field and an unknown one.
+void check_keys(const JsonField& f, const std::vector<const char*>& required) {
+  if (!f.value().is_object()) f.fail("expected an object");
+  for (const char* k : required)
+    if (!f.has(k)) f.fail(std::string("missing \"") + k + "\"");
+  for (const auto& item : f.value().items()) {
+    const bool known = std::any_of(required.begin(), required.end(), [&](const char* k) { return item.key() == k; });
+    if (!known) f.fail("unknown field \"" + item.key() + "\"");
+  }
+}
+
+// The fields every trained classifier has, before its row's own.
+const std::vector<const char*> kTrainedFields = {"kind", "features", "mean", "scale", "labels", "C", "cv_accuracy"};
+
+// A node's classifier: terminal, constant, or a registered kind read by its row.
+TransitionClassifier read_classifier(const JsonField& j, const Task& task, int num_successors) {
   TransitionClassifier c;
-  if (!j.is_object() || !j.contains("kind")) rd.fail(where, "missing \"kind\"");
-  const std::string kind = rd.string(j["kind"], where + ".kind");
+  if (!j.value().is_object() || !j.has("kind")) j.fail("missing \"kind\"");
+  const JsonField kind_field = j["kind"];
+  if (!kind_field.value().is_string()) kind_field.fail("expected a string");
+  const std::string kind = kind_field.string();
   auto read_features = [&]() {
-    rd.array(j["features"], where + ".features");
+    const JsonField features = j["features"];
+    if (!features.value().is_array()) features.fail("expected an array");
     std::set<int> seen;
-    for (size_t i = 0; i < j["features"].size(); ++i) {
-      const std::string name = rd.string(j["features"][i], where + ".features[" + std::to_string(i) + "]");
+    for (const JsonField& item : features.items()) {
+      if (!item.value().is_string()) item.fail("expected a string");
+      const std::string name = item.string();
       const int f = task.feature_index(name);
-      if (f < 0) rd.fail(where + ".features", "unknown feature '" + name + "'");
-      if (!seen.insert(f).second) rd.fail(where + ".features", "feature '" + name + "' listed twice");
+      if (f < 0) features.fail("unknown feature '" + name + "'");
+      if (!seen.insert(f).second) features.fail("feature '" + name + "' listed twice");
       c.features.push_back(f);
     }
-    if (c.features.empty()) rd.fail(where + ".features", "must not be empty");
+    if (c.features.empty()) features.fail("must not be empty");
   };
   if (kind == "terminal") {
-    rd.keys(j, where, {"kind"});
+    check_keys(j, {"kind"});
     c.kind = ClassifierKind::terminal;
-    if (num_successors != 0) rd.fail(where, "a terminal classifier on a node with successors");
+    if (num_successors != 0) j.fail("a terminal classifier on a node with successors");
     return c;
   }
-  if (num_successors == 0) rd.fail(where, "a node without successors must have a terminal classifier");
+  if (num_successors == 0) j.fail("a node without successors must have a terminal classifier");
   if (kind == "constant") {
-    rd.keys(j, where, {"kind", "features", "class"});
+    check_keys(j, {"kind", "features", "class"});
     c.kind = ClassifierKind::constant;
     read_features();
-    c.constant_class = static_cast<int>(rd.integer(j["class"], where + ".class", 0, num_successors));
+    c.constant_class = classifier_detail::read_int(j["class"], 0, num_successors);
     return c;
   }
-  const long long p = j.contains("features") && j["features"].is_array() ? static_cast<long long>(j["features"].size()) : 0;
-  if (kind == "svm") {
-    rd.keys(j, where, {"kind", "features", "mean", "scale", "labels", "C", "cv_accuracy", "gamma", "n_sv", "rho", "sv", "sv_coef"});
-    c.kind = ClassifierKind::svm;
-  } else if (kind == "sparse-lr") {
-    rd.keys(j, where, {"kind", "features", "mean", "scale", "labels", "C", "cv_accuracy", "w", "bias"});
-    c.kind = ClassifierKind::sparse_lr;
-  } else {
-    rd.fail(where + ".kind", "unknown classifier kind '" + kind + "'");
-  }
+  const ClassifierRow* row = find_classifier(kind);
+  if (row == nullptr) kind_field.fail("unknown classifier kind '" + kind + "'");
+  std::vector<const char*> fields = kTrainedFields;
+  fields.insert(fields.end(), row->fields.begin(), row->fields.end());
+  check_keys(j, fields);
+  c.kind = kind_of(row->type);
   read_features();
-  c.mean = rd.vector(j["mean"], where + ".mean", p);
-  c.scale = rd.vector(j["scale"], where + ".scale", p);
+  const long long p = static_cast<long long>(c.features.size());
+  c.mean = classifier_detail::read_vector(j["mean"], p);
+  const JsonField scale = j["scale"];
+  c.scale = classifier_detail::read_vector(scale, p);
   for (Eigen::Index i = 0; i < c.scale.size(); ++i)
-    if (!(c.scale[i] > 0.0)) rd.fail(where + ".scale", "scales must be positive");
-  c.labels = rd.ints(j["labels"], where + ".labels", 0, num_successors);
-  const long long k = static_cast<long long>(c.labels.size());
-  if (k < 2) rd.fail(where + ".labels", "a trained classifier needs at least two classes");
-  if (std::set<int>(c.labels.begin(), c.labels.end()).size() != c.labels.size())
-    rd.fail(where + ".labels", "labels must be distinct");
-  c.C = rd.number(j["C"], where + ".C");
-  c.cv_accuracy = rd.number(j["cv_accuracy"], where + ".cv_accuracy");
-  if (c.kind == ClassifierKind::svm) {
-    c.gamma = rd.number(j["gamma"], where + ".gamma");
-    if (!(c.gamma > 0.0)) rd.fail(where + ".gamma", "must be positive");
-    c.n_sv = rd.ints(j["n_sv"], where + ".n_sv", 0, 100000000);
-    if (static_cast<long long>(c.n_sv.size()) != k) rd.fail(where + ".n_sv", "expected one count per class");
-    long long l = 0;
-    for (int n : c.n_sv) l += n;
-    c.rho = rd.vector(j["rho"], where + ".rho", k * (k - 1) / 2);
-    c.sv = rd.matrix(j["sv"], where + ".sv", l, p);
-    c.sv_coef = rd.matrix(j["sv_coef"], where + ".sv_coef", k - 1, l);
-  } else {
-    const long long nr_w = k == 2 ? 1 : k;
-    c.w = rd.matrix(j["w"], where + ".w", nr_w, p);
-    c.bias_w = rd.vector(j["bias"], where + ".bias", nr_w);
-  }
+    if (!(c.scale[i] > 0.0)) scale.fail("scales must be positive");
+  const JsonField labels = j["labels"];
+  c.labels = classifier_detail::read_ints(labels, 0, num_successors);
+  if (c.labels.size() < 2) labels.fail("a trained classifier needs at least two classes");
+  if (std::set<int>(c.labels.begin(), c.labels.end()).size() != c.labels.size()) labels.fail("labels must be distinct");
+  c.C = classifier_detail::read_number(j["C"]);
+  c.cv_accuracy = classifier_detail::read_number(j["cv_accuracy"]);
+  row->read(j, c);
   return c;
 }
 
@@ -331,7 +319,8 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
                          "folds", "svm_C", "svm_gamma_scale", "lr_C", "eps", "scaling", "quiet_tolerance"},
           {"min_support", "thresholds"});
   if (!parse_classifier_type(rd.string(o["classifier"], "options.classifier"), model.classifier.type))
-    rd.fail("options.classifier", "unknown classifier '" + o["classifier"].get<std::string>() + "'");
+    rd.fail("options.classifier",
+            "unknown classifier '" + o["classifier"].get<std::string>() + "' (expected " + classifier_choices() + ")");
   model.joint_gate = rd.boolean(o["joint_gate"], "options.joint_gate");
   model.sync.mean_threshold = rd.number(o["mean_threshold"], "options.mean_threshold");
   model.sync.var_threshold = rd.number(o["var_threshold"], "options.var_threshold");
@@ -404,7 +393,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
       }
       // With the hierarchical approach the higher level decides: flow nodes are terminal.
       const bool hierarchical = model.approach == Approach::hierarchical;
-      node.classifier = read_classifier(rd, nodes[i]["classifier"], nw + ".classifier", model.task,
+      node.classifier = read_classifier(JsonField(nodes[i]["classifier"], file, nw + ".classifier"), model.task,
                                         hierarchical ? 0 : static_cast<int>(node.successors.size()));
     }
     const std::string initial = rd.string(f["initial"], where + ".initial");
@@ -506,7 +495,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
       node.successors = rd.ints(nodes[i]["successors"], hw + ".successors", 0, count - 1);
       if (std::set<int>(node.successors.begin(), node.successors.end()).size() != node.successors.size())
         rd.fail(hw + ".successors", "successors must be distinct");
-      node.classifier = read_classifier(rd, nodes[i]["classifier"], hw + ".classifier", model.task,
+      node.classifier = read_classifier(JsonField(nodes[i]["classifier"], file, hw + ".classifier"), model.task,
                                         static_cast<int>(node.successors.size()));
       model.hierarchy.push_back(std::move(node));
     }

@@ -1,5 +1,7 @@
 #include "seqsync/learn/skill_model.hpp"
 
+#include "seqsync/learn/classifier_registry.hpp"
+
 namespace seqsync {
 
 const char* to_string(Approach a) {
@@ -13,16 +15,13 @@ const char* to_string(Approach a) {
   return "?";
 }
 
-const char* to_string(ClassifierType c) { return c == ClassifierType::svm ? "svm" : "sparse-lr"; }
+const char* to_string(ClassifierType c) { return classifier_row(c).name; }
 
 const char* to_string(ClassifierKind k) {
-  switch (k) {
-    case ClassifierKind::terminal: return "terminal";
-    case ClassifierKind::constant: return "constant";
-    case ClassifierKind::svm: return "svm";
-    case ClassifierKind::sparse_lr: return "sparse-lr";
-  }
-  return "?";
+  if (k == ClassifierKind::terminal) return "terminal";
+  if (k == ClassifierKind::constant) return "constant";
+  const ClassifierRow* row = classifier_row(k);
+  return row != nullptr ? row->name : "?";
 }
 
 bool parse_approach(const std::string& s, Approach& out) {
@@ -36,13 +35,9 @@ bool parse_approach(const std::string& s, Approach& out) {
 }
 
 bool parse_classifier_type(const std::string& s, ClassifierType& out) {
-  for (ClassifierType c : {ClassifierType::svm, ClassifierType::sparse_lr}) {
-    if (s == to_string(c)) {
-      out = c;
-      return true;
-    }
-  }
-  return false;
+  const ClassifierRow* row = find_classifier(s);
+  if (row != nullptr) out = row->type;
+  return row != nullptr;
 }
 
 int ModelFlow::node_index(const std::string& mp) const {

@@ -58,11 +58,15 @@ add_link_options(-stdlib=libc++)
 # (Qualisys TSV and VMCI segmentation readers; depends on the data layer only) is for fuzz_tsv and
 # fuzz_goals.
 file(GLOB SEQSYNC_DATA_SOURCES CONFIGURE_DEPENDS ${SEQSYNC_ROOT}/src/data/*.cpp)
+# The classifier rows (model_io reads and writes every classifier through its row).
+file(GLOB SEQSYNC_CLASSIFIER_SOURCES CONFIGURE_DEPENDS ${SEQSYNC_ROOT}/src/learn/classifiers/*.cpp)
 add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_DATA_SOURCES}
   ${SEQSYNC_ROOT}/src/learn/model_io.cpp
   ${SEQSYNC_ROOT}/src/learn/skill_model.cpp
   ${SEQSYNC_ROOT}/src/learn/classifier.cpp
+  ${SEQSYNC_ROOT}/src/learn/classifier_registry.cpp
+  ${SEQSYNC_CLASSIFIER_SOURCES}
   ${SEQSYNC_ROOT}/src/learn/decision.cpp
   ${SEQSYNC_ROOT}/src/sync/sync_points.cpp
   ${SEQSYNC_ROOT}/src/sync/sync_json.cpp

@@ -1,7 +1,8 @@
 // Transition classifiers (thesis 2.5, Algorithm 3): one per sequence-graph node, deciding at each
 // sample whether the flow stays in its MP or switches to one of the node's successors.
-// Training uses libsvm (RBF SVM) or liblinear (L1-regularised logistic regression); evaluation is
-// seqsync's own, allocation-free code (decision.hpp), checked against the libraries' to 1e-9.
+// The classifier types are rows of one table (classifier_registry.hpp): RBF SVM (libsvm), sparse
+// (L1) logistic regression (liblinear) and progress prediction (ridge regression of the MP's phase).
+// Evaluation is seqsync's own, allocation-free code (decision.hpp), checked against the libraries'.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,14 +12,30 @@
 
 namespace seqsync {
 
-enum class ClassifierType { svm, sparse_lr };
+// The registered classifier types: one X(identifier) per row of the classifier table, whose row
+// (name, training, decision, model-file fields, help) lives in src/learn/classifiers/<id>.cpp.
+// Adding a classifier adds its line here and its file there; the enums below, the CLI choices,
+// the Python checks, the model-file reader and writer and every error text derive from the table.
+#define SEQSYNC_CLASSIFIERS(X) \
+  X(svm)                       \
+  X(sparse_lr)                 \
+  X(progress)
+
+#define SEQSYNC_CLASSIFIER_ENUM_ENTRY(id) id,
+enum class ClassifierType { SEQSYNC_CLASSIFIERS(SEQSYNC_CLASSIFIER_ENUM_ENTRY) };
 
 // What a node's classifier is:
 //   terminal: the node has no successor; it never switches.
 //   constant: training data held a single class (e.g. a node with one successor and no data on
 //             one side); it always answers that class.
-//   svm, sparse_lr: a trained model.
-enum class ClassifierKind { terminal, constant, svm, sparse_lr };
+//   one entry per registered classifier type (svm, sparse_lr, progress): a trained model.
+enum class ClassifierKind { terminal, constant, SEQSYNC_CLASSIFIERS(SEQSYNC_CLASSIFIER_ENUM_ENTRY) };
+#undef SEQSYNC_CLASSIFIER_ENUM_ENTRY
+
+// Whether a kind is a trained model (a row of the classifier table), not terminal or constant.
+constexpr bool is_trained(ClassifierKind k) { return k != ClassifierKind::terminal && k != ClassifierKind::constant; }
+// The kind a trained classifier of a type has.
+constexpr ClassifierKind kind_of(ClassifierType t) { return static_cast<ClassifierKind>(static_cast<int>(t) + 2); }
 
 // Class labels: 0 = stay, k >= 1 = switch to the node's successor k-1.
 inline constexpr int kStay = 0;
@@ -34,7 +51,8 @@ struct TransitionClassifier {
   Eigen::VectorXd mean, scale;   // size = features.size()
 
   // Class labels of the model's classes, in the library's internal order (svm: libsvm's
-  // model->label; sparse_lr: liblinear's model->label).
+  // model->label; sparse_lr: liblinear's model->label; progress: kStay, then the successors
+  // with training data, ascending).
   std::vector<int> labels;
 
   // Hyper-parameters that were chosen (recorded for provenance; C for both, gamma for svm).
@@ -50,13 +68,18 @@ struct TransitionClassifier {
 
   // sparse_lr (liblinear L1R_LR): decision value of class row r = w.row(r) . z + bias_w[r].
   // For two classes liblinear keeps one row (positive = labels[0]).
+  // progress: row r predicts the MP's progress towards successor labels[r + 1] (0 at the MP's
+  // start, 1 at the switch), w.row(r) . z + bias_w[r]; nr_w = num_classes() - 1.
   Eigen::MatrixXd w;             // nr_w x p
   Eigen::VectorXd bias_w;        // nr_w
+  // progress: switch to labels[r + 1] once its predicted progress reaches threshold[r].
+  Eigen::VectorXd threshold;     // nr_w (progress only)
 
   int num_classes() const { return static_cast<int>(labels.size()); }
 };
 
-// Training settings. Subsampling: each class keeps at most max_samples_per_class samples, taken
+// Training settings (the grids of the other types are not used by progress, whose ridge
+// regularisation grid is fixed in its row: src/learn/classifiers/progress.cpp). Subsampling: each class keeps at most max_samples_per_class samples, taken
 // evenly spaced in the order given (time order), so long demonstrations cost what short ones do.
 struct ClassifierConfig {
   ClassifierType type = ClassifierType::svm;
@@ -92,10 +115,19 @@ std::string check(const ClassifierConfig& config);
 // Returns kind == constant when y holds one class only.
 // `scaling`, when given, fixes the standardisation (its entries for `features` are used) instead of
 // fitting it to the (subsampled) training data.
+// `phase`, when given (the progress classifier uses it; the others ignore it): per sample, the MP's
+// progress and the successor it progresses towards (SamplePhase). Without it, the phase is derived
+// from y in the order given: a run of kStay samples followed by class k ramps from 0 to 1 towards
+// k; samples of a run not followed by a switch progress towards no successor.
+struct SamplePhase {
+  std::vector<double> progress;  // n values in [0, 1], or NaN where unknown (after the switch)
+  std::vector<int> toward;       // n successor classes k >= 1, or kStay (towards none)
+};
 TransitionClassifier train_classifier(const Eigen::MatrixXd& X, const std::vector<int>& y,
                                       const std::vector<int>& features,
                                       const ClassifierConfig& config, std::uint64_t seed,
-                                      const FeatureScaling* scaling = nullptr);
+                                      const FeatureScaling* scaling = nullptr,
+                                      const SamplePhase* phase = nullptr);
 
 // Silences libsvm's and liblinear's printing to stdout (idempotent, thread-safe).
 void silence_libraries();

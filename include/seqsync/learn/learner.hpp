@@ -51,9 +51,13 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
 // the state at the switch are labelled with the switch's class; and stay samples of another
 // demonstration indistinguishable from such a quiet switch state are dropped (switching there
 // was demonstrated).
+// `phase` gives each sample's progress through its MP (0 at the range's first sample, 1 at the
+// last before the switch) and the successor it leads to (kStay for a demonstration ending in the
+// MP); samples after the switch have none (NaN). The progress classifier learns from it.
 struct LabelledSamples {
   Eigen::MatrixXd X;
   std::vector<int> y;
+  SamplePhase phase;
 };
 // `noise` (optional): per feature, the sensor noise (noise_levels()); the quiet tolerance of a feature
 // is never below six times its noise, so noise alone does not end a quiet tail
@@ -68,6 +72,33 @@ Eigen::VectorXd noise_levels(const DemoSet& set);
 
 // The feature indices a node's classifier reads under an approach.
 std::vector<int> classifier_features(const Task& task, int flow, bool global);
+
+// ---- the stages of learn() ----
+
+// Goal estimation: the attractor goal of node `n` of graph `g` in the flow's controls: the set's
+// goals.json entry when it has one, else the mean settled end point of the MP's segments (world
+// frame).
+MpGoal estimate_goal(const DemoSet& set, const SequenceGraph& g, const SequenceNode& n);
+
+// Feature choice: whether a node's classifier reads the global state (all features) under an
+// approach, or only its flow's controls and contacts (local; mixed outside sync groups).
+bool reads_global_state(Approach approach, bool leaves_through_sync_group);
+
+// The named seed streams of the learner: derive_seed(config.seed, stream, a, b).
+inline constexpr std::uint64_t kNodeSeeds = 1;       // (flow, node) of a node outside sync groups
+inline constexpr std::uint64_t kSyncGroupSeeds = 2;  // (group): every member node trains alike
+inline constexpr std::uint64_t kHierarchySeeds = 3;  // (hierarchy node) of the hierarchical approach
+
+// Training plan: one job per flow node with successors (none for hierarchical, whose higher
+// level decides), with the sync group it leaves through (-1: none) and its seed.
+struct TrainingJob {
+  int flow = 0;
+  int node = 0;
+  int sync_group = -1;
+  std::uint64_t seed = 0;
+};
+std::vector<TrainingJob> training_plan(const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis,
+                                       const LearnerConfig& config);
 
 // Learns a model from a labelled demonstration set (at least two demonstrations).
 // `where` names the input in error messages. Throws InputError on bad input.
