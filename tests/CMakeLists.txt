@@ -24,6 +24,8 @@ seqsync_test(sync_real_demonstrations_test sync/real_demonstrations_test.cpp seq
 seqsync_test(classifier_test learn/classifier_test.cpp seqsync::learn)
 target_include_directories(classifier_test PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
 target_link_libraries(classifier_test PRIVATE ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY})
+seqsync_test(classifier_registry_test learn/classifier_registry_test.cpp seqsync::execute seqsync::teach)
+seqsync_test(progress_test learn/progress_test.cpp seqsync::learn seqsync::teach)
 seqsync_test(decision_test learn/decision_test.cpp seqsync::learn)
 target_include_directories(decision_test PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
 target_link_libraries(decision_test PRIVATE ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY})

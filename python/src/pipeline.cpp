@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "common.hpp"
+#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/learn/graph_dot.hpp"
@@ -121,7 +122,7 @@ ModelPtr run_learn(const DemoSetPtr& demos, const std::string& approach, const s
   if (!parse_approach(approach, config.approach))
     throw py::value_error("approach must be one of sync, implicit, local, mixed, hierarchical; got '" + approach + "'");
   if (!parse_classifier_type(classifier, config.classifier.type))
-    throw py::value_error("classifier must be 'svm' or 'sparse-lr', got '" + classifier + "'");
+    throw py::value_error("classifier must be " + classifier_choices_quoted() + ", got '" + classifier + "'");
   config.sync = sync_config(mean_threshold, var_threshold, min_support, thresholds);
   config.joint_gate = joint_gate;
   config.seed = seed;

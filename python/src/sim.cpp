@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common.hpp"
+#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/text_fields.hpp"
 #include "seqsync/eval/evaluate.hpp"
@@ -183,7 +184,7 @@ void bind_sim(py::module_& m) {
         c.noise = noise;
         c.max_start_offset = max_start_offset;
         if (!parse_classifier_type(classifier, c.classifier))
-          throw py::value_error("classifier must be 'svm' or 'sparse-lr', got '" + classifier + "'");
+          throw py::value_error("classifier must be " + classifier_choices_quoted() + ", got '" + classifier + "'");
         if (const std::string s = eval::check(c); !s.empty()) throw InputError("", 0, s);
         eval::EvalResult result;
         {

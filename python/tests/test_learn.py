@@ -6,6 +6,7 @@ import seqsync
 SETTINGS = [
     ([], {}),
     (["--approach", "implicit", "--classifier", "sparse-lr"], {"approach": "implicit", "classifier": "sparse-lr"}),
+    (["--classifier", "progress"], {"classifier": "progress"}),
     (["--approach", "local"], {"approach": "local"}),
     (["--approach", "mixed", "--seed", 7], {"approach": "mixed", "seed": 7}),
     (["--approach", "hierarchical"], {"approach": "hierarchical"}),
@@ -59,7 +60,7 @@ def test_errors_have_the_cli_message(cli, box_dir, box_model_file, tmp_path):
     assert str(e.value) == cli.error("graph", broken)
     with pytest.raises(ValueError, match="approach must be one of"):
         seqsync.learn(seqsync.DemoSet.load(box_dir), approach="psychic")
-    with pytest.raises(ValueError, match="classifier must be"):
+    with pytest.raises(ValueError, match="classifier must be 'svm', 'sparse-lr' or 'progress', got 'forest'"):
         seqsync.learn(seqsync.DemoSet.load(box_dir), classifier="forest")
 
 

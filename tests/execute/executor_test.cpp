@@ -311,7 +311,7 @@ void expect_replay_reproduces(const DemoSet& set, const SkillModel& model) {
 
 TEST(Executor, ReplayOfTrainingDemonstrationsReproducesTheirOrder) {
   const DemoSet set = box_set(6);
-  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
+  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr, ClassifierType::progress}) {
     LearnerConfig config;
     config.classifier.type = type;
     const SkillModel model = learn(set, config);
@@ -387,7 +387,7 @@ TEST(Executor, StepAllocatesNothing) {
 #else
   const DemoSet set = box_set(6);
   for (Approach approach : {Approach::sync, Approach::hierarchical})
-  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
+  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr, ClassifierType::progress}) {
     LearnerConfig config;
     config.classifier.type = type;
     config.approach = approach;

@@ -20,7 +20,8 @@ const SkillModel& box_model(ClassifierType type) {
   };
   static const SkillModel svm = make(ClassifierType::svm);
   static const SkillModel lr = make(ClassifierType::sparse_lr);
-  return type == ClassifierType::svm ? svm : lr;
+  static const SkillModel progress = make(ClassifierType::progress);
+  return type == ClassifierType::svm ? svm : type == ClassifierType::sparse_lr ? lr : progress;
 }
 
 std::string message_of(const std::string& text) {
@@ -34,7 +35,7 @@ std::string message_of(const std::string& text) {
 }
 
 TEST(ModelFile, RoundTripIsByteIdentical) {
-  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
+  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr, ClassifierType::progress}) {
     const std::string text = model_to_json(box_model(type));
     const SkillModel back = parse_model_json(text, "model.json");
     EXPECT_EQ(model_to_json(back), text);
@@ -45,6 +46,8 @@ TEST(ModelFile, RoundTripIsByteIdentical) {
     EXPECT_EQ(a.scale, b.scale);
     EXPECT_EQ(a.sv, b.sv);
     EXPECT_EQ(a.w, b.w);
+    EXPECT_EQ(a.sv_coef, b.sv_coef);
+    EXPECT_EQ(a.threshold, b.threshold);
     EXPECT_EQ(back.sync_groups, box_model(type).sync_groups);
     EXPECT_EQ(back.approach, Approach::sync);
     EXPECT_TRUE(back.joint_gate);

@@ -68,12 +68,13 @@ struct TransitionClassifier {
 
   // sparse_lr (liblinear L1R_LR): decision value of class row r = w.row(r) . z + bias_w[r].
   // For two classes liblinear keeps one row (positive = labels[0]).
-  // progress: row r predicts the MP's progress towards successor labels[r + 1] (0 at the MP's
-  // start, 1 at the switch), w.row(r) . z + bias_w[r]; nr_w = num_classes() - 1.
   Eigen::MatrixXd w;             // nr_w x p
   Eigen::VectorXd bias_w;        // nr_w
-  // progress: switch to labels[r + 1] once its predicted progress reaches threshold[r].
-  Eigen::VectorXd threshold;     // nr_w (progress only)
+  // progress (kernel ridge regression, RBF kernel exp(-gamma |z - sv_i|^2) on the l training
+  // points sv): row r = 0..k-2 predicts the MP's progress towards successor labels[r + 1] (0 at the
+  // MP's start, 1 at the switch), bias_w[r] + sum_i sv_coef(r, i) k(z, sv_i); the flow switches to
+  // labels[r + 1] once that reaches threshold[r] (the largest margin wins).
+  Eigen::VectorXd threshold;     // k - 1 (progress only)
 
   int num_classes() const { return static_cast<int>(labels.size()); }
 };

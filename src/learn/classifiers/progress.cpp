@@ -1,14 +1,16 @@
 // The progress row: progress prediction (Manschitz et al. 2015, "Probabilistic progress
 // prediction and sequencing of concurrent movement primitives"; thesis 2.5). Per successor s of a
-// node, a ridge regression predicts the MP's progress towards s (0 at the MP's start, 1 at the
-// switch to s) from the standardised state; the flow switches to the successor whose predicted
-// progress exceeds its threshold by the most, and stays while none reaches its threshold.
+// node, a kernel ridge regression (RBF kernel, as the svm row's) predicts the MP's progress
+// towards s (0 at the MP's start, 1 at the switch to s) from the standardised state; the flow
+// switches to the successor whose predicted progress exceeds its threshold by the most, and stays
+// while none reaches its threshold.
 //
 // Training targets, per sample and successor s: the sample's phase when it progresses towards s,
 // 0 when it progresses towards another successor or none (a demonstration ending in the MP), and
 // for samples after the switch (no phase) 1 if they are s's, else 0: past the switch the MP is done.
-// The thresholds are chosen on the training data (the switch accuracy of s's row, over a grid in
-// [0.5, 1]); the ridge strength by seeded cross-validation over a fixed grid, like the other rows.
+// Each row's threshold is chosen on its training data (the switch accuracy of the row, over a
+// grid in [0.5, 1]); the ridge strength (fixed grid) and the kernel width (the svm_gamma_scale
+// grid, gamma = scale / p) by seeded cross-validation, like the other rows. No randomness.
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -21,9 +23,13 @@ namespace {
 
 using namespace classifier_detail;
 
-// Ridge strengths, relative to the number of samples (lambda * m on the normal equations), tried
-// strongest first so that a tie keeps the smoother model. C = 1 / lambda is recorded.
-constexpr double kLambdas[] = {1e-1, 1e-2, 1e-3, 1e-4};
+// Ridge strengths, tried strongest first so that a tie keeps the smoother model; C = 1 / lambda
+// is recorded.
+constexpr double kLambdas[] = {1.0, 0.1, 0.01};
+// The kernel ridge solve is cubic in the number of samples: a node with more kept samples than
+// this trains on every k-th of them (time order and class proportions kept), k the smallest step
+// that fits.
+constexpr int kMaxPoints = 400;
 // Threshold grid: 0.5, 0.51, ..., 1.0.
 constexpr int kThresholds = 51;
 constexpr double threshold_at(int i) { return 0.5 + 0.01 * i; }
@@ -33,18 +39,6 @@ double target(const TrainingSet& set, int i, int s) {
   const double phase = set.progress.empty() ? NAN : set.progress[static_cast<std::size_t>(i)];
   if (std::isfinite(phase)) return set.toward[static_cast<std::size_t>(i)] == s ? phase : 0.0;
   return set.y[static_cast<std::size_t>(i)] == s ? 1.0 : 0.0;
-}
-
-struct ProgressModel {
-  Eigen::MatrixXd w;    // R x p
-  Eigen::VectorXd b;    // R
-  Eigen::VectorXd thr;  // R
-};
-
-// Predicted progress of every row at sample i of the set.
-void predict_rows(const ProgressModel& m, const TrainingSet& set, int i, Eigen::VectorXd& out) {
-  const Eigen::Map<const Eigen::VectorXd> z(set.row(i), set.p);
-  out = m.w * z + m.b;
 }
 
 // The decision rule: the successor whose predicted progress pred[r] exceeds its threshold thr[r]
@@ -63,37 +57,55 @@ int pick(const Pred& pred, const Thr& thr, Eigen::Index rows, const std::vector<
   return best < 0 ? kStay : labels[static_cast<std::size_t>(best + 1)];
 }
 
-// Fits the rows on the samples idx: ridge regression on [z, 1] (bias unpenalised), then each
-// row's threshold on the same samples.
-ProgressModel fit(const TrainingSet& set, const std::vector<int>& idx, const std::vector<int>& labels, double lambda) {
-  const int p = set.p;
+// exp(-gamma |a - b|^2) over p values, summed in feature order (as the decision computes it).
+double rbf(const double* a, const double* b, int p, double gamma) {
+  double d2 = 0.0;
+  for (int j = 0; j < p; ++j) {
+    const double d = a[j] - b[j];
+    d2 += d * d;
+  }
+  return std::exp(-gamma * d2);
+}
+
+struct ProgressModel {
+  std::vector<int> support;  // the training samples (set indices) the rows are expanded on
+  Eigen::MatrixXd alpha;     // R x l
+  Eigen::VectorXd b;         // R
+  Eigen::VectorXd thr;       // R
+};
+
+// Fits the rows on the samples idx given the set's kernel matrix K (m x m): per row r,
+// (K_idx + lambda I) alpha_r = t_r - b_r with b_r the mean target, then each row's threshold on
+// the same samples.
+ProgressModel fit(const TrainingSet& set, const Eigen::MatrixXd& K, const std::vector<int>& idx,
+                  const std::vector<int>& labels, double lambda) {
   const int R = static_cast<int>(labels.size()) - 1;
   const auto m = static_cast<Eigen::Index>(idx.size());
-  Eigen::MatrixXd A(m, p + 1);
+  Eigen::MatrixXd Ki(m, m);
+  for (Eigen::Index a = 0; a < m; ++a)
+    for (Eigen::Index c = 0; c < m; ++c) Ki(a, c) = K(idx[static_cast<size_t>(a)], idx[static_cast<size_t>(c)]);
   Eigen::MatrixXd T(m, R);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const int i = idx[static_cast<std::size_t>(k)];
-    for (int j = 0; j < p; ++j) A(k, j) = set.row(i)[j];
-    A(k, p) = 1.0;
-    for (int r = 0; r < R; ++r) T(k, r) = target(set, i, labels[static_cast<std::size_t>(r + 1)]);
-  }
-  Eigen::MatrixXd G = A.transpose() * A;
-  G.diagonal().head(p).array() += lambda * static_cast<double>(m);
-  const Eigen::MatrixXd theta = G.ldlt().solve(A.transpose() * T);  // (p + 1) x R
+  for (Eigen::Index k = 0; k < m; ++k)
+    for (int r = 0; r < R; ++r) T(k, r) = target(set, idx[static_cast<size_t>(k)], labels[static_cast<size_t>(r + 1)]);
   ProgressModel model;
-  model.w = theta.topRows(p).transpose();
-  model.b = theta.row(p).transpose();
+  model.support = idx;
+  model.b = T.colwise().mean().transpose();
+  T.rowwise() -= model.b.transpose();
+  Eigen::MatrixXd G = Ki;
+  G.diagonal().array() += lambda;
+  const Eigen::MatrixXd alpha = G.llt().solve(T);  // m x R
+  model.alpha = alpha.transpose();
   model.thr.resize(R);
-  const Eigen::MatrixXd P = A * theta;  // m x R predictions
+  Eigen::MatrixXd P = Ki * alpha;  // m x R in-sample predictions
+  P.rowwise() += model.b.transpose();
   for (int r = 0; r < R; ++r) {
-    const int s = labels[static_cast<std::size_t>(r + 1)];
+    const int s = labels[static_cast<size_t>(r + 1)];
     int best_hits = -1;
     std::vector<int> tied;
     for (int t = 0; t < kThresholds; ++t) {
       int hits = 0;
       for (Eigen::Index k = 0; k < m; ++k)
-        hits +=
-            (P(k, r) >= threshold_at(t)) == (set.y[static_cast<std::size_t>(idx[static_cast<std::size_t>(k)])] == s);
+        hits += (P(k, r) >= threshold_at(t)) == (set.y[static_cast<size_t>(idx[static_cast<size_t>(k)])] == s);
       if (hits > best_hits) {
         best_hits = hits;
         tied.assign(1, t);
@@ -107,69 +119,124 @@ ProgressModel fit(const TrainingSet& set, const std::vector<int>& idx, const std
   return model;
 }
 
-void train(const TrainingSet& set, const std::vector<int>& fold, const ClassifierConfig& config, std::uint64_t,
+// The rows' predicted progress at sample i of the set.
+void predict(const ProgressModel& model, const Eigen::MatrixXd& K, int i, Eigen::VectorXd& out) {
+  out = model.b;
+  for (size_t k = 0; k < model.support.size(); ++k)
+    out += model.alpha.col(static_cast<Eigen::Index>(k)) * K(i, model.support[k]);
+}
+
+// Every k-th sample of the set (and its fold), k = ceil(size / kMaxPoints).
+void thin(const TrainingSet& in, const std::vector<int>& in_fold, TrainingSet& out, std::vector<int>& out_fold) {
+  const int step = (in.size() + kMaxPoints - 1) / kMaxPoints;
+  out.p = in.p;
+  for (int i = 0; i < in.size(); i += step) {
+    out.z.insert(out.z.end(), in.row(i), in.row(i) + in.p);
+    out.y.push_back(in.y[static_cast<size_t>(i)]);
+    out.progress.push_back(in.progress.empty() ? NAN : in.progress[static_cast<size_t>(i)]);
+    out.toward.push_back(in.toward.empty() ? kStay : in.toward[static_cast<size_t>(i)]);
+    out_fold.push_back(in_fold[static_cast<size_t>(i)]);
+  }
+}
+
+void train(const TrainingSet& all, const std::vector<int>& all_fold, const ClassifierConfig& config, std::uint64_t,
            TransitionClassifier& c) {
+  TrainingSet thinned;
+  std::vector<int> thinned_fold;
+  const bool thin_out = all.size() > kMaxPoints;
+  if (thin_out) thin(all, all_fold, thinned, thinned_fold);
+  const TrainingSet& set = thin_out ? thinned : all;
+  const std::vector<int>& fold = thin_out ? thinned_fold : all_fold;
   std::vector<int> labels{kStay};
   for (int label : set.y)
     if (label != kStay) labels.push_back(label);
   std::sort(labels.begin() + 1, labels.end());
   labels.erase(std::unique(labels.begin() + 1, labels.end()), labels.end());
 
+  const int m = set.size();
+  const std::vector<double> scales = sorted_copy(config.svm_gamma_scale);
   int best_correct = -1;
   double best_lambda = kLambdas[0];
+  double best_gamma = scales.front() / set.p;
+  Eigen::MatrixXd K(m, m);
   Eigen::VectorXd pred;
-  for (double lambda : kLambdas) {
-    const int correct = count_cv_correct(
-        set, fold, config.folds, [&](const std::vector<int>& train_idx, const std::vector<int>& test_idx, int) {
-          const ProgressModel m = fit(set, train_idx, labels, lambda);
-          int hits = 0;
-          for (int i : test_idx) {
-            predict_rows(m, set, i, pred);
-            hits += pick(pred, m.thr, m.thr.size(), labels) == set.y[static_cast<std::size_t>(i)] ? 1 : 0;
-          }
-          return hits;
-        });
-    if (correct > best_correct) {
-      best_correct = correct;
-      best_lambda = lambda;
+  for (double scale : scales) {
+    const double gamma = scale / set.p;
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b <= a; ++b) K(a, b) = K(b, a) = rbf(set.row(a), set.row(b), set.p, gamma);
+    for (double lambda : kLambdas) {
+      const int correct = count_cv_correct(
+          set, fold, config.folds, [&](const std::vector<int>& train_idx, const std::vector<int>& test_idx, int) {
+            const ProgressModel model = fit(set, K, train_idx, labels, lambda);
+            int hits = 0;
+            for (int i : test_idx) {
+              predict(model, K, i, pred);
+              hits += pick(pred, model.thr, model.thr.size(), labels) == set.y[static_cast<size_t>(i)] ? 1 : 0;
+            }
+            return hits;
+          });
+      if (correct > best_correct) {
+        best_correct = correct;
+        best_lambda = lambda;
+        best_gamma = gamma;
+      }
     }
   }
-  const ProgressModel m = fit(set, all_indices(set.size()), labels, best_lambda);
+  for (int a = 0; a < m; ++a)
+    for (int b = 0; b <= a; ++b) K(a, b) = K(b, a) = rbf(set.row(a), set.row(b), set.p, best_gamma);
+  const ProgressModel model = fit(set, K, all_indices(m), labels, best_lambda);
   c.kind = ClassifierKind::progress;
   c.labels = labels;
   c.C = 1.0 / best_lambda;
-  c.gamma = 0.0;
-  c.cv_accuracy = static_cast<double>(best_correct) / set.size();
-  c.w = m.w;
-  c.bias_w = m.b;
-  c.threshold = m.thr;
+  c.gamma = best_gamma;
+  c.cv_accuracy = static_cast<double>(best_correct) / m;
+  c.sv.resize(m, set.p);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < set.p; ++j) c.sv(i, j) = set.row(i)[j];
+  c.sv_coef = model.alpha;
+  c.bias_w = model.b;
+  c.threshold = model.thr;
 }
 
 // ---- decision ----
 
 int num_values(const TransitionClassifier& c) noexcept { return c.num_classes() - 1; }
 
-Eigen::Index work_size(const TransitionClassifier&) noexcept { return 0; }
+Eigen::Index work_size(const TransitionClassifier& c) noexcept { return c.sv.rows(); }
 
-// The predicted progress of every successor row: w.row(r) . z + bias_w[r].
+// The predicted progress of every successor row: bias_w[r] + sum_i sv_coef(r, i) k(z, sv_i),
+// the kernel accumulated feature by feature over all support points at once (sv is column major).
 void values(const TransitionClassifier& c, DecisionScratch& s) noexcept {
-  const Eigen::Index rows = c.w.rows();
-  const Eigen::Index p = c.w.cols();
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    double sum = 0.0;
-    for (Eigen::Index j = 0; j < p; ++j) sum += c.w(r, j) * s.z[j];
-    s.dec[r] = sum + c.bias_w[r];
+  const Eigen::Index l = c.sv.rows();
+  const Eigen::Index p = c.sv.cols();
+  double* const k = s.kernel.data();
+  for (Eigen::Index i = 0; i < l; ++i) k[i] = 0.0;
+  for (Eigen::Index j = 0; j < p; ++j) {
+    const double zj = s.z[j];
+    const double* const column = c.sv.col(j).data();
+    for (Eigen::Index i = 0; i < l; ++i) {
+      const double d = zj - column[i];
+      k[i] += d * d;
+    }
+  }
+  for (Eigen::Index i = 0; i < l; ++i) k[i] = std::exp(-c.gamma * k[i]);
+  for (Eigen::Index r = 0; r < c.sv_coef.rows(); ++r) {
+    double sum = c.bias_w[r];
+    for (Eigen::Index i = 0; i < l; ++i) sum += c.sv_coef(r, i) * k[i];
+    s.dec[r] = sum;
   }
 }
 
 int choose(const TransitionClassifier& c, DecisionScratch& s) noexcept {
-  return pick(s.dec, c.threshold, c.w.rows(), c.labels);
+  return pick(s.dec, c.threshold, c.threshold.size(), c.labels);
 }
 
 // ---- model file ----
 
 void write(const TransitionClassifier& c, nlohmann::json& j) {
-  j["w"] = matrix_json(c.w);
+  j["gamma"] = c.gamma;
+  j["sv"] = matrix_json(c.sv);
+  j["alpha"] = matrix_json(c.sv_coef);
   j["bias"] = vector_json(c.bias_w);
   j["threshold"] = vector_json(c.threshold);
 }
@@ -178,7 +245,15 @@ void read(const JsonField& j, TransitionClassifier& c) {
   if (c.labels.front() != kStay) j["labels"].fail("a progress classifier's first label must be 0 (stay)");
   const long long p = static_cast<long long>(c.features.size());
   const long long rows = c.num_classes() - 1;
-  c.w = read_matrix(j["w"], rows, p);
+  const JsonField gamma = j["gamma"];
+  c.gamma = read_number(gamma);
+  if (!(c.gamma > 0.0)) gamma.fail("must be positive");
+  const JsonField sv = j["sv"];
+  if (!sv.value().is_array()) sv.fail("expected an array");
+  const auto l = static_cast<long long>(sv.value().size());
+  if (l < 1) sv.fail("needs at least one support point");
+  c.sv = read_matrix(sv, l, p);
+  c.sv_coef = read_matrix(j["alpha"], rows, l);
   c.bias_w = read_vector(j["bias"], rows);
   c.threshold = read_vector(j["threshold"], rows);
 }
@@ -188,13 +263,13 @@ void read(const JsonField& j, TransitionClassifier& c) {
 const ClassifierRow& classifier_row_progress() {
   static const ClassifierRow row{ClassifierType::progress,
                                  "progress",
-                                 "progress prediction, ridge regression of the MP's phase",
+                                 "progress prediction, kernel ridge regression of the MP's phase",
                                  &train,
                                  &num_values,
                                  &work_size,
                                  &values,
                                  &choose,
-                                 {"w", "bias", "threshold"},
+                                 {"gamma", "sv", "alpha", "bias", "threshold"},
                                  &write,
                                  &read};
   return row;
