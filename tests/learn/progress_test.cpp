@@ -59,7 +59,9 @@ TEST(ProgressClassifier, SwitchesWhereTheMpEnds) {
     const double x = i / 100.0;
     const int label = decide(c, &x, scratch);
     if (label == 1 && std::isnan(first_switch)) first_switch = x;
-    if (!std::isnan(first_switch)) EXPECT_EQ(label, 1) << "switched back at x = " << x;
+    if (!std::isnan(first_switch)) {
+      EXPECT_EQ(label, 1) << "switched back at x = " << x;
+    }
   }
   EXPECT_GE(first_switch, 0.85);
   EXPECT_LE(first_switch, 1.05);
