@@ -56,6 +56,118 @@ json classifier_json(const Task& task, const TransitionClassifier& c) {
   return j;
 }
 
+// ---- the options: one table for the writer and the reader ----
+
+// A field of "options": its name, whether a model file must have it, how it is written from the
+// model, read into it, and (optional fields) what a file without it means.
+struct OptionField {
+  const char* name;
+  bool required;
+  void (*write)(const SkillModel& m, json& out);
+  void (*read)(const JsonField& in, SkillModel& m);
+  void (*absent)(SkillModel& m);
+};
+
+using classifier_detail::read_int;
+using classifier_detail::read_number;
+
+std::string read_string(const JsonField& f) {
+  if (!f.value().is_string()) f.fail("expected a string");
+  return f.string();
+}
+
+std::vector<double> read_doubles(const JsonField& f) {
+  const Eigen::VectorXd v = classifier_detail::read_vector(f, -1);
+  return {v.data(), v.data() + v.size()};
+}
+
+// In reading order (which decides which of several defects is reported first).
+const std::vector<OptionField>& option_fields() {
+  static const std::vector<OptionField> fields = {
+      {"classifier", true, [](const SkillModel& m, json& o) { o["classifier"] = to_string(m.classifier.type); },
+       [](const JsonField& f, SkillModel& m) {
+         const std::string name = read_string(f);
+         if (!parse_classifier_type(name, m.classifier.type))
+           f.fail("unknown classifier '" + name + "' (expected " + classifier_choices() + ")");
+       },
+       nullptr},
+      {"joint_gate", true, [](const SkillModel& m, json& o) { o["joint_gate"] = m.joint_gate; },
+       [](const JsonField& f, SkillModel& m) {
+         if (!f.value().is_boolean()) f.fail("expected true or false");
+         m.joint_gate = f.boolean();
+       },
+       nullptr},
+      {"mean_threshold", true, [](const SkillModel& m, json& o) { o["mean_threshold"] = m.sync.mean_threshold; },
+       [](const JsonField& f, SkillModel& m) { m.sync.mean_threshold = read_number(f); }, nullptr},
+      {"var_threshold", true, [](const SkillModel& m, json& o) { o["var_threshold"] = m.sync.var_threshold; },
+       [](const JsonField& f, SkillModel& m) { m.sync.var_threshold = read_number(f); }, nullptr},
+      // Absent in model files written before partial support: the thesis's every-demonstration rule.
+      {"min_support", false, [](const SkillModel& m, json& o) { o["min_support"] = m.sync.min_support; },
+       [](const JsonField& f, SkillModel& m) { m.sync.min_support = read_number(f); },
+       [](SkillModel& m) { m.sync.min_support = 1.0; }},
+      {"thresholds", false, [](const SkillModel& m, json& o) { o["thresholds"] = to_string(m.sync.method); },
+       [](const JsonField& f, SkillModel& m) {
+         if (!parse_threshold_method(read_string(f), m.sync.method)) f.fail("expected \"fixed\" or \"auto\"");
+       },
+       [](SkillModel&) {}},
+      {"seed", true, [](const SkillModel& m, json& o) { o["seed"] = m.seed; },
+       [](const JsonField& f, SkillModel& m) {
+         const json& v = f.value();
+         if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
+           f.fail("expected a non-negative integer");
+         m.seed = v.get<std::uint64_t>();
+       },
+       nullptr},
+      {"max_samples_per_class", true,
+       [](const SkillModel& m, json& o) { o["max_samples_per_class"] = m.classifier.max_samples_per_class; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.max_samples_per_class = read_int(f, 2, 1000000000); },
+       nullptr},
+      {"folds", true, [](const SkillModel& m, json& o) { o["folds"] = m.classifier.folds; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.folds = read_int(f, 2, 1000); }, nullptr},
+      {"svm_C", true, [](const SkillModel& m, json& o) { o["svm_C"] = m.classifier.svm_C; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.svm_C = read_doubles(f); }, nullptr},
+      {"svm_gamma_scale", true, [](const SkillModel& m, json& o) { o["svm_gamma_scale"] = m.classifier.svm_gamma_scale; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.svm_gamma_scale = read_doubles(f); }, nullptr},
+      {"lr_C", true, [](const SkillModel& m, json& o) { o["lr_C"] = m.classifier.lr_C; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.lr_C = read_doubles(f); }, nullptr},
+      {"eps", true, [](const SkillModel& m, json& o) { o["eps"] = m.classifier.eps; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.eps = read_number(f); }, nullptr},
+      {"scaling", true, [](const SkillModel& m, json& o) { o["scaling"] = m.classifier.set_scaling ? "set" : "node"; },
+       [](const JsonField& f, SkillModel& m) {
+         const std::string scaling = read_string(f);
+         if (scaling != "set" && scaling != "node") f.fail("expected \"set\" or \"node\"");
+         m.classifier.set_scaling = scaling == "set";
+       },
+       nullptr},
+      {"quiet_tolerance", true, [](const SkillModel& m, json& o) { o["quiet_tolerance"] = m.quiet_tolerance; },
+       [](const JsonField& f, SkillModel& m) { m.quiet_tolerance = read_number(f); }, nullptr},
+  };
+  return fields;
+}
+
+json options_json(const SkillModel& model) {
+  json o = json::object();
+  for (const OptionField& field : option_fields()) field.write(model, o);
+  return o;
+}
+
+// Refuses a non-object, a missing required field and an unknown one, then reads every field.
+void read_options(const JsonField& o, SkillModel& model) {
+  if (!o.value().is_object()) o.fail("expected an object");
+  const auto& fields = option_fields();
+  for (const OptionField& field : fields)
+    if (field.required && !o.has(field.name)) o.fail(std::string("missing \"") + field.name + "\"");
+  for (const auto& item : o.value().items()) {
+    const bool known =
+        std::any_of(fields.begin(), fields.end(), [&](const OptionField& f) { return item.key() == f.name; });
+    if (!known) o.fail("unknown field \"" + item.key() + "\"");
+  }
+  for (const OptionField& field : fields) {
+    if (o.has(field.name)) field.read(o[field.name], model);
+    else field.absent(model);
+  }
+}
+
 }  // namespace
 
 std::string model_to_json(const SkillModel& model) {
@@ -64,22 +176,7 @@ std::string model_to_json(const SkillModel& model) {
   j["version"] = 1;
   j["task"] = task_to_json_value(model.task, false);
   j["approach"] = to_string(model.approach);
-  const ClassifierConfig& cc = model.classifier;
-  j["options"] = json{{"classifier", to_string(cc.type)},
-                      {"joint_gate", model.joint_gate},
-                      {"mean_threshold", model.sync.mean_threshold},
-                      {"var_threshold", model.sync.var_threshold},
-                      {"min_support", model.sync.min_support},
-                      {"thresholds", to_string(model.sync.method)},
-                      {"seed", model.seed},
-                      {"max_samples_per_class", cc.max_samples_per_class},
-                      {"folds", cc.folds},
-                      {"svm_C", cc.svm_C},
-                      {"svm_gamma_scale", cc.svm_gamma_scale},
-                      {"lr_C", cc.lr_C},
-                      {"eps", cc.eps},
-                      {"scaling", cc.set_scaling ? "set" : "node"},
-                      {"quiet_tolerance", model.quiet_tolerance}};
+  j["options"] = options_json(model);
   j["provenance"] = json{{"seqsync_version", model.provenance.seqsync_version},
                          {"input_hash", model.provenance.input_hash},
                          {"demonstrations", model.provenance.demonstrations}};
@@ -314,34 +411,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
   if (!parse_approach(rd.string(j["approach"], "approach"), model.approach))
     rd.fail("approach", "unknown approach '" + j["approach"].get<std::string>() + "'");
 
-  const json& o = j["options"];
-  rd.keys(o, "options", {"classifier", "joint_gate", "mean_threshold", "var_threshold", "seed", "max_samples_per_class",
-                         "folds", "svm_C", "svm_gamma_scale", "lr_C", "eps", "scaling", "quiet_tolerance"},
-          {"min_support", "thresholds"});
-  if (!parse_classifier_type(rd.string(o["classifier"], "options.classifier"), model.classifier.type))
-    rd.fail("options.classifier",
-            "unknown classifier '" + o["classifier"].get<std::string>() + "' (expected " + classifier_choices() + ")");
-  model.joint_gate = rd.boolean(o["joint_gate"], "options.joint_gate");
-  model.sync.mean_threshold = rd.number(o["mean_threshold"], "options.mean_threshold");
-  model.sync.var_threshold = rd.number(o["var_threshold"], "options.var_threshold");
-  // Absent in model files written before partial support: the thesis's every-demonstration rule.
-  model.sync.min_support = o.contains("min_support") ? rd.number(o["min_support"], "options.min_support") : 1.0;
-  if (o.contains("thresholds") &&
-      !parse_threshold_method(rd.string(o["thresholds"], "options.thresholds"), model.sync.method))
-    rd.fail("options.thresholds", "expected \"fixed\" or \"auto\"");
-  if (!o["seed"].is_number_unsigned() && !(o["seed"].is_number_integer() && o["seed"].get<long long>() >= 0))
-    rd.fail("options.seed", "expected a non-negative integer");
-  model.seed = o["seed"].get<std::uint64_t>();
-  model.classifier.max_samples_per_class = static_cast<int>(rd.integer(o["max_samples_per_class"], "options.max_samples_per_class", 2, 1000000000));
-  model.classifier.folds = static_cast<int>(rd.integer(o["folds"], "options.folds", 2, 1000));
-  model.classifier.svm_C = rd.doubles(o["svm_C"], "options.svm_C");
-  model.classifier.svm_gamma_scale = rd.doubles(o["svm_gamma_scale"], "options.svm_gamma_scale");
-  model.classifier.lr_C = rd.doubles(o["lr_C"], "options.lr_C");
-  model.classifier.eps = rd.number(o["eps"], "options.eps");
-  const std::string scaling = rd.string(o["scaling"], "options.scaling");
-  if (scaling != "set" && scaling != "node") rd.fail("options.scaling", "expected \"set\" or \"node\"");
-  model.classifier.set_scaling = scaling == "set";
-  model.quiet_tolerance = rd.number(o["quiet_tolerance"], "options.quiet_tolerance");
+  read_options(JsonField(j["options"], file, "options"), model);
   if (const std::string s = check(model.classifier); !s.empty()) rd.fail("options", s);
   if (const std::string s = check(model.sync); !s.empty()) rd.fail("options", s);
 
