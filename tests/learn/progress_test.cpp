@@ -158,7 +158,10 @@ TEST(ProgressClassifier, ModelFileFieldsAreChecked) {
       {[](auto& c) { c["threshold"].push_back(0.5); }, node + ".threshold: expected 1 values, found 2"},
       {[](auto& c) { c["alpha"][0].push_back(0.5); }, node + ".alpha[0]: expected"},
       {[](auto& c) { c["gamma"] = -1.0; }, node + ".gamma: must be positive"},
-      {[](auto& c) { c["labels"] = {1, 0}; }, node + ".labels: a progress classifier's first label must be 0"},
+      {[](auto& c) {
+         c["labels"] = {1, 0};
+       },
+       node + ".labels: a progress classifier's first label must be 0"},
       {[](auto& c) { c.erase("bias"); }, node + ": missing \"bias\""},
       {[](auto& c) { c["w"] = 1; }, node + ": unknown field \"w\""},
       {[](auto& c) { c["sv"] = nlohmann::json::array(); }, node + ".sv: needs at least one support point"},
