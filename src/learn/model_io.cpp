@@ -8,9 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
+#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_json.hpp"
+#include "classifiers/cross_validation.hpp"
 
 namespace seqsync {
 
@@ -20,17 +23,8 @@ namespace {
 
 // ---------------------------------------------------------------- writing
 
-json vector_json(const Eigen::VectorXd& v) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-
-json matrix_json(const Eigen::MatrixXd& m) {
-  json a = json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(vector_json(m.row(r).transpose()));
-  return a;
-}
+using classifier_detail::matrix_json;
+using classifier_detail::vector_json;
 
 json mp_or_null(const ModelFlow& flow, int mp) { return mp == kNoMp ? json(nullptr) : json(flow.nodes[mp].mp); }
 
@@ -40,6 +34,8 @@ json model_transition_json(const SkillModel& model, const TransitionId& id) {
                          flow.nodes[id.to].mp, model.repeats(id));
 }
 
+// A classifier's fields: kind (and for constant its class), then what every trained classifier
+// has, then its row's own fields (classifier_registry.hpp).
 json classifier_json(const Task& task, const TransitionClassifier& c) {
   json j;
   j["kind"] = to_string(c.kind);
@@ -56,17 +52,120 @@ json classifier_json(const Task& task, const TransitionClassifier& c) {
   j["labels"] = c.labels;
   j["C"] = c.C;
   j["cv_accuracy"] = c.cv_accuracy;
-  if (c.kind == ClassifierKind::svm) {
-    j["gamma"] = c.gamma;
-    j["n_sv"] = c.n_sv;
-    j["rho"] = vector_json(c.rho);
-    j["sv"] = matrix_json(c.sv);
-    j["sv_coef"] = matrix_json(c.sv_coef);
-  } else {
-    j["w"] = matrix_json(c.w);
-    j["bias"] = vector_json(c.bias_w);
-  }
+  classifier_row(c.kind)->write(c, j);
   return j;
+}
+
+// ---- the options: one table for the writer and the reader ----
+
+// A field of "options": its name, whether a model file must have it, how it is written from the
+// model, read into it, and (optional fields) what a file without it means.
+struct OptionField {
+  const char* name;
+  bool required;
+  void (*write)(const SkillModel& m, json& out);
+  void (*read)(const JsonField& in, SkillModel& m);
+  void (*absent)(SkillModel& m);
+};
+
+using classifier_detail::read_int;
+using classifier_detail::read_number;
+
+std::string read_string(const JsonField& f) {
+  if (!f.value().is_string()) f.fail("expected a string");
+  return f.string();
+}
+
+std::vector<double> read_doubles(const JsonField& f) {
+  const Eigen::VectorXd v = classifier_detail::read_vector(f, -1);
+  return {v.data(), v.data() + v.size()};
+}
+
+// In reading order (which decides which of several defects is reported first).
+const std::vector<OptionField>& option_fields() {
+  static const std::vector<OptionField> fields = {
+      {"classifier", true, [](const SkillModel& m, json& o) { o["classifier"] = to_string(m.classifier.type); },
+       [](const JsonField& f, SkillModel& m) {
+         const std::string name = read_string(f);
+         if (!parse_classifier_type(name, m.classifier.type))
+           f.fail("unknown classifier '" + name + "' (expected " + classifier_choices() + ")");
+       },
+       nullptr},
+      {"joint_gate", true, [](const SkillModel& m, json& o) { o["joint_gate"] = m.joint_gate; },
+       [](const JsonField& f, SkillModel& m) {
+         if (!f.value().is_boolean()) f.fail("expected true or false");
+         m.joint_gate = f.boolean();
+       },
+       nullptr},
+      {"mean_threshold", true, [](const SkillModel& m, json& o) { o["mean_threshold"] = m.sync.mean_threshold; },
+       [](const JsonField& f, SkillModel& m) { m.sync.mean_threshold = read_number(f); }, nullptr},
+      {"var_threshold", true, [](const SkillModel& m, json& o) { o["var_threshold"] = m.sync.var_threshold; },
+       [](const JsonField& f, SkillModel& m) { m.sync.var_threshold = read_number(f); }, nullptr},
+      // Absent in model files written before partial support: the thesis's every-demonstration rule.
+      {"min_support", false, [](const SkillModel& m, json& o) { o["min_support"] = m.sync.min_support; },
+       [](const JsonField& f, SkillModel& m) { m.sync.min_support = read_number(f); },
+       [](SkillModel& m) { m.sync.min_support = 1.0; }},
+      {"thresholds", false, [](const SkillModel& m, json& o) { o["thresholds"] = to_string(m.sync.method); },
+       [](const JsonField& f, SkillModel& m) {
+         if (!parse_threshold_method(read_string(f), m.sync.method)) f.fail("expected \"fixed\" or \"auto\"");
+       },
+       [](SkillModel&) {}},
+      {"seed", true, [](const SkillModel& m, json& o) { o["seed"] = m.seed; },
+       [](const JsonField& f, SkillModel& m) {
+         const json& v = f.value();
+         if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
+           f.fail("expected a non-negative integer");
+         m.seed = v.get<std::uint64_t>();
+       },
+       nullptr},
+      {"max_samples_per_class", true,
+       [](const SkillModel& m, json& o) { o["max_samples_per_class"] = m.classifier.max_samples_per_class; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.max_samples_per_class = read_int(f, 2, 1000000000); },
+       nullptr},
+      {"folds", true, [](const SkillModel& m, json& o) { o["folds"] = m.classifier.folds; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.folds = read_int(f, 2, 1000); }, nullptr},
+      {"svm_C", true, [](const SkillModel& m, json& o) { o["svm_C"] = m.classifier.svm_C; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.svm_C = read_doubles(f); }, nullptr},
+      {"svm_gamma_scale", true, [](const SkillModel& m, json& o) { o["svm_gamma_scale"] = m.classifier.svm_gamma_scale; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.svm_gamma_scale = read_doubles(f); }, nullptr},
+      {"lr_C", true, [](const SkillModel& m, json& o) { o["lr_C"] = m.classifier.lr_C; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.lr_C = read_doubles(f); }, nullptr},
+      {"eps", true, [](const SkillModel& m, json& o) { o["eps"] = m.classifier.eps; },
+       [](const JsonField& f, SkillModel& m) { m.classifier.eps = read_number(f); }, nullptr},
+      {"scaling", true, [](const SkillModel& m, json& o) { o["scaling"] = m.classifier.set_scaling ? "set" : "node"; },
+       [](const JsonField& f, SkillModel& m) {
+         const std::string scaling = read_string(f);
+         if (scaling != "set" && scaling != "node") f.fail("expected \"set\" or \"node\"");
+         m.classifier.set_scaling = scaling == "set";
+       },
+       nullptr},
+      {"quiet_tolerance", true, [](const SkillModel& m, json& o) { o["quiet_tolerance"] = m.quiet_tolerance; },
+       [](const JsonField& f, SkillModel& m) { m.quiet_tolerance = read_number(f); }, nullptr},
+  };
+  return fields;
+}
+
+json options_json(const SkillModel& model) {
+  json o = json::object();
+  for (const OptionField& field : option_fields()) field.write(model, o);
+  return o;
+}
+
+// Refuses a non-object, a missing required field and an unknown one, then reads every field.
+void read_options(const JsonField& o, SkillModel& model) {
+  if (!o.value().is_object()) o.fail("expected an object");
+  const auto& fields = option_fields();
+  for (const OptionField& field : fields)
+    if (field.required && !o.has(field.name)) o.fail(std::string("missing \"") + field.name + "\"");
+  for (const auto& item : o.value().items()) {
+    const bool known =
+        std::any_of(fields.begin(), fields.end(), [&](const OptionField& f) { return item.key() == f.name; });
+    if (!known) o.fail("unknown field \"" + item.key() + "\"");
+  }
+  for (const OptionField& field : fields) {
+    if (o.has(field.name)) field.read(o[field.name], model);
+    else field.absent(model);
+  }
 }
 
 }  // namespace
@@ -77,22 +176,7 @@ std::string model_to_json(const SkillModel& model) {
   j["version"] = 1;
   j["task"] = task_to_json_value(model.task, false);
   j["approach"] = to_string(model.approach);
-  const ClassifierConfig& cc = model.classifier;
-  j["options"] = json{{"classifier", to_string(cc.type)},
-                      {"joint_gate", model.joint_gate},
-                      {"mean_threshold", model.sync.mean_threshold},
-                      {"var_threshold", model.sync.var_threshold},
-                      {"min_support", model.sync.min_support},
-                      {"thresholds", to_string(model.sync.method)},
-                      {"seed", model.seed},
-                      {"max_samples_per_class", cc.max_samples_per_class},
-                      {"folds", cc.folds},
-                      {"svm_C", cc.svm_C},
-                      {"svm_gamma_scale", cc.svm_gamma_scale},
-                      {"lr_C", cc.lr_C},
-                      {"eps", cc.eps},
-                      {"scaling", cc.set_scaling ? "set" : "node"},
-                      {"quiet_tolerance", model.quiet_tolerance}};
+  j["options"] = options_json(model);
   j["provenance"] = json{{"seqsync_version", model.provenance.seqsync_version},
                          {"input_hash", model.provenance.input_hash},
                          {"demonstrations", model.provenance.demonstrations}};
@@ -237,74 +321,75 @@ struct Reader {
   }
 };
 
-TransitionClassifier read_classifier(const Reader& rd, const json& j, const std::string& where, const Task& task,
-                                     int num_successors) {
+// Refuses a value that is not an object, a missing required field and an unknown one.
+void check_keys(const JsonField& f, const std::vector<const char*>& required) {
+  if (!f.value().is_object()) f.fail("expected an object");
+  for (const char* k : required)
+    if (!f.has(k)) f.fail(std::string("missing \"") + k + "\"");
+  for (const auto& item : f.value().items()) {
+    const bool known = std::any_of(required.begin(), required.end(), [&](const char* k) { return item.key() == k; });
+    if (!known) f.fail("unknown field \"" + item.key() + "\"");
+  }
+}
+
+// The fields every trained classifier has, before its row's own.
+const std::vector<const char*> kTrainedFields = {"kind", "features", "mean", "scale", "labels", "C", "cv_accuracy"};
+
+// A node's classifier: terminal, constant, or a registered kind read by its row.
+TransitionClassifier read_classifier(const JsonField& j, const Task& task, int num_successors) {
   TransitionClassifier c;
-  if (!j.is_object() || !j.contains("kind")) rd.fail(where, "missing \"kind\"");
-  const std::string kind = rd.string(j["kind"], where + ".kind");
+  if (!j.value().is_object() || !j.has("kind")) j.fail("missing \"kind\"");
+  const JsonField kind_field = j["kind"];
+  if (!kind_field.value().is_string()) kind_field.fail("expected a string");
+  const std::string kind = kind_field.string();
   auto read_features = [&]() {
-    rd.array(j["features"], where + ".features");
+    const JsonField features = j["features"];
+    if (!features.value().is_array()) features.fail("expected an array");
     std::set<int> seen;
-    for (size_t i = 0; i < j["features"].size(); ++i) {
-      const std::string name = rd.string(j["features"][i], where + ".features[" + std::to_string(i) + "]");
+    for (const JsonField& item : features.items()) {
+      if (!item.value().is_string()) item.fail("expected a string");
+      const std::string name = item.string();
       const int f = task.feature_index(name);
-      if (f < 0) rd.fail(where + ".features", "unknown feature '" + name + "'");
-      if (!seen.insert(f).second) rd.fail(where + ".features", "feature '" + name + "' listed twice");
+      if (f < 0) features.fail("unknown feature '" + name + "'");
+      if (!seen.insert(f).second) features.fail("feature '" + name + "' listed twice");
       c.features.push_back(f);
     }
-    if (c.features.empty()) rd.fail(where + ".features", "must not be empty");
+    if (c.features.empty()) features.fail("must not be empty");
   };
   if (kind == "terminal") {
-    rd.keys(j, where, {"kind"});
+    check_keys(j, {"kind"});
     c.kind = ClassifierKind::terminal;
-    if (num_successors != 0) rd.fail(where, "a terminal classifier on a node with successors");
+    if (num_successors != 0) j.fail("a terminal classifier on a node with successors");
     return c;
   }
-  if (num_successors == 0) rd.fail(where, "a node without successors must have a terminal classifier");
+  if (num_successors == 0) j.fail("a node without successors must have a terminal classifier");
   if (kind == "constant") {
-    rd.keys(j, where, {"kind", "features", "class"});
+    check_keys(j, {"kind", "features", "class"});
     c.kind = ClassifierKind::constant;
     read_features();
-    c.constant_class = static_cast<int>(rd.integer(j["class"], where + ".class", 0, num_successors));
+    c.constant_class = classifier_detail::read_int(j["class"], 0, num_successors);
     return c;
   }
-  const long long p = j.contains("features") && j["features"].is_array() ? static_cast<long long>(j["features"].size()) : 0;
-  if (kind == "svm") {
-    rd.keys(j, where, {"kind", "features", "mean", "scale", "labels", "C", "cv_accuracy", "gamma", "n_sv", "rho", "sv", "sv_coef"});
-    c.kind = ClassifierKind::svm;
-  } else if (kind == "sparse-lr") {
-    rd.keys(j, where, {"kind", "features", "mean", "scale", "labels", "C", "cv_accuracy", "w", "bias"});
-    c.kind = ClassifierKind::sparse_lr;
-  } else {
-    rd.fail(where + ".kind", "unknown classifier kind '" + kind + "'");
-  }
+  const ClassifierRow* row = find_classifier(kind);
+  if (row == nullptr) kind_field.fail("unknown classifier kind '" + kind + "'");
+  std::vector<const char*> fields = kTrainedFields;
+  fields.insert(fields.end(), row->fields.begin(), row->fields.end());
+  check_keys(j, fields);
+  c.kind = kind_of(row->type);
   read_features();
-  c.mean = rd.vector(j["mean"], where + ".mean", p);
-  c.scale = rd.vector(j["scale"], where + ".scale", p);
+  const long long p = static_cast<long long>(c.features.size());
+  c.mean = classifier_detail::read_vector(j["mean"], p);
+  const JsonField scale = j["scale"];
+  c.scale = classifier_detail::read_vector(scale, p);
   for (Eigen::Index i = 0; i < c.scale.size(); ++i)
-    if (!(c.scale[i] > 0.0)) rd.fail(where + ".scale", "scales must be positive");
-  c.labels = rd.ints(j["labels"], where + ".labels", 0, num_successors);
-  const long long k = static_cast<long long>(c.labels.size());
-  if (k < 2) rd.fail(where + ".labels", "a trained classifier needs at least two classes");
-  if (std::set<int>(c.labels.begin(), c.labels.end()).size() != c.labels.size())
-    rd.fail(where + ".labels", "labels must be distinct");
-  c.C = rd.number(j["C"], where + ".C");
-  c.cv_accuracy = rd.number(j["cv_accuracy"], where + ".cv_accuracy");
-  if (c.kind == ClassifierKind::svm) {
-    c.gamma = rd.number(j["gamma"], where + ".gamma");
-    if (!(c.gamma > 0.0)) rd.fail(where + ".gamma", "must be positive");
-    c.n_sv = rd.ints(j["n_sv"], where + ".n_sv", 0, 100000000);
-    if (static_cast<long long>(c.n_sv.size()) != k) rd.fail(where + ".n_sv", "expected one count per class");
-    long long l = 0;
-    for (int n : c.n_sv) l += n;
-    c.rho = rd.vector(j["rho"], where + ".rho", k * (k - 1) / 2);
-    c.sv = rd.matrix(j["sv"], where + ".sv", l, p);
-    c.sv_coef = rd.matrix(j["sv_coef"], where + ".sv_coef", k - 1, l);
-  } else {
-    const long long nr_w = k == 2 ? 1 : k;
-    c.w = rd.matrix(j["w"], where + ".w", nr_w, p);
-    c.bias_w = rd.vector(j["bias"], where + ".bias", nr_w);
-  }
+    if (!(c.scale[i] > 0.0)) scale.fail("scales must be positive");
+  const JsonField labels = j["labels"];
+  c.labels = classifier_detail::read_ints(labels, 0, num_successors);
+  if (c.labels.size() < 2) labels.fail("a trained classifier needs at least two classes");
+  if (std::set<int>(c.labels.begin(), c.labels.end()).size() != c.labels.size()) labels.fail("labels must be distinct");
+  c.C = classifier_detail::read_number(j["C"]);
+  c.cv_accuracy = classifier_detail::read_number(j["cv_accuracy"]);
+  row->read(j, c);
   return c;
 }
 
@@ -326,33 +411,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
   if (!parse_approach(rd.string(j["approach"], "approach"), model.approach))
     rd.fail("approach", "unknown approach '" + j["approach"].get<std::string>() + "'");
 
-  const json& o = j["options"];
-  rd.keys(o, "options", {"classifier", "joint_gate", "mean_threshold", "var_threshold", "seed", "max_samples_per_class",
-                         "folds", "svm_C", "svm_gamma_scale", "lr_C", "eps", "scaling", "quiet_tolerance"},
-          {"min_support", "thresholds"});
-  if (!parse_classifier_type(rd.string(o["classifier"], "options.classifier"), model.classifier.type))
-    rd.fail("options.classifier", "unknown classifier '" + o["classifier"].get<std::string>() + "'");
-  model.joint_gate = rd.boolean(o["joint_gate"], "options.joint_gate");
-  model.sync.mean_threshold = rd.number(o["mean_threshold"], "options.mean_threshold");
-  model.sync.var_threshold = rd.number(o["var_threshold"], "options.var_threshold");
-  // Absent in model files written before partial support: the thesis's every-demonstration rule.
-  model.sync.min_support = o.contains("min_support") ? rd.number(o["min_support"], "options.min_support") : 1.0;
-  if (o.contains("thresholds") &&
-      !parse_threshold_method(rd.string(o["thresholds"], "options.thresholds"), model.sync.method))
-    rd.fail("options.thresholds", "expected \"fixed\" or \"auto\"");
-  if (!o["seed"].is_number_unsigned() && !(o["seed"].is_number_integer() && o["seed"].get<long long>() >= 0))
-    rd.fail("options.seed", "expected a non-negative integer");
-  model.seed = o["seed"].get<std::uint64_t>();
-  model.classifier.max_samples_per_class = static_cast<int>(rd.integer(o["max_samples_per_class"], "options.max_samples_per_class", 2, 1000000000));
-  model.classifier.folds = static_cast<int>(rd.integer(o["folds"], "options.folds", 2, 1000));
-  model.classifier.svm_C = rd.doubles(o["svm_C"], "options.svm_C");
-  model.classifier.svm_gamma_scale = rd.doubles(o["svm_gamma_scale"], "options.svm_gamma_scale");
-  model.classifier.lr_C = rd.doubles(o["lr_C"], "options.lr_C");
-  model.classifier.eps = rd.number(o["eps"], "options.eps");
-  const std::string scaling = rd.string(o["scaling"], "options.scaling");
-  if (scaling != "set" && scaling != "node") rd.fail("options.scaling", "expected \"set\" or \"node\"");
-  model.classifier.set_scaling = scaling == "set";
-  model.quiet_tolerance = rd.number(o["quiet_tolerance"], "options.quiet_tolerance");
+  read_options(JsonField(j["options"], file, "options"), model);
   if (const std::string s = check(model.classifier); !s.empty()) rd.fail("options", s);
   if (const std::string s = check(model.sync); !s.empty()) rd.fail("options", s);
 
@@ -404,7 +463,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
       }
       // With the hierarchical approach the higher level decides: flow nodes are terminal.
       const bool hierarchical = model.approach == Approach::hierarchical;
-      node.classifier = read_classifier(rd, nodes[i]["classifier"], nw + ".classifier", model.task,
+      node.classifier = read_classifier(JsonField(nodes[i]["classifier"], file, nw + ".classifier"), model.task,
                                         hierarchical ? 0 : static_cast<int>(node.successors.size()));
     }
     const std::string initial = rd.string(f["initial"], where + ".initial");
@@ -506,7 +565,7 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
       node.successors = rd.ints(nodes[i]["successors"], hw + ".successors", 0, count - 1);
       if (std::set<int>(node.successors.begin(), node.successors.end()).size() != node.successors.size())
         rd.fail(hw + ".successors", "successors must be distinct");
-      node.classifier = read_classifier(rd, nodes[i]["classifier"], hw + ".classifier", model.task,
+      node.classifier = read_classifier(JsonField(nodes[i]["classifier"], file, hw + ".classifier"), model.task,
                                         static_cast<int>(node.successors.size()));
       model.hierarchy.push_back(std::move(node));
     }
