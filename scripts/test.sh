@@ -40,7 +40,10 @@ stage_release() {
 }
 
 stage_asan() {
-  cmake -S . -B build-asan -DSEQSYNC_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  # The benchmark programs and C++ examples are not tests (the Release stage builds and the python
+  # stage runs them): the sanitizer build skips them, which keeps CI's longest stage short.
+  cmake -S . -B build-asan -DSEQSYNC_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DSEQSYNC_BUILD_BENCH=OFF -DSEQSYNC_BUILD_EXAMPLES=OFF
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"

@@ -135,10 +135,11 @@ void ErrorJudge::observe(long tick, const sim::Simulation& sim, const std::vecto
     if (switch_condition(sim, static_cast<int>(c), static_cast<double>(tick) * period_)) {
       if (held_since_[c] < 0) held_since_[c] = tick;
       held_ever_[c] = true;
-      if (!late_counted_[c] && (tick - held_since_[c]) * period_ > 1.0) {
+      const double patience = 1.0 + scene_.switch_waits[c][static_cast<size_t>(active_[c]) + 1];
+      if (!late_counted_[c] && (tick - held_since_[c]) * period_ > patience) {
         ++cases_.late;
         late_counted_[c] = true;
-        note(tick, static_cast<int>(c), "late: still in " + truth_.order[c][active_[c]] + " 1 s after its switch condition held");
+        note(tick, static_cast<int>(c), "late: still in " + truth_.order[c][active_[c]] + " 1 s after the teacher would have switched");
       }
     } else {
       held_since_[c] = -1;

@@ -144,7 +144,7 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
 }
 
 SkillModel learn(const DemoSet& set, const LearnerConfig& config, const std::string& where) {
-  if (const std::string s = check(config); !s.empty()) throw InputError(where, 0, s);
+  if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   require_labelled(set, where, 2);
   const auto graphs = build_sequence_graphs(set);
   const SyncAnalysis analysis =

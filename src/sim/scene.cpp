@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <mutex>
 #include <stdexcept>
 #include <unistd.h>
@@ -137,6 +139,36 @@ struct ScratchDir {
   }
 };
 
+// Adds the scene file's sites to the bodies of a URDF's MJCF conversion (URDF has no sites).
+void add_sites(const fs::path& robot, const SceneSpec& spec) {
+  std::string xml;
+  {
+    std::ifstream in(robot, std::ios::binary);
+    xml.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) throw MachineError("cannot read " + robot.string());
+  }
+  for (size_t i = 0; i < spec.sites.size(); ++i) {
+    const SiteSpec& s = spec.sites[i];
+    const std::string tag = "<body name=\"" + xml_escape(s.body) + "\"";
+    const size_t at = xml.find(tag);
+    if (at == std::string::npos)
+      throw InputError(spec.file.string(), 0,
+                       "robot.sites." + s.name + ".body: no body (URDF link) '" + s.body + "' in " + spec.robot.filename().string());
+    const size_t end = xml.find('>', at);
+    char pos[128];
+    std::snprintf(pos, sizeof(pos), "%.17g %.17g %.17g", s.pos.x(), s.pos.y(), s.pos.z());
+    const std::string site = "<site name=\"" + xml_escape(s.name) + "\" pos=\"" + pos + "\"/>";
+    if (end != std::string::npos && end > at && xml[end - 1] == '/') {
+      xml.replace(end - 1, 2, ">" + site + "</body>");
+    } else if (end != std::string::npos) {
+      xml.insert(end + 1, site);
+    }
+  }
+  std::ofstream out(robot, std::ios::binary);
+  out << xml;
+  if (!out) throw MachineError("cannot write " + robot.string());
+}
+
 // A URDF robot: MuJoCo compiles it, writes it back as MJCF, and a wrapper adds the environment
 // and a position servo per flow joint (gain kp, affine bias 0 -kp -kv: what validation expects).
 mjModel* load_urdf(const SceneSpec& spec) {
@@ -148,6 +180,7 @@ mjModel* load_urdf(const SceneSpec& spec) {
   const int saved = mj_saveLastXML(robot.string().c_str(), urdf, err, sizeof(err));
   mj_deleteModel(urdf);
   if (!saved) throw MachineError("cannot write the URDF's MJCF conversion to " + robot.string() + ": " + err);
+  if (!spec.sites.empty()) add_sites(robot, spec);
   std::string xml = "<mujoco model=\"" + xml_escape(spec.name) + "\">\n  <include file=\"robot.xml\"/>\n";
   if (!spec.environment.empty()) {
     std::error_code ec;
@@ -270,14 +303,26 @@ std::shared_ptr<const SceneModel> SceneModel::load(SceneSpec spec) {
     std::vector<int> ids;
     for (size_t i = 0; i < spec.geom_groups[g].geoms.size(); ++i) {
       const std::string& gn = spec.geom_groups[g].geoms[i];
-      const int id = mj_name2id(m, mjOBJ_GEOM, gn.c_str());
-      if (id < 0)
-        throw InputError(file, 0, at("geom_groups." + spec.geom_groups[g].name + "[" + std::to_string(i) + "]",
-                                     "no geom '" + gn + "' in " + robot));
-      ids.push_back(id);
-      scene->membership_[static_cast<size_t>(id)] |= std::uint64_t{1} << g;
+      const std::string path = "geom_groups." + spec.geom_groups[g].name + "[" + std::to_string(i) + "]";
+      std::vector<int> found;
+      if (gn.rfind("body:", 0) == 0) {  // every geom of a body (URDF geoms have no names)
+        const int body = mj_name2id(m, mjOBJ_BODY, gn.substr(5).c_str());
+        if (body < 0) throw InputError(file, 0, at(path, "no body '" + gn.substr(5) + "' in " + robot));
+        for (int k = 0; k < m->ngeom; ++k)
+          if (m->geom_bodyid[k] == body) found.push_back(k);
+        if (found.empty()) throw InputError(file, 0, at(path, "body '" + gn.substr(5) + "' has no geoms"));
+      } else {
+        const int id = mj_name2id(m, mjOBJ_GEOM, gn.c_str());
+        if (id < 0) throw InputError(file, 0, at(path, "no geom '" + gn + "' in " + robot));
+        found.push_back(id);
+      }
+      for (int id : found) {
+        ids.push_back(id);
+        scene->membership_[static_cast<size_t>(id)] |= std::uint64_t{1} << g;
+      }
     }
     std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     scene->groups_.push_back(std::move(ids));
   }
   scene->spec_ = std::move(spec);

@@ -89,11 +89,12 @@ class SceneReader {
   }
 
   void read_robot(const JsonField& r) {
-    r.allow_only({"mjcf", "urdf", "environment", "servo", "passive_joints"});
+    r.allow_only({"mjcf", "urdf", "environment", "servo", "passive_joints", "sites"});
     if (r.has("mjcf") == r.has("urdf")) r.fail("needs exactly one of \"mjcf\" and \"urdf\"");
     if (r.has("mjcf")) {
       spec_.robot = relative(r["mjcf"]);
-      if (r.has("environment") || r.has("servo")) r.fail("\"environment\" and \"servo\" are for URDF robots");
+      if (r.has("environment") || r.has("servo") || r.has("sites"))
+        r.fail("\"environment\", \"servo\" and \"sites\" are for URDF robots");
     } else {
       spec_.robot = relative(r["urdf"]);
       spec_.urdf = true;
@@ -104,6 +105,13 @@ class SceneReader {
       spec_.servo_kv = servo.has("kv") ? servo["kv"].non_negative() : 0.0;
     }
     if (auto p = r.find("passive_joints")) spec_.passive_joints = p->names();
+    if (auto sites = r.find("sites")) {
+      for (const std::string& name : sites->keys()) {
+        const JsonField s = (*sites)[name.c_str()];
+        s.allow_only({"body", "pos"});
+        spec_.sites.push_back({name, s["body"].name(), s.has("pos") ? s["pos"].vector3() : Eigen::Vector3d::Zero()});
+      }
+    }
   }
 
   void read_flows(const JsonField& flows) {
@@ -511,10 +519,16 @@ class SceneReader {
         teacher.fail("flow '" + spec_.arms[c].flow + "' runs an MP twice (loops are for recorded sets, not the scripted teacher)");
     }
     spec_.switch_conditions.assign(flows, {});
+    spec_.switch_waits.assign(flows, {});
     for (size_t c = 0; c < flows; ++c) {
       spec_.switch_conditions[c].push_back(-1);
-      for (size_t k = 1; k < spec_.order[c].size(); ++k)
+      spec_.switch_waits[c].push_back(0.0);
+      for (size_t k = 1; k < spec_.order[c].size(); ++k) {
         spec_.switch_conditions[c].push_back(leader_condition(static_cast<int>(c), static_cast<int>(k), 0));
+        double wait = 0.0;
+        for (const TeacherVariant& v : spec_.teacher.variants) wait = std::max(wait, v.flows[c][k].wait_max);
+        spec_.switch_waits[c].push_back(wait);
+      }
     }
     std::set<std::pair<std::pair<int, int>, std::pair<int, int>>> seen;
     for (const TeacherVariant& v : spec_.teacher.variants) {
@@ -549,7 +563,9 @@ SceneSpec parse_scene_text(const std::string& text, const std::filesystem::path&
   const nlohmann::json j = parse_json_text(text, name);
   SceneSpec spec;
   spec.file = std::filesystem::absolute(file);
-  spec.name = file.stem().string();
+  // examples/lid_placing/scene.json is the lid_placing scene.
+  spec.name = file.stem() == "scene" && spec.file.has_parent_path() ? spec.file.parent_path().filename().string()
+                                                                   : file.stem().string();
   SceneReader(JsonField(j, name), spec).read();
   return spec;
 }

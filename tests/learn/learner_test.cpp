@@ -152,7 +152,7 @@ TEST(Learner, RefusesUnlabelledOrTooFewDemonstrations) {
   EXPECT_THROW(learn(set, LearnerConfig{}), InputError);
   LearnerConfig bad;
   bad.classifier.folds = 1;
-  EXPECT_THROW(learn(box_set(2), bad), InputError);
+  EXPECT_THROW(learn(box_set(2), bad), ConfigError);
 }
 
 // Training data of a single class give an explicit constant classifier, not a silent

@@ -82,7 +82,9 @@ TEST(ModelFile, LoopedModelRoundTrips) {
       EXPECT_TRUE(t.repeats());
       EXPECT_GE(t.max_per_demo, 2);
     }
-    if (from == "Grasp" || to == "Release" || from == "start") EXPECT_FALSE(t.repeats()) << from << " -> " << to;
+    if (from == "Grasp" || to == "Release" || from == "start") {
+      EXPECT_FALSE(t.repeats()) << from << " -> " << to;
+    }
   }
   const auto box = nlohmann::json::parse(model_to_json(box_model(ClassifierType::svm)));
   for (const auto& t : box["flows"][0]["transitions"]) EXPECT_EQ(t.at("occurrence"), 1);

@@ -9,6 +9,8 @@
 
 #include "../file_util.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/sim/controller.hpp"
+#include "seqsync/sim/simulation.hpp"
 #include "sim_test_util.hpp"
 
 namespace seqsync::sim {
@@ -229,6 +231,99 @@ TEST(Scene, MujocoErrorsThrowInsteadOfExiting) {
   EXPECT_THROW(mju_error("test error"), std::runtime_error);
   mju_warning("test warning");
   EXPECT_EQ(last_mujoco_warning(), "test warning");
+}
+
+}  // namespace
+}  // namespace seqsync::sim
+
+namespace seqsync::sim {
+namespace {
+
+// A URDF robot of two 3-joint arms, its environment (floor, a free box) and a scene file naming
+// hand sites (URDF has none) and a geom group by body (URDF geoms have no names).
+std::string urdf_arm(const std::string& side, double y) {
+  std::string s;
+  const char* axes[3] = {"0 0 1", "0 1 0", "0 1 0"};
+  const char* origins[3] = {"0 0 0.1", "0 0 0.1", "0 0 0.3"};
+  std::string parent = "base";
+  for (int j = 1; j <= 3; ++j) {
+    const std::string link = side + "_link" + std::to_string(j);
+    const std::string origin = j == 1 ? "0 " + std::to_string(y) + " 0.1" : origins[j - 1];
+    s += "<joint name=\"" + side + "_j" + std::to_string(j) + "\" type=\"revolute\"><parent link=\"" + parent +
+         "\"/><child link=\"" + link + "\"/><origin xyz=\"" + origin + "\"/><axis xyz=\"" + axes[j - 1] +
+         "\"/><limit lower=\"-2.5\" upper=\"2.5\" effort=\"50\" velocity=\"5\"/></joint>\n";
+    s += "<link name=\"" + link +
+         "\"><inertial><origin xyz=\"0 0 0.15\"/><mass value=\"0.5\"/><inertia ixx=\"0.004\" iyy=\"0.004\" izz=\"0.001\" "
+         "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial><collision><origin xyz=\"0 0 0.15\"/><geometry><box size=\"0.04 "
+         "0.04 0.3\"/></geometry></collision></link>\n";
+    parent = link;
+  }
+  return s;
+}
+
+TEST(Scene, UrdfRobotsGetServosSitesAndBodyGeomGroups) {
+  test::ScratchDir dir;
+  write_text(dir.path() / "arms.urdf",
+             "<robot name=\"arms\"><link name=\"base\"><inertial><mass value=\"5\"/><inertia ixx=\"0.1\" iyy=\"0.1\" "
+             "izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n" +
+                 urdf_arm("l", 0.3) + urdf_arm("r", -0.3) + "</robot>\n");
+  write_text(dir.path() / "world.xml",
+             "<mujoco><option timestep=\"0.002\"/><worldbody><geom name=\"floor\" type=\"plane\" size=\"2 2 0.1\"/>"
+             "<body name=\"crate\" pos=\"0.5 0 0.05\"><freejoint/><geom name=\"crate\" type=\"box\" size=\"0.05 0.05 "
+             "0.05\" mass=\"0.2\"/></body></worldbody></mujoco>\n");
+  auto flow = [](const std::string& side) {
+    return "{\"name\": \"" + side + "\", \"joints\": [\"" + side + "_j1\", \"" + side + "_j2\", \"" + side +
+           "_j3\"], \"hand_site\": \"" + side + "_hand\", \"start\": [0, 0, 0], \"home\": [0, 0.4, 0.8], \"mps\": "
+           "[{\"name\": \"Init\", \"goal\": [0, 0, 0]}]}";
+  };
+  const std::string scene =
+      std::string("{\"format\": \"seqsync-scene\", \"version\": 1, \"robot\": {\"urdf\": \"arms.urdf\", "
+                  "\"environment\": \"world.xml\", \"servo\": {\"kp\": 200, \"kv\": 10}, \"sites\": {\"l_hand\": "
+                  "{\"body\": \"l_link3\", \"pos\": [0, 0, 0.3]}, \"r_hand\": {\"body\": \"r_link3\", \"pos\": [0, 0, "
+                  "0.3]}}}, \"flows\": [") +
+      flow("l") + ", " + flow("r") +
+      "], \"objects\": [{\"name\": \"crate\", \"body\": \"crate\"}], \"geom_groups\": {\"l_hand\": [\"body:l_link3\"], "
+      "\"crate\": [\"crate\"]}, \"contacts\": [{\"feature\": \"l.contact\", \"flow\": \"l\", \"between\": [\"l_hand\", "
+      "\"crate\"]}], \"teacher\": {\"flows\": {\"l\": [{\"mp\": \"Init\"}], \"r\": [{\"mp\": \"Init\"}]}}, \"outcome\": "
+      "{\"rules\": [{\"success\": true, \"when\": {\"reached\": \"l.Init\"}}]}}";
+  write_text(dir.path() / "scene.json", scene);
+  SceneSpec spec = read_scene_file(dir.path() / "scene.json");
+  EXPECT_EQ(spec.name, dir.path().filename().string());  // a scene.json is named after its folder
+  const auto first = SceneModel::load(spec);
+  const mjModel* m = first->mujoco_model();
+  // One position servo per flow joint, with the scene file's gains; the sites are where asked.
+  ASSERT_EQ(m->nu, 6);
+  for (const auto& arm : first->arms())
+    for (int a : arm.actuators) {
+      EXPECT_DOUBLE_EQ(m->actuator_gainprm[a * mjNGAIN], 200.0);
+      EXPECT_DOUBLE_EQ(m->actuator_biasprm[a * mjNBIAS + 2], -10.0);
+    }
+  const int site = first->arms()[0].site;
+  EXPECT_EQ(m->site_bodyid[site], mj_name2id(m, mjOBJ_BODY, "l_link3"));
+  EXPECT_DOUBLE_EQ(m->site_pos[3 * site + 2], 0.3);
+  // The body's geom joins the group.
+  ASSERT_EQ(first->spec().geom_groups[1].name, "l_hand");  // groups are in name order
+  ASSERT_EQ(first->geom_groups()[1].size(), 1u);
+  EXPECT_EQ(m->geom_bodyid[first->geom_groups()[1][0]], mj_name2id(m, mjOBJ_BODY, "l_link3"));
+  // The start postures: the hands where the home posture puts them; then it simulates.
+  for (int c = 0; c < 2; ++c) {
+    TaskSpaceController ctl(first, c);
+    spec.arms[c].start = ctl.hand_position(spec.arms[c].home);
+  }
+  Simulation sim(SceneModel::load(spec));
+  EXPECT_EQ(sim.task().features, (std::vector<std::string>{"l.x", "l.y", "l.z", "r.x", "r.y", "r.z", "crate.x",
+                                                           "crate.y", "crate.z", "l.contact"}));
+  for (int k = 0; k < 50; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok) << sim.error();
+  EXPECT_LT((sim.hand_position(0) - spec.arms[0].start).norm(), 0.01);
+  // A site on a link the URDF lacks is an error naming the field.
+  spec.sites[0].body = "l_link9";
+  try {
+    SceneModel::load(spec);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.sites.l_hand.body: no body (URDF link) 'l_link9'"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -116,14 +116,21 @@ struct TruthTransition {
 };
 
 // A scene file, read and resolved. Indices refer to the vectors here.
+// A site seqsync adds to a URDF robot's body (URDF has no sites): the hand sites of its flows.
+struct SiteSpec {
+  std::string name, body;
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();  // in the body's frame
+};
+
 struct SceneSpec {
-  std::string name;                   // scene name (the file's stem for a built-in scene)
+  std::string name;                   // scene name: "name", else the file's stem (its folder's name for scene.json)
   std::filesystem::path file;         // the scene file
   std::filesystem::path robot;        // its MJCF or URDF file (absolute)
   bool urdf = false;                  // the robot is a URDF: seqsync adds its servos
   std::filesystem::path environment;  // URDF robots: an optional MJCF file with the rest of the world
   double servo_kp = 0.0, servo_kv = 0.0;  // URDF robots: the position servos seqsync adds
   std::vector<std::string> passive_joints;  // joints that belong to no flow or object (allowed, unactuated)
+  std::vector<SiteSpec> sites;               // URDF robots: sites added to its bodies
   std::string task_name;
   std::vector<ArmSpec> arms;  // task flow order
   std::vector<ObjectSpec> objects;
@@ -143,6 +150,9 @@ struct SceneSpec {
   // for order[k] (any variant; another flow's `started` expanded into that flow's own condition),
   // for the judge; -1: always.
   std::vector<std::vector<int>> switch_conditions;
+  // Per flow and order position k >= 1: the longest wait (s) the teacher takes once that condition
+  // holds (any variant), so the judge does not count the teacher's own patience as late.
+  std::vector<std::vector<double>> switch_waits;
   // Steps that follow another flow's start within 0.1 s: the demonstrated synchronisation points.
   std::vector<std::pair<TruthTransition, TruthTransition>> sync_points;
 
