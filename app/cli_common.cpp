@@ -58,17 +58,20 @@ std::vector<double> parse_start_offsets(const std::vector<std::string>& entries,
 
 nlohmann::json transition_json(const SkillModel& model, const TransitionId& id) {
   const ModelFlow& f = model.flows[id.flow];
-  return seqsync::transition_json(f.name, id.is_start() ? std::nullopt : std::optional<std::string>(f.nodes[id.from].mp),
+  return seqsync::transition_json(f.name,
+                                  id.is_start() ? std::nullopt : std::optional<std::string>(f.nodes[id.from].mp),
                                   f.nodes[id.to].mp, model.repeats(id));
 }
 
 void add_sync_options(CLI::App* sub, SyncConfig& config, SyncOptions& options) {
-  options.mean = sub->add_option("--mean-threshold", config.mean_threshold, "Synchronisation points: |mean| below this (s)")
-                     ->check(positive_number())
-                     ->capture_default_str();
-  options.var = sub->add_option("--var-threshold", config.var_threshold, "Synchronisation points: variance below this (s^2)")
-                    ->check(positive_number())
-                    ->capture_default_str();
+  options.mean =
+      sub->add_option("--mean-threshold", config.mean_threshold, "Synchronisation points: |mean| below this (s)")
+          ->check(positive_number())
+          ->capture_default_str();
+  options.var =
+      sub->add_option("--var-threshold", config.var_threshold, "Synchronisation points: variance below this (s^2)")
+          ->check(positive_number())
+          ->capture_default_str();
   sub->add_option("--min-support", config.min_support,
                   "Synchronisation points: matched in at least this fraction of the demonstrations (and in two); "
                   "1 is the thesis's every-demonstration rule")
@@ -113,7 +116,9 @@ TimingSummary summarise_times(std::vector<double> times) {
   if (times.empty()) return s;
   std::sort(times.begin(), times.end());
   // Nearest rank: the smallest value with at least q of the values at or below it.
-  auto rank = [&](double q) { return times[static_cast<size_t>(std::ceil(q * static_cast<double>(times.size()))) - 1]; };
+  auto rank = [&](double q) {
+    return times[static_cast<size_t>(std::ceil(q * static_cast<double>(times.size()))) - 1];
+  };
   s.p50 = rank(0.5);
   s.p99 = rank(0.99);
   s.max = times.back();

@@ -45,7 +45,6 @@ struct TimingSummary {
 };
 TimingSummary summarise_times(std::vector<double> times);
 
-
 // Subcommands: each registers itself on `app` and returns the function that runs it.
 using Runner = std::function<void()>;
 

@@ -23,12 +23,22 @@ Runner add_demo(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "demo", "The whole pipeline on the box and simple scenes (or others), with an HTML report (the main job)");
-  sub->add_option("-o,--output", opt->output, "Folder to write (demonstrations, models, report.html)")->capture_default_str();
-  sub->add_option("--scene", opt->config.scenes, "Scenes to run, in order: " + scene_option_help())->capture_default_str();
-  sub->add_option("--trials", opt->config.trials, "Evaluation trials per scene")->check(CLI::Range(1, 10000))->capture_default_str();
-  sub->add_option("--demos", opt->config.demos, "Demonstrations per set")->check(CLI::Range(2, 1000))->capture_default_str();
-  sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")->check(non_negative_integer())->capture_default_str();
-  sub->add_option("--seed", opt->config.seed, "Seed of everything")->check(non_negative_integer())->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "Folder to write (demonstrations, models, report.html)")
+      ->capture_default_str();
+  sub->add_option("--scene", opt->config.scenes, "Scenes to run, in order: " + scene_option_help())
+      ->capture_default_str();
+  sub->add_option("--trials", opt->config.trials, "Evaluation trials per scene")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  sub->add_option("--demos", opt->config.demos, "Demonstrations per set")
+      ->check(CLI::Range(2, 1000))
+      ->capture_default_str();
+  sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")
+      ->check(non_negative_integer())
+      ->capture_default_str();
+  sub->add_option("--seed", opt->config.seed, "Seed of everything")
+      ->check(non_negative_integer())
+      ->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
     opt->config.log = [](const std::string& line) { log(line); };

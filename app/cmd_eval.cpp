@@ -37,17 +37,17 @@ std::vector<std::string> split(const std::string& s) {
 std::string eval_table(const eval::EvalResult& r) {
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof(buf), "%-14s %9s %17s  %5s %4s %5s %5s %5s  %s\n", "approach", "success", "wilson95", "early",
-                "late", "wrong", "async", "stuck", "failures");
+  std::snprintf(buf, sizeof(buf), "%-14s %9s %17s  %5s %4s %5s %5s %5s  %s\n", "approach", "success", "wilson95",
+                "early", "late", "wrong", "async", "stuck", "failures");
   out += buf;
   for (const auto& name : r.config.approaches) {
     const auto& s = r.approaches.at(name);
     const auto [lo, hi] = eval::wilson95(s.successes, s.trials);
     std::string failures;
     for (const auto& [reason, n] : s.failures) failures += reason + "=" + std::to_string(n) + " ";
-    std::snprintf(buf, sizeof(buf), "%-14s %4d/%-4d [%5.1f%%, %5.1f%%]  %5d %4d %5d %5d %5d  %s\n", name.c_str(), s.successes,
-                  s.trials, 100 * lo, 100 * hi, s.error_cases.early, s.error_cases.late, s.error_cases.wrong_successor,
-                  s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
+    std::snprintf(buf, sizeof(buf), "%-14s %4d/%-4d [%5.1f%%, %5.1f%%]  %5d %4d %5d %5d %5d  %s\n", name.c_str(),
+                  s.successes, s.trials, 100 * lo, 100 * hi, s.error_cases.early, s.error_cases.late,
+                  s.error_cases.wrong_successor, s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
     out += buf;
   }
   return out;
@@ -58,7 +58,8 @@ Runner add_eval(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("eval", "Compare the approaches over many closed-loop trials in a scene");
   sub->add_option("--scene", opt->scene, scene_option_help())->capture_default_str();
   sub->add_option("--trials", opt->config.trials, "Number of trials")->required();
-  sub->add_option("--approaches", opt->approaches, "Comma-separated: sync,sync-nogate,implicit,local,hierarchical,mixed")
+  sub->add_option("--approaches", opt->approaches,
+                  "Comma-separated: sync,sync-nogate,implicit,local,hierarchical,mixed")
       ->capture_default_str();
   sub->add_option("--labels", opt->labels, "Learn from the teacher's labels (truth) or the Segmenter's (segmented)")
       ->check(CLI::IsMember({"truth", "segmented"}))
@@ -70,7 +71,9 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")
       ->check(non_negative_integer())
       ->capture_default_str();
-  sub->add_option("--seed", opt->config.seed, "Seed of the whole evaluation")->check(non_negative_integer())->capture_default_str();
+  sub->add_option("--seed", opt->config.seed, "Seed of the whole evaluation")
+      ->check(non_negative_integer())
+      ->capture_default_str();
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->add_option("-o,--output", opt->output, "Also write results.json and trials.csv to this folder");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
@@ -80,7 +83,8 @@ Runner add_eval(CLI::App& app) {
     parse_classifier_type(opt->classifier, opt->config.classifier);
     opt->config.segmented = opt->labels == "segmented";
     if (const std::string s = eval::check(opt->config); !s.empty()) throw ConfigError(s);
-    if (!opt->output.empty() && std::filesystem::exists(opt->output) && !std::filesystem::is_empty(opt->output) && !opt->force)
+    if (!opt->output.empty() && std::filesystem::exists(opt->output) && !std::filesystem::is_empty(opt->output) &&
+        !opt->force)
       throw InputError(opt->output, 0, "output folder exists and is not empty; use --force to replace it");
     const bool tty = isatty(STDERR_FILENO) != 0;
     opt->config.progress = [tty](int done, int total) {
@@ -102,14 +106,17 @@ Runner add_eval(CLI::App& app) {
         csv << "trial,approach,outcome,reason,time,early,late,wrong_successor,async_sync_point,stuck\n";
         for (const auto& r : result.runs) {
           csv << r.trial << "," << r.approach << "," << (r.success ? "success" : "failure") << "," << r.reason << ","
-              << r.time << "," << r.error_cases.early << "," << r.error_cases.late << "," << r.error_cases.wrong_successor
-              << "," << r.error_cases.async_sync_point << "," << r.error_cases.stuck << "\n";
+              << r.time << "," << r.error_cases.early << "," << r.error_cases.late << ","
+              << r.error_cases.wrong_successor << "," << r.error_cases.async_sync_point << "," << r.error_cases.stuck
+              << "\n";
         }
         if (!csv) throw InputError((dir / "trials.csv").string(), 0, "cannot write");
       });
     }
-    if (opt->json) std::cout << j.dump(2) << "\n";
-    else std::cout << eval_table(result);
+    if (opt->json)
+      std::cout << j.dump(2) << "\n";
+    else
+      std::cout << eval_table(result);
   };
 }
 

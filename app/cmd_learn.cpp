@@ -1,4 +1,5 @@
-// seqsync learn DEMO_DIR -o MODEL.json [--approach ...] [--classifier ...] [thresholds] [--no-joint-gate] [--seed N] [--force]
+// seqsync learn DEMO_DIR -o MODEL.json [--approach ...] [--classifier ...] [thresholds] [--no-joint-gate] [--seed N]
+// [--force]
 #include <chrono>
 #include <cstdio>
 
@@ -56,16 +57,15 @@ Runner add_learn(CLI::App& app) {
     write_file_atomically(opt->output, model_to_json(model), opt->force);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     int classifiers = 0;
-    auto trained = [](const TransitionClassifier& c) {
-      return is_trained(c.kind) ? 1 : 0;
-    };
+    auto trained = [](const TransitionClassifier& c) { return is_trained(c.kind) ? 1 : 0; };
     for (const auto& f : model.flows)
       for (const auto& n : f.nodes) classifiers += trained(n.classifier);
     for (const auto& h : model.hierarchy) classifiers += trained(h.classifier);
     char buf[256];
-    std::snprintf(buf, sizeof(buf), "learned %d classifiers, %zu sync groups from %zu demonstrations (%s, %s) in %.2f s -> %s",
-                  classifiers, model.sync_groups.size(), set.demos.size(), to_string(model.approach), to_string(model.classifier.type), seconds,
-                  opt->output.c_str());
+    std::snprintf(buf, sizeof(buf),
+                  "learned %d classifiers, %zu sync groups from %zu demonstrations (%s, %s) in %.2f s -> %s",
+                  classifiers, model.sync_groups.size(), set.demos.size(), to_string(model.approach),
+                  to_string(model.classifier.type), seconds, opt->output.c_str());
     log(buf);
   };
 }

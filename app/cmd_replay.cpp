@@ -48,8 +48,10 @@ Runner add_replay(CLI::App& app) {
       const double t = demo.t[i];
       const auto t0 = std::chrono::steady_clock::now();
       const StepResult r = step(model, state, t, demo.F.col(i).data(), static_cast<int>(demo.F.rows()));
-      if (opt->timing) step_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-      if (r != StepResult::ok) throw InputError(opt->csv, i + 2, std::string("executor rejected the sample: ") + to_string(r));
+      if (opt->timing)
+        step_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      if (r != StepResult::ok)
+        throw InputError(opt->csv, i + 2, std::string("executor rejected the sample: ") + to_string(r));
       for (size_t c = 0; c < model.flows.size(); ++c) {
         if (state.flows[c].switched)
           flows[model.flows[c].name].push_back({{"mp", model.flows[c].nodes[state.flows[c].node].mp}, {"start", t}});
@@ -74,10 +76,12 @@ Runner add_replay(CLI::App& app) {
     }
     for (const auto& f : model.flows) {
       std::printf("%s:", f.name.c_str());
-      for (const auto& e : flows[f.name]) std::printf("  %.3f %s", e["start"].get<double>(), e["mp"].get<std::string>().c_str());
+      for (const auto& e : flows[f.name])
+        std::printf("  %.3f %s", e["start"].get<double>(), e["mp"].get<std::string>().c_str());
       std::printf("\n");
     }
-    for (const auto& e : events) std::printf("sync group %d switched at %.3f s\n", e["group"].get<int>(), e["time"].get<double>());
+    for (const auto& e : events)
+      std::printf("sync group %d switched at %.3f s\n", e["group"].get<int>(), e["time"].get<double>());
     if (opt->timing)
       std::printf("executor step: %d steps, p50 %.3f us, p99 %.3f us, mean %.3f us\n", timing["steps"].get<int>(),
                   timing["p50_us"].get<double>(), timing["p99_us"].get<double>(), timing["mean_us"].get<double>());

@@ -40,7 +40,9 @@ Runner add_reproduce(CLI::App& app) {
   sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
   sub->add_option("--scene", opt->scene, scene_option_help())->required();
   sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS");
-  sub->add_option("--seed", opt->seed, "Seed of the sensor noise")->check(non_negative_integer())->capture_default_str();
+  sub->add_option("--seed", opt->seed, "Seed of the sensor noise")
+      ->check(non_negative_integer())
+      ->capture_default_str();
   sub->add_option("--noise", opt->noise, "Gaussian noise (m) on the position features the executor sees")
       ->capture_default_str();
   sub->add_option("-o,--output", opt->output, "Run folder to write")->required();
@@ -75,8 +77,9 @@ Runner add_reproduce(CLI::App& app) {
       recorded.task = model.task;
       recorded.mp_names = model.mp_names();
       write_text(dir / "features.csv", demo_to_csv(recorded, run.features));
-      write_text(dir / "activations.svg", eval::activation_svg(run.t, activation_rows(model, run),
-                                                               std::string(to_string(model.approach)) + " on " + simulation.scene().name()));
+      write_text(dir / "activations.svg",
+                 eval::activation_svg(run.t, activation_rows(model, run),
+                                      std::string(to_string(model.approach)) + " on " + simulation.scene().name()));
       write_text(dir / "result.json", result.dump(2) + "\n");
     });
     log(std::string("reproduced ") + (run.outcome.success() ? "successfully" : "with failure") + " in " +

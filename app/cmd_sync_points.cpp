@@ -24,8 +24,8 @@ void print_tables(const std::vector<SequenceGraph>& graphs, const SyncAnalysis& 
   if (m.rows.empty()) return;
   const char* titles[] = {"mean of t_a - t_b in s", "variance in s^2", "support (fraction of demonstrations matched)"};
   for (int which = 0; which < 3; ++which) {
-    std::printf("\n%s (rows: %s enters, columns: %s enters)\n", titles[which],
-                graphs[fa].flow_name.c_str(), graphs[fb].flow_name.c_str());
+    std::printf("\n%s (rows: %s enters, columns: %s enters)\n", titles[which], graphs[fa].flow_name.c_str(),
+                graphs[fb].flow_name.c_str());
     std::printf("%-16s", "");
     for (const auto& c : m.cols) std::printf(" %14s", entered_label(graphs[fb], c).c_str());
     std::printf("\n");
@@ -34,9 +34,14 @@ void print_tables(const std::vector<SequenceGraph>& graphs, const SyncAnalysis& 
       for (size_t c = 0; c < m.cols.size(); ++c) {
         const TransitionPair* p = m.cell(r, c);
         char cell[32];
-        if (p == nullptr) std::snprintf(cell, sizeof(cell), "-");
-        else std::snprintf(cell, sizeof(cell), "%.3f%s", which == 0 ? p->mean : which == 1 ? p->variance : p->support,
-                           p->sync ? "*" : " ");
+        if (p == nullptr)
+          std::snprintf(cell, sizeof(cell), "-");
+        else
+          std::snprintf(cell, sizeof(cell), "%.3f%s",
+                        which == 0   ? p->mean
+                        : which == 1 ? p->variance
+                                     : p->support,
+                        p->sync ? "*" : " ");
         std::printf(" %14s", cell);
       }
       std::printf("\n");

@@ -29,8 +29,8 @@ struct Options {
 
 Runner add_teach(CLI::App& app) {
   auto opt = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand(
-      "teach", "Record labelled demonstrations in MuJoCo with a scene's scripted teacher");
+  CLI::App* sub =
+      app.add_subcommand("teach", "Record labelled demonstrations in MuJoCo with a scene's scripted teacher");
   sub->add_option("SCENE", opt->scene, scene_option_help())->required();
   sub->add_option("-o,--output", opt->dir, "Folder to write (task.json + demo_000.csv, ...)")->required();
   sub->add_option("--demos", opt->config.demonstrations, "Number of demonstrations")->capture_default_str();
@@ -46,15 +46,15 @@ Runner add_teach(CLI::App& app) {
       const sim::Outcome& o = run.outcomes[m];
       // A teacher that fails its own task would teach the failure: write nothing.
       if (!o.success())
-        throw std::runtime_error("demonstration " + run.set.demos[m].name + " failed: " + o.reason +
-                                 " at " + std::to_string(o.time) + " s (" + o.detail + "); nothing written");
+        throw std::runtime_error("demonstration " + run.set.demos[m].name + " failed: " + o.reason + " at " +
+                                 std::to_string(o.time) + " s (" + o.detail + "); nothing written");
       seconds += run.set.demos[m].t[run.set.demos[m].num_samples() - 1];
     }
     save_demo_set(run.set, opt->dir, opt->force);
     char mean[32];
     std::snprintf(mean, sizeof(mean), "%.1f", seconds / static_cast<double>(run.outcomes.size()));
-    log("wrote " + std::to_string(run.set.demos.size()) + " demonstrations of the " + opt->config.scene->name() + " scene to " +
-        opt->dir + " (all succeeded, " + mean + " s each on average)");
+    log("wrote " + std::to_string(run.set.demos.size()) + " demonstrations of the " + opt->config.scene->name() +
+        " scene to " + opt->dir + " (all succeeded, " + mean + " s each on average)");
   };
 }
 

@@ -124,8 +124,7 @@ void run_bench(const BenchOptions* opt) {
   teacher.demonstrations = demos;
   teacher.seed = opt->seed;
   const DemoSet set = sim::teach(teacher).set;
-  const std::string data =
-      scene->name() + " scene, MuJoCo scripted teacher (seqsync teach " + opt->scene + "), 100 Hz";
+  const std::string data = scene->name() + " scene, MuJoCo scripted teacher (seqsync teach " + opt->scene + "), 100 Hz";
 #else
   KinematicTeacherConfig teacher;
   teacher.demonstrations = demos;

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto scene = seqsync::sim::load_scene("box");  // or a scene file's path
-  seqsync::sim::TeacherConfig teacher;                  // 100 Hz
+  seqsync::sim::TeacherConfig teacher;                 // 100 Hz
   teacher.scene = scene;
   teacher.demonstrations = 8;
   const seqsync::DemoSet demos = seqsync::sim::teach(teacher).set;

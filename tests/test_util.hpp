@@ -12,8 +12,8 @@ namespace seqsync::test {
 // A set with one feature per flow ("<flow>.x", its control) and labels given as strings, one
 // character per sample and MP (e.g. "AAABBB"): sample i is at t = i * dt.
 // flows: names in task order; demos[m][c]: the label string of flow c in demonstration m.
-inline DemoSet labelled_set(const std::vector<std::string>& flows,
-                            const std::vector<std::vector<std::string>>& demos, double dt = 0.1) {
+inline DemoSet labelled_set(const std::vector<std::string>& flows, const std::vector<std::vector<std::string>>& demos,
+                            double dt = 0.1) {
   DemoSet set;
   set.task.name = "test";
   set.task.rate_hz = 1.0 / dt;

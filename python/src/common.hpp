@@ -53,7 +53,6 @@ py::dict transition_dict(const NamedTransition& t);
 // A JSON value as plain Python: dict, list, str, int, float, bool, None.
 py::object to_python(const nlohmann::json& j);
 
-
 // A read-only numpy view of `count` elements of T at `data` (rows x cols when cols > 0, with the
 // given strides in bytes), keeping `owner` alive.
 template <typename T, typename Owner>

@@ -21,7 +21,6 @@ struct DemoView {
   const Demonstration& demo() const { return owner->set.demos[index]; }
 };
 
-
 Task task_from_parts(const std::string& name, double rate_hz, const std::vector<std::string>& features,
                      const py::list& flows) {
   // Built as task.json text, so the task.json reader checks it with its own messages.
@@ -207,8 +206,10 @@ py::dict transition_dict(const NamedTransition& t) {
   d["flow"] = t.flow;
   d["from"] = t.from ? py::object(py::str(*t.from)) : py::object(py::none());
   d["to"] = t.to;
-  if (t.repeats) d["repeats"] = true;
-  else d["occurrence"] = 1;
+  if (t.repeats)
+    d["repeats"] = true;
+  else
+    d["occurrence"] = 1;
   return d;
 }
 

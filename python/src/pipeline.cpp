@@ -3,9 +3,9 @@
 #include <limits>
 
 #include "common.hpp"
-#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/learn/graph_dot.hpp"
 #include "seqsync/learn/learner.hpp"
 #include "seqsync/sync/sync_json.hpp"
@@ -163,10 +163,12 @@ void bind_pipeline(py::module_& m) {
       .def_readonly("to_mp", &NamedTransition::to)
       .def_readonly("repeats", &NamedTransition::repeats)
       .def_property_readonly(
-          "occurrence", [](const NamedTransition& t) { return t.repeats ? py::object(py::none()) : py::object(py::int_(1)); },
+          "occurrence",
+          [](const NamedTransition& t) { return t.repeats ? py::object(py::none()) : py::object(py::int_(1)); },
           "1, or None for a repeating transition (as the JSON's 'occurrence')")
       .def_property_readonly("is_start", [](const NamedTransition& t) { return !t.from.has_value(); })
-      .def("to_dict", &transition_dict, "{'flow', 'from', 'to', 'occurrence': 1} (or 'repeats': True) as in the CLI's JSON")
+      .def("to_dict", &transition_dict,
+           "{'flow', 'from', 'to', 'occurrence': 1} (or 'repeats': True) as in the CLI's JSON")
       .def("__eq__", [](const NamedTransition& a, const NamedTransition& b) { return a == b; })
       .def("__hash__",
            [](const NamedTransition& t) {
@@ -174,7 +176,8 @@ void bind_pipeline(py::module_& m) {
                                             t.to, t.repeats));
            })
       .def("__repr__", [](const NamedTransition& t) {
-        return t.flow + ": " + (t.from ? *t.from : std::string("start")) + " -> " + t.to + (t.repeats ? " (repeats)" : "");
+        return t.flow + ": " + (t.from ? *t.from : std::string("start")) + " -> " + t.to +
+               (t.repeats ? " (repeats)" : "");
       });
 
   py::class_<NamedPair>(m, "TransitionPair", "Two transitions of different flows compared over the demonstrations.")
@@ -201,9 +204,11 @@ void bind_pipeline(py::module_& m) {
       .def_property_readonly("mean_threshold", [](const SyncResult& r) { return r.analysis.config.mean_threshold; })
       .def_property_readonly("var_threshold", [](const SyncResult& r) { return r.analysis.config.var_threshold; })
       .def_property_readonly("min_support", [](const SyncResult& r) { return r.analysis.config.min_support; })
-      .def_property_readonly("thresholds", [](const SyncResult& r) { return std::string(to_string(r.analysis.config.method)); })
-      .def_property_readonly("tempo", [](const SyncResult& r) { return r.analysis.tempo; },
-                             "s: the median MP duration, the base of automatic thresholds")
+      .def_property_readonly("thresholds",
+                             [](const SyncResult& r) { return std::string(to_string(r.analysis.config.method)); })
+      .def_property_readonly(
+          "tempo", [](const SyncResult& r) { return r.analysis.tempo; },
+          "s: the median MP duration, the base of automatic thresholds")
       .def_property_readonly("pairs",
                              [](const SyncResult& r) {
                                std::vector<NamedPair> out;
@@ -245,8 +250,7 @@ void bind_pipeline(py::module_& m) {
   const SyncConfig sync;
   m.def("sync_points", &run_sync_points, py::arg("demos"), py::arg("mean_threshold") = sync.mean_threshold,
         py::arg("var_threshold") = sync.var_threshold, py::arg("min_support") = sync.min_support,
-        py::arg("thresholds") = "fixed",
-        "Synchronisation points of a labelled set (as `seqsync sync-points`).");
+        py::arg("thresholds") = "fixed", "Synchronisation points of a labelled set (as `seqsync sync-points`).");
 
   py::class_<ModelHandle, ModelPtr>(m, "Model", "A learned skill model (immutable), saved as the model file.")
       .def_static(

@@ -4,13 +4,13 @@
 #include <cmath>
 
 #include "common.hpp"
-#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/text_fields.hpp"
 #include "seqsync/eval/demo.hpp"
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/reproduce.hpp"
 #include "seqsync/eval/results_json.hpp"
+#include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/sim/teacher.hpp"
 
 namespace seqsync::python {
@@ -84,15 +84,16 @@ py::dict eval_dict(const eval::EvalResult& result) {
 }  // namespace
 
 void bind_sim(py::module_& m) {
-  py::class_<SceneHandle>(m, "Scene",
-                          "A MuJoCo scene: a built-in one by name ('box', 'simple', ...) or a scene file (docs/formats.md).")
+  py::class_<SceneHandle>(
+      m, "Scene", "A MuJoCo scene: a built-in one by name ('box', 'simple', ...) or a scene file (docs/formats.md).")
       .def(py::init([](const py::object& scene) { return SceneHandle{scene_of(scene)}; }), py::arg("scene"),
            "Loads and checks the scene file and its robot.")
       .def_property_readonly("name", [](const SceneHandle& s) { return s.model->name(); })
       .def_property_readonly("file", [](const SceneHandle& s) { return s.model->file().string(); })
       .def_property_readonly("robot", [](const SceneHandle& s) { return s.model->spec().robot.string(); })
       .def_property_readonly(
-          "task", [](const SceneHandle& s) { return sim::scene_task(s.model->spec(), sim::SimConfig{}.control_rate_hz); })
+          "task",
+          [](const SceneHandle& s) { return sim::scene_task(s.model->spec(), sim::SimConfig{}.control_rate_hz); })
       .def("__repr__", [](const SceneHandle& s) { return "Scene('" + s.model->name() + "')"; });
   m.def("builtin_scenes", &sim::builtin_scenes, "The names of the built-in scenes.");
 
@@ -114,9 +115,8 @@ void bind_sim(py::module_& m) {
           for (size_t k = 0; k < run.outcomes.size(); ++k) {
             const sim::Outcome& o = run.outcomes[k];
             if (!o.success())
-              throw std::runtime_error("demonstration " + run.set.demos[k].name +
-                                       " failed: " + o.reason + " at " + std::to_string(o.time) +
-                                       " s (" + o.detail + ")");
+              throw std::runtime_error("demonstration " + run.set.demos[k].name + " failed: " + o.reason + " at " +
+                                       std::to_string(o.time) + " s (" + o.detail + ")");
           }
           h->set = std::move(run.set);
         }
@@ -135,9 +135,8 @@ void bind_sim(py::module_& m) {
         config.start_offsets = per_flow_values(start, model->model.task, "--start");
         for (size_t c = 0; c < config.start_offsets.size(); ++c)
           if (config.start_offsets[c] < 0.0)
-            throw InputError(
-                "--start", 0,
-                "'" + number_text(config.start_offsets[c]) + "' is not a non-negative number of seconds");
+            throw InputError("--start", 0,
+                             "'" + number_text(config.start_offsets[c]) + "' is not a non-negative number of seconds");
         config.seed = seed;
         config.noise = noise;
         const auto scene_model = scene_of(scene);
@@ -146,9 +145,7 @@ void bind_sim(py::module_& m) {
           py::gil_scoped_release release;
           sim::Simulation simulation(scene_model);
           if (const std::string s = check_feature_names(model->model, simulation.task().features); !s.empty())
-            throw InputError(
-                model->source, 0,
-                "the model does not fit the " + scene_model->name() + " scene: " + s);
+            throw InputError(model->source, 0, "the model does not fit the " + scene_model->name() + " scene: " + s);
           run = eval::reproduce(model->model, simulation, config);
         }
         return run_dict(model->model, run);
@@ -161,9 +158,8 @@ void bind_sim(py::module_& m) {
   const eval::EvalConfig e;
   m.def(
       "evaluate",
-      [](py::handle scene, int trials, const std::vector<std::string>& approaches, const std::string& labels,
-         int demos, int threads, std::uint64_t seed, double noise, double max_start_offset,
-         const std::string& classifier) {
+      [](py::handle scene, int trials, const std::vector<std::string>& approaches, const std::string& labels, int demos,
+         int threads, std::uint64_t seed, double noise, double max_start_offset, const std::string& classifier) {
         eval::EvalConfig c;
         c.scene = scene_name(scene);
         c.trials = trials;
@@ -224,8 +220,8 @@ void bind_sim(py::module_& m) {
         return r;
       },
       py::arg("output") = "seqsync-demo", py::arg("scenes") = std::vector<std::string>(d.scenes),
-      py::arg("trials") = d.trials, py::arg("demos") = d.demos, py::arg("seed") = d.seed, py::arg("threads") = d.threads,
-      py::arg("force") = false, py::arg("log") = py::none(),
+      py::arg("trials") = d.trials, py::arg("demos") = d.demos, py::arg("seed") = d.seed,
+      py::arg("threads") = d.threads, py::arg("force") = false, py::arg("log") = py::none(),
       "The main job (as `seqsync demo`): teach, segment, learn every approach, reproduce, evaluate and write the "
       "HTML report into `output`. Returns {'report': path, 'scenes': {name: evaluate()'s dict}}. log: called with "
       "each progress line.");

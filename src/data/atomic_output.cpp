@@ -20,8 +20,8 @@ namespace {
 fs::path temporary_sibling(const fs::path& target) {
   static std::atomic<int> counter{0};
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  return parent / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                   std::to_string(counter++));
+  return parent /
+         ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
 }
 
 // "out/" names the folder "out": drop a trailing separator so filename() is the folder's name.
@@ -41,8 +41,7 @@ void write_file_atomically(const fs::path& given, const std::string& content, bo
   const fs::path path = without_trailing_separator(given);
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "output is a folder, expected a file name");
-  if (fs::exists(path, ec) && !force)
-    throw InputError(path.string(), 0, "output exists; use --force to overwrite it");
+  if (fs::exists(path, ec) && !force) throw InputError(path.string(), 0, "output exists; use --force to overwrite it");
   if (!path.parent_path().empty() && !fs::is_directory(path.parent_path(), ec))
     throw InputError(path.string(), 0, "output folder '" + path.parent_path().string() + "' does not exist");
   const fs::path tmp = temporary_sibling(path);
@@ -63,8 +62,7 @@ void write_file_atomically(const fs::path& given, const std::string& content, bo
   }
 }
 
-void write_folder_atomically(const fs::path& given, bool force,
-                             const std::function<void(const fs::path&)>& fill) {
+void write_folder_atomically(const fs::path& given, bool force, const std::function<void(const fs::path&)>& fill) {
   const fs::path dir = without_trailing_separator(given);
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))

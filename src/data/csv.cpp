@@ -70,16 +70,16 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
     feature_of_column[c] = feature;
   }
   for (int f = 0; f < d; ++f) {
-    if (column_of_feature[f] < 0)
-      throw InputError(file, 1, "missing column " + in_quotes(task.features[f]));
+    if (column_of_feature[f] < 0) throw InputError(file, 1, "missing column " + in_quotes(task.features[f]));
   }
   int labelled_flows = 0;
   for (int k = 0; k < num_flows; ++k) labelled_flows += column_of_flow[k] >= 0 ? 1 : 0;
   if (labelled_flows != 0 && labelled_flows != num_flows) {
     for (int k = 0; k < num_flows; ++k) {
       if (column_of_flow[k] < 0)
-        throw InputError(file, 1, "labels for some flows but not others: missing column " +
-                                      in_quotes("label:" + task.flows[k].name));
+        throw InputError(
+            file, 1,
+            "labels for some flows but not others: missing column " + in_quotes("label:" + task.flows[k].name));
     }
   }
   const bool labelled = labelled_flows == num_flows && num_flows > 0;
@@ -90,8 +90,7 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
   std::vector<std::vector<int>> labels(labelled ? num_flows : 0);
   while (reader.next(line)) {
     const int line_no = reader.number();
-    if (!reader.terminated())
-      throw InputError(file, line_no, "the last line has no newline (truncated file?)");
+    if (!reader.terminated()) throw InputError(file, line_no, "the last line has no newline (truncated file?)");
     if (line.empty()) {
       // Only the very end of the file may hold an empty line ("\n\n" at the end is one empty row).
       std::string_view rest;
@@ -102,15 +101,16 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
     }
     split_fields(line, ',', fields);
     if (static_cast<int>(fields.size()) != num_columns) {
-      throw InputError(file, line_no, "expected " + std::to_string(num_columns) + " fields, found " +
-                                          std::to_string(fields.size()));
+      throw InputError(file, line_no,
+                       "expected " + std::to_string(num_columns) + " fields, found " + std::to_string(fields.size()));
     }
     double t = 0.0;
     if (!parse_decimal(fields[0], t))
       throw InputError(file, line_no, "column 't': " + in_quotes(fields[0]) + " is not a finite number");
     if (!times.empty() && !(t > times.back())) {
-      throw InputError(file, line_no, "t is not strictly increasing (" + std::string(fields[0]) +
-                                          " after " + number_text(times.back()) + ")");
+      throw InputError(
+          file, line_no,
+          "t is not strictly increasing (" + std::string(fields[0]) + " after " + number_text(times.back()) + ")");
     }
     times.push_back(t);
     const size_t row = values.size();
@@ -119,19 +119,19 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
       if (feature_of_column[c] >= 0) {
         double v = 0.0;
         if (!parse_decimal(fields[c], v)) {
-          throw InputError(file, line_no, "column " + in_quotes(task.features[feature_of_column[c]]) +
-                                              ": " + in_quotes(fields[c]) + " is not a finite number");
+          throw InputError(file, line_no,
+                           "column " + in_quotes(task.features[feature_of_column[c]]) + ": " + in_quotes(fields[c]) +
+                               " is not a finite number");
         }
         values[row + feature_of_column[c]] = v;
       } else {
         const int flow = flow_of_column[c];
         const std::string mp(fields[c]);
-        if (mp.empty())
-          throw InputError(file, line_no, "empty label for flow " + in_quotes(task.flows[flow].name));
+        if (mp.empty()) throw InputError(file, line_no, "empty label for flow " + in_quotes(task.flows[flow].name));
         if (!valid_mp_name(mp)) {
-          throw InputError(file, line_no, "label " + in_quotes(mp) + " for flow " +
-                                              in_quotes(task.flows[flow].name) +
-                                              " is not a valid MP name ([A-Za-z0-9_-]+)");
+          throw InputError(file, line_no,
+                           "label " + in_quotes(mp) + " for flow " + in_quotes(task.flows[flow].name) +
+                               " is not a valid MP name ([A-Za-z0-9_-]+)");
         }
         labels[flow].push_back(intern(flow, mp));
       }

@@ -37,9 +37,8 @@ int DemoSet::intern_mp(int flow, const std::string& mp) {
 }
 
 bool valid_flow_name(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) {
-    return std::isalnum(c) != 0 || c == '_';
-  });
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isalnum(c) != 0 || c == '_'; });
 }
 
 bool valid_mp_name(const std::string& s) {
@@ -48,9 +47,7 @@ bool valid_mp_name(const std::string& s) {
   });
 }
 
-bool valid_feature_name(const std::string& s) {
-  return !s.empty() && s.find_first_of(",\"\n\r") == std::string::npos;
-}
+bool valid_feature_name(const std::string& s) { return !s.empty() && s.find_first_of(",\"\n\r") == std::string::npos; }
 
 Eigen::MatrixXd feature_rows(const Eigen::Ref<const Eigen::MatrixXd>& F, const std::vector<int>& features) {
   Eigen::MatrixXd out(static_cast<Eigen::Index>(features.size()), F.cols());
@@ -72,7 +69,8 @@ std::string read_file(const fs::path& path) {
 DemoSet load_demo_set(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) throw InputError(dir.string(), 0, "no such demonstration-set folder");
-  if (!fs::is_directory(dir, ec)) throw InputError(dir.string(), 0, "not a folder (a demonstration set is a folder with task.json and CSV files)");
+  if (!fs::is_directory(dir, ec))
+    throw InputError(dir.string(), 0, "not a folder (a demonstration set is a folder with task.json and CSV files)");
   const fs::path task_path = dir / "task.json";
   if (!fs::exists(task_path, ec)) throw InputError(task_path.string(), 0, "missing task.json");
   DemoSet set;
@@ -93,22 +91,23 @@ DemoSet load_demo_set(const fs::path& dir) {
     Demonstration demo = parse_demo_csv(read_file(path), path.string(), set);
     demo.name = name;
     if (!set.demos.empty() && demo.labelled() != set.demos.front().labelled()) {
-      throw InputError(path.string(), 1, std::string("labels for some demonstrations but not others: this file ") +
-                                             (demo.labelled() ? "has" : "has no") + " label columns, " +
-                                             set.demos.front().name + (demo.labelled() ? " has none" : " has them"));
+      throw InputError(path.string(), 1,
+                       std::string("labels for some demonstrations but not others: this file ") +
+                           (demo.labelled() ? "has" : "has no") + " label columns, " + set.demos.front().name +
+                           (demo.labelled() ? " has none" : " has them"));
     }
     set.demos.push_back(std::move(demo));
   }
   const fs::path goals_path = dir / "goals.json";
-  if (fs::exists(goals_path, ec))
-    set.goals = parse_goals_json(read_file(goals_path), goals_path.string(), &set.task);
+  if (fs::exists(goals_path, ec)) set.goals = parse_goals_json(read_file(goals_path), goals_path.string(), &set.task);
   return set;
 }
 
 void require_labelled(const DemoSet& set, const std::string& where, int min_demos) {
   if (static_cast<int>(set.demos.size()) < min_demos) {
-    throw InputError(where, 0, "needs at least " + std::to_string(min_demos) +
-                                   " demonstrations for statistics, found " + std::to_string(set.demos.size()));
+    throw InputError(where, 0,
+                     "needs at least " + std::to_string(min_demos) + " demonstrations for statistics, found " +
+                         std::to_string(set.demos.size()));
   }
   for (const auto& demo : set.demos) {
     if (!demo.labelled()) {
@@ -155,7 +154,8 @@ void save_demo_set(const DemoSet& set, const fs::path& dir, bool force) {
   }
   std::sort(names.begin(), names.end());
   if (std::adjacent_find(names.begin(), names.end()) != names.end())
-    throw InputError(dir.string(), 0, "two demonstrations are named '" + *std::adjacent_find(names.begin(), names.end()) + "'");
+    throw InputError(dir.string(), 0,
+                     "two demonstrations are named '" + *std::adjacent_find(names.begin(), names.end()) + "'");
   write_folder_atomically(dir, force, [&](const fs::path& tmp) {
     auto write = [](const fs::path& path, const std::string& content) {
       std::ofstream out(path, std::ios::binary);

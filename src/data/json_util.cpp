@@ -28,8 +28,7 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file)
 
 // The helpers below are the JsonField reader under their older names (one reader: json_field.hpp).
 
-void check_format_and_version(const nlohmann::json& j, const std::string& file, const char* expected,
-                              bool required) {
+void check_format_and_version(const nlohmann::json& j, const std::string& file, const char* expected, bool required) {
   JsonField(j, file).check_format(expected, required);
 }
 

@@ -52,7 +52,8 @@ Eigen::VectorXd settled_position(const Eigen::VectorXd& t, const Eigen::MatrixXd
   double sigma = 0.0;
   std::vector<double> second(static_cast<size_t>(n - 2));
   for (Eigen::Index a = 0; a < k; ++a) {
-    for (int i = 1; i + 1 < n; ++i) second[static_cast<size_t>(i - 1)] = std::abs(X(a, i + 1) - 2.0 * X(a, i) + X(a, i - 1));
+    for (int i = 1; i + 1 < n; ++i)
+      second[static_cast<size_t>(i - 1)] = std::abs(X(a, i + 1) - 2.0 * X(a, i) + X(a, i - 1));
     std::nth_element(second.begin(), second.begin() + static_cast<std::ptrdiff_t>(second.size() / 2), second.end());
     sigma = std::max(sigma, second[second.size() / 2] / (0.6745 * std::sqrt(6.0)));
   }

@@ -19,13 +19,15 @@ std::string fmt(double v) {
 
 // A colour-blind-friendly palette (Okabe-Ito), then greys.
 const char* colour(int k) {
-  static const char* palette[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#F0E442", "#999999"};
+  static const char* palette[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7",
+                                  "#56B4E9", "#D55E00", "#F0E442", "#999999"};
   return palette[k % 8];
 }
 
 }  // namespace
 
-std::string activation_svg(const std::vector<double>& t, const std::vector<ActivationRow>& rows, const std::string& title) {
+std::string activation_svg(const std::vector<double>& t, const std::vector<ActivationRow>& rows,
+                           const std::string& title) {
   const double left = 90, right = 20, top = title.empty() ? 10 : 34, row_h = 34, axis_h = 40, legend_h = 28;
   const double width = 760;
   const double plot_w = width - left - right;
@@ -42,11 +44,13 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(width) + "\" height=\"" + fmt(height) +
                     "\" viewBox=\"0 0 " + fmt(width) + " " + fmt(height) +
                     "\" font-family=\"sans-serif\" font-size=\"12\" class=\"activation-chart\">\n";
-  if (!title.empty()) svg += "<text x=\"" + fmt(left) + "\" y=\"20\" font-weight=\"bold\">" + escape(title) + "</text>\n";
+  if (!title.empty())
+    svg += "<text x=\"" + fmt(left) + "\" y=\"20\" font-weight=\"bold\">" + escape(title) + "</text>\n";
   for (size_t r = 0; r < rows.size(); ++r) {
     const ActivationRow& row = rows[r];
     const double y = top + row_h * r;
-    svg += "<text x=\"" + fmt(left - 8) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" text-anchor=\"end\">" + escape(row.flow) + "</text>\n";
+    svg += "<text x=\"" + fmt(left - 8) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" text-anchor=\"end\">" +
+           escape(row.flow) + "</text>\n";
     size_t i = 0;
     while (i < row.nodes.size()) {
       size_t j = i;
@@ -60,7 +64,8 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
                "\" height=\"" + fmt(row_h - 8) + "\" fill=\"" + colour(colours[mp]) + "\"><title>" + escape(row.flow) +
                ": " + escape(mp) + " from " + fmt(t[i]) + " s</title></rect>\n";
         if (xb - xa > 7.0 * static_cast<double>(mp.size()))
-          svg += "<text x=\"" + fmt(xa + 4) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" fill=\"white\">" + escape(mp) + "</text>\n";
+          svg += "<text x=\"" + fmt(xa + 4) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" fill=\"white\">" + escape(mp) +
+                 "</text>\n";
       }
       i = j;
     }
@@ -76,7 +81,8 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
            "\" stroke=\"black\"/><text x=\"" + fmt(x_of(s)) + "\" y=\"" + fmt(ay + 18) + "\" text-anchor=\"middle\">" +
            fmt(s) + "</text>\n";
   }
-  svg += "<text x=\"" + fmt(left + plot_w / 2) + "\" y=\"" + fmt(ay + 32) + "\" text-anchor=\"middle\">time in s</text>\n";
+  svg +=
+      "<text x=\"" + fmt(left + plot_w / 2) + "\" y=\"" + fmt(ay + 32) + "\" text-anchor=\"middle\">time in s</text>\n";
   // Legend.
   double lx = left;
   const double ly = ay + 40;

@@ -4,10 +4,9 @@
 #include <cmath>
 #include <mutex>
 
-#include "seqsync/data/random.hpp"
-
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/parallel.hpp"
+#include "seqsync/data/random.hpp"
 #include "seqsync/segment/segmenter.hpp"
 
 namespace seqsync::eval {
@@ -43,7 +42,7 @@ std::string check(const EvalConfig& config) {
 }
 
 std::uint64_t trial_seed(std::uint64_t seed, int trial) {
-  constexpr std::uint64_t kTrialStream = 0x747269616cULL;  // "trial"
+  constexpr std::uint64_t kTrialStream = 0x747269616cULL;                                         // "trial"
   return derive_seed(seed, kTrialStream, static_cast<std::uint64_t>(trial)) & 0x7FFFFFFFFFFFULL;  // readable in reports
 }
 
@@ -141,8 +140,10 @@ EvalResult evaluate(const EvalConfig& config) {
     for (TrialRun& r : runs) {
       ApproachSummary& s = result.approaches[r.approach];
       ++s.trials;
-      if (r.success) ++s.successes;
-      else ++s.failures[r.reason];
+      if (r.success)
+        ++s.successes;
+      else
+        ++s.failures[r.reason];
       s.error_cases += r.error_cases;
       for (const auto& g : r.sync_gaps) {
         if (!g) {

@@ -96,8 +96,10 @@ ErrorJudge::ErrorJudge(const sim::SceneSpec& scene, std::vector<std::vector<int>
 
 void ErrorJudge::note(long tick, int flow, const std::string& what) {
   char buf[32];
-  if (tick >= 0) std::snprintf(buf, sizeof(buf), "%.2f s ", static_cast<double>(tick) * period_);
-  else std::snprintf(buf, sizeof(buf), "end: ");
+  if (tick >= 0)
+    std::snprintf(buf, sizeof(buf), "%.2f s ", static_cast<double>(tick) * period_);
+  else
+    std::snprintf(buf, sizeof(buf), "end: ");
   notes_.push_back(buf + (flow >= 0 ? truth_.flows[flow] + ": " : std::string()) + what);
 }
 
@@ -124,7 +126,8 @@ void ErrorJudge::observe(long tick, const sim::Simulation& sim, const std::vecto
     active_[c] = to;
     active_mp_[c] = to >= 0 ? scene_.order[c][static_cast<size_t>(to)] : -1;
     if (to >= 0 && started_[c * static_cast<size_t>(max_mps_) + static_cast<size_t>(active_mp_[c])] < 0.0)
-      started_[c * static_cast<size_t>(max_mps_) + static_cast<size_t>(active_mp_[c])] = static_cast<double>(tick) * period_;
+      started_[c * static_cast<size_t>(max_mps_) + static_cast<size_t>(active_mp_[c])] =
+          static_cast<double>(tick) * period_;
     held_since_[c] = -1;
     held_ever_[c] = false;
     late_counted_[c] = false;
@@ -139,7 +142,8 @@ void ErrorJudge::observe(long tick, const sim::Simulation& sim, const std::vecto
       if (!late_counted_[c] && (tick - held_since_[c]) * period_ > patience) {
         ++cases_.late;
         late_counted_[c] = true;
-        note(tick, static_cast<int>(c), "late: still in " + truth_.order[c][active_[c]] + " 1 s after the teacher would have switched");
+        note(tick, static_cast<int>(c),
+             "late: still in " + truth_.order[c][active_[c]] + " 1 s after the teacher would have switched");
       }
     } else {
       held_since_[c] = -1;
@@ -154,7 +158,8 @@ void ErrorJudge::finish(bool success) {
     if (terminal || active_[c] < 0 || success) continue;
     if (held_since_[c] >= 0 && !late_counted_[c]) {
       ++cases_.late;  // the condition held to the end without a switch
-      note(-1, static_cast<int>(c), "late: still in " + truth_.order[c][active_[c]] + " at the end, its switch condition held");
+      note(-1, static_cast<int>(c),
+           "late: still in " + truth_.order[c][active_[c]] + " at the end, its switch condition held");
     } else if (!held_ever_[c]) {
       bool other_early = false;
       for (size_t o = 0; o < flows; ++o) other_early = other_early || (o != c && early_switch_[o]);
@@ -169,8 +174,9 @@ void ErrorJudge::finish(bool success) {
     const long tb = switch_tick_[b.flow][b.from + 1];
     if ((ta >= 0 || tb >= 0) && ta != tb) {
       ++cases_.async_sync_point;
-      note(-1, -1, "asynchronous " + truth_.order[a.flow][a.from + 1] + ": " + truth_.flows[a.flow] + " at tick " +
-                       std::to_string(ta) + ", " + truth_.flows[b.flow] + " at tick " + std::to_string(tb));
+      note(-1, -1,
+           "asynchronous " + truth_.order[a.flow][a.from + 1] + ": " + truth_.flows[a.flow] + " at tick " +
+               std::to_string(ta) + ", " + truth_.flows[b.flow] + " at tick " + std::to_string(tb));
     }
   }
 }
@@ -180,8 +186,10 @@ std::vector<std::optional<long>> ErrorJudge::sync_gaps() const {
   for (const auto& [a, b] : truth_.sync_points) {
     const long ta = switch_tick_[a.flow][a.from + 1];
     const long tb = switch_tick_[b.flow][b.from + 1];
-    if (ta < 0 || tb < 0) gaps.emplace_back(std::nullopt);
-    else gaps.emplace_back(ta > tb ? ta - tb : tb - ta);
+    if (ta < 0 || tb < 0)
+      gaps.emplace_back(std::nullopt);
+    else
+      gaps.emplace_back(ta > tb ? ta - tb : tb - ta);
   }
   return gaps;
 }

@@ -81,7 +81,8 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   while (!sim.outcome().decided() && sim.time() < timeout + 1e-9) {
     const double t = sim.time();
     sim.features(truth_x.data(), d);
-    for (int i = 0; i < d; ++i) seen[i] = truth_x[i] + (noisy[i] && config.noise > 0.0 ? config.noise * gauss(rng) : 0.0);
+    for (int i = 0; i < d; ++i)
+      seen[i] = truth_x[i] + (noisy[i] && config.noise > 0.0 ? config.noise * gauss(rng) : 0.0);
     if (config.nan_from >= 0.0 && t >= config.nan_from) seen[config.nan_feature] = std::nan("");
     const StepResult r = step(model, state, t, seen.data(), d);
     if (r == StepResult::input_rejected) ++run.rejected_steps;

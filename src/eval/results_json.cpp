@@ -3,8 +3,11 @@
 namespace seqsync::eval {
 
 nlohmann::json error_cases_json(const ErrorCases& e) {
-  return {{"early", e.early}, {"late", e.late}, {"wrong_successor", e.wrong_successor},
-          {"async_sync_point", e.async_sync_point}, {"stuck", e.stuck}};
+  return {{"early", e.early},
+          {"late", e.late},
+          {"wrong_successor", e.wrong_successor},
+          {"async_sync_point", e.async_sync_point},
+          {"stuck", e.stuck}};
 }
 
 nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
@@ -16,7 +19,8 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
   }
   nlohmann::json gaps = nlohmann::json::array();
   for (size_t g = 0; g < run.sync_gaps.size(); ++g)
-    gaps.push_back({{"group", g}, {"gap_ticks", run.sync_gaps[g] ? nlohmann::json(*run.sync_gaps[g]) : nlohmann::json(nullptr)}});
+    gaps.push_back(
+        {{"group", g}, {"gap_ticks", run.sync_gaps[g] ? nlohmann::json(*run.sync_gaps[g]) : nlohmann::json(nullptr)}});
   return {{"outcome", run.outcome.success() ? "success" : "failure"},
           {"reason", run.outcome.success() ? nlohmann::json(nullptr) : nlohmann::json(failure_reason(run))},
           {"detail", run.outcome.detail},
@@ -34,14 +38,14 @@ nlohmann::json eval_json(const EvalResult& result) {
     const auto [lo, hi] = wilson95(s.successes, s.trials);
     nlohmann::json failures = nlohmann::json::object();
     for (const auto& [reason, n] : s.failures) failures[reason] = n;
-    approaches[name] = {{"successes", s.successes},
-                        {"trials", s.trials},
-                        {"rate", s.rate()},
-                        {"wilson95", {lo, hi}},
-                        {"failures", failures},
-                        {"error_cases", error_cases_json(s.error_cases)},
-                        {"sync_gap_ticks",
-                         {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}}};
+    approaches[name] = {
+        {"successes", s.successes},
+        {"trials", s.trials},
+        {"rate", s.rate()},
+        {"wilson95", {lo, hi}},
+        {"failures", failures},
+        {"error_cases", error_cases_json(s.error_cases)},
+        {"sync_gap_ticks", {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}}};
   }
   return {{"scene", result.scene},
           {"trials", result.config.trials},

@@ -9,20 +9,28 @@ namespace seqsync {
 
 const char* to_string(FlowStatus s) {
   switch (s) {
-    case FlowStatus::not_started: return "not_started";
-    case FlowStatus::running: return "running";
-    case FlowStatus::waiting: return "waiting";
-    case FlowStatus::rejected: return "rejected";
+    case FlowStatus::not_started:
+      return "not_started";
+    case FlowStatus::running:
+      return "running";
+    case FlowStatus::waiting:
+      return "waiting";
+    case FlowStatus::rejected:
+      return "rejected";
   }
   return "?";
 }
 
 const char* to_string(StepResult r) {
   switch (r) {
-    case StepResult::ok: return "ok";
-    case StepResult::input_rejected: return "input_rejected";
-    case StepResult::wrong_size: return "wrong_size";
-    case StepResult::time_not_increasing: return "time_not_increasing";
+    case StepResult::ok:
+      return "ok";
+    case StepResult::input_rejected:
+      return "input_rejected";
+    case StepResult::wrong_size:
+      return "wrong_size";
+    case StepResult::time_not_increasing:
+      return "time_not_increasing";
   }
   return "?";
 }
@@ -33,12 +41,10 @@ ExecutorState::ExecutorState(const SkillModel& model) {
     const auto n = static_cast<Eigen::Index>(f.nodes.size());
     counts.push_back(Eigen::MatrixXi::Zero(n, n));
     for (const ModelNode& node : f.nodes)
-      if (is_trained(node.classifier.kind))
-        scratch.reserve(node.classifier);
+      if (is_trained(node.classifier.kind)) scratch.reserve(node.classifier);
   }
   for (const HierarchyNode& h : model.hierarchy)
-    if (is_trained(h.classifier.kind))
-      scratch.reserve(h.classifier);
+    if (is_trained(h.classifier.kind)) scratch.reserve(h.classifier);
   // Flow starts cannot be gated: a flow's start is set by reset(), not by a classifier.
   if (model.joint_gate) {
     for (size_t g = 0; g < model.sync_groups.size(); ++g)

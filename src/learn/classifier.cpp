@@ -27,7 +27,7 @@
 namespace seqsync {
 namespace {
 
-constexpr double kMinScale = 1e-12;   // below this a feature counts as constant (scale 1)
+constexpr double kMinScale = 1e-12;  // below this a feature counts as constant (scale 1)
 
 void discard_library_output(const char*) {}
 
@@ -66,9 +66,8 @@ std::vector<int> subsample(const std::vector<int>& y, int max_per_class) {
 
 // Mean and population standard deviation of each selected feature over the kept samples; a
 // (near) constant feature gets scale 1 so standardising it yields 0 instead of inf/NaN.
-void fit_standardisation(const Eigen::MatrixXd& X, const std::vector<int>& features,
-                         const std::vector<int>& kept, Eigen::VectorXd& mean,
-                         Eigen::VectorXd& scale) {
+void fit_standardisation(const Eigen::MatrixXd& X, const std::vector<int>& features, const std::vector<int>& kept,
+                         Eigen::VectorXd& mean, Eigen::VectorXd& scale) {
   const int p = static_cast<int>(features.size());
   const double m = static_cast<double>(kept.size());
   mean.resize(p);
@@ -88,9 +87,8 @@ void fit_standardisation(const Eigen::MatrixXd& X, const std::vector<int>& featu
   }
 }
 
-TrainingSet make_training_set(const Eigen::MatrixXd& X, const std::vector<int>& y,
-                              const std::vector<int>& features, const std::vector<int>& kept,
-                              const Eigen::VectorXd& mean, const Eigen::VectorXd& scale,
+TrainingSet make_training_set(const Eigen::MatrixXd& X, const std::vector<int>& y, const std::vector<int>& features,
+                              const std::vector<int>& kept, const Eigen::VectorXd& mean, const Eigen::VectorXd& scale,
                               const SamplePhase& phase) {
   TrainingSet set;
   set.p = static_cast<int>(features.size());
@@ -173,27 +171,24 @@ std::string check_grid(const std::vector<double>& grid, const char* name) {
 }
 
 // Throws std::invalid_argument unless X, y and features fit together.
-void check_inputs(const Eigen::MatrixXd& X, const std::vector<int>& y,
-                  const std::vector<int>& features) {
+void check_inputs(const Eigen::MatrixXd& X, const std::vector<int>& y, const std::vector<int>& features) {
   if (y.empty()) throw std::invalid_argument("train_classifier: no samples (n == 0)");
   if (static_cast<Eigen::Index>(y.size()) != X.cols()) {
-    throw std::invalid_argument("train_classifier: y has " + std::to_string(y.size()) +
-                                " labels but X has " + std::to_string(X.cols()) + " samples");
+    throw std::invalid_argument("train_classifier: y has " + std::to_string(y.size()) + " labels but X has " +
+                                std::to_string(X.cols()) + " samples");
   }
   for (int label : y) {
     if (label < 0) {
-      throw std::invalid_argument("train_classifier: negative class label " +
-                                  std::to_string(label));
+      throw std::invalid_argument("train_classifier: negative class label " + std::to_string(label));
     }
   }
   for (int f : features) {
     if (f < 0 || f >= X.rows()) {
-      throw std::invalid_argument("train_classifier: feature index " + std::to_string(f) +
-                                  " outside X's " + std::to_string(X.rows()) + " rows");
+      throw std::invalid_argument("train_classifier: feature index " + std::to_string(f) + " outside X's " +
+                                  std::to_string(X.rows()) + " rows");
     }
     if (!X.row(f).allFinite()) {
-      throw std::invalid_argument("train_classifier: feature " + std::to_string(f) +
-                                  " holds a non-finite value");
+      throw std::invalid_argument("train_classifier: feature " + std::to_string(f) + " holds a non-finite value");
     }
   }
 }
@@ -204,9 +199,9 @@ std::string check(const ClassifierConfig& config) {
   if (config.max_samples_per_class < 2) return "max_samples_per_class must be at least 2";
   if (config.folds < 2) return "folds must be at least 2";
   if (!(std::isfinite(config.eps) && config.eps > 0.0)) return "eps must be positive";
-  for (const auto& [grid, name] : {std::pair{&config.svm_C, "svm_C"},
-                                   std::pair{&config.svm_gamma_scale, "svm_gamma_scale"},
-                                   std::pair{&config.lr_C, "lr_C"}}) {
+  for (const auto& [grid, name] :
+       {std::pair{&config.svm_C, "svm_C"}, std::pair{&config.svm_gamma_scale, "svm_gamma_scale"},
+        std::pair{&config.lr_C, "lr_C"}}) {
     std::string problem = check_grid(*grid, name);
     if (!problem.empty()) return problem;
   }
@@ -238,9 +233,8 @@ FeatureScaling fit_feature_scaling(const Eigen::MatrixXd& X) {
 }
 
 TransitionClassifier train_classifier(const Eigen::MatrixXd& X, const std::vector<int>& y,
-                                      const std::vector<int>& features,
-                                      const ClassifierConfig& config, std::uint64_t seed,
-                                      const FeatureScaling* scaling, const SamplePhase* phase) {
+                                      const std::vector<int>& features, const ClassifierConfig& config,
+                                      std::uint64_t seed, const FeatureScaling* scaling, const SamplePhase* phase) {
   if (const std::string problem = check(config); !problem.empty()) {
     throw std::invalid_argument("train_classifier: invalid config: " + problem);
   }
@@ -273,8 +267,8 @@ TransitionClassifier train_classifier(const Eigen::MatrixXd& X, const std::vecto
     return c;
   }
   if (features.empty()) {
-    throw std::invalid_argument("train_classifier: no features to separate " +
-                                std::to_string(classes.size()) + " classes");
+    throw std::invalid_argument("train_classifier: no features to separate " + std::to_string(classes.size()) +
+                                " classes");
   }
 
   if (phase != nullptr) check_phase(*phase, y.size());

@@ -18,7 +18,8 @@ std::string graph_dot(const SkillModel& model, const std::string& flow) {
     }
     out += "    \"" + f.name + ".start\" -> " + node_id(f, f.initial_node) + ";\n";
     for (size_t n = 0; n < f.nodes.size(); ++n)
-      for (int s : f.nodes[n].successors) out += "    " + node_id(f, static_cast<int>(n)) + " -> " + node_id(f, s) + ";\n";
+      for (int s : f.nodes[n].successors)
+        out += "    " + node_id(f, static_cast<int>(n)) + " -> " + node_id(f, s) + ";\n";
     out += "  }\n";
   }
   for (size_t g = 0; g < model.sync_groups.size(); ++g) {

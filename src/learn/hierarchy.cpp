@@ -31,8 +31,10 @@ CombinationGraph build_combination_graph(const DemoSet& set) {
     for (int i = 0; i < d.num_samples(); ++i) {
       for (size_t c = 0; c < flows; ++c) combination[c] = d.labels[c][i];
       const int node = node_of(combination);
-      if (runs.empty() || runs.back().node != node) runs.push_back({node, i, i + 1});
-      else runs.back().end = i + 1;
+      if (runs.empty() || runs.back().node != node)
+        runs.push_back({node, i, i + 1});
+      else
+        runs.back().end = i + 1;
     }
     g.initial_count[runs.front().node]++;
     for (size_t r = 0; r < runs.size(); ++r) {

@@ -147,8 +147,7 @@ SkillModel learn(const DemoSet& set, const LearnerConfig& config, const std::str
   if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   require_labelled(set, where, 2);
   const auto graphs = build_sequence_graphs(set);
-  const SyncAnalysis analysis =
-      find_sync_points(graphs, static_cast<int>(set.demos.size()), config.sync, where);
+  const SyncAnalysis analysis = find_sync_points(graphs, static_cast<int>(set.demos.size()), config.sync, where);
   return learn(set, graphs, analysis, config);
 }
 
@@ -280,8 +279,6 @@ TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, 
   const LabelledSamples s = node_samples(set, data, features, lc, spread, &noise);
   return train_classifier(s.X, s.y, features, lc.classifier, seed, scaling, &s.phase);
 }
-
-
 
 // The mean and spread of every feature over all samples of the set.
 FeatureScaling set_scaling(const DemoSet& set) {
@@ -431,7 +428,8 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       model.hierarchy.push_back(std::move(node));
     }
     for (size_t h = 0; h < cg.combinations.size(); ++h)
-      if (cg.initial_count[h] > cg.initial_count[model.hierarchy_initial]) model.hierarchy_initial = static_cast<int>(h);
+      if (cg.initial_count[h] > cg.initial_count[model.hierarchy_initial])
+        model.hierarchy_initial = static_cast<int>(h);
   }
 
   // Training: the flow nodes' jobs, then the hierarchy's, in parallel; each result depends only

@@ -3,17 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
-#include <nlohmann/json.hpp>
-
+#include "classifiers/cross_validation.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_json.hpp"
-#include "classifiers/cross_validation.hpp"
 
 namespace seqsync {
 
@@ -126,7 +125,8 @@ const std::vector<OptionField>& option_fields() {
        [](const JsonField& f, SkillModel& m) { m.classifier.folds = read_int(f, 2, 1000); }, nullptr},
       {"svm_C", true, [](const SkillModel& m, json& o) { o["svm_C"] = m.classifier.svm_C; },
        [](const JsonField& f, SkillModel& m) { m.classifier.svm_C = read_doubles(f); }, nullptr},
-      {"svm_gamma_scale", true, [](const SkillModel& m, json& o) { o["svm_gamma_scale"] = m.classifier.svm_gamma_scale; },
+      {"svm_gamma_scale", true,
+       [](const SkillModel& m, json& o) { o["svm_gamma_scale"] = m.classifier.svm_gamma_scale; },
        [](const JsonField& f, SkillModel& m) { m.classifier.svm_gamma_scale = read_doubles(f); }, nullptr},
       {"lr_C", true, [](const SkillModel& m, json& o) { o["lr_C"] = m.classifier.lr_C; },
        [](const JsonField& f, SkillModel& m) { m.classifier.lr_C = read_doubles(f); }, nullptr},
@@ -163,8 +163,10 @@ void read_options(const JsonField& o, SkillModel& model) {
     if (!known) o.fail("unknown field \"" + item.key() + "\"");
   }
   for (const OptionField& field : fields) {
-    if (o.has(field.name)) field.read(o[field.name], model);
-    else field.absent(model);
+    if (o.has(field.name))
+      field.read(o[field.name], model);
+    else
+      field.absent(model);
   }
 }
 
@@ -202,8 +204,10 @@ std::string model_to_json(const SkillModel& model) {
     json transitions = json::array();
     for (const ModelTransition& t : flow.transitions) {
       json tj{{"from", mp_or_null(flow, t.id.from)}, {"to", flow.nodes[t.id.to].mp}};
-      if (t.repeats()) tj["max_per_demo"] = t.max_per_demo;
-      else tj["occurrence"] = 1;
+      if (t.repeats())
+        tj["max_per_demo"] = t.max_per_demo;
+      else
+        tj["occurrence"] = 1;
       tj["demonstrations"] = t.demonstrations;
       tj["mean_time"] = t.mean_time;
       transitions.push_back(std::move(tj));
@@ -252,8 +256,9 @@ struct Reader {
     for (const char* k : required)
       if (!j.contains(k)) fail(where, std::string("missing \"") + k + "\"");
     for (const auto& item : j.items()) {
-      const bool known = std::any_of(required.begin(), required.end(), [&](const char* k) { return item.key() == k; }) ||
-                         std::any_of(optional.begin(), optional.end(), [&](const char* k) { return item.key() == k; });
+      const bool known =
+          std::any_of(required.begin(), required.end(), [&](const char* k) { return item.key() == k; }) ||
+          std::any_of(optional.begin(), optional.end(), [&](const char* k) { return item.key() == k; });
       if (!known) fail(where, "unknown field \"" + item.key() + "\"");
     }
   }
@@ -294,7 +299,8 @@ struct Reader {
     if (size >= 0 && static_cast<long long>(j.size()) != size)
       fail(where, "expected " + std::to_string(size) + " values, found " + std::to_string(j.size()));
     Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
-    for (size_t i = 0; i < j.size(); ++i) v[static_cast<Eigen::Index>(i)] = number(j[i], where + "[" + std::to_string(i) + "]");
+    for (size_t i = 0; i < j.size(); ++i)
+      v[static_cast<Eigen::Index>(i)] = number(j[i], where + "[" + std::to_string(i) + "]");
     return v;
   }
 
@@ -316,7 +322,8 @@ struct Reader {
   std::vector<int> ints(const json& j, const std::string& where, long long lo, long long hi) const {
     array(j, where);
     std::vector<int> v;
-    for (size_t i = 0; i < j.size(); ++i) v.push_back(static_cast<int>(integer(j[i], where + "[" + std::to_string(i) + "]", lo, hi)));
+    for (size_t i = 0; i < j.size(); ++i)
+      v.push_back(static_cast<int>(integer(j[i], where + "[" + std::to_string(i) + "]", lo, hi)));
     return v;
   }
 };
@@ -419,7 +426,8 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
   rd.keys(pv, "provenance", {"seqsync_version", "input_hash", "demonstrations"});
   model.provenance.seqsync_version = rd.string(pv["seqsync_version"], "provenance.seqsync_version");
   model.provenance.input_hash = rd.string(pv["input_hash"], "provenance.input_hash");
-  model.provenance.demonstrations = static_cast<int>(rd.integer(pv["demonstrations"], "provenance.demonstrations", 0, 100000000));
+  model.provenance.demonstrations =
+      static_cast<int>(rd.integer(pv["demonstrations"], "provenance.demonstrations", 0, 100000000));
 
   const json& flows = rd.array(j["flows"], "flows");
   if (flows.size() != model.task.flows.size())
@@ -447,7 +455,8 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
     for (size_t i = 0; i < nodes.size(); ++i) {
       const std::string nw = where + ".nodes[" + std::to_string(i) + "]";
       ModelNode& node = flow.nodes[i];
-      node.goal = rd.vector(nodes[i]["goal"], nw + ".goal", static_cast<long long>(model.task.flows[c].controls.size()));
+      node.goal =
+          rd.vector(nodes[i]["goal"], nw + ".goal", static_cast<long long>(model.task.flows[c].controls.size()));
       node.goal_frame = rd.string(nodes[i]["goal_frame"], nw + ".goal_frame");
       if (!valid_goal_frame(model.task, node.goal_frame))
         rd.fail(nw + ".goal_frame", "'" + node.goal_frame + "' is neither \"world\" nor an object of the task");
@@ -576,8 +585,6 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
   return model;
 }
 
-SkillModel load_model(const std::filesystem::path& path) {
-  return parse_model_json(read_file(path), path.string());
-}
+SkillModel load_model(const std::filesystem::path& path) { return parse_model_json(read_file(path), path.string()); }
 
 }  // namespace seqsync

@@ -6,11 +6,16 @@ namespace seqsync {
 
 const char* to_string(Approach a) {
   switch (a) {
-    case Approach::sync: return "sync";
-    case Approach::implicit: return "implicit";
-    case Approach::local: return "local";
-    case Approach::mixed: return "mixed";
-    case Approach::hierarchical: return "hierarchical";
+    case Approach::sync:
+      return "sync";
+    case Approach::implicit:
+      return "implicit";
+    case Approach::local:
+      return "local";
+    case Approach::mixed:
+      return "mixed";
+    case Approach::hierarchical:
+      return "hierarchical";
   }
   return "?";
 }

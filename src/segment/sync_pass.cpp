@@ -2,7 +2,6 @@
 // synchronisation-aware second pass: unify the MP names of one moment across demonstrations, then
 // snap its two boundaries to one sample.
 #include "seqsync/segment/sync_pass.hpp"
-#include "seqsync/sync/sync_points.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +13,7 @@
 
 #include "seqsync/data/speed.hpp"
 #include "seqsync/segment/segmenter.hpp"
+#include "seqsync/sync/sync_points.hpp"
 
 namespace seqsync {
 

@@ -98,9 +98,12 @@ bool ConditionState::node(const std::vector<Condition>& table, int i, const Cond
       break;
     case ConditionKind::started_apart: {
       const double a = started_at(in, c.flow, c.mp), b = started_at(in, c.flow2, c.mp2);
-      if (a >= 0.0 && b >= 0.0) raw = std::abs(a - b) > c.value;
-      else if (a >= 0.0) raw = in.t - a > c.value;
-      else if (b >= 0.0) raw = in.t - b > c.value;
+      if (a >= 0.0 && b >= 0.0)
+        raw = std::abs(a - b) > c.value;
+      else if (a >= 0.0)
+        raw = in.t - a > c.value;
+      else if (b >= 0.0)
+        raw = in.t - b > c.value;
       break;
     }
     case ConditionKind::order_broken:

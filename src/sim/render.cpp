@@ -34,8 +34,8 @@ std::string check(const RenderConfig& config) {
 std::vector<unsigned char> encode_png(const Image& image) {
   if (image.width < 1 || image.height < 1 ||
       image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
-    throw ConfigError("image of " + std::to_string(image.width) + " x " + std::to_string(image.height) + " pixels has " +
-                         std::to_string(image.rgb.size()) + " bytes of RGB");
+    throw ConfigError("image of " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                      " pixels has " + std::to_string(image.rgb.size()) + " bytes of RGB");
   // libpng's simplified API: no setjmp/longjmp through C++ frames. One pass into a buffer of the
   // worst-case size (stored blocks), shrunk afterwards.
   png_image png;
@@ -132,8 +132,7 @@ Renderer::~Renderer() = default;
 
 Image Renderer::render(const Simulation& sim, const RenderConfig& config) {
   if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
-  if (&sim.scene() != scene_)
-    throw ConfigError("the simulation's scene is not the one this renderer was made for");
+  if (&sim.scene() != scene_) throw ConfigError("the simulation's scene is not the one this renderer was made for");
   Impl& r = *impl_;
   if (!r.make_current()) throw MachineError("cannot make the off-screen OpenGL context current (OSMesa)");
   if (!r.context_made || config.width > r.off_width || config.height > r.off_height)

@@ -3,16 +3,16 @@
 #include "seqsync/sim/scene.hpp"
 
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <mutex>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/text_fields.hpp"
@@ -66,7 +66,8 @@ std::string last_mujoco_warning() {
 
 fs::path models_dir() {
   if (const char* env = std::getenv("SEQSYNC_MODELS_DIR"); env && *env) {
-    if (!holds_scenes(env)) throw InputError(env, 0, "SEQSYNC_MODELS_DIR does not hold the scene files box.json and simple.json");
+    if (!holds_scenes(env))
+      throw InputError(env, 0, "SEQSYNC_MODELS_DIR does not hold the scene files box.json and simple.json");
     return env;
   }
   // Installed: <prefix>/bin/<exe> -> <prefix>/share/seqsync/models.
@@ -152,8 +153,9 @@ void add_sites(const fs::path& robot, const SceneSpec& spec) {
     const std::string tag = "<body name=\"" + xml_escape(s.body) + "\"";
     const size_t at = xml.find(tag);
     if (at == std::string::npos)
-      throw InputError(spec.file.string(), 0,
-                       "robot.sites." + s.name + ".body: no body (URDF link) '" + s.body + "' in " + spec.robot.filename().string());
+      throw InputError(
+          spec.file.string(), 0,
+          "robot.sites." + s.name + ".body: no body (URDF link) '" + s.body + "' in " + spec.robot.filename().string());
     const size_t end = xml.find('>', at);
     char pos[128];
     std::snprintf(pos, sizeof(pos), "%.17g %.17g %.17g", s.pos.x(), s.pos.y(), s.pos.z());
@@ -207,8 +209,8 @@ mjModel* load_urdf(const SceneSpec& spec) {
 
 std::string at(const std::string& path, const std::string& what) { return path + ": " + what; }
 
-void validate_arm(const mjModel* m, const ArmSpec& spec, size_t c, SceneModel::ArmIndex& arm,
-                  const std::string& file, const std::string& robot) {
+void validate_arm(const mjModel* m, const ArmSpec& spec, size_t c, SceneModel::ArmIndex& arm, const std::string& file,
+                  const std::string& robot) {
   const std::string base = "flows[" + std::to_string(c) + "]";
   for (size_t i = 0; i < spec.joints.size(); ++i) {
     const std::string& jn = spec.joints[i];
@@ -218,13 +220,15 @@ void validate_arm(const mjModel* m, const ArmSpec& spec, size_t c, SceneModel::A
     if (m->jnt_type[j] != mjJNT_HINGE) throw InputError(file, 0, at(path, "joint '" + jn + "' must be a hinge"));
     if (!m->jnt_limited[j]) throw InputError(file, 0, at(path, "joint '" + jn + "' must have a range"));
     const int a = mj_name2id(m, mjOBJ_ACTUATOR, jn.c_str());
-    if (a < 0) throw InputError(file, 0, at(path, "no actuator named '" + jn + "' (a position servo of the joint) in " + robot));
+    if (a < 0)
+      throw InputError(file, 0, at(path, "no actuator named '" + jn + "' (a position servo of the joint) in " + robot));
     if (m->actuator_trntype[a] != mjTRN_JOINT || m->actuator_trnid[2 * a] != j)
       throw InputError(file, 0, at(path, "actuator '" + jn + "' must drive joint '" + jn + "'"));
     const double kp = m->actuator_gainprm[a * mjNGAIN];
     if (m->actuator_biastype[a] != mjBIAS_AFFINE || !(kp > 0.0) ||
         std::abs(m->actuator_biasprm[a * mjNBIAS + 1] + kp) > 1e-9 * kp || m->actuator_dyntype[a] != mjDYN_NONE)
-      throw InputError(file, 0, at(path, "actuator '" + jn + "' must be a position servo (gain kp, affine bias 0 -kp -kv)"));
+      throw InputError(file, 0,
+                       at(path, "actuator '" + jn + "' must be a position servo (gain kp, affine bias 0 -kp -kv)"));
     arm.joints.push_back(j);
     arm.qpos.push_back(m->jnt_qposadr[j]);
     arm.dofs.push_back(m->jnt_dofadr[j]);
@@ -260,9 +264,9 @@ std::shared_ptr<const SceneModel> SceneModel::load(SceneSpec spec) {
     validate_arm(m, spec.arms[c], c, arm, file, robot);
     for (int j : arm.joints) {
       if (claimed[static_cast<size_t>(j)])
-        throw InputError(file, 0, at("flows[" + std::to_string(c) + "].joints", "joint '" +
-                                                                                   std::string(mj_id2name(m, mjOBJ_JOINT, j)) +
-                                                                                   "' belongs to two flows"));
+        throw InputError(file, 0,
+                         at("flows[" + std::to_string(c) + "].joints",
+                            "joint '" + std::string(mj_id2name(m, mjOBJ_JOINT, j)) + "' belongs to two flows"));
       claimed[static_cast<size_t>(j)] = 1;
     }
     joints += static_cast<int>(arm.joints.size());
@@ -285,19 +289,22 @@ std::shared_ptr<const SceneModel> SceneModel::load(SceneSpec spec) {
   for (size_t p = 0; p < spec.passive_joints.size(); ++p) {
     const int j = mj_name2id(m, mjOBJ_JOINT, spec.passive_joints[p].c_str());
     if (j < 0)
-      throw InputError(file, 0, at("robot.passive_joints[" + std::to_string(p) + "]",
-                                   "no joint '" + spec.passive_joints[p] + "' in " + robot));
+      throw InputError(file, 0,
+                       at("robot.passive_joints[" + std::to_string(p) + "]",
+                          "no joint '" + spec.passive_joints[p] + "' in " + robot));
     claimed[static_cast<size_t>(j)] = 1;
   }
   for (int j = 0; j < m->njnt; ++j) {
     if (claimed[static_cast<size_t>(j)]) continue;
     const char* name = mj_id2name(m, mjOBJ_JOINT, j);
-    throw InputError(file, 0, "joint '" + std::string(name ? name : "(unnamed)") + "' of " + robot +
-                                  " belongs to no flow and no object (list it in robot.passive_joints to leave it unactuated)");
+    throw InputError(file, 0,
+                     "joint '" + std::string(name ? name : "(unnamed)") + "' of " + robot +
+                         " belongs to no flow and no object (list it in robot.passive_joints to leave it unactuated)");
   }
   if (m->nu != joints)
-    throw InputError(file, 0, robot + " has " + std::to_string(m->nu) + " actuators; expected one position servo per flow joint (" +
-                                  std::to_string(joints) + ")");
+    throw InputError(file, 0,
+                     robot + " has " + std::to_string(m->nu) +
+                         " actuators; expected one position servo per flow joint (" + std::to_string(joints) + ")");
   scene->membership_.assign(static_cast<size_t>(m->ngeom), 0);
   for (size_t g = 0; g < spec.geom_groups.size(); ++g) {
     std::vector<int> ids;

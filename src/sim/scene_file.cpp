@@ -44,9 +44,8 @@ constexpr double kSyncFollowWait = 0.1;  // s: a step following another flow's s
 constexpr int kMaxExpansionDepth = 4;
 
 bool valid_flow_name(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
-  });
+  return !s.empty() && std::all_of(s.begin(), s.end(),
+                                   [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
 }
 
 class SceneReader {
@@ -241,7 +240,8 @@ class SceneReader {
   std::pair<int, int> flow_mp(const JsonField& f) const {
     const std::string s = f.name();
     const size_t dot = s.find('.');
-    if (dot == std::string::npos) f.fail("expected \"FLOW.MP\", e.g. \"" + spec_.arms[0].flow + "." + spec_.arms[0].mps[0].name + "\"");
+    if (dot == std::string::npos)
+      f.fail("expected \"FLOW.MP\", e.g. \"" + spec_.arms[0].flow + "." + spec_.arms[0].mps[0].name + "\"");
     const int flow = spec_.flow_index(s.substr(0, dot));
     if (flow < 0) f.fail("no flow named '" + s.substr(0, dot) + "'");
     const int mp = spec_.mp_index(flow, s.substr(dot + 1));
@@ -270,9 +270,9 @@ class SceneReader {
 
   int condition(const JsonField& f) {
     if (!f.value().is_object()) f.fail("expected a condition object");
-    static const char* const kKinds[] = {"all", "any", "not", "ever", "active", "started", "reached", "contact",
-                                         "object_speed", "inside", "height", "tracking_error",
-                                         "started_apart", "order_broken", "condition"};
+    static const char* const kKinds[] = {
+        "all",          "any",    "not",    "ever",           "active",        "started",      "reached",  "contact",
+        "object_speed", "inside", "height", "tracking_error", "started_apart", "order_broken", "condition"};
     const char* kind = nullptr;
     for (const char* k : kKinds) {
       if (!f.has(k)) continue;
@@ -385,7 +385,8 @@ class SceneReader {
     if (auto h = t.find("human")) {
       h->allow_only({"goal_scatter", "omega", "max_speed"});
       spec_.teacher.goal_scatter = h->has("goal_scatter") ? (*h)["goal_scatter"].number(0.0, 0.05) : 0.0;
-      if (auto o = h->find("omega")) std::tie(spec_.teacher.omega_min, spec_.teacher.omega_max) = o->interval(0.1, 100.0);
+      if (auto o = h->find("omega"))
+        std::tie(spec_.teacher.omega_min, spec_.teacher.omega_max) = o->interval(0.1, 100.0);
       if (auto s = h->find("max_speed"))
         std::tie(spec_.teacher.max_speed_min, spec_.teacher.max_speed_max) = s->interval(0.01, 10.0);
     }
@@ -427,7 +428,8 @@ class SceneReader {
     for (const JsonField& r : o["rules"].items()) {
       r.allow_only({"success", "failure", "when", "detail"});
       OutcomeRule rule;
-      if (r.has("success") == r.has("failure")) r.fail("a rule has exactly one of \"success\": true and \"failure\": REASON");
+      if (r.has("success") == r.has("failure"))
+        r.fail("a rule has exactly one of \"success\": true and \"failure\": REASON");
       if (r.has("success")) {
         if (!r["success"].boolean()) r["success"].fail("expected true (a failure rule names its reason instead)");
         rule.success = true;
@@ -516,7 +518,8 @@ class SceneReader {
       }
       std::set<int> seen(spec_.order[c].begin(), spec_.order[c].end());
       if (seen.size() != spec_.order[c].size())
-        teacher.fail("flow '" + spec_.arms[c].flow + "' runs an MP twice (loops are for recorded sets, not the scripted teacher)");
+        teacher.fail("flow '" + spec_.arms[c].flow +
+                     "' runs an MP twice (loops are for recorded sets, not the scripted teacher)");
     }
     spec_.switch_conditions.assign(flows, {});
     spec_.switch_waits.assign(flows, {});
@@ -565,7 +568,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::filesystem::path&
   spec.file = std::filesystem::absolute(file);
   // examples/lid_placing/scene.json is the lid_placing scene.
   spec.name = file.stem() == "scene" && spec.file.has_parent_path() ? spec.file.parent_path().filename().string()
-                                                                   : file.stem().string();
+                                                                    : file.stem().string();
   SceneReader(JsonField(j, name), spec).read();
   return spec;
 }

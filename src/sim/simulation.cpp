@@ -3,9 +3,9 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <exception>
 
 #include "seqsync/data/error.hpp"
@@ -101,7 +101,8 @@ double Simulation::time() const { return data_->time; }
 void Simulation::reset(const SimConfig& config) {
   const mjModel* m = scene_->mujoco_model();
   if (const std::string s = check(config, m->opt.timestep); !s.empty()) throw ConfigError(s);
-  if (config.object_offsets.size() > scene_->spec().objects.size()) throw ConfigError("more object offsets than objects");
+  if (config.object_offsets.size() > scene_->spec().objects.size())
+    throw ConfigError("more object offsets than objects");
   const bool new_ik = flows_.empty() || config.ik.damping != config_.ik.damping ||
                       config.ik.orientation_weight != config_.ik.orientation_weight ||
                       config.ik.max_joint_speed != config_.ik.max_joint_speed ||

@@ -99,7 +99,8 @@ void run_script(const SceneSpec& spec, Simulation& sim, Recorder& rec, SeededRan
     const double t = rec.t();
     for (int c = 0; c < flows; ++c) {
       if (late_mp[static_cast<size_t>(c)] >= 0 && t >= late_at[static_cast<size_t>(c)] - 1e-9) {
-        rec.activate(c, human(spec.arms[static_cast<size_t>(c)].mps[static_cast<size_t>(late_mp[static_cast<size_t>(c)])]));
+        rec.activate(
+            c, human(spec.arms[static_cast<size_t>(c)].mps[static_cast<size_t>(late_mp[static_cast<size_t>(c)])]));
         late_mp[static_cast<size_t>(c)] = -1;
       }
     }
@@ -215,7 +216,8 @@ Outcome run_trial(const TeacherConfig& config, int index, const Perturbation& pe
     int flows = 0;
     for (size_t c = 0; c < spec.arms.size(); ++c)
       flows += spec.mp_index(static_cast<int>(c), perturbation.mp) >= 0 ? 1 : 0;
-    if (flows < 2) throw ConfigError("a perturbation delays an MP that more than one flow runs ('" + perturbation.mp + "' is not)");
+    if (flows < 2)
+      throw ConfigError("a perturbation delays an MP that more than one flow runs ('" + perturbation.mp + "' is not)");
   }
   if (perturbation.early_flow < 0 || perturbation.early_flow >= static_cast<int>(spec.arms.size()) ||
       !(perturbation.lead >= 0.0))

@@ -18,9 +18,12 @@ namespace seqsync {
 const char* to_string(ThresholdMethod m) { return m == ThresholdMethod::auto_ ? "auto" : "fixed"; }
 
 bool parse_threshold_method(const std::string& s, ThresholdMethod& out) {
-  if (s == "fixed") out = ThresholdMethod::fixed;
-  else if (s == "auto") out = ThresholdMethod::auto_;
-  else return false;
+  if (s == "fixed")
+    out = ThresholdMethod::fixed;
+  else if (s == "auto")
+    out = ThresholdMethod::auto_;
+  else
+    return false;
   return true;
 }
 
@@ -29,8 +32,7 @@ std::string check(const SyncConfig& config) {
     return "mean threshold must be a positive number of seconds";
   if (!(config.var_threshold > 0.0) || !std::isfinite(config.var_threshold))
     return "variance threshold must be a positive number of s^2";
-  if (!(config.min_support > 0.0 && config.min_support <= 1.0))
-    return "minimum support must be a fraction in (0, 1]";
+  if (!(config.min_support > 0.0 && config.min_support <= 1.0)) return "minimum support must be a fraction in (0, 1]";
   return "";
 }
 
@@ -72,8 +74,10 @@ std::vector<std::pair<int, int>> match_nearest(const std::vector<double>& a, con
   items.reserve(static_cast<size_t>(n + m));
   int i = 0, j = 0;
   while (i < n || j < m) {
-    if (j >= m || (i < n && a[i] <= b[j])) items.push_back({a[i], false, i}), ++i;
-    else items.push_back({b[j], true, j}), ++j;
+    if (j >= m || (i < n && a[i] <= b[j]))
+      items.push_back({a[i], false, i}), ++i;
+    else
+      items.push_back({b[j], true, j}), ++j;
   }
   const int total = n + m;
   std::vector<int> prev(total), next(total);
@@ -203,8 +207,8 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
   if (const std::string problem = check(given); !problem.empty())
     throw ConfigError(where.empty() ? problem : where + ": " + problem);
   if (num_demos < 2) {
-    throw InputError(where, 0, "synchronisation points need at least two demonstrations, found " +
-                                   std::to_string(num_demos));
+    throw InputError(where, 0,
+                     "synchronisation points need at least two demonstrations, found " + std::to_string(num_demos));
   }
   SyncAnalysis out;
   out.demonstrations = num_demos;
@@ -255,16 +259,16 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     if (e.eligible) continue;
     for (int k : e.edges) {
       const Transition& t = g.transitions[k];
-      out.skipped.push_back({t.id, t.demonstrations,
-                             "occurs in " + std::to_string(e.demonstrations) + " of " + std::to_string(num_demos) +
-                                 " demonstrations"});
+      out.skipped.push_back(
+          {t.id, t.demonstrations,
+           "occurs in " + std::to_string(e.demonstrations) + " of " + std::to_string(num_demos) + " demonstrations"});
     }
   }
 
   // Match every pair of eligible entries of different flows, demonstration by demonstration;
   // each matched pair of switches is also attributed to its pair of edges.
   struct EntryPair {
-    PairStatistics stats;  // stats.sync: the entries pass
+    PairStatistics stats;                                                // stats.sync: the entries pass
     std::map<std::pair<int, int>, std::vector<MatchedSwitch>> by_edges;  // (edge a, edge b)
   };
   std::map<std::pair<int, int>, EntryPair> entry_pairs;
@@ -292,10 +296,10 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     }
     accumulate(ep.stats, diffs, demos, num_demos);
     // Two flow starts coincide by construction: never a synchronisation point.
-    const bool both_starts = graphs[A.flow].transitions[A.edges[0]].id.is_start() &&
-                             graphs[B.flow].transitions[B.edges[0]].id.is_start();
-    ep.stats.sync = !both_starts && supported(ep.stats.demonstrations) && std::abs(ep.stats.mean) < config.mean_threshold &&
-              ep.stats.variance < config.var_threshold;
+    const bool both_starts =
+        graphs[A.flow].transitions[A.edges[0]].id.is_start() && graphs[B.flow].transitions[B.edges[0]].id.is_start();
+    ep.stats.sync = !both_starts && supported(ep.stats.demonstrations) &&
+                    std::abs(ep.stats.mean) < config.mean_threshold && ep.stats.variance < config.var_threshold;
     return ep;
   };
 
@@ -378,9 +382,9 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
   }
   const auto global_of = [&](const TransitionId& id) {
     const auto& ts = graphs[id.flow].transitions;
-    return offset[id.flow] + static_cast<int>(std::find_if(ts.begin(), ts.end(), [&](const Transition& t) {
-                                                return t.id == id;
-                                              }) - ts.begin());
+    return offset[id.flow] +
+           static_cast<int>(std::find_if(ts.begin(), ts.end(), [&](const Transition& t) { return t.id == id; }) -
+                            ts.begin());
   };
   // One SP per pair of entries and group: its edge pair whose MPs before the switch occur in the
   // most demonstrations (the main path, not an optional MP), then the most supported one. The other
@@ -433,7 +437,8 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     for (const auto& p : out.pairs) {
       if (!p.entry.sync || components.root(global_of(p.a)) != root_of_group[g]) continue;
       const int ga = global_of(p.a), gb = global_of(p.b);
-      for (const auto& o : p.occurrences) links.emplace_back(index_of(o.demo, ga, o.a_sample), index_of(o.demo, gb, o.b_sample));
+      for (const auto& o : p.occurrences)
+        links.emplace_back(index_of(o.demo, ga, o.a_sample), index_of(o.demo, gb, o.b_sample));
     }
     UnionFind linked(static_cast<int>(keys.size()));
     for (const auto& [x, y] : links) linked.join(x, y);
@@ -447,8 +452,12 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     auto& list = out.joint_switches[g];
     for (auto& [root, js] : by_component) list.push_back(std::move(js));
     std::sort(list.begin(), list.end(), [](const JointSwitch& x, const JointSwitch& y) {
-      const int sx = std::min_element(x.members.begin(), x.members.end(), [](auto& l, auto& r) { return l.second < r.second; })->second;
-      const int sy = std::min_element(y.members.begin(), y.members.end(), [](auto& l, auto& r) { return l.second < r.second; })->second;
+      const int sx = std::min_element(x.members.begin(), x.members.end(), [](auto& l, auto& r) {
+                       return l.second < r.second;
+                     })->second;
+      const int sy = std::min_element(y.members.begin(), y.members.end(), [](auto& l, auto& r) {
+                       return l.second < r.second;
+                     })->second;
       return std::tie(x.demo, sx) < std::tie(y.demo, sy);
     });
   }

@@ -16,17 +16,17 @@
 #include <string>
 #include <vector>
 
-#include "seqsync/version.hpp"
 #include "../file_util.hpp"
+#include "seqsync/version.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 using seqsync::test::cli_path;
 using seqsync::test::listing;
 using seqsync::test::read;
 using seqsync::test::write;
-using nlohmann::json;
 
 // Single-quoted for /bin/sh.
 std::string quote(const std::string& s) {
@@ -76,7 +76,8 @@ class CliTest : public testing::Test {
   // Runs `seqsync ARGS` (ARGS already shell-quoted), capturing both streams.
   Result run(const std::string& args) {
     const fs::path out = root_ / "io" / "stdout", err = root_ / "io" / "stderr";
-    const std::string command = quote(cli_path()) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
+    const std::string command =
+        quote(cli_path()) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
     const int status = std::system(command.c_str());
     Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -96,7 +97,8 @@ class CliTest : public testing::Test {
   // Generates a box set with the real generator; small to keep the test fast.
   fs::path generate_box(int demos, const std::string& name = "box") {
     const fs::path dir = root_ / name;
-    const Result r = run("generate " + quote(dir.string()) + " --task box --demos " + std::to_string(demos) + " --rate 20");
+    const Result r =
+        run("generate " + quote(dir.string()) + " --task box --demos " + std::to_string(demos) + " --rate 20");
     EXPECT_EQ(r.code, 0) << r.err;
     return dir;
   }
@@ -134,9 +136,9 @@ TEST_F(CliTest, Version) {
 }
 
 TEST_F(CliTest, HelpForEveryCommand) {
-  const std::map<std::string, std::string> option_of = {{"", "sync-points"},         {"sync-points", "--var-threshold"},
-                                                        {"learn", "--approach"},     {"replay", "--start"},
-                                                        {"graph", "--flow"},         {"generate", "--demos"}};
+  const std::map<std::string, std::string> option_of = {{"", "sync-points"},     {"sync-points", "--var-threshold"},
+                                                        {"learn", "--approach"}, {"replay", "--start"},
+                                                        {"graph", "--flow"},     {"generate", "--demos"}};
   for (const auto& [command, option] : option_of) {
     const Result r = run(command + " --help");
     EXPECT_EQ(r.code, 0) << command << ": " << r.err;
@@ -155,8 +157,7 @@ TEST_F(CliTest, UsageErrorsExit2) {
            std::string("sync-points"),                    // missing DEMO_DIR
            "sync-points " + s + " --mean-threshold abc",  // not a number
            "learn " + s,                                  // missing -o
-           "learn " + s + " -o " + model + " --approach bogus",
-           "learn " + s + " -o " + model + " --classifier bogus",
+           "learn " + s + " -o " + model + " --approach bogus", "learn " + s + " -o " + model + " --classifier bogus",
            "generate " + quote((root_ / "gen").string()) + " --task bogus",
            "generate " + quote((root_ / "gen").string()) + " --demos many",
            "replay " + model,  // missing DEMO_CSV
@@ -202,7 +203,8 @@ TEST_F(CliTest, ConfigErrorsExit2) {
 
 TEST_F(CliTest, NegativeSeedRefused) {
   const fs::path set = make_set(kGoodSet);
-  const Result l = run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()) + " --seed -3");
+  const Result l =
+      run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()) + " --seed -3");
   EXPECT_EQ(l.code, 2) << l.err;
   EXPECT_TRUE(fs::is_empty(root_ / "out"));
   const Result g = run("generate " + quote((root_ / "gen").string()) + " --demos 2 --rate 20 --seed -1");
@@ -227,10 +229,10 @@ TEST_F(CliTest, BadParameterValuesExit2) {
     expect_error(run(command + " --min-support 0"), "seqsync: error: --min-support: ", "must be a fraction in (0, 1]");
     expect_error(run(command + " --min-support 1.5"), "seqsync: error: --min-support: ", "got '1.5'");
     expect_error(run(command + " --min-support nan"), "seqsync: error: --min-support: ", "must be a fraction");
-    expect_error(run(command + " --thresholds sometimes"), "seqsync: error: --thresholds: ",
-                 "must be fixed or auto, got 'sometimes'");
-    expect_error(run(command + " --thresholds auto --mean-threshold 0.2"), "seqsync: error: --thresholds: ",
-                 "do not give --mean-threshold");
+    expect_error(run(command + " --thresholds sometimes"),
+                 "seqsync: error: --thresholds: ", "must be fixed or auto, got 'sometimes'");
+    expect_error(run(command + " --thresholds auto --mean-threshold 0.2"),
+                 "seqsync: error: --thresholds: ", "do not give --mean-threshold");
   }
   EXPECT_TRUE(fs::is_empty(root_ / "out"));
 }
@@ -252,7 +254,7 @@ TEST_F(CliTest, GoodTinySetSucceeds) {
 struct BadSet {
   const char* name;
   std::map<std::string, std::optional<std::string>> changes;  // nullopt: remove the file
-  std::string where;  // "b.csv:3", "task.json", or "" for the folder itself
+  std::string where;                                          // "b.csv:3", "task.json", or "" for the folder itself
   const char* message;
 };
 
@@ -644,7 +646,8 @@ TEST_F(CliTest, SawingLearnAndReplayRunTheStrokes) {
     labels.push_back(line.substr(before + 1, comma - before - 1));  // label:right, then label:left
   }
   int pushes = 0;
-  for (size_t i = 0; i < labels.size(); ++i) pushes += labels[i] == "Push" && (i == 0 || labels[i - 1] != "Push") ? 1 : 0;
+  for (size_t i = 0; i < labels.size(); ++i)
+    pushes += labels[i] == "Push" && (i == 0 || labels[i - 1] != "Push") ? 1 : 0;
   ASSERT_GE(pushes, 2);
   for (const char* flow : {"right", "left"}) {
     int replayed = 0;
@@ -713,14 +716,16 @@ TEST_F(CliModelTest, ReplayTimingTimesEveryStep) {
   EXPECT_EQ(j, json::parse(plain.out));
   // One step per sample: the CSV's lines less the header.
   EXPECT_EQ(timing.at("steps").get<long>(), static_cast<long>(lines(read(csv)).size()) - 1);
-  const double p50 = timing.at("p50_us"), p99 = timing.at("p99_us"), mean = timing.at("mean_us"), max = timing.at("max_us");
+  const double p50 = timing.at("p50_us"), p99 = timing.at("p99_us"), mean = timing.at("mean_us"),
+               max = timing.at("max_us");
   EXPECT_GT(p50, 0.0);
   EXPECT_LE(p50, p99);
   EXPECT_LE(p99, max);
   EXPECT_LE(mean, max);
   const Result text = run("replay " + quote(model_.string()) + " " + quote(csv.string()) + " --timing");
   ASSERT_EQ(text.code, 0) << text.err;
-  EXPECT_NE(text.out.find("executor step: " + std::to_string(timing.at("steps").get<long>()) + " steps, p50 "), std::string::npos)
+  EXPECT_NE(text.out.find("executor step: " + std::to_string(timing.at("steps").get<long>()) + " steps, p50 "),
+            std::string::npos)
       << text.out;
 }
 

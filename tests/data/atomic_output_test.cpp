@@ -1,5 +1,7 @@
 // Atomic outputs: existing outputs refused unless forced, and no half-written output or
 // temporary sibling left behind, also when filling the output fails.
+#include "seqsync/data/atomic_output.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,9 +12,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "seqsync/data/atomic_output.hpp"
-#include "seqsync/data/error.hpp"
 #include "../file_util.hpp"
+#include "seqsync/data/error.hpp"
 
 namespace seqsync {
 namespace {
@@ -25,9 +26,8 @@ using seqsync::test::write;
 class AtomicOutputTest : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("seqsync_atomic_output_test-" + std::to_string(::getpid()) + "-" +
-            testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("seqsync_atomic_output_test-" + std::to_string(::getpid()) + "-" +
+                                        testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -63,50 +63,48 @@ const std::string H = kHeader;
 
 INSTANTIATE_TEST_SUITE_P(
     Defects, BadCsvTest,
-    testing::Values(
-        BadCsv{"MissingFeature", "t,a,label:L,label:R\n0,1,X,Y\n", 1, "missing column 'b c'"},
-        BadCsv{"UnknownColumn", "t,a,b c,zz\n0,1,2,3\n", 1, "unknown column 'zz'"},
-        BadCsv{"UnknownLabelFlow", "t,a,b c,label:L,label:Q\n0,1,2,X,Y\n", 1, "unknown column 'label:Q'"},
-        BadCsv{"DuplicateFeature", "t,a,b c,a\n0,1,2,3\n", 1, "duplicate column 'a'"},
-        BadCsv{"DuplicateT", "t,a,b c,t\n0,1,2,3\n", 1, "duplicate column 't'"},
-        BadCsv{"DuplicateLabel", "t,a,b c,label:L,label:L\n0,1,2,X,Y\n", 1, "duplicate column 'label:L'"},
-        BadCsv{"FirstColumnNotT", "a,t,b c\n1,0,2\n", 1, "first column must be 't'"},
-        // Feature names are case-sensitive and not trimmed.
-        BadCsv{"FeatureNameTrimmed", "t,a,bc\n0,1,2\n", 1, "unknown column 'bc'"},
-        BadCsv{"LabelsForSomeFlows", "t,a,b c,label:R\n0,1,2,Y\n", 1,
-               "labels for some flows but not others: missing column 'label:L'"},
-        BadCsv{"TooFewFields", H + "0,1,2,X,Y\n0.1,1,2,X\n", 3, "expected 5 fields, found 4"},
-        BadCsv{"TooManyFields", H + "0,1,2,X,Y,Z\n", 2, "expected 5 fields, found 6"},
-        BadCsv{"UnlabelledTooFew", "t,a,b c\n0,1,2\n0.1,1\n", 3, "expected 3 fields, found 2"},
-        BadCsv{"NaN", H + "0,nan,2,X,Y\n", 2, "column 'a': 'nan' is not a finite number"},
-        BadCsv{"Inf", H + "0,1,inf,X,Y\n", 2, "column 'b c': 'inf' is not a finite number"},
-        BadCsv{"NegInf", H + "0,-inf,2,X,Y\n", 2, "column 'a': '-inf' is not a finite number"},
-        BadCsv{"Overflow", H + "0,1e999,2,X,Y\n", 2, "column 'a': '1e999' is not a finite number"},
-        BadCsv{"Text", H + "0,1,two,X,Y\n", 2, "column 'b c': 'two' is not a finite number"},
-        BadCsv{"EmptyValue", H + "0,,2,X,Y\n", 2, "column 'a': '' is not a finite number"},
-        BadCsv{"LeadingSpace", H + "0, 1,2,X,Y\n", 2, "column 'a': ' 1' is not a finite number"},
-        BadCsv{"TrailingSpace", H + "0,1 ,2,X,Y\n", 2, "column 'a': '1 ' is not a finite number"},
-        BadCsv{"TrailingGarbage", H + "0,1.5x,2,X,Y\n", 2, "column 'a': '1.5x' is not a finite number"},
-        BadCsv{"TimeNaN", H + "0,1,2,X,Y\nnan,1,2,X,Y\n", 3, "column 't': 'nan' is not a finite number"},
-        BadCsv{"TimeEmpty", H + ",1,2,X,Y\n", 2, "column 't': '' is not a finite number"},
-        BadCsv{"TimeRepeated", H + "0,1,2,X,Y\n0.1,1,2,X,Y\n0.1,1,2,X,Y\n", 4, "t is not strictly increasing"},
-        BadCsv{"TimeDecreasing", H + "0.2,1,2,X,Y\n0.1,1,2,X,Y\n", 3, "t is not strictly increasing"},
-        BadCsv{"EmptyLabel", H + "0,1,2,,Y\n", 2, "empty label for flow 'L'"},
-        BadCsv{"EmptyLastLabel", H + "0,1,2,X,Y\n0.1,1,2,X,\n", 3, "empty label for flow 'R'"},
-        BadCsv{"InvalidLabel", H + "0,1,2,X Y,Y\n", 2, "label 'X Y' for flow 'L' is not a valid MP name"},
-        BadCsv{"EmptyLineInside", H + "0,1,2,X,Y\n\n0.1,1,2,X,Y\n", 3, "empty line"},
-        // Only one final empty line is allowed.
-        BadCsv{"TwoFinalEmptyLines", H + "0,1,2,X,Y\n\n\n", 3, "empty line"},
-        BadCsv{"EmptyFile", "", 1, "empty file"},
-        BadCsv{"HeaderOnly", H, 2, "no samples"},
-        BadCsv{"CrlfLineNumbers", "t,a,b c\r\n0,1,2\r\n0.1,1\r\n", 3, "expected 3 fields, found 2"},
-        BadCsv{"NulByte", H + "0,1,2,X,Y\n0.1,1\0,2,X,Y\n"s, 0, "NUL"}),
+    testing::Values(BadCsv{"MissingFeature", "t,a,label:L,label:R\n0,1,X,Y\n", 1, "missing column 'b c'"},
+                    BadCsv{"UnknownColumn", "t,a,b c,zz\n0,1,2,3\n", 1, "unknown column 'zz'"},
+                    BadCsv{"UnknownLabelFlow", "t,a,b c,label:L,label:Q\n0,1,2,X,Y\n", 1, "unknown column 'label:Q'"},
+                    BadCsv{"DuplicateFeature", "t,a,b c,a\n0,1,2,3\n", 1, "duplicate column 'a'"},
+                    BadCsv{"DuplicateT", "t,a,b c,t\n0,1,2,3\n", 1, "duplicate column 't'"},
+                    BadCsv{"DuplicateLabel", "t,a,b c,label:L,label:L\n0,1,2,X,Y\n", 1, "duplicate column 'label:L'"},
+                    BadCsv{"FirstColumnNotT", "a,t,b c\n1,0,2\n", 1, "first column must be 't'"},
+                    // Feature names are case-sensitive and not trimmed.
+                    BadCsv{"FeatureNameTrimmed", "t,a,bc\n0,1,2\n", 1, "unknown column 'bc'"},
+                    BadCsv{"LabelsForSomeFlows", "t,a,b c,label:R\n0,1,2,Y\n", 1,
+                           "labels for some flows but not others: missing column 'label:L'"},
+                    BadCsv{"TooFewFields", H + "0,1,2,X,Y\n0.1,1,2,X\n", 3, "expected 5 fields, found 4"},
+                    BadCsv{"TooManyFields", H + "0,1,2,X,Y,Z\n", 2, "expected 5 fields, found 6"},
+                    BadCsv{"UnlabelledTooFew", "t,a,b c\n0,1,2\n0.1,1\n", 3, "expected 3 fields, found 2"},
+                    BadCsv{"NaN", H + "0,nan,2,X,Y\n", 2, "column 'a': 'nan' is not a finite number"},
+                    BadCsv{"Inf", H + "0,1,inf,X,Y\n", 2, "column 'b c': 'inf' is not a finite number"},
+                    BadCsv{"NegInf", H + "0,-inf,2,X,Y\n", 2, "column 'a': '-inf' is not a finite number"},
+                    BadCsv{"Overflow", H + "0,1e999,2,X,Y\n", 2, "column 'a': '1e999' is not a finite number"},
+                    BadCsv{"Text", H + "0,1,two,X,Y\n", 2, "column 'b c': 'two' is not a finite number"},
+                    BadCsv{"EmptyValue", H + "0,,2,X,Y\n", 2, "column 'a': '' is not a finite number"},
+                    BadCsv{"LeadingSpace", H + "0, 1,2,X,Y\n", 2, "column 'a': ' 1' is not a finite number"},
+                    BadCsv{"TrailingSpace", H + "0,1 ,2,X,Y\n", 2, "column 'a': '1 ' is not a finite number"},
+                    BadCsv{"TrailingGarbage", H + "0,1.5x,2,X,Y\n", 2, "column 'a': '1.5x' is not a finite number"},
+                    BadCsv{"TimeNaN", H + "0,1,2,X,Y\nnan,1,2,X,Y\n", 3, "column 't': 'nan' is not a finite number"},
+                    BadCsv{"TimeEmpty", H + ",1,2,X,Y\n", 2, "column 't': '' is not a finite number"},
+                    BadCsv{"TimeRepeated", H + "0,1,2,X,Y\n0.1,1,2,X,Y\n0.1,1,2,X,Y\n", 4,
+                           "t is not strictly increasing"},
+                    BadCsv{"TimeDecreasing", H + "0.2,1,2,X,Y\n0.1,1,2,X,Y\n", 3, "t is not strictly increasing"},
+                    BadCsv{"EmptyLabel", H + "0,1,2,,Y\n", 2, "empty label for flow 'L'"},
+                    BadCsv{"EmptyLastLabel", H + "0,1,2,X,Y\n0.1,1,2,X,\n", 3, "empty label for flow 'R'"},
+                    BadCsv{"InvalidLabel", H + "0,1,2,X Y,Y\n", 2, "label 'X Y' for flow 'L' is not a valid MP name"},
+                    BadCsv{"EmptyLineInside", H + "0,1,2,X,Y\n\n0.1,1,2,X,Y\n", 3, "empty line"},
+                    // Only one final empty line is allowed.
+                    BadCsv{"TwoFinalEmptyLines", H + "0,1,2,X,Y\n\n\n", 3, "empty line"},
+                    BadCsv{"EmptyFile", "", 1, "empty file"}, BadCsv{"HeaderOnly", H, 2, "no samples"},
+                    BadCsv{"CrlfLineNumbers", "t,a,b c\r\n0,1,2\r\n0.1,1\r\n", 3, "expected 3 fields, found 2"},
+                    BadCsv{"NulByte", H + "0,1,2,X,Y\n0.1,1\0,2,X,Y\n"s, 0, "NUL"}),
     [](const testing::TestParamInfo<BadCsv>& info) { return std::string(info.param.name); });
 
 TEST(CsvTest, ColumnsInAnyOrderMapToTaskOrder) {
   DemoSet set = make_set();
-  const Demonstration d =
-      parse_demo_csv("t,b c,a,label:R,label:L\n0,20,10,r0,l0\n0.5,21,11,r1,l0\n", "d.csv", set);
+  const Demonstration d = parse_demo_csv("t,b c,a,label:R,label:L\n0,20,10,r0,l0\n0.5,21,11,r1,l0\n", "d.csv", set);
   ASSERT_EQ(d.num_samples(), 2);
   ASSERT_EQ(d.F.rows(), 2);
   EXPECT_EQ(d.t[0], 0.0);
@@ -135,7 +133,8 @@ TEST(CsvTest, CrlfLineEndings) {
 }
 
 TEST(CsvTest, FinalEmptyLineAllowed) {
-  for (const std::string& text : {H + "0,1,2,X,Y\n0.1,1,2,X,Y\n\n", std::string("t,a,b c\r\n0,1,2\r\n0.1,1,2\r\n\r\n")}) {
+  for (const std::string& text :
+       {H + "0,1,2,X,Y\n0.1,1,2,X,Y\n\n", std::string("t,a,b c\r\n0,1,2\r\n0.1,1,2\r\n\r\n")}) {
     DemoSet set = make_set();
     const Demonstration d = parse_demo_csv(text, "d.csv", set);
     EXPECT_EQ(d.num_samples(), 2) << text;
@@ -154,9 +153,8 @@ TEST(CsvTest, UnlabelledFile) {
 
 TEST(CsvTest, NumbersParseExactly) {
   DemoSet set = make_set();
-  const Demonstration d =
-      parse_demo_csv("t,a,b c\n-1.5,0.1,1e-3\n0,-0,+4\n2.5e1,4.9406564584124654e-324,1.7976931348623157e308\n",
-                     "d.csv", set);
+  const Demonstration d = parse_demo_csv(
+      "t,a,b c\n-1.5,0.1,1e-3\n0,-0,+4\n2.5e1,4.9406564584124654e-324,1.7976931348623157e308\n", "d.csv", set);
   ASSERT_EQ(d.num_samples(), 3);
   EXPECT_EQ(d.t[0], -1.5);
   EXPECT_EQ(d.t[2], 25.0);

@@ -1,5 +1,7 @@
 // Demonstration-set folders: loading (file order, what is ignored, errors naming the file),
 // require_labelled, the save/load round trip and the content hash.
+#include "seqsync/data/demo_set.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,9 +14,8 @@
 #include <set>
 #include <string>
 
-#include "seqsync/data/demo_set.hpp"
-#include "seqsync/data/error.hpp"
 #include "../file_util.hpp"
+#include "seqsync/data/error.hpp"
 
 namespace seqsync {
 namespace {
@@ -32,9 +33,8 @@ constexpr const char* kHeader = "t,l x,r.x,label:l,label:r\n";
 class DemoSetTest : public testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("seqsync_demo_set_test-" + std::to_string(::getpid()) + "-" +
-             testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = fs::temp_directory_path() / ("seqsync_demo_set_test-" + std::to_string(::getpid()) + "-" +
+                                         testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_ / "set");
     dir_ = root_ / "set";

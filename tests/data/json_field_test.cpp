@@ -30,10 +30,12 @@ TEST(JsonField, NamesTheFileAndTheFieldPath) {
   EXPECT_EQ(doc["flows"].items()[0]["nodes"].items()[1]["gamma"].path(), "flows[0].nodes[1].gamma");
   EXPECT_EQ(error_of([&] { doc["flows"].items()[0]["nodes"].items()[1]["gamma"].positive(); }),
             "m.json: flows[0].nodes[1].gamma: expected a positive number");
-  EXPECT_EQ(error_of([&] { doc["flows"].items()[1]["name"].name(); }), "m.json: flows[1].name: expected a non-empty name");
+  EXPECT_EQ(error_of([&] { doc["flows"].items()[1]["name"].name(); }),
+            "m.json: flows[1].name: expected a non-empty name");
   EXPECT_EQ(error_of([&] { doc["flows"].items()[1]["nodes"]; }), "m.json: flows[1]: missing \"nodes\"");
   EXPECT_EQ(error_of([&] { doc["goal"].vector3(); }), "m.json: goal: expected 3 finite numbers [x, y, z]");
-  EXPECT_EQ(error_of([&] { doc["wait"].interval(0, 10); }), "m.json: wait: expected an interval [lo, hi] with lo <= hi");
+  EXPECT_EQ(error_of([&] { doc["wait"].interval(0, 10); }),
+            "m.json: wait: expected an interval [lo, hi] with lo <= hi");
   EXPECT_EQ(error_of([&] { doc["count"].integer(0, 10); }), "m.json: count: expected an integer, found a number");
   EXPECT_EQ(error_of([&] { doc["big"].integer(0, 10); }), "m.json: big: expected an integer in [0, 10]");
   EXPECT_EQ(error_of([&] { doc["format"].number(); }), "m.json: format: expected a number, found a string");

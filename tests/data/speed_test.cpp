@@ -40,13 +40,16 @@ TEST(SettledPosition, IsWhereTheHandsOwnMovementEnded) {
   EXPECT_EQ(goal(one_control([](double t) { return smooth_step(t, 0.0, 1.0); }, 3.0)), 1.0);
   // Move, wait, pushed 4 mm (0.4 % of the move) by someone else at 2 s, wait: where it came to
   // rest before the push.
-  const Path pushed = one_control([](double t) { return smooth_step(t, 0.0, 1.0) + 0.004 * smooth_step(t, 2.0, 2.3); }, 3.0);
+  const Path pushed =
+      one_control([](double t) { return smooth_step(t, 0.0, 1.0) + 0.004 * smooth_step(t, 2.0, 2.3); }, 3.0);
   EXPECT_EQ(goal(pushed), 1.0);
   // Two movements of its own (a pause half way, then the rest of the way): the end point.
-  const Path paused = one_control([](double t) { return 0.5 * smooth_step(t, 0.0, 0.5) + 0.5 * smooth_step(t, 1.0, 1.5); }, 3.0);
+  const Path paused =
+      one_control([](double t) { return 0.5 * smooth_step(t, 0.0, 0.5) + 0.5 * smooth_step(t, 1.0, 1.5); }, 3.0);
   EXPECT_EQ(goal(paused), 1.0);
   // A last movement of 25 % of the largest is its own: the end point.
-  const Path corrected = one_control([](double t) { return smooth_step(t, 0.0, 1.0) + 0.25 * smooth_step(t, 2.0, 2.3); }, 3.0);
+  const Path corrected =
+      one_control([](double t) { return smooth_step(t, 0.0, 1.0) + 0.25 * smooth_step(t, 2.0, 2.3); }, 3.0);
   EXPECT_DOUBLE_EQ(goal(corrected), 1.25);
   // Still moving at the end (cut mid-way): the last sample.
   const Path cut = one_control([](double t) { return smooth_step(t, 0.0, 1.0); }, 0.6);

@@ -13,8 +13,7 @@ namespace seqsync {
 namespace {
 
 // A valid task with `extra` spliced in front of the other members, e.g. "\"version\": 2, ".
-std::string task_text(const std::string& extra = "",
-                      const std::string& flows = R"([{"name": "L", "controls": ["a"]}])",
+std::string task_text(const std::string& extra = "", const std::string& flows = R"([{"name": "L", "controls": ["a"]}])",
                       const std::string& features = R"(["a", "b c"])") {
   return "{" + extra + R"("name": "n", "rate_hz": 10, "features": )" + features + R"(, "flows": )" + flows + "}";
 }
@@ -178,8 +177,8 @@ TEST(TaskJsonTest, EmptyTextIsASyntaxError) {
 // A number literal beyond double range is bad input (not an internal error), naming the file.
 TEST(TaskJsonOverflow, NumberOverflowIsAnInputError) {
   try {
-    seqsync::parse_task_json(R"({"name":"t","rate_hz":1e400,"features":["a"],"flows":[{"name":"f1","controls":["a"]}]})",
-                             "task.json");
+    seqsync::parse_task_json(
+        R"({"name":"t","rate_hz":1e400,"features":["a"],"flows":[{"name":"f1","controls":["a"]}]})", "task.json");
     FAIL() << "accepted";
   } catch (const seqsync::InputError& e) {
     EXPECT_EQ(e.file(), "task.json");

@@ -54,22 +54,23 @@ void expect_members_switch_together(const SkillModel& model, const ReproduceRun&
 // would leave the other arm's classifier waiting for ever.
 TEST(Reproduce, SyncModelSolvesTheBoxTaskWithEitherArmStartingLate) {
   for (const double noise : {0.0, 0.002})
-  for (const std::vector<double>& offsets : {std::vector<double>{0.0, 0.0}, {1.5, 0.0}, {0.0, 1.0}}) {
-    ReproduceConfig config;
-    config.start_offsets = offsets;
-    config.noise = noise;
-    const ReproduceRun r = run("box", config);
-    EXPECT_TRUE(r.outcome.success()) << "noise " << noise << ", " << offsets[0] << "/" << offsets[1] << ": " << r.outcome.detail;
-    EXPECT_EQ(r.error_cases.async_sync_point, 0);
-    for (const auto& gap : r.sync_gaps) {
-      ASSERT_TRUE(gap.has_value());
-      EXPECT_EQ(*gap, 0);
+    for (const std::vector<double>& offsets : {std::vector<double>{0.0, 0.0}, {1.5, 0.0}, {0.0, 1.0}}) {
+      ReproduceConfig config;
+      config.start_offsets = offsets;
+      config.noise = noise;
+      const ReproduceRun r = run("box", config);
+      EXPECT_TRUE(r.outcome.success()) << "noise " << noise << ", " << offsets[0] << "/" << offsets[1] << ": "
+                                       << r.outcome.detail;
+      EXPECT_EQ(r.error_cases.async_sync_point, 0);
+      for (const auto& gap : r.sync_gaps) {
+        ASSERT_TRUE(gap.has_value());
+        EXPECT_EQ(*gap, 0);
+      }
+      expect_members_switch_together(sync_model("box"), r);
+      // The recorded run is a valid demonstration of the model's task.
+      EXPECT_EQ(r.features.num_samples(), static_cast<int>(r.ticks));
+      EXPECT_EQ(r.features.labels.size(), 2u);
     }
-    expect_members_switch_together(sync_model("box"), r);
-    // The recorded run is a valid demonstration of the model's task.
-    EXPECT_EQ(r.features.num_samples(), static_cast<int>(r.ticks));
-    EXPECT_EQ(r.features.labels.size(), 2u);
-  }
 }
 
 // The same from the Segmenter's labels and goals (goals.json), noise-free: the Segmenter's goals

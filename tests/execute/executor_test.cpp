@@ -6,10 +6,9 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "../../bench/malloc_counter.hpp"
 #include "seqsync/learn/learner.hpp"
 #include "seqsync/teach/kinematic_teacher.hpp"
-
-#include "../../bench/malloc_counter.hpp"
 
 namespace seqsync {
 namespace {
@@ -387,35 +386,35 @@ TEST(Executor, StepAllocatesNothing) {
 #else
   const DemoSet set = box_set(6);
   for (Approach approach : {Approach::sync, Approach::hierarchical})
-  for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr, ClassifierType::progress}) {
-    LearnerConfig config;
-    config.classifier.type = type;
-    config.approach = approach;
-    const SkillModel model = learn(set, config);
-    ExecutorState s(model);
-    const std::vector<double> starts = {0.0, 0.5};
-    reset(model, s, starts);
-    // Sanity check of the counter itself.
-    seqsync::test::g_allocations = 0;
-    seqsync::test::g_counting = true;
-    void* volatile probe = std::malloc(16);
-    seqsync::test::g_counting = false;
-    std::free(probe);
-    ASSERT_EQ(seqsync::test::g_allocations.load(), 1);
+    for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr, ClassifierType::progress}) {
+      LearnerConfig config;
+      config.classifier.type = type;
+      config.approach = approach;
+      const SkillModel model = learn(set, config);
+      ExecutorState s(model);
+      const std::vector<double> starts = {0.0, 0.5};
+      reset(model, s, starts);
+      // Sanity check of the counter itself.
+      seqsync::test::g_allocations = 0;
+      seqsync::test::g_counting = true;
+      void* volatile probe = std::malloc(16);
+      seqsync::test::g_counting = false;
+      std::free(probe);
+      ASSERT_EQ(seqsync::test::g_allocations.load(), 1);
 
-    const Demonstration& d = set.demos[0];
-    long switches = 0;
-    seqsync::test::g_allocations = 0;
-    seqsync::test::g_counting = true;
-    for (int i = 0; i < d.num_samples(); ++i) {
-      step(model, s, d.t[i], d.F.col(i).data(), static_cast<int>(d.F.rows()));
-      for (const auto& f : s.flows) switches += f.switched ? 1 : 0;
+      const Demonstration& d = set.demos[0];
+      long switches = 0;
+      seqsync::test::g_allocations = 0;
+      seqsync::test::g_counting = true;
+      for (int i = 0; i < d.num_samples(); ++i) {
+        step(model, s, d.t[i], d.F.col(i).data(), static_cast<int>(d.F.rows()));
+        for (const auto& f : s.flows) switches += f.switched ? 1 : 0;
+      }
+      reset(model, s, starts);
+      seqsync::test::g_counting = false;
+      EXPECT_EQ(seqsync::test::g_allocations.load(), 0) << to_string(type) << " " << to_string(approach);
+      EXPECT_GE(switches, 9);  // the run did go through the task
     }
-    reset(model, s, starts);
-    seqsync::test::g_counting = false;
-    EXPECT_EQ(seqsync::test::g_allocations.load(), 0) << to_string(type) << " " << to_string(approach);
-    EXPECT_GE(switches, 9);  // the run did go through the task
-  }
 #endif
 }
 

@@ -35,8 +35,8 @@ void check(const seqsync::sim::SceneSpec& s) {
     if (needs_flow && (c.flow < 0 || c.flow >= flows || c.mp < 0 ||
                        c.mp >= static_cast<int>(s.arms[static_cast<size_t>(c.flow)].mps.size())))
       fail("flow or MP out of range");
-    if (c.kind == ConditionKind::contact &&
-        (c.a < 0 || c.b < 0 || c.a >= static_cast<int>(s.geom_groups.size()) || c.b >= static_cast<int>(s.geom_groups.size())))
+    if (c.kind == ConditionKind::contact && (c.a < 0 || c.b < 0 || c.a >= static_cast<int>(s.geom_groups.size()) ||
+                                             c.b >= static_cast<int>(s.geom_groups.size())))
       fail("geom group out of range");
     if (c.kind == ConditionKind::inside && (c.region < 0 || c.region >= static_cast<int>(s.regions.size())))
       fail("region out of range");

@@ -24,10 +24,8 @@ struct Samples {
 
 // Gaussian blobs in the selected rows (the others are noise): class labels[c] around
 // centres[c], in blocks of per_class samples.
-Samples make_blobs(int P, const std::vector<int>& features,
-                   const std::vector<std::vector<double>>& centres,
-                   const std::vector<int>& labels, int per_class, double sd,
-                   std::uint64_t seed) {
+Samples make_blobs(int P, const std::vector<int>& features, const std::vector<std::vector<double>>& centres,
+                   const std::vector<int>& labels, int per_class, double sd, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   const int n = per_class * static_cast<int>(centres.size());
@@ -46,8 +44,7 @@ Samples make_blobs(int P, const std::vector<int>& features,
 
 // Overlapping three-class problem (stay + two successors): the solvers must work for it.
 Samples three_class(std::uint64_t seed, int per_class = 80) {
-  return make_blobs(5, {0, 2, 3}, {{0, 0, 0}, {1.5, 0, 0.5}, {0, 1.5, -0.5}}, {0, 1, 2},
-                    per_class, 1.0, seed);
+  return make_blobs(5, {0, 2, 3}, {{0, 0, 0}, {1.5, 0, 0.5}, {0, 1.5, -0.5}}, {0, 1, 2}, per_class, 1.0, seed);
 }
 
 ClassifierConfig config_for(ClassifierType type) {
@@ -92,11 +89,9 @@ TEST(ClassifierConfigTest, ReportsWhatIsWrong) {
     return check(config);
   };
   EXPECT_EQ(message([](ClassifierConfig& c) { c.svm_C.clear(); }), "svm_C must not be empty");
-  EXPECT_EQ(message([](ClassifierConfig& c) { c.svm_gamma_scale.clear(); }),
-            "svm_gamma_scale must not be empty");
+  EXPECT_EQ(message([](ClassifierConfig& c) { c.svm_gamma_scale.clear(); }), "svm_gamma_scale must not be empty");
   EXPECT_EQ(message([](ClassifierConfig& c) { c.lr_C.clear(); }), "lr_C must not be empty");
-  EXPECT_EQ(message([](ClassifierConfig& c) { c.svm_C = {1.0, 0.0}; }),
-            "svm_C values must be positive");
+  EXPECT_EQ(message([](ClassifierConfig& c) { c.svm_C = {1.0, 0.0}; }), "svm_C values must be positive");
   EXPECT_EQ(message([](ClassifierConfig& c) { c.svm_gamma_scale = {-1.0}; }),
             "svm_gamma_scale values must be positive");
   EXPECT_EQ(message([](ClassifierConfig& c) { c.lr_C = {NAN}; }), "lr_C values must be positive");
@@ -112,8 +107,7 @@ TEST(ClassifierConfigTest, ReportsWhatIsWrong) {
 TEST(TrainClassifierTest, RejectsBadInputs) {
   const Samples s = three_class(1, 10);
   const ClassifierConfig config = config_for(ClassifierType::svm);
-  EXPECT_THROW(train_classifier(Eigen::MatrixXd(5, 0), {}, kFeatures, config, 0),
-               std::invalid_argument);
+  EXPECT_THROW(train_classifier(Eigen::MatrixXd(5, 0), {}, kFeatures, config, 0), std::invalid_argument);
   std::vector<int> short_y(s.y.begin(), s.y.end() - 1);
   EXPECT_THROW(train_classifier(s.X, short_y, kFeatures, config, 0), std::invalid_argument);
   EXPECT_THROW(train_classifier(s.X, s.y, {0, 5}, config, 0), std::invalid_argument);
@@ -208,8 +202,7 @@ TEST(TrainClassifierTest, RecordsChosenHyperParameters) {
   const ClassifierConfig svm_config = config_for(ClassifierType::svm);
   const TransitionClassifier svm = train_classifier(s.X, s.y, kFeatures, svm_config, 1);
   ASSERT_EQ(svm.kind, ClassifierKind::svm);
-  EXPECT_NE(std::find(svm_config.svm_C.begin(), svm_config.svm_C.end(), svm.C),
-            svm_config.svm_C.end());
+  EXPECT_NE(std::find(svm_config.svm_C.begin(), svm_config.svm_C.end(), svm.C), svm_config.svm_C.end());
   bool gamma_in_grid = false;
   for (double scale : svm_config.svm_gamma_scale) gamma_in_grid |= svm.gamma == scale / 3.0;
   EXPECT_TRUE(gamma_in_grid) << svm.gamma;
@@ -268,8 +261,7 @@ TEST(TrainClassifierTest, ConcurrentTrainingMatchesSingleThreaded) {
                                  {three_class(11), ClassifierType::svm, 3}};
   std::vector<TransitionClassifier> expected;
   for (const Job& job : jobs) {
-    expected.push_back(
-        train_classifier(job.samples.X, job.samples.y, kFeatures, config_for(job.type), job.seed));
+    expected.push_back(train_classifier(job.samples.X, job.samples.y, kFeatures, config_for(job.type), job.seed));
   }
   constexpr int kRepeats = 3;
   std::vector<std::vector<TransitionClassifier>> results(jobs.size());
@@ -278,8 +270,7 @@ TEST(TrainClassifierTest, ConcurrentTrainingMatchesSingleThreaded) {
     threads.emplace_back([&, t] {
       const Job& job = jobs[t];
       for (int r = 0; r < kRepeats; ++r) {
-        results[t].push_back(train_classifier(job.samples.X, job.samples.y, kFeatures,
-                                              config_for(job.type), job.seed));
+        results[t].push_back(train_classifier(job.samples.X, job.samples.y, kFeatures, config_for(job.type), job.seed));
       }
     });
   }

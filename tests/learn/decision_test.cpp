@@ -28,9 +28,8 @@ struct Samples {
 // standard deviation sd. The selected rows are mapped to 10 + 5 * value so standardisation has
 // work to do; the other rows of X are noise the classifier must ignore. Classes come in blocks,
 // in the order given, as segments of a demonstration would.
-Samples make_blobs(int P, const std::vector<int>& features,
-                   const std::vector<Eigen::VectorXd>& centres, const std::vector<int>& labels,
-                   int per_class, double sd, std::uint64_t seed) {
+Samples make_blobs(int P, const std::vector<int>& features, const std::vector<Eigen::VectorXd>& centres,
+                   const std::vector<int>& labels, int per_class, double sd, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   const int n = per_class * static_cast<int>(centres.size());
@@ -48,8 +47,8 @@ Samples make_blobs(int P, const std::vector<int>& features,
 }
 
 // Query points spread over (and beyond) the region the blobs occupy.
-Eigen::MatrixXd make_queries(int P, const std::vector<int>& features, double half_width,
-                             int count, std::uint64_t seed) {
+Eigen::MatrixXd make_queries(int P, const std::vector<int>& features, double half_width, int count,
+                             std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(-half_width, half_width);
   Eigen::MatrixXd Q(P, count);
@@ -64,8 +63,7 @@ Eigen::MatrixXd make_queries(int P, const std::vector<int>& features, double hal
 std::vector<double> standardised(const TransitionClassifier& c, const double* x_full) {
   std::vector<double> z;
   for (std::size_t j = 0; j < c.features.size(); ++j) {
-    z.push_back((x_full[c.features[j]] - c.mean[static_cast<Eigen::Index>(j)]) /
-                c.scale[static_cast<Eigen::Index>(j)]);
+    z.push_back((x_full[c.features[j]] - c.mean[static_cast<Eigen::Index>(j)]) / c.scale[static_cast<Eigen::Index>(j)]);
   }
   return z;
 }
@@ -185,8 +183,7 @@ int expect_matches_libsvm(const TransitionClassifier& c, const Eigen::MatrixXd& 
     const double lib_label = svm_predict_values(lib.get(), node.data(), lib_dec.data());
     EXPECT_EQ(decision_values(c, x, scratch), n_dec);
     for (int k = 0; k < n_dec; ++k) {
-      EXPECT_NEAR(scratch.dec[k], lib_dec[static_cast<std::size_t>(k)], kTolerance)
-          << "query " << q << " pair " << k;
+      EXPECT_NEAR(scratch.dec[k], lib_dec[static_cast<std::size_t>(k)], kTolerance) << "query " << q << " pair " << k;
     }
     const int label = decide(c, x, scratch);
     EXPECT_EQ(label, static_cast<int>(lib_label)) << "query " << q;
@@ -212,8 +209,7 @@ int expect_matches_liblinear(const TransitionClassifier& c, const Eigen::MatrixX
     const double lib_label = predict_values(lib.get(), node.data(), lib_dec.data());
     EXPECT_EQ(decision_values(c, x, scratch), n_dec);
     for (int k = 0; k < n_dec; ++k) {
-      EXPECT_NEAR(scratch.dec[k], lib_dec[static_cast<std::size_t>(k)], kTolerance)
-          << "query " << q << " row " << k;
+      EXPECT_NEAR(scratch.dec[k], lib_dec[static_cast<std::size_t>(k)], kTolerance) << "query " << q << " row " << k;
     }
     const int label = decide(c, x, scratch);
     EXPECT_EQ(label, static_cast<int>(lib_label)) << "query " << q;
@@ -252,13 +248,11 @@ Eigen::VectorXd vec(std::initializer_list<double> v) {
 // Overlapping blobs, so the models have many support vectors and non-trivial boundaries.
 const std::vector<int> kFeatures3 = {4, 1, 3};
 const std::vector<Eigen::VectorXd> kTwoCentres = {vec({0, 0, 0}), vec({1.5, 1.0, -0.5})};
-const std::vector<Eigen::VectorXd> kThreeCentres = {vec({0, 0, 0}), vec({2, 0, 0}),
-                                                    vec({0, 2, 1})};
+const std::vector<Eigen::VectorXd> kThreeCentres = {vec({0, 0, 0}), vec({2, 0, 0}), vec({0, 2, 1})};
 
 TEST(DecisionTest, SvmTwoClassMatchesLibsvm) {
   const Samples s = make_blobs(6, kFeatures3, kTwoCentres, {0, 1}, 120, 1.0, 11);
-  const TransitionClassifier c =
-      train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::svm), 5);
+  const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::svm), 5);
   ASSERT_EQ(c.kind, ClassifierKind::svm);
   ASSERT_EQ(c.num_classes(), 2);
   EXPECT_GT(c.sv.rows(), 10);
@@ -268,8 +262,7 @@ TEST(DecisionTest, SvmTwoClassMatchesLibsvm) {
 TEST(DecisionTest, SvmThreeClassMatchesLibsvm) {
   // Labels appear in the order 2, 0, 1, so libsvm's class order differs from sorted order.
   const Samples s = make_blobs(6, kFeatures3, kThreeCentres, {2, 0, 1}, 100, 1.0, 21);
-  const TransitionClassifier c =
-      train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::svm), 6);
+  const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::svm), 6);
   ASSERT_EQ(c.kind, ClassifierKind::svm);
   ASSERT_EQ(c.num_classes(), 3);
   EXPECT_EQ(c.labels, (std::vector<int>{2, 0, 1}));
@@ -279,11 +272,10 @@ TEST(DecisionTest, SvmThreeClassMatchesLibsvm) {
 
 TEST(DecisionTest, SvmFourClassFiveDimsMatchesLibsvm) {
   const std::vector<int> features = {0, 1, 2, 3, 4};
-  const std::vector<Eigen::VectorXd> centres = {vec({0, 0, 0, 0, 0}), vec({2, 0, 0, 1, 0}),
-                                                vec({0, 2, 0, 0, 1}), vec({0, 0, 2, 1, 1})};
+  const std::vector<Eigen::VectorXd> centres = {vec({0, 0, 0, 0, 0}), vec({2, 0, 0, 1, 0}), vec({0, 2, 0, 0, 1}),
+                                                vec({0, 0, 2, 1, 1})};
   const Samples s = make_blobs(5, features, centres, {0, 1, 2, 3}, 60, 1.0, 31);
-  const TransitionClassifier c =
-      train_classifier(s.X, s.y, features, small_config(ClassifierType::svm), 7);
+  const TransitionClassifier c = train_classifier(s.X, s.y, features, small_config(ClassifierType::svm), 7);
   ASSERT_EQ(c.kind, ClassifierKind::svm);
   ASSERT_EQ(c.num_classes(), 4);
   EXPECT_EQ(num_decision_values(c), 6);
@@ -292,8 +284,7 @@ TEST(DecisionTest, SvmFourClassFiveDimsMatchesLibsvm) {
 
 TEST(DecisionTest, SparseLrTwoClassMatchesLiblinear) {
   const Samples s = make_blobs(6, kFeatures3, kTwoCentres, {1, 0}, 120, 1.0, 41);
-  const TransitionClassifier c =
-      train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::sparse_lr), 8);
+  const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::sparse_lr), 8);
   ASSERT_EQ(c.kind, ClassifierKind::sparse_lr);
   ASSERT_EQ(c.num_classes(), 2);
   EXPECT_EQ(c.w.rows(), 1);
@@ -304,8 +295,7 @@ TEST(DecisionTest, SparseLrTwoClassMatchesLiblinear) {
 
 TEST(DecisionTest, SparseLrThreeClassMatchesLiblinear) {
   const Samples s = make_blobs(6, kFeatures3, kThreeCentres, {0, 2, 1}, 100, 1.0, 51);
-  const TransitionClassifier c =
-      train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::sparse_lr), 9);
+  const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::sparse_lr), 9);
   ASSERT_EQ(c.kind, ClassifierKind::sparse_lr);
   ASSERT_EQ(c.num_classes(), 3);
   EXPECT_EQ(c.w.rows(), 3);
@@ -341,8 +331,7 @@ TEST(DecisionTest, ConstantAlwaysAnswersItsClass) {
 
 TEST(DecisionTest, TrainedConstantClassifierAnswersItsClass) {
   const Samples s = make_blobs(6, kFeatures3, {vec({0, 0, 0})}, {1}, 50, 1.0, 61);
-  const TransitionClassifier c =
-      train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::svm), 1);
+  const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::svm), 1);
   ASSERT_EQ(c.kind, ClassifierKind::constant);
   DecisionScratch scratch;
   scratch.reserve(c);
@@ -356,8 +345,7 @@ TEST(DecisionTest, SeparatesWellSeparatedBlobsOnHeldOutPoints) {
   const Samples train = make_blobs(4, features, centres, {0, 1, 2}, 150, 1.0, 71);
   const Samples held_out = make_blobs(4, features, centres, {0, 1, 2}, 200, 1.0, 72);
   for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {
-    const TransitionClassifier c =
-        train_classifier(train.X, train.y, features, small_config(type), 3);
+    const TransitionClassifier c = train_classifier(train.X, train.y, features, small_config(type), 3);
     EXPECT_EQ(c.num_classes(), 3);
     EXPECT_GT(accuracy(c, held_out), 0.95) << "type " << static_cast<int>(type);
     EXPECT_GT(c.cv_accuracy, 0.95);
@@ -370,8 +358,7 @@ TEST(DecisionTest, ScratchGrowsToLargestAndEvaluationKeepsBuffers) {
   const Samples big = make_blobs(6, kFeatures3, kThreeCentres, {0, 1, 2}, 100, 1.0, 81);
   const std::vector<int> one_feature = {5};
   const Samples small = make_blobs(6, one_feature, {vec({0}), vec({4})}, {0, 1}, 30, 1.0, 82);
-  const TransitionClassifier c_big =
-      train_classifier(big.X, big.y, kFeatures3, small_config(ClassifierType::svm), 2);
+  const TransitionClassifier c_big = train_classifier(big.X, big.y, kFeatures3, small_config(ClassifierType::svm), 2);
   const TransitionClassifier c_small =
       train_classifier(small.X, small.y, one_feature, small_config(ClassifierType::svm), 2);
   ASSERT_GT(c_big.sv.rows(), c_small.sv.rows());

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-
 #include "../test_util.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/teach/kinematic_teacher.hpp"
@@ -165,7 +164,6 @@ TEST(Learner, SingleClassDataGiveAConstantClassifier) {
   EXPECT_EQ(c.constant_class, 1);
 }
 
-
 }  // namespace
 }  // namespace seqsync
 
@@ -203,8 +201,9 @@ TEST(Learner, QuietTailBeforeASwitchIsLabelledSwitch) {
 // dropped: switching there was demonstrated.
 TEST(Learner, StaySamplesWhereAnotherDemonstrationSwitchedAreDropped) {
   DemoSet set = test::labelled_set({"a"}, {{test::switch_at('X', 'Y', 10, 20)}, {test::switch_at('X', 'Y', 15, 25)}});
-  for (int i = 0; i < 20; ++i) set.demos[0].F(0, i) = i < 10 ? 0.0 : (i - 10) / 10.0;                // rest at 0, then Y moves
-  for (int i = 0; i < 25; ++i) set.demos[1].F(0, i) = i < 10 ? 0.0 : i < 15 ? -(i - 9) / 10.0 : -0.5;  // rest at 0, drift, Y
+  for (int i = 0; i < 20; ++i) set.demos[0].F(0, i) = i < 10 ? 0.0 : (i - 10) / 10.0;  // rest at 0, then Y moves
+  for (int i = 0; i < 25; ++i)
+    set.demos[1].F(0, i) = i < 10 ? 0.0 : i < 15 ? -(i - 9) / 10.0 : -0.5;  // rest at 0, drift, Y
   const auto graphs = build_sequence_graphs(set);
   const NodeTrainingData data = node_training_data(graphs[0], 0, graphs, nullptr);
   FeatureScaling spread;
@@ -223,16 +222,14 @@ TEST(Learner, StaySamplesWhereAnotherDemonstrationSwitchedAreDropped) {
   EXPECT_EQ(s.y[0], kStay);
 }
 
-
 // A loop X Y X Y: the data after X -> Y (an edge that closes a loop) are only its quiet head, the
 // state at the switch, not the whole Y segment (which covers X's ground backwards).
 TEST(Learner, SwitchDataOfALoopIsTheStateAtTheSwitch) {
   // Feature: X ramps 0 -> 1 (samples 0..9), Y ramps back 1 -> 0 (10..19, its first 3 samples still
   // at 1), X again (20..29), Y (30..39).
-  DemoSet set = test::labelled_set({"a"}, {{std::string(10, 'X') + std::string(10, 'Y') + std::string(10, 'X') +
-                                            std::string(10, 'Y')},
-                                           {std::string(10, 'X') + std::string(10, 'Y') + std::string(10, 'X') +
-                                            std::string(10, 'Y')}});
+  DemoSet set = test::labelled_set(
+      {"a"}, {{std::string(10, 'X') + std::string(10, 'Y') + std::string(10, 'X') + std::string(10, 'Y')},
+              {std::string(10, 'X') + std::string(10, 'Y') + std::string(10, 'X') + std::string(10, 'Y')}});
   for (auto& d : set.demos)
     for (int i = 0; i < 40; ++i) {
       const int k = i % 20;

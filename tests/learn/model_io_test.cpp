@@ -141,19 +141,27 @@ TEST(ModelFile, DefectsAreRefusedClearly) {
       {"format", [](auto& j) { j["format"] = "seqsync-demoset"; }, "expected 'seqsync-model'"},
       {"no format", [](auto& j) { j.erase("format"); }, "missing \"format\""},
       {"unknown field", [](auto& j) { j["extra"] = 1; }, "unknown field \"extra\""},
-      {"unknown node field", [](auto& j) { j["flows"][0]["nodes"][0]["x"] = 1; }, "flows[0].nodes[0]: unknown field \"x\""},
+      {"unknown node field", [](auto& j) { j["flows"][0]["nodes"][0]["x"] = 1; },
+       "flows[0].nodes[0]: unknown field \"x\""},
       {"approach", [](auto& j) { j["approach"] = "magic"; }, "unknown approach 'magic'"},
       {"classifier", [](auto& j) { j["options"]["classifier"] = "tree"; }, "unknown classifier 'tree'"},
       {"flow name", [](auto& j) { j["flows"][0]["name"] = "left"; }, "does not match task flow"},
       {"successor", [](auto& j) { j["flows"][0]["nodes"][0]["successors"][0] = "Nope"; }, "unknown MP 'Nope'"},
       {"goal size", [](auto& j) { j["flows"][0]["nodes"][0]["goal"].push_back(1.0); }, "goal: expected 3 values"},
-      {"sv shape", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["sv"][0].push_back(0.0); }, "expected 11 values"},
-      {"rho size", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["rho"].push_back(0.0); }, "rho: expected 1 values"},
+      {"sv shape", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["sv"][0].push_back(0.0); },
+       "expected 11 values"},
+      {"rho size", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["rho"].push_back(0.0); },
+       "rho: expected 1 values"},
       {"n_sv", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["n_sv"][0] = 100000; }, "sv: expected"},
       {"scale", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["scale"][0] = 0.0; }, "scales must be positive"},
-      {"feature", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["features"][0] = "nope"; }, "unknown feature 'nope'"},
+      {"feature", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["features"][0] = "nope"; },
+       "unknown feature 'nope'"},
       {"label range", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["labels"][0] = 7; }, "out of range"},
-      {"terminal", [](auto& j) { j["flows"][0]["nodes"][4]["classifier"] = {{"kind", "svm"}}; }, ""},
+      {"terminal",
+       [](auto& j) {
+         j["flows"][0]["nodes"][4]["classifier"] = {{"kind", "svm"}};
+       },
+       ""},
       {"group flow",
        [](auto& j) {
          j["sync_groups"][0][1] = {{"flow", "wam"}, {"from", "Init"}, {"to", "Push"}, {"occurrence", 1}};
@@ -161,13 +169,14 @@ TEST(ModelFile, DefectsAreRefusedClearly) {
        "two transitions of flow wam"},
       {"group edge", [](auto& j) { j["sync_groups"][0][0]["to"] = "LetGo"; }, "no edge Push -> LetGo"},
       {"old occurrence index", [](auto& j) { j["sync_groups"][0][0]["occurrence"] = 2; }, "learn it again"},
-      {"occurrence and repeats",
-       [](auto& j) { j["sync_groups"][0][0]["repeats"] = true; },
+      {"occurrence and repeats", [](auto& j) { j["sync_groups"][0][0]["repeats"] = true; },
        "needs exactly one of 'occurrence' (1) and 'repeats'"},
-      {"repeats false", [](auto& j) {
+      {"repeats false",
+       [](auto& j) {
          j["sync_groups"][0][0].erase("occurrence");
          j["sync_groups"][0][0]["repeats"] = false;
-       }, "must be true"},
+       },
+       "must be true"},
       {"transition occurrence", [](auto& j) { j["flows"][0]["transitions"][1]["occurrence"] = 3; }, "learn it again"},
       {"min support", [](auto& j) { j["options"]["min_support"] = 0.0; }, "minimum support"},
       {"threshold method", [](auto& j) { j["options"]["thresholds"] = "sometimes"; }, "expected \"fixed\" or \"auto\""},

@@ -9,8 +9,8 @@
 #include <set>
 #include <sstream>
 
-#include "sim_test_util.hpp"
 #include "../file_util.hpp"
+#include "sim_test_util.hpp"
 
 namespace {
 

@@ -92,10 +92,10 @@ TEST(Condition, StartedApartAndOrder) {
   ConditionState s(t);
   Inputs in;
   EXPECT_FALSE(s.evaluate(t, 0, in.at(5.0)));  // neither started
-  in.started[1] = 5.0;                          // flow 0 starts MP 1 at 5 s
+  in.started[1] = 5.0;                         // flow 0 starts MP 1 at 5 s
   EXPECT_FALSE(s.evaluate(t, 0, in.at(5.3)));
   EXPECT_TRUE(s.evaluate(t, 0, in.at(5.31)));  // the other is more than 0.3 s late
-  in.started[3] = 5.2;                          // ... it started 0.2 s after
+  in.started[3] = 5.2;                         // ... it started 0.2 s after
   EXPECT_FALSE(s.evaluate(t, 0, in.at(9.0)));
   in.started[3] = 5.5;
   EXPECT_TRUE(s.evaluate(t, 0, in.at(9.0)));

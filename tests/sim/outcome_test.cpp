@@ -88,8 +88,8 @@ TEST(BoxOutcome, ReasonsAreTheSceneFilesAndDetailsExplain) {
   const auto scene = load_scene("box");
   std::vector<std::string> reasons;
   for (const OutcomeRule& r : scene->spec().outcome) reasons.push_back(r.success ? "success" : r.reason);
-  EXPECT_EQ(reasons, (std::vector<std::string>{"dropped_on_floor", "arm_stuck", "success", "left_on_table",
-                                               "outside_drawer"}));
+  EXPECT_EQ(reasons,
+            (std::vector<std::string>{"dropped_on_floor", "arm_stuck", "success", "left_on_table", "outside_drawer"}));
   EXPECT_STREQ(to_string(OutcomeStatus::failure), "failure");
   EXPECT_STREQ(kTimeout, "timeout");
   EXPECT_STREQ(kSimError, "sim_error");
@@ -151,8 +151,7 @@ TEST_F(SimpleOutcome, AboveHeadBeforeTheOtherHandReachedTheChestIsAViolation) {
   go(0, "AboveHead");
   wait(0.05);
   EXPECT_EQ(sim_.outcome().reason, "order_violated");
-  EXPECT_EQ(sim_.outcome().detail,
-            "the left hand started AboveHead before the right hand had reached FrontOfChest");
+  EXPECT_EQ(sim_.outcome().detail, "the left hand started AboveHead before the right hand had reached FrontOfChest");
 }
 
 TEST_F(SimpleOutcome, AboveHeadMustStartTogether) {

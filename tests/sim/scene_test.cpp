@@ -37,8 +37,10 @@ fs::path edited(const fs::path& dir, const std::string& scene, const std::string
                 bool in_robot = false) {
   const std::string robot = scene == "box" ? "box_picking.xml" : "simple_task.xml";
   std::string json = read(kModels / (scene + ".json")), xml = read(kModels / robot);
-  if (in_robot) xml = replaced(xml, from, to);
-  else json = replaced(json, from, to);
+  if (in_robot)
+    xml = replaced(xml, from, to);
+  else
+    json = replaced(json, from, to);
   write_text(dir / robot, xml);
   write_text(dir / (scene + ".json"), json);
   return dir / (scene + ".json");
@@ -202,14 +204,16 @@ TEST(Scene, SceneFileErrorsNameFileFieldAndProblem) {
                "teacher.flows.wam[1].wait: expected an interval [lo, hi] with lo <= hi");
   expect_error(edited(dir.path(), "box", "\"time_limit\": 60", "\"time_limit\": \"60\""),
                "outcome.time_limit: expected a number, found a string");
-  expect_error(edited(dir.path(), "box", "\"hand_site\": \"wam_hand\"", "\"hand_site\": \"wam_hand\", \"hand_sight\": 1"),
-               "flows[0].hand_sight: unknown field");
+  expect_error(
+      edited(dir.path(), "box", "\"hand_site\": \"wam_hand\"", "\"hand_site\": \"wam_hand\", \"hand_sight\": 1"),
+      "flows[0].hand_sight: unknown field");
   expect_error(edited(dir.path(), "box", "\"format\": \"seqsync-scene\"", "\"format\": \"seqsync-model\""),
                "format: is 'seqsync-model', expected 'seqsync-scene'");
   expect_error(edited(dir.path(), "box", "\"mjcf\": \"box_picking.xml\"", "\"mjcf\": \"nothing.xml\""),
                "robot.mjcf: no such file");
-  expect_error(edited(dir.path(), "box", "\"between\": [\"wam_hand\", \"box\"]", "\"between\": [\"wam_hand\", \"crate\"]"),
-               "contacts[0].between[1]: no geom group named 'crate'");
+  expect_error(
+      edited(dir.path(), "box", "\"between\": [\"wam_hand\", \"box\"]", "\"between\": [\"wam_hand\", \"crate\"]"),
+      "contacts[0].between[1]: no geom group named 'crate'");
   expect_error(edited(dir.path(), "box", "\"schunk_hand\": [\"schunk_palm\", \"schunk_fence\"]",
                       "\"schunk_hand\": [\"schunk_palm\", \"schunk_fingers\"]"),
                "geom_groups.schunk_hand[1]: no geom 'schunk_fingers' in box_picking.xml");
@@ -253,7 +257,8 @@ std::string urdf_arm(const std::string& side, double y) {
          "\"/><child link=\"" + link + "\"/><origin xyz=\"" + origin + "\"/><axis xyz=\"" + axes[j - 1] +
          "\"/><limit lower=\"-2.5\" upper=\"2.5\" effort=\"50\" velocity=\"5\"/></joint>\n";
     s += "<link name=\"" + link +
-         "\"><inertial><origin xyz=\"0 0 0.15\"/><mass value=\"0.5\"/><inertia ixx=\"0.004\" iyy=\"0.004\" izz=\"0.001\" "
+         "\"><inertial><origin xyz=\"0 0 0.15\"/><mass value=\"0.5\"/><inertia ixx=\"0.004\" iyy=\"0.004\" "
+         "izz=\"0.001\" "
          "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial><collision><origin xyz=\"0 0 0.15\"/><geometry><box size=\"0.04 "
          "0.04 0.3\"/></geometry></collision></link>\n";
     parent = link;
@@ -273,18 +278,21 @@ TEST(Scene, UrdfRobotsGetServosSitesAndBodyGeomGroups) {
              "0.05\" mass=\"0.2\"/></body></worldbody></mujoco>\n");
   auto flow = [](const std::string& side) {
     return "{\"name\": \"" + side + "\", \"joints\": [\"" + side + "_j1\", \"" + side + "_j2\", \"" + side +
-           "_j3\"], \"hand_site\": \"" + side + "_hand\", \"start\": [0, 0, 0], \"home\": [0, 0.4, 0.8], \"mps\": "
+           "_j3\"], \"hand_site\": \"" + side +
+           "_hand\", \"start\": [0, 0, 0], \"home\": [0, 0.4, 0.8], \"mps\": "
            "[{\"name\": \"Init\", \"goal\": [0, 0, 0]}]}";
   };
   const std::string scene =
-      std::string("{\"format\": \"seqsync-scene\", \"version\": 1, \"robot\": {\"urdf\": \"arms.urdf\", "
-                  "\"environment\": \"world.xml\", \"servo\": {\"kp\": 200, \"kv\": 10}, \"sites\": {\"l_hand\": "
-                  "{\"body\": \"l_link3\", \"pos\": [0, 0, 0.3]}, \"r_hand\": {\"body\": \"r_link3\", \"pos\": [0, 0, "
-                  "0.3]}}}, \"flows\": [") +
+      std::string(
+          "{\"format\": \"seqsync-scene\", \"version\": 1, \"robot\": {\"urdf\": \"arms.urdf\", "
+          "\"environment\": \"world.xml\", \"servo\": {\"kp\": 200, \"kv\": 10}, \"sites\": {\"l_hand\": "
+          "{\"body\": \"l_link3\", \"pos\": [0, 0, 0.3]}, \"r_hand\": {\"body\": \"r_link3\", \"pos\": [0, 0, "
+          "0.3]}}}, \"flows\": [") +
       flow("l") + ", " + flow("r") +
       "], \"objects\": [{\"name\": \"crate\", \"body\": \"crate\"}], \"geom_groups\": {\"l_hand\": [\"body:l_link3\"], "
       "\"crate\": [\"crate\"]}, \"contacts\": [{\"feature\": \"l.contact\", \"flow\": \"l\", \"between\": [\"l_hand\", "
-      "\"crate\"]}], \"teacher\": {\"flows\": {\"l\": [{\"mp\": \"Init\"}], \"r\": [{\"mp\": \"Init\"}]}}, \"outcome\": "
+      "\"crate\"]}], \"teacher\": {\"flows\": {\"l\": [{\"mp\": \"Init\"}], \"r\": [{\"mp\": \"Init\"}]}}, "
+      "\"outcome\": "
       "{\"rules\": [{\"success\": true, \"when\": {\"reached\": \"l.Init\"}}]}}";
   write_text(dir.path() / "scene.json", scene);
   SceneSpec spec = read_scene_file(dir.path() / "scene.json");

@@ -8,11 +8,10 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "../../bench/malloc_counter.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/sim/teacher.hpp"
 #include "sim_test_util.hpp"
-
-#include "../../bench/malloc_counter.hpp"
 
 namespace seqsync::sim {
 namespace {

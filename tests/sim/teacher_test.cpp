@@ -5,9 +5,9 @@
 #include <cmath>
 #include <set>
 
+#include "../test_util.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/sequence/sequence_graph.hpp"
-#include "../test_util.hpp"
 #include "seqsync/sync/sync_points.hpp"
 #include "sim_test_util.hpp"
 

@@ -25,10 +25,9 @@ const TransitionPair* find_pair(const SyncAnalysis& an, const TransitionId& a, c
 // Differences -0.1, 0.1, -0.2: mean -1/15 = -0.0667; deviations -1/30, 1/6, -2/15;
 // squares sum to 0.046667, over M-1 = 2: variance 0.023333.
 TEST(SyncPoints, HandWorkedExample) {
-  const DemoSet set = test::labelled_set({"a", "b"},
-                                         {{switch_at('X', 'Y', 10, 40), switch_at('P', 'Q', 11, 40)},
-                                          {switch_at('X', 'Y', 20, 40), switch_at('P', 'Q', 19, 40)},
-                                          {switch_at('X', 'Y', 30, 40), switch_at('P', 'Q', 32, 40)}});
+  const DemoSet set = test::labelled_set({"a", "b"}, {{switch_at('X', 'Y', 10, 40), switch_at('P', 'Q', 11, 40)},
+                                                      {switch_at('X', 'Y', 20, 40), switch_at('P', 'Q', 19, 40)},
+                                                      {switch_at('X', 'Y', 30, 40), switch_at('P', 'Q', 32, 40)}});
   const SyncAnalysis an = analyse(set);
   EXPECT_EQ(an.demonstrations, 3);
   const TransitionId xy{0, 0, 1}, pq{1, 0, 1}, a_start{0, kNoMp, 0}, b_start{1, kNoMp, 0};
@@ -171,8 +170,8 @@ TEST(SyncPoints, GroupWithTwoTransitionsOfOneFlowIsSkipped) {
 // The thesis's rule (--min-support 1): a transition missing from a demonstration takes no part.
 TEST(SyncPoints, TransitionsMissingFromSomeDemonstrationsAreSkipped) {
   // dt = 1 s keeps the switches at 2 s and 4 s well apart from the starts.
-  const DemoSet set = test::labelled_set(
-      {"a", "b"}, {{"XXYYZZ", "PPQQQQ"}, {"XXYYYY", "PPQQQQ"}, {"XXYYZZ", "PPQQQQ"}}, 1.0);
+  const DemoSet set =
+      test::labelled_set({"a", "b"}, {{"XXYYZZ", "PPQQQQ"}, {"XXYYYY", "PPQQQQ"}, {"XXYYZZ", "PPQQQQ"}}, 1.0);
   SyncConfig thesis;
   thesis.min_support = 1.0;
   const SyncAnalysis an = analyse(set, thesis);

@@ -6,9 +6,9 @@
 #include <set>
 #include <utility>
 
+#include "../test_util.hpp"
 #include "seqsync/sequence/sequence_graph.hpp"
 #include "seqsync/sync/sync_points.hpp"
-#include "../test_util.hpp"
 
 namespace seqsync {
 namespace {

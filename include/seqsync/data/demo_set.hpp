@@ -34,9 +34,9 @@ struct Task {
 
 // One recorded demonstration: n samples of d features and, when labelled, one MP label per flow.
 struct Demonstration {
-  std::string name;    // file name, e.g. "demo_01.csv"
-  Eigen::VectorXd t;   // n sample times in seconds, strictly increasing
-  Eigen::MatrixXd F;   // d x n features, one column per sample, in Task::features order
+  std::string name;   // file name, e.g. "demo_01.csv"
+  Eigen::VectorXd t;  // n sample times in seconds, strictly increasing
+  Eigen::MatrixXd F;  // d x n features, one column per sample, in Task::features order
   // labels[c][i]: MP id (index into DemoSet::mp_names[c]) of flow c at sample i; empty if unlabelled.
   std::vector<std::vector<int>> labels;
 
@@ -84,8 +84,8 @@ std::string read_file(const std::filesystem::path& path);
 std::string task_to_json(const Task& task);
 // One CSV: header `t,<features...>[,label:<flow>...]`, one row per sample.
 std::string demo_to_csv(const DemoSet& set, const Demonstration& demo);
-// Writes the set as a folder (task.json + CSVs + goals.json when the set has goals). Writes into a temporary sibling and renames,
-// so on failure nothing half-written is left; refuses a non-empty `dir` unless `force`.
+// Writes the set as a folder (task.json + CSVs + goals.json when the set has goals). Writes into a temporary sibling
+// and renames, so on failure nothing half-written is left; refuses a non-empty `dir` unless `force`.
 void save_demo_set(const DemoSet& set, const std::filesystem::path& dir, bool force);
 
 // ---- checks ----

@@ -27,8 +27,8 @@ class JsonField {
   [[noreturn]] void fail(const std::string& what) const;
 
   // ---- objects ----
-  bool has(const char* key) const;                   // false as well when this is not an object
-  JsonField operator[](const char* key) const;       // a required member; this must be an object
+  bool has(const char* key) const;                       // false as well when this is not an object
+  JsonField operator[](const char* key) const;           // a required member; this must be an object
   std::optional<JsonField> find(const char* key) const;  // an optional member
   // Refuses members not in `keys` (a misspelt option is an error, not silently ignored).
   void allow_only(std::initializer_list<const char*> keys) const;
@@ -45,14 +45,14 @@ class JsonField {
   std::string string() const;
   std::string name() const;  // a non-empty string without control characters
   bool boolean() const;
-  double number() const;                         // finite
-  double number(double lo, double hi) const;     // finite, in [lo, hi]
-  double positive() const;                       // finite, > 0
-  double non_negative() const;                   // finite, >= 0
+  double number() const;                      // finite
+  double number(double lo, double hi) const;  // finite, in [lo, hi]
+  double positive() const;                    // finite, > 0
+  double non_negative() const;                // finite, >= 0
   long long integer(long long lo, long long hi) const;
-  Eigen::Vector3d vector3() const;               // [x, y, z], finite
-  Eigen::VectorXd vector() const;                // [..], finite
-  std::vector<std::string> names() const;        // ["a", "b"], each a name()
+  Eigen::Vector3d vector3() const;         // [x, y, z], finite
+  Eigen::VectorXd vector() const;          // [..], finite
+  std::vector<std::string> names() const;  // ["a", "b"], each a name()
   // [lo, hi] with lo <= hi, both in [min, max].
   std::pair<double, double> interval(double min, double max) const;
 

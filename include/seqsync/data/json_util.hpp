@@ -17,8 +17,7 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file)
 
 // Checks "format" (== expected) and "version" (== 1). When !required both may be absent.
 // (JsonField::check_format.)
-void check_format_and_version(const nlohmann::json& j, const std::string& file, const char* expected,
-                              bool required);
+void check_format_and_version(const nlohmann::json& j, const std::string& file, const char* expected, bool required);
 
 const nlohmann::json& get_member(const nlohmann::json& j, const char* key, const std::string& file);
 std::string get_string(const nlohmann::json& j, const char* key, const std::string& file);

@@ -15,9 +15,9 @@ namespace seqsync::eval {
 
 struct DemoConfig {
   std::vector<std::string> scenes = {"box", "simple"};  // built-in names or scene files
-  int trials = 10;  // evaluation trials per scene
-  int demos = 10;   // demonstrations per set
-  int threads = 0;  // trials in parallel (0: all cores)
+  int trials = 10;                                      // evaluation trials per scene
+  int demos = 10;                                       // demonstrations per set
+  int threads = 0;                                      // trials in parallel (0: all cores)
   std::uint64_t seed = 1;
   std::vector<std::string> approaches = {"sync", "sync-nogate", "implicit", "local", "hierarchical"};
   // Progress lines ("box: taught 10 demonstrations (2.1 s)"); may be empty.

@@ -25,12 +25,12 @@ struct EvalConfig {
   std::string scene = "box";  // a built-in scene's name or a scene file's path
   int trials = 10;
   std::vector<std::string> approaches = {"sync", "sync-nogate", "implicit", "local", "hierarchical"};
-  bool segmented = false;            // learn from the Segmenter's labels instead of the teacher's
-  int demos = 10;                    // demonstrations per trial
-  int threads = 0;                   // trials in parallel (0: hardware concurrency)
+  bool segmented = false;  // learn from the Segmenter's labels instead of the teacher's
+  int demos = 10;          // demonstrations per trial
+  int threads = 0;         // trials in parallel (0: hardware concurrency)
   std::uint64_t seed = 1;
-  double noise = 0.002;              // m: sensor noise on the executor's position features
-  double max_start_offset = 2.0;     // s: one flow starts uniformly within [0, this] later
+  double noise = 0.002;           // m: sensor noise on the executor's position features
+  double max_start_offset = 2.0;  // s: one flow starts uniformly within [0, this] later
   ClassifierType classifier = ClassifierType::svm;
   // Called after every finished trial (from worker threads, serialised): done, total.
   std::function<void(int, int)> progress;
@@ -55,10 +55,10 @@ struct ApproachSummary {
   int trials = 0;
   std::map<std::string, int> failures;  // reason -> count
   ErrorCases error_cases;
-  long sync_gap_max = 0;                // ticks, over every measured gap
+  long sync_gap_max = 0;  // ticks, over every measured gap
   double sync_gap_mean = 0.0;
   int sync_gaps_measured = 0;
-  int sync_gaps_missing = 0;            // a member never switched
+  int sync_gaps_missing = 0;  // a member never switched
   double rate() const { return trials > 0 ? static_cast<double>(successes) / trials : 0.0; }
 };
 

@@ -60,19 +60,19 @@ class ErrorJudge {
   const sim::SceneSpec& scene_;
   GroundTruth truth_;
   sim::ConditionState state_;
-  std::vector<int> active_mp_;    // per flow: the scene MP index of active_ (-1: none)
-  std::vector<double> started_;   // per flow and scene MP: when the judge saw it entered (s; < 0: not)
+  std::vector<int> active_mp_;   // per flow: the scene MP index of active_ (-1: none)
+  std::vector<double> started_;  // per flow and scene MP: when the judge saw it entered (s; < 0: not)
   int max_mps_ = 1;
   std::vector<std::vector<int>> node_to_truth_;
   double period_;
-  std::vector<int> node_, active_;           // per flow: model node, truth MP index
-  std::vector<long> held_since_;             // per flow: tick the switch condition first held, -1
+  std::vector<int> node_, active_;  // per flow: model node, truth MP index
+  std::vector<long> held_since_;    // per flow: tick the switch condition first held, -1
   std::vector<bool> held_ever_, late_counted_;
-  std::vector<bool> early_switch_;           // per flow: it made an early switch
+  std::vector<bool> early_switch_;              // per flow: it made an early switch
   std::vector<std::vector<long>> switch_tick_;  // per flow, per truth MP index: tick it was entered
   ErrorCases cases_;
   std::vector<std::string> notes_;
-  std::vector<double> entered_at_;   // per flow
+  std::vector<double> entered_at_;  // per flow
   void note(long tick, int flow, const std::string& what);
 };
 

@@ -19,17 +19,17 @@ struct ScenePicture {
 
 // Everything the report shows of one scene.
 struct SceneReport {
-  std::string scene;                        // "box" | "simple"
+  std::string scene;  // "box" | "simple"
   int demonstrations = 0;
-  std::vector<SequenceGraph> graphs;        // of the teacher's labels
-  SyncAnalysis analysis;                    // of the teacher's labels
+  std::vector<SequenceGraph> graphs;  // of the teacher's labels
+  SyncAnalysis analysis;              // of the teacher's labels
   std::vector<SequenceGraph> segmented_graphs;
-  SyncAnalysis segmented_analysis;          // of the Segmenter's labels
-  SegmentationScore segmentation;           // segmented against the teacher's labels
-  std::vector<std::string> approaches;      // in order
+  SyncAnalysis segmented_analysis;      // of the Segmenter's labels
+  SegmentationScore segmentation;       // segmented against the teacher's labels
+  std::vector<std::string> approaches;  // in order
   std::map<std::string, SkillModel> models;
   std::map<std::string, ReproduceRun> runs;  // one closed-loop run per approach
-  std::vector<double> run_offsets;          // start offsets of those runs
+  std::vector<double> run_offsets;           // start offsets of those runs
   EvalResult eval;
   std::vector<ScenePicture> pictures;
 };

@@ -42,17 +42,17 @@ struct SwitchRecord {
 
 struct ReproduceRun {
   sim::Outcome outcome;
-  double duration = 0.0;             // s simulated
+  double duration = 0.0;  // s simulated
   long ticks = 0;
   std::vector<SwitchRecord> switches;  // starts included (from = -1)
   // Activations: per tick, its time and the node of every flow (-1 before its start).
   std::vector<double> t;
   std::vector<std::vector<int>> nodes;  // nodes[c][tick]
-  Demonstration features;             // true features per tick, labelled with the active MPs
+  Demonstration features;               // true features per tick, labelled with the active MPs
   ErrorCases error_cases;
-  std::vector<std::string> error_notes;  // what each counted error case was
+  std::vector<std::string> error_notes;        // what each counted error case was
   std::vector<std::optional<long>> sync_gaps;  // per ground-truth SP
-  int rejected_steps = 0;             // ticks whose input the executor rejected (non-finite)
+  int rejected_steps = 0;                      // ticks whose input the executor rejected (non-finite)
 };
 
 // Runs `model` in `sim` (reset first) until the outcome is decided or the simulation's timeout.

@@ -23,22 +23,22 @@ const char* to_string(FlowStatus s);
 // Result of one step.
 enum class StepResult : std::uint8_t {
   ok,
-  input_rejected,  // a non-finite feature or time: every flow keeps its MP
-  wrong_size,      // the feature vector does not have the model's size: nothing changed
+  input_rejected,       // a non-finite feature or time: every flow keeps its MP
+  wrong_size,           // the feature vector does not have the model's size: nothing changed
   time_not_increasing,  // t is not after the previous step's t: nothing changed
 };
 const char* to_string(StepResult r);
 
 struct FlowState {
-  int node = -1;                // active node (MP id), -1 before the start
+  int node = -1;  // active node (MP id), -1 before the start
   FlowStatus status = FlowStatus::not_started;
-  double start_time = 0.0;      // when the flow starts
-  double entered_at = 0.0;      // when the active node became active
-  double time_in_node = 0.0;    // t - entered_at at the last step
-  int pending = -1;             // successor node latched while waiting for a sync group, else -1
-  int previous = -1;            // the node before the last switch, -1 before the first
-  bool switched = false;        // the flow changed node (or started) in the last step
-  int decided = kStay;          // the classifier's class in the last step (internal)
+  double start_time = 0.0;    // when the flow starts
+  double entered_at = 0.0;    // when the active node became active
+  double time_in_node = 0.0;  // t - entered_at at the last step
+  int pending = -1;           // successor node latched while waiting for a sync group, else -1
+  int previous = -1;          // the node before the last switch, -1 before the first
+  bool switched = false;      // the flow changed node (or started) in the last step
+  int decided = kStay;        // the classifier's class in the last step (internal)
 };
 
 // Everything the executor changes while running, sized once for a model.
@@ -58,7 +58,7 @@ struct ExecutorState {
   std::vector<std::uint8_t> flow_ready;   // [group * flows + flow]: scratch for this tick
   std::vector<int> fired_groups;          // groups that fired in the last step (first num_fired)
   int num_fired = 0;
-  int combination = -1;                   // hierarchical approach: the active higher-level node
+  int combination = -1;  // hierarchical approach: the active higher-level node
   DecisionScratch scratch;
   double last_t = 0.0;
   bool has_last_t = false;

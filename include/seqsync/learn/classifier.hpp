@@ -43,12 +43,12 @@ inline constexpr int kStay = 0;
 // A trained classifier, in the form the model file stores and the executor evaluates.
 struct TransitionClassifier {
   ClassifierKind kind = ClassifierKind::terminal;
-  int constant_class = kStay;    // for kind == constant
+  int constant_class = kStay;  // for kind == constant
 
   // Input: x_full is the whole feature vector; the classifier reads x_full[features[j]],
   // standardised as (x - mean[j]) / scale[j].
   std::vector<int> features;
-  Eigen::VectorXd mean, scale;   // size = features.size()
+  Eigen::VectorXd mean, scale;  // size = features.size()
 
   // Class labels of the model's classes, in the library's internal order (svm: libsvm's
   // model->label; sparse_lr: liblinear's model->label; progress: kStay, then the successors
@@ -58,38 +58,39 @@ struct TransitionClassifier {
   // Hyper-parameters that were chosen (recorded for provenance; C for both, gamma for svm).
   double C = 1.0;
   double gamma = 0.0;
-  double cv_accuracy = 0.0;      // cross-validated accuracy of the chosen hyper-parameters
+  double cv_accuracy = 0.0;  // cross-validated accuracy of the chosen hyper-parameters
 
   // svm (libsvm C-SVC, RBF kernel exp(-gamma |x - sv|^2), one-vs-one):
-  Eigen::MatrixXd sv;            // l x p support vectors (standardised), one row each
-  Eigen::MatrixXd sv_coef;       // (nr_class - 1) x l, as libsvm's sv_coef
-  std::vector<int> n_sv;         // nr_class: support vectors per class, as libsvm's nSV
-  Eigen::VectorXd rho;           // nr_class*(nr_class-1)/2, as libsvm's rho
+  Eigen::MatrixXd sv;       // l x p support vectors (standardised), one row each
+  Eigen::MatrixXd sv_coef;  // (nr_class - 1) x l, as libsvm's sv_coef
+  std::vector<int> n_sv;    // nr_class: support vectors per class, as libsvm's nSV
+  Eigen::VectorXd rho;      // nr_class*(nr_class-1)/2, as libsvm's rho
 
   // sparse_lr (liblinear L1R_LR): decision value of class row r = w.row(r) . z + bias_w[r].
   // For two classes liblinear keeps one row (positive = labels[0]).
-  Eigen::MatrixXd w;             // nr_w x p
-  Eigen::VectorXd bias_w;        // nr_w
+  Eigen::MatrixXd w;       // nr_w x p
+  Eigen::VectorXd bias_w;  // nr_w
   // progress (kernel ridge regression, RBF kernel exp(-gamma |z - sv_i|^2) on the l training
   // points sv): row r = 0..k-2 predicts the MP's progress towards successor labels[r + 1] (0 at the
   // MP's start, 1 at the switch), bias_w[r] + sum_i sv_coef(r, i) k(z, sv_i); the flow switches to
   // labels[r + 1] once that reaches threshold[r] (the largest margin wins).
-  Eigen::VectorXd threshold;     // k - 1 (progress only)
+  Eigen::VectorXd threshold;  // k - 1 (progress only)
 
   int num_classes() const { return static_cast<int>(labels.size()); }
 };
 
 // Training settings (the grids of the other types are not used by progress, whose ridge
-// regularisation grid is fixed in its row: src/learn/classifiers/progress.cpp). Subsampling: each class keeps at most max_samples_per_class samples, taken
-// evenly spaced in the order given (time order), so long demonstrations cost what short ones do.
+// regularisation grid is fixed in its row: src/learn/classifiers/progress.cpp). Subsampling: each class keeps at most
+// max_samples_per_class samples, taken evenly spaced in the order given (time order), so long demonstrations cost what
+// short ones do.
 struct ClassifierConfig {
   ClassifierType type = ClassifierType::svm;
   int max_samples_per_class = 300;
-  int folds = 3;                                       // cross-validation folds (seeded split)
+  int folds = 3;  // cross-validation folds (seeded split)
   std::vector<double> svm_C = {1.0, 10.0, 100.0};
   std::vector<double> svm_gamma_scale = {0.3, 1.0, 3.0};  // gamma = scale / p (p = #features)
   std::vector<double> lr_C = {0.1, 1.0, 10.0};
-  double eps = 1e-3;                                   // solver tolerance (libsvm and liblinear)
+  double eps = 1e-3;  // solver tolerance (libsvm and liblinear)
   // Standardise with the whole demonstration set's mean and spread (true) rather than the node's
   // own training data (false). A feature that barely moves in one node's data (a hand resting at
   // its goal) would otherwise get a tiny scale, and millimetres of difference in closed loop would
@@ -125,9 +126,8 @@ struct SamplePhase {
   std::vector<int> toward;       // n successor classes k >= 1, or kStay (towards none)
 };
 TransitionClassifier train_classifier(const Eigen::MatrixXd& X, const std::vector<int>& y,
-                                      const std::vector<int>& features,
-                                      const ClassifierConfig& config, std::uint64_t seed,
-                                      const FeatureScaling* scaling = nullptr,
+                                      const std::vector<int>& features, const ClassifierConfig& config,
+                                      std::uint64_t seed, const FeatureScaling* scaling = nullptr,
                                       const SamplePhase* phase = nullptr);
 
 // Silences libsvm's and liblinear's printing to stdout (idempotent, thread-safe).

@@ -9,10 +9,10 @@ namespace seqsync {
 // Preallocated work space for evaluating classifiers; reserve() it once for every classifier
 // it will serve (it grows to the largest), then evaluation never allocates.
 struct DecisionScratch {
-  Eigen::VectorXd z;        // standardised inputs
-  Eigen::VectorXd kernel;   // kernel values against the support vectors
-  Eigen::VectorXd dec;      // decision values
-  Eigen::VectorXi votes;    // one-vs-one votes
+  Eigen::VectorXd z;       // standardised inputs
+  Eigen::VectorXd kernel;  // kernel values against the support vectors
+  Eigen::VectorXd dec;     // decision values
+  Eigen::VectorXi votes;   // one-vs-one votes
 
   void reserve(const TransitionClassifier& c);
 };

@@ -47,15 +47,15 @@ struct ModelNode {
   // else the mean end point of the MP's segments in the world frame.
   Eigen::VectorXd goal;
   std::string goal_frame = "world";  // "world" or an object (feature prefix, e.g. "box")
-  int initial_count = 0;         // demonstrations starting in it
-  std::vector<int> successors;   // node indices; classifier class k >= 1 is successors[k-1]
+  int initial_count = 0;             // demonstrations starting in it
+  std::vector<int> successors;       // node indices; classifier class k >= 1 is successors[k-1]
   TransitionClassifier classifier;
 };
 
 struct ModelFlow {
   std::string name;
-  std::vector<ModelNode> nodes;  // node index = MP id
-  int initial_node = 0;          // the most frequent first MP (ties: lowest id)
+  std::vector<ModelNode> nodes;              // node index = MP id
+  int initial_node = 0;                      // the most frequent first MP (ties: lowest id)
   std::vector<ModelTransition> transitions;  // as in the sequence graph
   int node_index(const std::string& mp) const;
 };
@@ -63,15 +63,15 @@ struct ModelFlow {
 // A node of the hierarchical approach's higher-level graph: one combination of MPs active together
 // in the demonstrations. Its classifier (global state) picks stay or the next combination.
 struct HierarchyNode {
-  std::vector<int> mps;          // per flow: its node index
-  int initial_count = 0;         // demonstrations starting in this combination
-  std::vector<int> successors;   // hierarchy node indices; class k >= 1 is successors[k-1]
+  std::vector<int> mps;         // per flow: its node index
+  int initial_count = 0;        // demonstrations starting in this combination
+  std::vector<int> successors;  // hierarchy node indices; class k >= 1 is successors[k-1]
   TransitionClassifier classifier;
 };
 
 struct Provenance {
   std::string seqsync_version;
-  std::string input_hash;   // hex content_hash() of the demonstration set
+  std::string input_hash;  // hex content_hash() of the demonstration set
   int demonstrations = 0;
 };
 
@@ -80,10 +80,10 @@ struct SkillModel {
   Approach approach = Approach::sync;
   ClassifierConfig classifier;
   SyncConfig sync;
-  bool joint_gate = true;   // members of a sync group switch together on one tick
+  bool joint_gate = true;        // members of a sync group switch together on one tick
   double quiet_tolerance = 0.0;  // the learner's (LearnerConfig::quiet_tolerance), for provenance
   std::uint64_t seed = 1;
-  std::vector<ModelFlow> flows;                    // task order
+  std::vector<ModelFlow> flows;                        // task order
   std::vector<std::vector<TransitionId>> sync_groups;  // empty unless uses_sync_points(approach)
   // Only for Approach::hierarchical (then the flows' own node classifiers are terminal: the
   // higher level decides).

@@ -46,8 +46,8 @@ struct TransitionOccurrence {
 struct Transition {
   TransitionId id;
   std::vector<TransitionOccurrence> occurrences;  // by demo, then time
-  int demonstrations = 0;  // demonstrations with at least one occurrence
-  int max_per_demo = 0;    // the most occurrences in one demonstration
+  int demonstrations = 0;                         // demonstrations with at least one occurrence
+  int max_per_demo = 0;                           // the most occurrences in one demonstration
 
   // A loop: taken more than once in some demonstration.
   bool repeats() const { return max_per_demo > 1; }
@@ -60,16 +60,16 @@ struct Transition {
 // A node: one MP of the flow, with every segment where it was active.
 struct SequenceNode {
   int mp = 0;
-  int initial_count = 0;               // demonstrations that start in this MP
-  std::vector<int> successors;         // MP ids reachable by one observed change, by first sight
-  std::vector<SampleRange> segments;   // all segments of this MP, in demo then time order
+  int initial_count = 0;              // demonstrations that start in this MP
+  std::vector<int> successors;        // MP ids reachable by one observed change, by first sight
+  std::vector<SampleRange> segments;  // all segments of this MP, in demo then time order
 };
 
 struct SequenceGraph {
   int flow = 0;
   std::string flow_name;
-  std::vector<std::string> mp_names;   // MP id -> name (the DemoSet's)
-  std::vector<SequenceNode> nodes;     // indexed by MP id (only MPs that occur in labels)
+  std::vector<std::string> mp_names;  // MP id -> name (the DemoSet's)
+  std::vector<SequenceNode> nodes;    // indexed by MP id (only MPs that occur in labels)
   // All transitions (flow starts included), ordered by mean time, then id.
   std::vector<Transition> transitions;
 

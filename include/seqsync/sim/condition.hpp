@@ -37,11 +37,11 @@ struct Condition {
   int a = -1, b = -1;  // geom groups
   int object = -1, region = -1;
   double value = 0.0, value2 = 0.0;
-  double tolerance = 0.003;      // reached: m
-  double hand_speed = -1.0;      // reached: m/s bound on the hand's speed (< 0: not checked)
-  bool measure_hand = false;     // reached: the hand (not the MP's reference) is within tolerance of the goal
-  bool from_start = false;       // object_above/below: relative to the object's start height
-  double hold = 0.0;             // s: the condition holds only after holding this long without a break
+  double tolerance = 0.003;   // reached: m
+  double hand_speed = -1.0;   // reached: m/s bound on the hand's speed (< 0: not checked)
+  bool measure_hand = false;  // reached: the hand (not the MP's reference) is within tolerance of the goal
+  bool from_start = false;    // object_above/below: relative to the object's start height
+  double hold = 0.0;          // s: the condition holds only after holding this long without a break
 };
 
 // What a condition is evaluated on, besides the simulation's physical state.

@@ -29,7 +29,7 @@ struct ArmSpec {
   bool hold_orientation = false;    // the IK also holds hand_orientation (6-DOF arms)
   Eigen::Matrix3d hand_orientation = Eigen::Matrix3d::Identity();  // world frame, columns = hand axes
   Eigen::Vector3d start = Eigen::Vector3d::Zero();                 // hand position (world) at reset
-  Eigen::VectorXd home;                 // joint angles the start posture is solved from (picks the IK branch)
+  Eigen::VectorXd home;                // joint angles the start posture is solved from (picks the IK branch)
   std::vector<MovementPrimitive> mps;  // the flow's MPs, in the teacher's order
 };
 
@@ -63,8 +63,8 @@ struct RegionSpec {
 // (drawn uniformly in [wait_min, wait_max] per demonstration, rounded to the nearest control tick).
 // A step without a condition counts its wait from the previous step.
 struct TeacherStep {
-  int mp = 0;      // index into the flow's mps
-  int when = -1;   // index into SceneSpec::conditions; -1: always
+  int mp = 0;     // index into the flow's mps
+  int when = -1;  // index into SceneSpec::conditions; -1: always
   double wait_min = 0.0, wait_max = 0.0;
 };
 
@@ -123,14 +123,14 @@ struct SiteSpec {
 };
 
 struct SceneSpec {
-  std::string name;                   // scene name: "name", else the file's stem (its folder's name for scene.json)
-  std::filesystem::path file;         // the scene file
-  std::filesystem::path robot;        // its MJCF or URDF file (absolute)
-  bool urdf = false;                  // the robot is a URDF: seqsync adds its servos
-  std::filesystem::path environment;  // URDF robots: an optional MJCF file with the rest of the world
+  std::string name;                       // scene name: "name", else the file's stem (its folder's name for scene.json)
+  std::filesystem::path file;             // the scene file
+  std::filesystem::path robot;            // its MJCF or URDF file (absolute)
+  bool urdf = false;                      // the robot is a URDF: seqsync adds its servos
+  std::filesystem::path environment;      // URDF robots: an optional MJCF file with the rest of the world
   double servo_kp = 0.0, servo_kv = 0.0;  // URDF robots: the position servos seqsync adds
   std::vector<std::string> passive_joints;  // joints that belong to no flow or object (allowed, unactuated)
-  std::vector<SiteSpec> sites;               // URDF robots: sites added to its bodies
+  std::vector<SiteSpec> sites;              // URDF robots: sites added to its bodies
   std::string task_name;
   std::vector<ArmSpec> arms;  // task flow order
   std::vector<ObjectSpec> objects;
@@ -156,9 +156,9 @@ struct SceneSpec {
   // Steps that follow another flow's start within 0.1 s: the demonstrated synchronisation points.
   std::vector<std::pair<TruthTransition, TruthTransition>> sync_points;
 
-  int flow_index(const std::string& flow) const;                  // -1 if none
-  int mp_index(int flow, const std::string& mp) const;            // -1 if none
-  int object_index(const std::string& name) const;                // -1 if none
+  int flow_index(const std::string& flow) const;        // -1 if none
+  int mp_index(int flow, const std::string& mp) const;  // -1 if none
+  int object_index(const std::string& name) const;      // -1 if none
 };
 
 // Reads and resolves a scene file. Throws InputError naming the scene file and the field path

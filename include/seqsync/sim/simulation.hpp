@@ -134,8 +134,8 @@ class Simulation {
     Attractor attractor;
     Eigen::VectorXd q_target;
     MovementPrimitive mp;
-    int mp_index = -1;  // mp among the scene's MPs of the flow
-    int order_pos = -1; // position in the teacher's MP order reached so far
+    int mp_index = -1;   // mp among the scene's MPs of the flow
+    int order_pos = -1;  // position in the teacher's MP order reached so far
     bool has_mp = false;
     bool joint_mode = false;
     Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // world

@@ -54,20 +54,20 @@ struct MatchedSwitch {
 
 // Statistics of matched switch pairs.
 struct PairStatistics {
-  double mean = 0.0;      // s, mean of t_a - t_b
-  double variance = 0.0;  // s^2, sample variance (N-1); 0 for a single pair
-  double support = 0.0;   // fraction of the demonstrations with at least one matched pair
-  int matched = 0;        // N: matched pairs over all demonstrations
-  int demonstrations = 0; // demonstrations with at least one matched pair
-  bool sync = false;      // the entries pass the thresholds: this pair joins their group
+  double mean = 0.0;       // s, mean of t_a - t_b
+  double variance = 0.0;   // s^2, sample variance (N-1); 0 for a single pair
+  double support = 0.0;    // fraction of the demonstrations with at least one matched pair
+  int matched = 0;         // N: matched pairs over all demonstrations
+  int demonstrations = 0;  // demonstrations with at least one matched pair
+  bool sync = false;       // the entries pass the thresholds: this pair joins their group
 };
 
 // One compared pair: a's flow comes before b's flow in task.json.
 struct TransitionPair {
   TransitionId a, b;
-  double mean = 0.0;      // s
-  double variance = 0.0;  // s^2
-  double support = 0.0;   // fraction of demonstrations in which the pair was matched
+  double mean = 0.0;                       // s
+  double variance = 0.0;                   // s^2
+  double support = 0.0;                    // fraction of demonstrations in which the pair was matched
   std::vector<MatchedSwitch> occurrences;  // by demonstration, then time
   // When a or b enters an MP that other edges of its flow enter too (alternative predecessors),
   // the entries are matched as one and these are the entries' statistics, which decide. Without
@@ -94,8 +94,8 @@ struct JointSwitch {
 
 struct SyncAnalysis {
   int demonstrations = 0;
-  SyncConfig config;  // with the thresholds used (chosen ones for ThresholdMethod::auto_)
-  double tempo = 0.0; // s: set_tempo(), the base of auto thresholds
+  SyncConfig config;                  // with the thresholds used (chosen ones for ThresholdMethod::auto_)
+  double tempo = 0.0;                 // s: set_tempo(), the base of auto thresholds
   std::vector<TransitionPair> pairs;  // by a's flow, then a's time, then b's flow, b's time
   std::vector<std::pair<TransitionId, TransitionId>> sync_points;  // in pairs order
   // Connected components of the SPs, sorted by flow then id. Two members of one flow are
@@ -131,7 +131,7 @@ std::vector<std::pair<int, int>> match_nearest(const std::vector<double>& a, con
 // Compares every pair of transitions of different flows that occur in at least min_support of
 // the demonstrations (and in two). Needs at least two demonstrations (throws InputError otherwise;
 // `where` names the input); throws ConfigError when `config` fails check().
-SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_demos,
-                              const SyncConfig& config, const std::string& where = "");
+SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_demos, const SyncConfig& config,
+                              const std::string& where = "");
 
 }  // namespace seqsync
