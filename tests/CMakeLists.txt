@@ -39,6 +39,11 @@ if(SEQSYNC_BUILD_SIM)
   add_subdirectory(sim)
   add_subdirectory(eval)
   add_subdirectory(report)
+  # The example scene written only as data (examples/lid_placing) end to end through the CLI.
+  add_test(NAME example_scene
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/example_scene_test.sh $<TARGET_FILE:seqsync>
+            ${PROJECT_SOURCE_DIR}/examples/lid_placing)
+  set_tests_properties(example_scene PROPERTIES LABELS sim TIMEOUT 300)
 endif()
 
 # The installed package works from another project (find_package(seqsync)). Not in the sanitizer
