@@ -26,7 +26,7 @@
       <joint damping="2" armature="0.02"/>
     </default>
     <default class="palm">
-      <geom contype="0" conaffinity="1" group="0" friction="0.7 0.005 0.0001" rgba="0.15 0.15 0.2 1"/>
+      <geom contype="0" conaffinity="1" group="0" friction="0.9 0.005 0.0001" rgba="0.15 0.15 0.2 1"/>
     </default>
     <default class="servo_big">
       <general gainprm="400" biastype="affine" biasprm="0 -400 0" ctrllimited="false" forcelimited="true" forcerange="-120 120"/>
