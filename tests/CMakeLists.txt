@@ -52,9 +52,10 @@ if(SEQSYNC_BUILD_SIM)
   add_subdirectory(eval)
   add_subdirectory(report)
   # The example scene written only as data (examples/lid_placing) end to end through the CLI.
+  # Under the sanitizers (several times slower) the same pipeline runs without its eval trials.
   add_test(NAME example_scene
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/example_scene_test.sh $<TARGET_FILE:seqsync>
-            ${PROJECT_SOURCE_DIR}/examples/lid_placing)
+            ${PROJECT_SOURCE_DIR}/examples/lid_placing ${seqsync_sanitized})
   set_tests_properties(example_scene PROPERTIES LABELS sim TIMEOUT 300)
 endif()
 

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The example scene written only as data (examples/lid_placing) works end to end through the CLI:
 # teach, sync-points, learn, reproduce ("success") and a small eval of the sync approach.
-# Usage: example_scene_test.sh SEQSYNC_EXECUTABLE EXAMPLE_DIR
+# Usage: example_scene_test.sh SEQSYNC_EXECUTABLE EXAMPLE_DIR [SANITIZED]
+# SANITIZED=1 (the ASan build, several times slower) skips the eval trials.
 set -euo pipefail
 
 seqsync=${1:?usage: example_scene_test.sh SEQSYNC_EXECUTABLE EXAMPLE_DIR}
 example=${2:?usage: example_scene_test.sh SEQSYNC_EXECUTABLE EXAMPLE_DIR}
+sanitized=${3:-0}
 scene="$example/scene.json"
 [[ -x "$seqsync" ]] || { echo "FAIL: $seqsync is not executable" >&2; exit 1; }
 [[ -f "$scene" ]] || { echo "FAIL: no scene file $scene" >&2; exit 1; }
@@ -38,6 +40,11 @@ done
 "$seqsync" reproduce "$tmp/model.json" --scene "$scene" -o "$tmp/run" > "$tmp/run.json" || fail "reproduce"
 grep -q '"outcome": "success"' "$tmp/run.json" || { cat "$tmp/run.json" >&2; fail "reproduce did not succeed"; }
 echo "reproduce: success"
+
+if [[ "$sanitized" == 1 ]]; then
+  echo "PASS (sanitized build: no eval trials)"
+  exit 0
+fi
 
 # A small evaluation of the sync approach: at least 3 of 4 trials succeed.
 "$seqsync" eval --scene "$scene" --trials 4 --demos 6 --approaches sync --threads 2 > "$tmp/eval.txt" 2> "$tmp/eval.log" ||
