@@ -85,7 +85,7 @@ def test_evaluate_matches_the_cli(cli):
     assert [(run["trial"], run["approach"]) for run in r["runs"]] == [(0, "sync"), (0, "implicit"), (1, "sync"), (1, "implicit")]
     for name, a in r["approaches"].items():
         assert a["successes"] == sum(run["outcome"] == "success" for run in r["runs"] if run["approach"] == name)
-    with pytest.raises(seqsync.InputError) as e:
+    with pytest.raises(seqsync.ConfigError) as e:
         seqsync.evaluate("box", trials=1, approaches=["psychic"])
     assert str(e.value) == cli.error("eval", "--trials", 1, "--approaches", "psychic")
 
