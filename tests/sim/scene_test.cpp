@@ -178,7 +178,6 @@ TEST(Scene, ModelsDirHonoursTheEnvironment) {
 // Every error names the scene file, the field path and what is wrong.
 TEST(Scene, SceneFileErrorsNameFileFieldAndProblem) {
   test::ScratchDir dir;
-  const std::string file = (dir.path() / "box.json").string();
   auto expect_error = [&](const fs::path& scene, const std::string& what) {
     const std::string e = load_error(scene);
     EXPECT_EQ(e.rfind(scene.string() + ": ", 0), 0u) << e;
@@ -227,7 +226,6 @@ TEST(Scene, SceneFileErrorsNameFileFieldAndProblem) {
                "flows[1].joints[2]: no actuator named 'right_elbow'");
   expect_error(edited(dir.path(), "simple", "</mujoco>", "", true), "MuJoCo cannot load");
   expect_error(dir.path() / "nothing.json", "scene file not found");
-  (void)file;
 }
 
 TEST(Scene, MujocoErrorsThrowInsteadOfExiting) {
