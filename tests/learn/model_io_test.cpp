@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/learn/learner.hpp"
@@ -192,6 +193,55 @@ TEST(ModelFile, DefectsAreRefusedClearly) {
     EXPECT_FALSE(msg.empty()) << c.what;
     EXPECT_NE(msg.find(c.expected), std::string::npos) << c.what << ": " << msg;
   }
+}
+
+// Every field the writer writes is one the reader needs: without it the file is refused, naming
+// the field and where it was missing; only the documented optional fields may be left out, and
+// they read back as the thesis's defaults (docs/formats.md, "Model file").
+TEST(ModelFile, EveryWrittenFieldIsReadBack) {
+  const auto good = nlohmann::json::parse(model_to_json(box_model(ClassifierType::svm)));
+  const std::vector<std::pair<std::string, std::string>> objects = {
+      {"", ""},
+      {"options", "options: "},
+      {"provenance", "provenance: "},
+      {"flows/0", "flows[0]: "},
+      {"flows/0/nodes/0", "flows[0].nodes[0]: "},
+      {"flows/0/transitions/0", "flows[0].transitions[0]: "},
+      {"sync_groups/0/0", "sync_groups[0][0]: "}};
+  const std::set<std::string> optional = {"options/min_support", "options/thresholds"};
+  // A transition is either a single one ("occurrence": 1) or a loop: one of the two must be there.
+  const std::set<std::string> one_of = {"flows/0/transitions/0/occurrence", "sync_groups/0/0/occurrence"};
+  int checked = 0;
+  for (const auto& [pointer, where] : objects) {
+    const nlohmann::json::json_pointer ptr(pointer.empty() ? "" : "/" + pointer);
+    for (const auto& item : good[ptr].items()) {
+      const std::string key = pointer.empty() ? item.key() : pointer + "/" + item.key();
+      nlohmann::json j = good;
+      j[ptr].erase(item.key());
+      const std::string msg = message_of(j.dump());
+      ++checked;
+      if (optional.count(key) != 0) {
+        EXPECT_EQ(msg, "") << key;
+        continue;
+      }
+      if (one_of.count(key) != 0) {
+        EXPECT_NE(msg.find(where + "needs exactly one of 'occurrence'"), std::string::npos) << key << ": " << msg;
+        continue;
+      }
+      EXPECT_NE(msg.find(where + "missing \"" + item.key() + "\""), std::string::npos) << key << ": " << msg;
+    }
+  }
+  EXPECT_GT(checked, 30);
+  // An optional option left out reads as its documented default.
+  nlohmann::json j = good;
+  j["options"]["min_support"] = 0.5;
+  j["options"]["thresholds"] = "auto";
+  EXPECT_EQ(parse_model_json(j.dump(), "m.json").sync.min_support, 0.5);
+  j["options"].erase("min_support");
+  j["options"].erase("thresholds");
+  const SkillModel defaults = parse_model_json(j.dump(), "m.json");
+  EXPECT_EQ(defaults.sync.min_support, 1.0);
+  EXPECT_EQ(defaults.sync.method, ThresholdMethod::fixed);
 }
 
 TEST(ModelFile, SyntaxErrorsNameTheLine) {
