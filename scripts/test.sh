@@ -41,8 +41,12 @@ stage_release() {
 
 stage_asan() {
   # The benchmark programs and C++ examples are not tests (the Release stage builds and the python
-  # stage runs them): the sanitizer build skips them, which keeps CI's longest stage short.
+  # stage runs them): the sanitizer build skips them, which keeps CI's longest stage short. -O1 and
+  # line tables only (-g1: stack traces keep function, file and line) as the ASan documentation
+  # advises: half the compile time of -O2 -g on this code, and the tests' time goes to MuJoCo and
+  # libsvm, which are not rebuilt.
   cmake -S . -B build-asan -DSEQSYNC_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DSEQSYNC_BUILD_BENCH=OFF -DSEQSYNC_BUILD_EXAMPLES=OFF
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
