@@ -51,6 +51,8 @@ using Runner = std::function<void()>;
 // The help of a SCENE argument or --scene option: the built-in scenes' names, or a path
 // (cmd_teach.cpp; built with the simulator).
 std::string scene_option_help();
+std::string teacher_option_help();    // --teacher of teach and eval
+std::string labelling_option_help();  // --labels of learn, --labelling of eval
 Runner add_sync_points(CLI::App& app);
 Runner add_learn(CLI::App& app);
 Runner add_replay(CLI::App& app);

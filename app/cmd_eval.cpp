@@ -1,4 +1,5 @@
-// seqsync eval --scene SCENE --trials N [--approaches LIST] [--labels truth|segmented] [--demos K]
+// seqsync eval --scene SCENE --trials N [--approaches LIST] [--labels truth|segmented]
+//              [--teacher scripted|human] [--labelling seqsync|thesis] [--demos K]
 //              [--classifier NAME] [--threads T] [--seed S] [--json] [-o DIR] [--force]
 #include <unistd.h>
 
@@ -19,7 +20,7 @@ namespace seqsync::cli {
 namespace {
 struct Options {
   std::string scene = "box", approaches = "sync,sync-nogate,implicit,local,hierarchical", labels = "truth", output;
-  std::string classifier = "svm";
+  std::string classifier = "svm", teacher = "scripted", labelling = "seqsync";
   eval::EvalConfig config;
   bool json = false, force = false;
 };
@@ -64,6 +65,13 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("--labels", opt->labels, "Learn from the teacher's labels (truth) or the Segmenter's (segmented)")
       ->check(CLI::IsMember({"truth", "segmented"}))
       ->capture_default_str();
+  sub->add_option("--teacher", opt->teacher, teacher_option_help())
+      ->check(CLI::IsMember({"scripted", "human"}))
+      ->capture_default_str();
+  sub->add_option("--labelling", opt->labelling,
+                  "How every approach labels its training data: " + labelling_option_help())
+      ->check(CLI::IsMember({"seqsync", "thesis"}))
+      ->capture_default_str();
   sub->add_option("--classifier", opt->classifier, "Classifier of every approach: " + classifier_help())
       ->check(CLI::IsMember(classifier_names()))
       ->capture_default_str();
@@ -82,6 +90,8 @@ Runner add_eval(CLI::App& app) {
     opt->config.approaches = split(opt->approaches);
     parse_classifier_type(opt->classifier, opt->config.classifier);
     opt->config.segmented = opt->labels == "segmented";
+    sim::parse_teacher_kind(opt->teacher, opt->config.teacher);
+    opt->config.thesis_labelling = opt->labelling == "thesis";
     if (const std::string s = eval::check(opt->config); !s.empty()) throw ConfigError(s);
     if (!opt->output.empty() && std::filesystem::exists(opt->output) && !std::filesystem::is_empty(opt->output) &&
         !opt->force)

@@ -1,4 +1,5 @@
-// seqsync learn DEMO_DIR -o MODEL.json [--approach ...] [--classifier ...] [thresholds] [--no-joint-gate] [--seed N]
+// seqsync learn DEMO_DIR -o MODEL.json [--approach ...] [--classifier ...] [thresholds] [--no-joint-gate]
+//               [--labels seqsync|thesis] [--seed N]
 // [--force]
 #include <chrono>
 #include <cstdio>
@@ -11,9 +12,15 @@
 
 namespace seqsync::cli {
 
+std::string labelling_option_help() {
+  return "seqsync: a quiet tail before a switch is labelled switch, and stay samples where another "
+         "demonstration switched are dropped (docs/architecture.md) | thesis: neither, every sample before a "
+         "switch is stay";
+}
+
 namespace {
 struct Options {
-  std::string dir, output, approach = "sync", classifier = "svm";
+  std::string dir, output, approach = "sync", classifier = "svm", labelling = "seqsync";
   SyncOptions sync;
   LearnerConfig config;
   bool no_joint_gate = false, force = false;
@@ -33,7 +40,11 @@ Runner add_learn(CLI::App& app) {
       ->capture_default_str();
   add_sync_options(sub, opt->config.sync, opt->sync);
   sub->add_flag("--no-joint-gate", opt->no_joint_gate,
-                "Do not force the members of a sync group to switch on one tick (the thesis's approach exactly)");
+                "Do not force the members of a sync group to switch on one tick (the thesis's mechanism: identical "
+                "training data only; the labelling is still --labels')");
+  sub->add_option("--labels", opt->labelling, labelling_option_help())
+      ->check(CLI::IsMember({"seqsync", "thesis"}))
+      ->capture_default_str();
   sub->add_option("--seed", opt->config.seed, "Seed of the cross-validation folds")
       ->check(non_negative_integer())
       ->capture_default_str();
@@ -45,6 +56,7 @@ Runner add_learn(CLI::App& app) {
     parse_approach(opt->approach, opt->config.approach);
     parse_classifier_type(opt->classifier, opt->config.classifier.type);
     opt->config.joint_gate = !opt->no_joint_gate;
+    if (opt->labelling == "thesis") opt->config.quiet_tolerance = 0.0;
     apply_sync_options(opt->config.sync, opt->sync);
     // Refuse an output that cannot be written before spending time learning.
     if (std::filesystem::is_directory(opt->output))

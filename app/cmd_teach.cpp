@@ -1,4 +1,4 @@
-// seqsync teach SCENE -o DIR [--demos N] [--seed S] [--rate HZ] [--force]
+// seqsync teach SCENE -o DIR [--teacher scripted|human] [--demos N] [--seed S] [--rate HZ] [--force]
 // Records labelled demonstrations with a scene's scripted teacher (thesis 4.2.1, 5.1, 5.2). SCENE is
 // a built-in scene's name (box, simple, ...) or a scene file's path.
 #include <cstdio>
@@ -19,9 +19,14 @@ std::string scene_option_help() {
   return "A built-in scene (" + names + ") or a scene file's path (docs/formats.md, \"Scene file\")";
 }
 
+std::string teacher_option_help() {
+  return "scripted: steps fire when their condition has held for their wait | human: each switch a random "
+         "reaction time later, drawn per flow (the scene file's teacher.reaction; docs/simulation.md)";
+}
+
 namespace {
 struct Options {
-  std::string scene, dir;
+  std::string scene, dir, teacher = "scripted";
   sim::TeacherConfig config;
   bool force = false;
 };
@@ -29,16 +34,19 @@ struct Options {
 
 Runner add_teach(CLI::App& app) {
   auto opt = std::make_shared<Options>();
-  CLI::App* sub =
-      app.add_subcommand("teach", "Record labelled demonstrations in MuJoCo with a scene's scripted teacher");
+  CLI::App* sub = app.add_subcommand("teach", "Record labelled demonstrations in MuJoCo with a scene's teacher");
   sub->add_option("SCENE", opt->scene, scene_option_help())->required();
   sub->add_option("-o,--output", opt->dir, "Folder to write (task.json + demo_000.csv, ...)")->required();
+  sub->add_option("--teacher", opt->teacher, teacher_option_help())
+      ->check(CLI::IsMember({"scripted", "human"}))
+      ->capture_default_str();
   sub->add_option("--demos", opt->config.demonstrations, "Number of demonstrations")->capture_default_str();
   sub->add_option("--seed", opt->config.seed, "Seed of the random delays, jitter and scatter")->capture_default_str();
   sub->add_option("--rate", opt->config.control_rate_hz, "Control and recording rate (Hz)")->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
     opt->config.scene = sim::load_scene(opt->scene);
+    sim::parse_teacher_kind(opt->teacher, opt->config.kind);
     if (const std::string s = sim::check(opt->config); !s.empty()) throw ConfigError(s);
     const sim::TeacherRun run = sim::teach(opt->config);
     double seconds = 0.0;
@@ -54,7 +62,8 @@ Runner add_teach(CLI::App& app) {
     char mean[32];
     std::snprintf(mean, sizeof(mean), "%.1f", seconds / static_cast<double>(run.outcomes.size()));
     log("wrote " + std::to_string(run.set.demos.size()) + " demonstrations of the " + opt->config.scene->name() +
-        " scene to " + opt->dir + " (all succeeded, " + mean + " s each on average)");
+        " scene (" + sim::to_string(opt->config.kind) + " teacher) to " + opt->dir + " (all succeeded, " + mean +
+        " s each on average)");
   };
 }
 

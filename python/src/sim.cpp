@@ -32,6 +32,14 @@ std::shared_ptr<const sim::SceneModel> scene_of(py::handle obj) {
   throw py::type_error("scene must be a seqsync.Scene, a built-in scene's name or a scene file's path");
 }
 
+// "scripted" or "human" (teach --teacher).
+sim::TeacherKind teacher_kind(const std::string& name) {
+  sim::TeacherKind kind;
+  if (!sim::parse_teacher_kind(name, kind))
+    throw ConfigError("teacher must be 'scripted' or 'human', got '" + name + "'");
+  return kind;
+}
+
 // What EvalConfig::scene takes: a Scene's file, a name or a path.
 std::string scene_name(py::handle obj) {
   if (py::isinstance<SceneHandle>(obj)) return obj.cast<const SceneHandle&>().model->file().string();
@@ -100,9 +108,10 @@ void bind_sim(py::module_& m) {
   const sim::TeacherConfig teacher;
   m.def(
       "teach",
-      [](py::handle scene, int demos, std::uint64_t seed, double rate) {
+      [](py::handle scene, int demos, std::uint64_t seed, double rate, const std::string& teacher) {
         sim::TeacherConfig c;
         c.scene = scene_of(scene);
+        c.kind = teacher_kind(teacher);
         c.demonstrations = demos;
         c.seed = seed;
         c.control_rate_hz = rate;
@@ -123,8 +132,8 @@ void bind_sim(py::module_& m) {
         return h;
       },
       py::arg("scene"), py::arg("demos") = teacher.demonstrations, py::arg("seed") = teacher.seed,
-      py::arg("rate") = teacher.control_rate_hz,
-      "Labelled demonstrations from the scene's scripted MuJoCo teacher (as `seqsync teach`).");
+      py::arg("rate") = teacher.control_rate_hz, py::arg("teacher") = "scripted",
+      "Labelled demonstrations from the scene's MuJoCo teacher, 'scripted' or 'human' (as `seqsync teach`).");
 
   m.def(
       "reproduce",
@@ -159,9 +168,14 @@ void bind_sim(py::module_& m) {
   m.def(
       "evaluate",
       [](py::handle scene, int trials, const std::vector<std::string>& approaches, const std::string& labels, int demos,
-         int threads, std::uint64_t seed, double noise, double max_start_offset, const std::string& classifier) {
+         int threads, std::uint64_t seed, double noise, double max_start_offset, const std::string& classifier,
+         const std::string& teacher, const std::string& labelling) {
         eval::EvalConfig c;
         c.scene = scene_name(scene);
+        c.teacher = teacher_kind(teacher);
+        if (labelling != "seqsync" && labelling != "thesis")
+          throw ConfigError("labelling must be 'seqsync' or 'thesis', got '" + labelling + "'");
+        c.thesis_labelling = labelling == "thesis";
         c.trials = trials;
         c.approaches = approaches;
         if (labels != "truth" && labels != "segmented")
@@ -185,6 +199,7 @@ void bind_sim(py::module_& m) {
       py::arg("scene") = "box", py::arg("trials") = e.trials, py::arg("approaches") = e.approaches,
       py::arg("labels") = "truth", py::arg("demos") = e.demos, py::arg("threads") = e.threads, py::arg("seed") = e.seed,
       py::arg("noise") = e.noise, py::arg("max_start_offset") = e.max_start_offset, py::arg("classifier") = "svm",
+      py::arg("teacher") = "scripted", py::arg("labelling") = "seqsync",
       "Compares approaches over closed-loop trials (as `seqsync eval --json`), plus 'runs': one dict per trial and "
       "approach (trials.csv's columns), e.g. for pandas.DataFrame(result['runs']).");
 

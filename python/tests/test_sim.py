@@ -40,6 +40,18 @@ def test_teach_matches_the_cli(taught, tmp_path):
         assert (tmp_path / "py" / f.name).read_bytes() == f.read_bytes(), f.name
 
 
+def test_human_teacher_matches_the_cli(cli, tmp_path):
+    cli.run("teach", "simple", "--teacher", "human", "--demos", 2, "--seed", 3, "-o", tmp_path / "cli")
+    seqsync.teach("simple", demos=2, seed=3, teacher="human").save(tmp_path / "py")
+    for f in sorted((tmp_path / "cli").iterdir()):
+        assert (tmp_path / "py" / f.name).read_bytes() == f.read_bytes(), f.name
+    # Not the scripted teacher's demonstrations.
+    scripted = seqsync.teach("simple", demos=2, seed=3)
+    assert not np.array_equal(scripted[0].F, seqsync.DemoSet.load(tmp_path / "py")[0].F)
+    with pytest.raises(seqsync.ConfigError, match="teacher must be 'scripted' or 'human'"):
+        seqsync.teach("simple", demos=1, teacher="robot")
+
+
 @pytest.mark.parametrize("start", [{}, {"schunk": 1.0}])
 def test_reproduce_matches_the_cli(cli, taught, tmp_path, start):
     model_file = taught[1]
@@ -85,6 +97,13 @@ def test_evaluate_matches_the_cli(cli):
     assert [(run["trial"], run["approach"]) for run in r["runs"]] == [(0, "sync"), (0, "implicit"), (1, "sync"), (1, "implicit")]
     for name, a in r["approaches"].items():
         assert a["successes"] == sum(run["outcome"] == "success" for run in r["runs"] if run["approach"] == name)
+    # The teacher and the labelling, as eval's --teacher and --labelling.
+    args = ["--scene", "simple", "--trials", 1, "--approaches", "sync", "--teacher", "human", "--labelling", "thesis"]
+    expected = cli.json("eval", *args)
+    assert expected["teacher"] == "human" and expected["labelling"] == "thesis"
+    r = seqsync.evaluate("simple", trials=1, approaches=["sync"], teacher="human", labelling="thesis")
+    assert {k: r[k] for k in ["teacher", "labelling", "scene"]} == {k: expected[k] for k in ["teacher", "labelling", "scene"]}
+    assert r["approaches"]["sync"]["successes"] == expected["approaches"]["sync"]["successes"]
     with pytest.raises(seqsync.ConfigError) as e:
         seqsync.evaluate("box", trials=1, approaches=["psychic"])
     assert str(e.value) == cli.error("eval", "--trials", 1, "--approaches", "psychic")

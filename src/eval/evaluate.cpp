@@ -64,6 +64,7 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
   const std::uint64_t seed = trial_seed(config.seed, trial);
   sim::TeacherConfig tc;
   tc.scene = scene;
+  tc.kind = config.teacher;
   tc.demonstrations = config.demos;
   tc.seed = seed;
   DemoSet set = sim::teach(tc).set;
@@ -88,6 +89,7 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
     lc.classifier.type = config.classifier;
     lc.seed = seed;
     lc.threads = 1;  // trials are the parallel unit
+    if (config.thesis_labelling) lc.quiet_tolerance = 0.0;
     const SyncAnalysis analysis = find_sync_points(graphs, static_cast<int>(set.demos.size()), lc.sync);
     const SkillModel model = learn(set, graphs, analysis, lc);
     ReproduceConfig rc;

@@ -50,6 +50,8 @@ nlohmann::json eval_json(const EvalResult& result) {
   return {{"scene", result.scene},
           {"trials", result.config.trials},
           {"labels", result.config.segmented ? "segmented" : "truth"},
+          {"teacher", sim::to_string(result.config.teacher)},
+          {"labelling", result.config.thesis_labelling ? "thesis" : "seqsync"},
           {"seed", result.config.seed},
           {"approaches", approaches}};
 }

@@ -377,7 +377,7 @@ class SceneReader {
   // ---- the teacher ----
 
   void read_teacher(const JsonField& t) {
-    t.allow_only({"variants", "flows", "max_duration", "end_delay", "human"});
+    t.allow_only({"variants", "flows", "max_duration", "end_delay", "human", "reaction"});
     if (t.has("variants") == t.has("flows")) t.fail("needs exactly one of \"flows\" (one script) and \"variants\"");
     spec_.teacher.max_duration = t.has("max_duration") ? t["max_duration"].number(0.1, 600.0) : 30.0;
     spec_.teacher.end_delay = t.has("end_delay") ? t["end_delay"].number(0.0, 60.0) : 0.5;
@@ -388,6 +388,16 @@ class SceneReader {
         std::tie(spec_.teacher.omega_min, spec_.teacher.omega_max) = o->interval(0.1, 100.0);
       if (auto s = h->find("max_speed"))
         std::tie(spec_.teacher.max_speed_min, spec_.teacher.max_speed_max) = s->interval(0.01, 10.0);
+    }
+    if (auto r = t.find("reaction")) {
+      r->allow_only({"mean", "std", "max"});
+      TeacherSpec& ts = spec_.teacher;
+      ts.reaction_mean = r->has("mean") ? (*r)["mean"].number(0.0, 5.0) : ts.reaction_mean;
+      ts.reaction_std = r->has("std") ? (*r)["std"].number(0.0, 5.0) : ts.reaction_std;
+      ts.reaction_max = r->has("max") ? (*r)["max"].number(0.0, 10.0) : ts.reaction_max;
+      if (ts.reaction_std > 0.0 && !(ts.reaction_mean > 0.0))
+        (*r)["mean"].fail("a reaction time with a spread needs a positive mean");
+      if (ts.reaction_max < ts.reaction_mean) r->fail("\"max\" must not be below \"mean\"");
     }
     if (t.has("flows")) {
       spec_.teacher.variants.push_back(read_variant(t["flows"]));

@@ -13,6 +13,18 @@
 
 namespace seqsync::sim {
 
+const char* to_string(TeacherKind kind) { return kind == TeacherKind::human ? "human" : "scripted"; }
+
+bool parse_teacher_kind(const std::string& name, TeacherKind& kind) {
+  if (name == "scripted")
+    kind = TeacherKind::scripted;
+  else if (name == "human")
+    kind = TeacherKind::human;
+  else
+    return false;
+  return true;
+}
+
 std::string check(const TeacherConfig& config) {
   if (!config.scene) return "no scene";
   if (config.demonstrations < 1 || config.demonstrations > 10000) return "demonstrations must be in [1, 10000]";
@@ -24,7 +36,28 @@ std::string check(const TeacherConfig& config) {
 
 namespace {
 
-constexpr std::uint64_t kTeacherStream = 0x7465616368ULL;  // "teach"
+constexpr std::uint64_t kTeacherStream = 0x7465616368ULL;   // "teach"
+constexpr std::uint64_t kReactionStream = 0x7265616374ULL;  // "react"
+
+// The reaction times of demonstration `m`, per flow and step: 0 for the scripted teacher and for
+// a flow's first step (the start of the demonstration), otherwise a log-normal draw (the classic
+// model of human reaction times) with the scene's mean and standard deviation, capped. A stream
+// of their own, so the human-like teacher's waits, jitter and scatter are the scripted teacher's.
+std::vector<std::vector<double>> reaction_times(const TeacherConfig& config, const TeacherVariant& variant, int m) {
+  const TeacherSpec& teacher = config.scene->spec().teacher;
+  const double mean = teacher.reaction_mean, sd = teacher.reaction_std;
+  // log X ~ N(mu, sigma^2) with E[X] = mean, Var[X] = sd^2.
+  const double sigma2 = mean > 0.0 ? std::log1p(sd * sd / (mean * mean)) : 0.0;
+  const double mu = mean > 0.0 ? std::log(mean) - sigma2 / 2.0 : 0.0, sigma = std::sqrt(sigma2);
+  SeededRandom rng(derive_seed(config.seed, kReactionStream, static_cast<std::uint64_t>(m)));
+  std::vector<std::vector<double>> out(variant.flows.size());
+  for (size_t c = 0; c < variant.flows.size(); ++c)
+    for (size_t k = 0; k < variant.flows[c].size(); ++k) {
+      const bool reacts = config.kind == TeacherKind::human && k > 0 && mean > 0.0;
+      out[c].push_back(reacts ? std::min(teacher.reaction_max, std::exp(mu + sigma * rng.normal())) : 0.0);
+    }
+  return out;
+}
 
 // Recording and running one demonstration: the script decides, the simulation executes.
 class Recorder {
@@ -69,14 +102,18 @@ class Recorder {
 
 // One demonstration: the variant's steps, flow by flow, until the outcome is decided.
 void run_script(const SceneSpec& spec, Simulation& sim, Recorder& rec, SeededRandom& rng, const TeacherVariant& variant,
-                const Perturbation& perturbation, double max_duration) {
+                const std::vector<std::vector<double>>& reaction, const Perturbation& perturbation,
+                double max_duration) {
   const int flows = sim.num_flows();
   const TeacherSpec& teacher = spec.teacher;
-  // The waits, drawn up front so a perturbation does not change them.
+  // The waits (with the reaction times), drawn up front so a perturbation does not change them.
   std::vector<std::vector<double>> wait(static_cast<size_t>(flows));
-  for (int c = 0; c < flows; ++c)
-    for (const TeacherStep& s : variant.flows[static_cast<size_t>(c)])
-      wait[static_cast<size_t>(c)].push_back(rng.uniform(s.wait_min, s.wait_max));
+  for (int c = 0; c < flows; ++c) {
+    const auto& steps = variant.flows[static_cast<size_t>(c)];
+    for (size_t k = 0; k < steps.size(); ++k)
+      wait[static_cast<size_t>(c)].push_back(rng.uniform(steps[k].wait_min, steps[k].wait_max) +
+                                             reaction[static_cast<size_t>(c)][k]);
+  }
   auto human = [&](MovementPrimitive mp) {
     if (teacher.goal_scatter > 0.0)
       for (int k = 0; k < 3; ++k) mp.goal[k] += rng.uniform(-teacher.goal_scatter, teacher.goal_scatter);
@@ -172,8 +209,8 @@ Trial run_demonstration(const TeacherConfig& config, int m, int count, DemoSet& 
   }
   Simulation sim(config.scene, sc);
   Recorder rec(sim, set, demo_name(m, count));
-  const auto& variants = spec.teacher.variants;
-  run_script(spec, sim, rec, rng, variants[static_cast<size_t>(m) % variants.size()], perturbation, max_duration);
+  const TeacherVariant& variant = spec.teacher.variants[static_cast<size_t>(m) % spec.teacher.variants.size()];
+  run_script(spec, sim, rec, rng, variant, reaction_times(config, variant, m), perturbation, max_duration);
   Outcome outcome = sim.outcome();
   if (!outcome.decided()) {
     outcome.status = OutcomeStatus::failure;

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/eval/results_json.hpp"
 
 namespace seqsync::eval {
 namespace {
@@ -68,6 +69,26 @@ TEST(Evaluate, ResultDependsOnlyOnTheSeed) {
     EXPECT_EQ(a.runs[i].time, b.runs[i].time);
     EXPECT_EQ(a.runs[i].start_offsets, b.runs[i].start_offsets);
   }
+}
+
+// The teacher and the labelling of an evaluation are part of its result (eval --json).
+TEST(Evaluate, TeacherAndLabellingAreRecorded) {
+  EvalConfig config;
+  config.scene = "simple";
+  config.trials = 2;
+  config.approaches = {"sync"};
+  config.teacher = sim::TeacherKind::human;
+  config.thesis_labelling = true;
+  const nlohmann::json j = eval_json(evaluate(config));
+  EXPECT_EQ(j.at("teacher"), "human");
+  EXPECT_EQ(j.at("labelling"), "thesis");
+  EXPECT_EQ(j.at("approaches").at("sync").at("trials"), 2);
+  config.teacher = sim::TeacherKind::scripted;
+  config.thesis_labelling = false;
+  config.trials = 1;
+  const nlohmann::json k = eval_json(evaluate(config));
+  EXPECT_EQ(k.at("teacher"), "scripted");
+  EXPECT_EQ(k.at("labelling"), "seqsync");
 }
 
 TEST(Evaluate, ConfigIsChecked) {

@@ -78,6 +78,34 @@ TEST(TeachCommand, UsageErrors) {
   EXPECT_NE(r.err.find("seqsync: error:"), std::string::npos) << r.err;
 }
 
+// --teacher human: the simple task's AboveHead switches now differ by reaction times (tens of ms,
+// seen in sync-points' pair statistics), where the scripted teacher's are within a tick; the
+// synchronisation point is still found; the model of `learn --labels thesis` says so.
+TEST(TeachCommand, HumanTeacherAndThesisLabelling) {
+  seqsync::sim::test::ScratchDir dir;
+  const fs::path set = dir.path() / "human";
+  Result r = run(dir.path(), "teach simple --teacher human --demos 10 -o '" + set.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("(human teacher)"), std::string::npos) << r.err;
+  EXPECT_EQ(cli_sync_points(dir.path(), set), (std::set<std::string>{"AboveHead-AboveHead"}));
+  r = run(dir.path(), "sync-points '" + set.string() + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json sp = nlohmann::json::parse(r.out).at("sync_points").at(0);
+  EXPECT_GT(std::abs(sp.at("mean").get<double>()), 0.005) << sp;
+  EXPECT_LT(std::abs(sp.at("mean").get<double>()), 0.2) << sp;
+  EXPECT_GT(sp.at("variance").get<double>(), 1e-5) << sp;
+  r = run(dir.path(), "teach simple --teacher robot -o '" + (dir.path() / "x").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--teacher"), std::string::npos) << r.err;
+
+  const fs::path model = dir.path() / "m.json";
+  r = run(dir.path(), "learn '" + set.string() + "' -o '" + model.string() + "' --labels thesis");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(read(model)).at("options").at("quiet_tolerance"), 0.0);
+  r = run(dir.path(), "learn '" + set.string() + "' -o '" + model.string() + "' --labels other --force");
+  EXPECT_EQ(r.code, 2);
+}
+
 TEST(TeachCommand, SyncPointsOfTenBoxDemonstrations) {
   seqsync::sim::test::ScratchDir dir;
   const fs::path set = dir.path() / "box";

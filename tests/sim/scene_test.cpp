@@ -175,6 +175,17 @@ TEST(Scene, ModelsDirHonoursTheEnvironment) {
   EXPECT_TRUE(fs::exists(models_dir() / "box_picking.xml"));
 }
 
+// The human-like teacher's reaction times are the scene file's (docs/formats.md, "Teacher").
+TEST(Scene, ReactionTimesAreRead) {
+  test::ScratchDir dir;
+  const auto scene = load_scene(edited(dir.path(), "box", "\"max_duration\": 30",
+                                       "\"max_duration\": 30, \"reaction\": {\"mean\": 0.1, \"std\": 0, \"max\": 0.2}")
+                                    .string());
+  EXPECT_DOUBLE_EQ(scene->spec().teacher.reaction_mean, 0.1);
+  EXPECT_DOUBLE_EQ(scene->spec().teacher.reaction_std, 0.0);
+  EXPECT_DOUBLE_EQ(scene->spec().teacher.reaction_max, 0.2);
+}
+
 // Every error names the scene file, the field path and what is wrong.
 TEST(Scene, SceneFileErrorsNameFileFieldAndProblem) {
   test::ScratchDir dir;
@@ -201,6 +212,10 @@ TEST(Scene, SceneFileErrorsNameFileFieldAndProblem) {
                "flows[0].start: expected 3 finite numbers [x, y, z]");
   expect_error(edited(dir.path(), "box", "\"wait\": [0.5, 2.5]", "\"wait\": [2.5, 0.5]"),
                "teacher.flows.wam[1].wait: expected an interval [lo, hi] with lo <= hi");
+  expect_error(edited(dir.path(), "box", "\"max_duration\": 30", "\"max_duration\": 30, \"reaction\": {\"max\": 0.01}"),
+               "teacher.reaction: \"max\" must not be below \"mean\"");
+  expect_error(edited(dir.path(), "box", "\"max_duration\": 30", "\"max_duration\": 30, \"reaction\": {\"mean\": -1}"),
+               "teacher.reaction.mean: expected a number in [0, 5]");
   expect_error(edited(dir.path(), "box", "\"time_limit\": 60", "\"time_limit\": \"60\""),
                "outcome.time_limit: expected a number, found a string");
   expect_error(

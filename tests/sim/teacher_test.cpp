@@ -170,6 +170,76 @@ TEST(SimpleTeacher, HumanLikeScatterAndTiming) {
   EXPECT_NE(a.num_samples(), b.num_samples());
 }
 
+TeacherConfig human(const std::string& scene, int demos, std::uint64_t seed) {
+  TeacherConfig c = config(scene, demos, seed);
+  c.kind = TeacherKind::human;
+  return c;
+}
+
+// The human-like teacher: a follower starts a shared MP its own reaction time after the leader,
+// so the start differences of the box's synchronised switches are the reaction times: log-normal
+// with the scene's mean 66 ms and variance 0.003 s^2 (thesis table 5.1), capped at 0.3 s, on ticks.
+TEST(HumanTeacher, SynchronisedSwitchesDifferByReactionTimes) {
+  const int demos = test::trials(16, 6);
+  const TeacherRun run = teach(human("box", demos, 3));
+  const DemoSet& set = run.set;
+  std::vector<double> lags;
+  for (size_t m = 0; m < set.demos.size(); ++m) {
+    EXPECT_TRUE(run.outcomes[m].success()) << run.outcomes[m].reason << " " << run.outcomes[m].detail;
+    for (const char* mp : {"Lift", "MoveLeft", "LetGo"})
+      lags.push_back(onset(set, set.demos[m], 1, mp) - onset(set, set.demos[m], 0, mp));
+  }
+  double mean = 0.0, var = 0.0;
+  for (double l : lags) mean += l / static_cast<double>(lags.size());
+  for (double l : lags) var += (l - mean) * (l - mean) / static_cast<double>(lags.size() - 1);
+  for (double l : lags) {
+    EXPECT_GE(l, -1e-9);        // the schunk follows the wam's start
+    EXPECT_LE(l, 0.3 + 0.005);  // the cap, on the nearest tick
+  }
+  // A sample mean of n draws has a standard deviation of 55 ms / sqrt(n) (n = 48: 8 ms; 18: 13 ms).
+  const double bound = 3.5 * 0.055 / std::sqrt(static_cast<double>(lags.size()));
+  EXPECT_NEAR(mean, 0.066, bound);
+  EXPECT_GT(var, 0.0005);
+  EXPECT_LT(var, 0.009);
+  // Not all on one tick, as with the scripted teacher.
+  EXPECT_GT(std::set<double>(lags.begin(), lags.end()).size(), lags.size() / 4);
+  // With these lags the box's synchronisation points are still the thesis's three.
+  if (demos >= 10) {
+    EXPECT_EQ(sync_point_names(set), (std::set<std::string>{"Lift-Lift", "MoveLeft-MoveLeft", "LetGo-LetGo"}));
+  }
+}
+
+TEST(HumanTeacher, SimpleTaskKeepsItsSyncPointAndTheScriptedWaits) {
+  const TeacherRun run = teach(human("simple", 10, 1));
+  for (const auto& o : run.outcomes) EXPECT_TRUE(o.success()) << o.detail;
+  EXPECT_EQ(sync_point_names(run.set), (std::set<std::string>{"AboveHead-AboveHead"}));
+  // The AboveHead pairs now differ by a reaction time, not by nothing.
+  int apart = 0;
+  for (const auto& d : run.set.demos) apart += onset(run.set, d, 0, "AboveHead") != onset(run.set, d, 1, "AboveHead");
+  EXPECT_GE(apart, 8);
+  // The reaction times come from a stream of their own: the flow that goes first (variant m % 2)
+  // starts FrontOfChest after the scripted teacher's wait plus its reaction (at most 0.3 s).
+  const TeacherRun scripted = teach(config("simple", 10, 1));
+  for (size_t m = 0; m < run.set.demos.size(); ++m) {
+    const int first = static_cast<int>(m % 2);
+    const double a = onset(run.set, run.set.demos[m], first, "FrontOfChest");
+    const double b = onset(scripted.set, scripted.set.demos[m], first, "FrontOfChest");
+    EXPECT_GE(a, b - 1e-9) << m;
+    EXPECT_LE(a, b + 0.3 + 0.005) << m;
+  }
+}
+
+TEST(HumanTeacher, KindsAndReactionTimesOfTheSceneFile) {
+  const auto scene = load_scene("box");
+  EXPECT_DOUBLE_EQ(scene->spec().teacher.reaction_mean, 0.066);
+  EXPECT_DOUBLE_EQ(scene->spec().teacher.reaction_std, 0.055);
+  TeacherKind k = TeacherKind::scripted;
+  EXPECT_TRUE(parse_teacher_kind("human", k));
+  EXPECT_EQ(k, TeacherKind::human);
+  EXPECT_FALSE(parse_teacher_kind("robot", k));
+  EXPECT_STREQ(to_string(TeacherKind::scripted), "scripted");
+}
+
 TEST(Teacher, SameSeedSameFilesDifferentSeedDifferentFiles) {
   for (const char* kind : {"box", "simple"}) {
     const TeacherRun a = teach(config(kind, 2, 5));

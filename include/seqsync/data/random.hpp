@@ -3,6 +3,7 @@
 // standard library (std::uniform_real_distribution is not portable across them).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace seqsync {
@@ -37,6 +38,13 @@ class SeededRandom {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   // Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  // Standard normal (Box-Muller on two uniforms; the same on every standard library, unlike
+  // std::normal_distribution).
+  double normal() {
+    const double u = 1.0 - uniform();  // (0, 1]
+    const double v = uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(6.283185307179586 * v);
+  }
   // Uniform integer in [0, n), n >= 1.
   int pick(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
 

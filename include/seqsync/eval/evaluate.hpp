@@ -25,9 +25,11 @@ struct EvalConfig {
   std::string scene = "box";  // a built-in scene's name or a scene file's path
   int trials = 10;
   std::vector<std::string> approaches = {"sync", "sync-nogate", "implicit", "local", "hierarchical"};
-  bool segmented = false;  // learn from the Segmenter's labels instead of the teacher's
-  int demos = 10;          // demonstrations per trial
-  int threads = 0;         // trials in parallel (0: hardware concurrency)
+  bool segmented = false;                                 // learn from the Segmenter's labels instead of the teacher's
+  sim::TeacherKind teacher = sim::TeacherKind::scripted;  // the teacher of every trial's demonstrations
+  bool thesis_labelling = false;  // learn without seqsync's two labelling rules (LearnerConfig::quiet_tolerance 0)
+  int demos = 10;                 // demonstrations per trial
+  int threads = 0;                // trials in parallel (0: hardware concurrency)
   std::uint64_t seed = 1;
   double noise = 0.002;           // m: sensor noise on the executor's position features
   double max_start_offset = 2.0;  // s: one flow starts uniformly within [0, this] later

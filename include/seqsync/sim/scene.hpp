@@ -83,6 +83,11 @@ struct TeacherSpec {
   double goal_scatter = 0.0;
   double omega_min = 0.0, omega_max = 0.0;
   double max_speed_min = 0.0, max_speed_max = 0.0;
+  // The human-like teacher (TeacherKind::human): every step after a flow's first fires a reaction
+  // time after its condition and wait, drawn per flow and step from a log-normal distribution of
+  // this mean and standard deviation (s; std 0: always the mean), capped at reaction_max. The defaults
+  // follow thesis table 5.1 (AboveHead: 66 ms mean start difference, 0.003 s^2 variance).
+  double reaction_mean = 0.066, reaction_std = 0.055, reaction_max = 0.3;
 };
 
 // One outcome rule: once condition `when` holds, the run is decided: success, or failure with

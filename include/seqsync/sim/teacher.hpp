@@ -19,8 +19,18 @@
 
 namespace seqsync::sim {
 
+// scripted: every step fires when its condition has held for its wait, so steps that follow
+// another flow's start switch on the same tick. human: each step after a flow's first fires a
+// random reaction time later (the scene file's teacher.reaction), drawn per flow, so transitions
+// that belong together differ by tens of milliseconds, as a human demonstrator's do.
+enum class TeacherKind { scripted, human };
+
+const char* to_string(TeacherKind kind);
+bool parse_teacher_kind(const std::string& name, TeacherKind& kind);  // "scripted" | "human"
+
 struct TeacherConfig {
   std::shared_ptr<const SceneModel> scene;  // required
+  TeacherKind kind = TeacherKind::scripted;
   int demonstrations = 10;
   std::uint64_t seed = 1;
   double control_rate_hz = 100.0;  // also the recording rate
