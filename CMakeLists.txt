@@ -63,7 +63,8 @@ endfunction()
 seqsync_add_stage(data SOURCES src/data/error.cpp src/data/demo_set.cpp src/data/csv.cpp src/data/task_json.cpp src/data/json_util.cpp src/data/json_field.cpp src/data/atomic_output.cpp src/data/goals.cpp src/data/text_fields.cpp src/data/parallel.cpp src/data/speed.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE_DEPS Threads::Threads)
 seqsync_add_stage(sequence SOURCES src/sequence/sequence_graph.cpp DEPS seqsync::data)
-seqsync_add_stage(sync SOURCES src/sync/sync_points.cpp src/sync/sync_json.cpp DEPS seqsync::sequence)
+seqsync_add_stage(sync SOURCES src/sync/sync_points.cpp src/sync/order_constraints.cpp src/sync/sync_json.cpp
+  DEPS seqsync::sequence)
 file(GLOB SEQSYNC_CLASSIFIER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/learn/classifiers/*.cpp)  # one file per classifier row
 seqsync_add_stage(learn SOURCES src/learn/classifier.cpp src/learn/classifier_registry.cpp ${SEQSYNC_CLASSIFIER_SOURCES} src/learn/decision.cpp src/learn/learner.cpp src/learn/hierarchy.cpp src/learn/skill_model.cpp src/learn/graph_dot.cpp src/learn/model_io.cpp
   DEPS seqsync::sync PRIVATE_DEPS nlohmann_json::nlohmann_json ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY} Threads::Threads)

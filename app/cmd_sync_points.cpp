@@ -90,6 +90,12 @@ Runner add_sync_points(CLI::App& app) {
       for (const auto& id : an.groups[g]) std::printf("  [%s]", graphs[id.flow].describe(id).c_str());
       std::printf("\n");
     }
+    std::printf("order constraints (min lag %g s):\n", an.config.order_min_lag);
+    if (an.order_constraints.empty()) std::printf("  (none)\n");
+    for (const auto& oc : an.order_constraints)
+      std::printf("  %s  before  %s  (min lag %.2f s, support %.2f)\n",
+                  graphs[oc.before.flow].describe(oc.before).c_str(), graphs[oc.after.flow].describe(oc.after).c_str(),
+                  oc.min_lag, oc.support);
     if (!an.skipped.empty()) {
       std::printf("skipped:\n");
       for (const auto& s : an.skipped)

@@ -79,6 +79,10 @@ json sync_analysis_json(const Task& task, const std::vector<SequenceGraph>& grap
     for (const auto& id : g) members.push_back(T(id));
     j["groups"].push_back(members);
   }
+  j["order_constraints"] = json::array();
+  for (const auto& oc : an.order_constraints)
+    j["order_constraints"].push_back(
+        {{"before", T(oc.before)}, {"after", T(oc.after)}, {"min_lag", oc.min_lag}, {"support", oc.support}});
   j["skipped"] = json::array();
   for (const auto& s : an.skipped)
     j["skipped"].push_back({{"transition", T(s.transition)}, {"occurs_in", s.occurs_in}, {"reason", s.reason}});

@@ -33,6 +33,8 @@ std::string check(const SyncConfig& config) {
   if (!(config.var_threshold > 0.0) || !std::isfinite(config.var_threshold))
     return "variance threshold must be a positive number of s^2";
   if (!(config.min_support > 0.0 && config.min_support <= 1.0)) return "minimum support must be a fraction in (0, 1]";
+  if (!(config.order_min_lag > 0.0) || !std::isfinite(config.order_min_lag))
+    return "the order constraints' minimum lag must be a positive number of seconds";
   return "";
 }
 
@@ -461,6 +463,7 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
       return std::tie(x.demo, sx) < std::tie(y.demo, sy);
     });
   }
+  out.order_constraints = find_order_constraints(graphs, num_demos, out);
   return out;
 }
 

@@ -507,6 +507,30 @@ void expect_transition_object(const json& t) {
   EXPECT_TRUE(t.at("occurrence").is_number_integer()) << t;
 }
 
+// The simple task's script sends the right hand sideways first, the left 1.5-3 s later: an order
+// constraint (thesis 6.4); which hand goes to the chest first varies, so nothing there.
+TEST_F(CliTest, SyncPointsJsonReportsOrderConstraints) {
+  const fs::path dir = root_ / "simple";
+  Result r = run("generate " + quote(dir.string()) + " --task simple --demos 8 --rate 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("sync-points " + quote(dir.string()) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json oc = json::parse(r.out).at("order_constraints");
+  ASSERT_EQ(oc.size(), 1u) << oc;
+  std::set<std::string> keys;
+  for (const auto& item : oc[0].items()) keys.insert(item.key());
+  EXPECT_EQ(keys, (std::set<std::string>{"before", "after", "min_lag", "support"}));
+  expect_transition_object(oc[0].at("before"));
+  EXPECT_EQ(oc[0].at("before"),
+            json({{"flow", "right"}, {"from", "AboveHead"}, {"to", "Sideways"}, {"occurrence", 1}}));
+  EXPECT_EQ(oc[0].at("after"), json({{"flow", "left"}, {"from", "AboveHead"}, {"to", "Sideways"}, {"occurrence", 1}}));
+  EXPECT_GE(oc[0].at("min_lag").get<double>(), 1.0);
+  EXPECT_EQ(oc[0].at("support"), 1.0);
+  r = run("sync-points " + quote(dir.string()));
+  EXPECT_NE(r.out.find("right: AboveHead -> Sideways  before  left: AboveHead -> Sideways"), std::string::npos)
+      << r.out;
+}
+
 TEST_F(CliTest, SyncPointsJsonOnBoxSet) {
   const fs::path dir = generate_box(6);
   const Result r = run("sync-points " + quote(dir.string()) + " --json");
@@ -515,7 +539,9 @@ TEST_F(CliTest, SyncPointsJsonOnBoxSet) {
   std::set<std::string> keys;
   for (const auto& item : j.items()) keys.insert(item.key());
   EXPECT_EQ(keys, (std::set<std::string>{"flows", "demonstrations", "thresholds", "pairs", "sync_points", "groups",
-                                         "skipped"}));
+                                         "order_constraints", "skipped"}));
+  // The box's orders all follow from the flows' own order and its synchronisation points.
+  EXPECT_EQ(j.at("order_constraints"), json::array());
   EXPECT_EQ(j.at("flows"), json({"wam", "schunk"}));
   EXPECT_EQ(j.at("demonstrations"), 6);
   EXPECT_EQ(j.at("thresholds"), json({{"mean", 0.5}, {"variance", 0.3}, {"method", "fixed"}, {"min_support", 0.5}}));

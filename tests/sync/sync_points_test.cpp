@@ -199,11 +199,85 @@ TEST(SyncPoints, PairsAreOrderedByFirstFlowThenTime) {
   EXPECT_EQ(an.pairs[4].a, (TransitionId{0, 1, 2}));
 }
 
+// A handover, worked by hand (samples of 0.1 s): the giver brings (A), holds (H) and opens (O);
+// the receiver waits (W) and closes (C). Close -> open lags 1.0, 0.3 and 1.5 s: always the same
+// order, too far apart and too varied for a synchronisation point; hold -> close lags 0.5, 0.6 and
+// 0.7 s (|mean| 0.6 s, above the 0.5 s threshold). Both are order constraints; the giver's own
+// bring-before-open is structure, not a constraint.
+TEST(OrderConstraints, HandoverWorkedByHand) {
+  const auto demo = [](int hold, int open, int close) {
+    return std::vector<std::string>{
+        std::string(hold, 'A') + std::string(open - hold, 'H') + std::string(40 - open, 'O'),
+        switch_at('W', 'C', close, 40)};
+  };
+  const DemoSet set = test::labelled_set({"giver", "receiver"}, {demo(10, 25, 15), demo(12, 21, 18), demo(9, 31, 16)});
+  const SyncAnalysis an = analyse(set);
+  EXPECT_TRUE(an.sync_points.empty());
+  const TransitionId bring_hold{0, 0, 1}, hold_open{0, 1, 2}, wait_close{1, 0, 1};
+  ASSERT_EQ(an.order_constraints.size(), 2u);
+  const OrderConstraint& first = an.order_constraints[0];
+  EXPECT_EQ(first.before, bring_hold);
+  EXPECT_EQ(first.after, wait_close);
+  EXPECT_NEAR(first.min_lag, 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(first.support, 1.0);
+  EXPECT_EQ(first.demonstrations, 3);
+  const OrderConstraint& second = an.order_constraints[1];
+  EXPECT_EQ(second.before, wait_close);
+  EXPECT_EQ(second.after, hold_open);
+  EXPECT_NEAR(second.min_lag, 0.3, 1e-9);
+  // A minimum lag above what was seen leaves only the first.
+  SyncConfig strict;
+  strict.order_min_lag = 0.4;
+  const SyncAnalysis s = analyse(set, strict);
+  ASSERT_EQ(s.order_constraints.size(), 1u);
+  EXPECT_EQ(s.order_constraints[0].after, wait_close);
+}
+
+// Where the order varies (the simple task's FrontOfChest: either hand first) there is none.
+TEST(OrderConstraints, NoneWhereTheOrderVaries) {
+  const DemoSet set = test::labelled_set({"a", "b"}, {{switch_at('X', 'Y', 10, 40), switch_at('P', 'Q', 25, 40)},
+                                                      {switch_at('X', 'Y', 25, 40), switch_at('P', 'Q', 10, 40)},
+                                                      {switch_at('X', 'Y', 12, 40), switch_at('P', 'Q', 30, 40)}});
+  EXPECT_TRUE(analyse(set).order_constraints.empty());
+}
+
+// An order the flows' own order and a synchronisation point imply is not a constraint: a's X -> Y
+// always precedes b's P -> Q, but a's Y -> Z switches with it.
+TEST(OrderConstraints, WhatTheStructureImpliesIsLeftOut) {
+  const auto demo = [](int first, int joint) {
+    return std::vector<std::string>{
+        std::string(first, 'X') + std::string(joint - first, 'Y') + std::string(40 - joint, 'Z'),
+        switch_at('P', 'Q', joint, 40)};
+  };
+  const DemoSet set = test::labelled_set({"a", "b"}, {demo(5, 20), demo(8, 30), demo(6, 22)});
+  const SyncAnalysis an = analyse(set);
+  ASSERT_EQ(an.sync_points.size(), 1u);
+  EXPECT_TRUE(an.order_constraints.empty());
+  // With b one sample (0.1 s) behind and a mean threshold below that, there is no synchronisation
+  // point: Y -> Z before P -> Q is a constraint, and X -> Y before P -> Q follows from it.
+  const auto late = [](int first, int joint) {
+    return std::vector<std::string>{
+        std::string(first, 'X') + std::string(joint - first, 'Y') + std::string(40 - joint, 'Z'),
+        switch_at('P', 'Q', joint + 1, 40)};
+  };
+  SyncConfig strict;
+  strict.mean_threshold = 0.05;
+  const SyncAnalysis s = analyse(test::labelled_set({"a", "b"}, {late(5, 20), late(8, 30), late(6, 22)}), strict);
+  EXPECT_TRUE(s.sync_points.empty());
+  ASSERT_EQ(s.order_constraints.size(), 1u);
+  EXPECT_EQ(s.order_constraints[0].before, (TransitionId{0, 1, 2}));
+  EXPECT_EQ(s.order_constraints[0].after, (TransitionId{1, 0, 1}));
+  EXPECT_NEAR(s.order_constraints[0].min_lag, 0.1, 1e-9);
+}
+
 TEST(SyncPoints, ConfigIsChecked) {
   EXPECT_EQ(check(SyncConfig{}), "");
   EXPECT_NE(check(SyncConfig{0.0, 0.3}), "");
   EXPECT_NE(check(SyncConfig{0.5, -1.0}), "");
   EXPECT_NE(check(SyncConfig{0.5, 0.3, 0.0}), "");
+  SyncConfig no_lag;
+  no_lag.order_min_lag = 0.0;
+  EXPECT_NE(check(no_lag).find("minimum lag"), std::string::npos);
 }
 
 }  // namespace

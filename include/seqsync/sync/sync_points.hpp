@@ -30,6 +30,9 @@ struct SyncConfig {
   // demonstrations always. 1 is the thesis's every-demonstration rule.
   double min_support = 0.5;
   ThresholdMethod method = ThresholdMethod::fixed;
+  // s: an order constraint's later transition starts at least this long after the earlier one in
+  // every demonstration that has both (find_order_constraints).
+  double order_min_lag = 0.1;
 };
 
 // Returns an empty string when valid, otherwise what is wrong.
@@ -92,6 +95,17 @@ struct JointSwitch {
   std::vector<std::pair<TransitionId, int>> members;  // (member, its occurrence's first sample)
 };
 
+// An order constraint (thesis 6.4): two transitions of different flows, not synchronised, that
+// happen in the same order, `after` at least SyncConfig::order_min_lag after `before`, in every
+// demonstration that has both (and in at least min_support of them, and two), and that the flows'
+// own order and the synchronisation points do not already imply.
+struct OrderConstraint {
+  TransitionId before, after;
+  double min_lag = 0.0;    // s: the smallest start difference observed
+  double support = 0.0;    // fraction of the demonstrations that have both
+  int demonstrations = 0;  // how many
+};
+
 struct SyncAnalysis {
   int demonstrations = 0;
   SyncConfig config;                  // with the thresholds used (chosen ones for ThresholdMethod::auto_)
@@ -104,6 +118,8 @@ struct SyncAnalysis {
   // Per group: its joint switches, by demonstration then time.
   std::vector<std::vector<JointSwitch>> joint_switches;
   std::vector<SkippedTransition> skipped;
+  // By the earlier transition's flow and mean time, then the later one's.
+  std::vector<OrderConstraint> order_constraints;
 
   // Index of the group holding `t`, or -1.
   int group_of(const TransitionId& t) const;
@@ -127,6 +143,13 @@ std::string entered_label(const SequenceGraph& g, const TransitionId& id);
 // Matches occurrence times a (sorted) with b (sorted) one to one, nearest in time first (ties: the
 // earlier a, then the earlier b); returns index pairs (i into a, j into b) sorted by i.
 std::vector<std::pair<int, int>> match_nearest(const std::vector<double>& a, const std::vector<double>& b);
+
+// The order constraints of `analysis` (its sync groups set) over non-repeating transitions that are
+// not flow starts. The flows' own order and the sync groups (their members switch together) are
+// the structure: a consistent order that a chain of those and of other constraints implies is not
+// reported (a transitive reduction).
+std::vector<OrderConstraint> find_order_constraints(const std::vector<SequenceGraph>& graphs, int num_demos,
+                                                    const SyncAnalysis& analysis);
 
 // Compares every pair of transitions of different flows that occur in at least min_support of
 // the demonstrations (and in two). Needs at least two demonstrations (throws InputError otherwise;
