@@ -69,6 +69,7 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_CLASSIFIER_SOURCES}
   ${SEQSYNC_ROOT}/src/learn/decision.cpp
   ${SEQSYNC_ROOT}/src/sync/sync_points.cpp
+  ${SEQSYNC_ROOT}/src/sync/order_constraints.cpp
   ${SEQSYNC_ROOT}/src/sync/sync_json.cpp
   ${SEQSYNC_ROOT}/src/sequence/sequence_graph.cpp
   ${SEQSYNC_ROOT}/src/segment/qualisys.cpp
