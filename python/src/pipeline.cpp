@@ -39,6 +39,11 @@ struct NamedSkipped {
   std::string reason;
 };
 
+struct NamedOrder {
+  NamedTransition before, after;
+  double min_lag = 0.0, support = 0.0;
+};
+
 // The object `seqsync sync-points --json` prints (docs/formats.md), key for key.
 py::object analysis_dict(const SyncResult& r) {
   std::vector<std::string> demo_names;
@@ -198,6 +203,12 @@ void bind_pipeline(py::module_& m) {
       .def_readonly("occurs_in", &NamedSkipped::occurs_in)
       .def_readonly("reason", &NamedSkipped::reason);
 
+  py::class_<NamedOrder>(m, "OrderConstraint", "before always starts at least min_lag s before after (thesis 6.4).")
+      .def_readonly("before", &NamedOrder::before)
+      .def_readonly("after", &NamedOrder::after)
+      .def_readonly("min_lag", &NamedOrder::min_lag)
+      .def_readonly("support", &NamedOrder::support);
+
   py::class_<SyncResult, SyncResultPtr>(m, "SyncAnalysis",
                                         "Synchronisation points of a demonstration set (Algorithm 2).")
       .def_property_readonly("demonstrations", [](const SyncResult& r) { return r.analysis.demonstrations; })
@@ -236,6 +247,13 @@ void bind_pipeline(py::module_& m) {
                                std::vector<NamedSkipped> out;
                                for (const auto& s : r.analysis.skipped)
                                  out.push_back({r.name(s.transition), s.occurs_in, s.reason});
+                               return out;
+                             })
+      .def_property_readonly("order_constraints",
+                             [](const SyncResult& r) {
+                               std::vector<NamedOrder> out;
+                               for (const auto& oc : r.analysis.order_constraints)
+                                 out.push_back({r.name(oc.before), r.name(oc.after), oc.min_lag, oc.support});
                                return out;
                              })
       .def("matrix", &analysis_matrix, py::arg("flow_a"), py::arg("flow_b"),

@@ -93,3 +93,16 @@ def test_looped_set_has_one_transition_per_stroke_edge(cli, tmp_path):
         seqsync.sync_points(seqsync.DemoSet.load(saw), min_support=0.0)
     with pytest.raises(ValueError, match="thresholds"):
         seqsync.sync_points(seqsync.DemoSet.load(saw), thresholds="sometimes")
+
+
+def test_order_constraints_are_those_of_the_label_times(box_dir, simple_dir):
+    # The simple task sends the right hand sideways first: one order constraint, whose smallest lag
+    # is computed here from the labels; the box task's orders all follow from its sync points.
+    assert seqsync.sync_points(seqsync.DemoSet.load(box_dir)).order_constraints == []
+    demos = seqsync.DemoSet.load(simple_dir)
+    (oc,) = seqsync.sync_points(demos).order_constraints
+    assert oc.before == seqsync.Transition("right", "AboveHead", "Sideways")
+    assert oc.after == seqsync.Transition("left", "AboveHead", "Sideways")
+    lags = [transition_times(d, "left", "Sideways") - transition_times(d, "right", "Sideways") for d in demos]
+    assert oc.min_lag == pytest.approx(min(lags), abs=1e-12)
+    assert oc.support == 1.0
