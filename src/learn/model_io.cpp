@@ -52,28 +52,7 @@ json write_fields(const std::vector<Field<T>>& fields, const T& v) {
   return out;
 }
 
-// Refuses a non-object, a missing required field and an unknown one, then reads every field in
-// table order (which decides which of several defects is reported first).
-template <class T>
-void read_fields(const JsonField& in, const std::vector<Field<T>>& fields, T& v) {
-  if (!in.value().is_object()) in.fail("expected an object");
-  for (const Field<T>& field : fields)
-    if (field.required && !in.has(field.name)) in.fail(std::string("missing \"") + field.name + "\"");
-  for (const auto& item : in.value().items()) {
-    const bool known =
-        std::any_of(fields.begin(), fields.end(), [&](const Field<T>& f) { return item.key() == f.name; });
-    if (!known) in.fail("unknown field \"" + item.key() + "\"");
-  }
-  for (const Field<T>& field : fields) {
-    if (in.has(field.name))
-      field.read(in[field.name], v);
-    else
-      field.absent(in, v);
-  }
-}
-
-// Refuses a value that is not an object, a missing required field and an unknown one (for the
-// objects read by hand: those whose fields depend on each other).
+// Refuses a value that is not an object, a missing required field and an unknown one.
 void check_keys(const JsonField& f, const std::vector<const char*>& required,
                 const std::vector<const char*>& optional = {}) {
   if (!f.value().is_object()) f.fail("expected an object");
@@ -84,6 +63,21 @@ void check_keys(const JsonField& f, const std::vector<const char*>& required,
   };
   for (const auto& item : f.value().items())
     if (!listed(required, item.key()) && !listed(optional, item.key())) f.fail("unknown field \"" + item.key() + "\"");
+}
+
+// Checks the keys against the table, then reads every field in table order (which decides which
+// of several defects is reported first).
+template <class T>
+void read_fields(const JsonField& in, const std::vector<Field<T>>& fields, T& v) {
+  std::vector<const char*> required, optional;
+  for (const Field<T>& field : fields) (field.required ? required : optional).push_back(field.name);
+  check_keys(in, required, optional);
+  for (const Field<T>& field : fields) {
+    if (in.has(field.name))
+      field.read(in[field.name], v);
+    else
+      field.absent(in, v);
+  }
 }
 
 using classifier_detail::read_int;

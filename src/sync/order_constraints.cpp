@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <tuple>
 
 #include "seqsync/sync/sync_points.hpp"
@@ -125,14 +126,11 @@ std::vector<OrderConstraint> find_order_constraints(const std::vector<SequenceGr
     oc.support = num_demos > 0 ? static_cast<double>(c.order.both) / num_demos : 0.0;
     out.push_back(oc);
   }
-  const auto key = [&](const TransitionId& id) {
-    for (const Event& e : events)
-      if (e.id == id) return e.mean_time;
-    return 0.0;
-  };
+  std::map<TransitionId, double> mean_time;
+  for (const Event& e : events) mean_time[e.id] = e.mean_time;
   std::sort(out.begin(), out.end(), [&](const OrderConstraint& x, const OrderConstraint& y) {
-    return std::make_tuple(x.before.flow, key(x.before), key(x.after), x.after) <
-           std::make_tuple(y.before.flow, key(y.before), key(y.after), y.after);
+    return std::make_tuple(x.before.flow, mean_time[x.before], mean_time[x.after], x.after) <
+           std::make_tuple(y.before.flow, mean_time[y.before], mean_time[y.after], y.after);
   });
   return out;
 }
