@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -37,17 +38,20 @@ std::vector<std::string> split(const std::string& s) {
 
 std::string eval_table(const eval::EvalResult& r) {
   std::string out;
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), "%-14s %9s %17s  %5s %4s %5s %5s %5s  %s\n", "approach", "success", "wilson95",
-                "early", "late", "wrong", "async", "stuck", "failures");
+  char buf[320];
+  const std::map<std::string, double> p = eval::versus_sync(r);
+  std::snprintf(buf, sizeof(buf), "%-14s %9s %17s %9s  %5s %4s %5s %5s %5s  %s\n", "approach", "success", "wilson95",
+                "p_vs_sync", "early", "late", "wrong", "async", "stuck", "failures");
   out += buf;
   for (const auto& name : r.config.approaches) {
     const auto& s = r.approaches.at(name);
     const auto [lo, hi] = eval::wilson95(s.successes, s.trials);
     std::string failures;
     for (const auto& [reason, n] : s.failures) failures += reason + "=" + std::to_string(n) + " ";
-    std::snprintf(buf, sizeof(buf), "%-14s %4d/%-4d [%5.1f%%, %5.1f%%]  %5d %4d %5d %5d %5d  %s\n", name.c_str(),
-                  s.successes, s.trials, 100 * lo, 100 * hi, s.error_cases.early, s.error_cases.late,
+    char pv[32] = "-";
+    if (const auto it = p.find(name); it != p.end()) std::snprintf(pv, sizeof(pv), "%.2g", it->second);
+    std::snprintf(buf, sizeof(buf), "%-14s %4d/%-4d [%5.1f%%, %5.1f%%] %9s  %5d %4d %5d %5d %5d  %s\n", name.c_str(),
+                  s.successes, s.trials, 100 * lo, 100 * hi, pv, s.error_cases.early, s.error_cases.late,
                   s.error_cases.wrong_successor, s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
     out += buf;
   }
@@ -60,7 +64,7 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("--scene", opt->scene, scene_option_help())->capture_default_str();
   sub->add_option("--trials", opt->config.trials, "Number of trials")->required();
   sub->add_option("--approaches", opt->approaches,
-                  "Comma-separated: sync,sync-nogate,implicit,local,hierarchical,mixed")
+                  "Comma-separated: sync,sync-noorder,sync-nogate,implicit,local,hierarchical,mixed")
       ->capture_default_str();
   sub->add_option("--labels", opt->labels, "Learn from the teacher's labels (truth) or the Segmenter's (segmented)")
       ->check(CLI::IsMember({"truth", "segmented"}))

@@ -1,5 +1,5 @@
 // seqsync learn DEMO_DIR -o MODEL.json [--approach ...] [--classifier ...] [thresholds] [--no-joint-gate]
-//               [--labels seqsync|thesis] [--seed N]
+//               [--no-order-constraints] [--labels seqsync|thesis] [--seed N]
 // [--force]
 #include <chrono>
 #include <cstdio>
@@ -23,7 +23,7 @@ struct Options {
   std::string dir, output, approach = "sync", classifier = "svm", labelling = "seqsync";
   SyncOptions sync;
   LearnerConfig config;
-  bool no_joint_gate = false, force = false;
+  bool no_joint_gate = false, no_order_constraints = false, force = false;
 };
 }  // namespace
 
@@ -42,6 +42,9 @@ Runner add_learn(CLI::App& app) {
   sub->add_flag("--no-joint-gate", opt->no_joint_gate,
                 "Do not force the members of a sync group to switch on one tick (the thesis's mechanism: identical "
                 "training data only; the labelling is still --labels')");
+  sub->add_flag("--no-order-constraints", opt->no_order_constraints,
+                "Do not store the learned order constraints (thesis 6.4) in the model: no flow waits for another "
+                "flow's earlier transition");
   sub->add_option("--labels", opt->labelling, labelling_option_help())
       ->check(CLI::IsMember({"seqsync", "thesis"}))
       ->capture_default_str();
@@ -56,6 +59,7 @@ Runner add_learn(CLI::App& app) {
     parse_approach(opt->approach, opt->config.approach);
     parse_classifier_type(opt->classifier, opt->config.classifier.type);
     opt->config.joint_gate = !opt->no_joint_gate;
+    opt->config.order_constraints = !opt->no_order_constraints;
     if (opt->labelling == "thesis") opt->config.quiet_tolerance = 0.0;
     apply_sync_options(opt->config.sync, opt->sync);
     // Refuse an output that cannot be written before spending time learning.
@@ -75,9 +79,10 @@ Runner add_learn(CLI::App& app) {
     for (const auto& h : model.hierarchy) classifiers += trained(h.classifier);
     char buf[256];
     std::snprintf(buf, sizeof(buf),
-                  "learned %d classifiers, %zu sync groups from %zu demonstrations (%s, %s) in %.2f s -> %s",
-                  classifiers, model.sync_groups.size(), set.demos.size(), to_string(model.approach),
-                  to_string(model.classifier.type), seconds, opt->output.c_str());
+                  "learned %d classifiers, %zu sync groups, %zu order constraints from %zu demonstrations (%s, %s) in "
+                  "%.2f s -> %s",
+                  classifiers, model.sync_groups.size(), model.order_constraints.size(), set.demos.size(),
+                  to_string(model.approach), to_string(model.classifier.type), seconds, opt->output.c_str());
     log(buf);
   };
 }

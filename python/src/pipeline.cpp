@@ -122,7 +122,7 @@ SyncResultPtr run_sync_points(const DemoSetPtr& demos, double mean_threshold, do
 
 ModelPtr run_learn(const DemoSetPtr& demos, const std::string& approach, const std::string& classifier,
                    double mean_threshold, double var_threshold, bool joint_gate, std::uint64_t seed, int threads,
-                   double quiet_tolerance, double min_support, const std::string& thresholds) {
+                   double quiet_tolerance, double min_support, const std::string& thresholds, bool order_constraints) {
   LearnerConfig config;
   if (!parse_approach(approach, config.approach))
     throw py::value_error("approach must be one of sync, implicit, local, mixed, hierarchical; got '" + approach + "'");
@@ -130,6 +130,7 @@ ModelPtr run_learn(const DemoSetPtr& demos, const std::string& approach, const s
     throw py::value_error("classifier must be " + classifier_choices_quoted() + ", got '" + classifier + "'");
   config.sync = sync_config(mean_threshold, var_threshold, min_support, thresholds);
   config.joint_gate = joint_gate;
+  config.order_constraints = order_constraints;
   config.seed = seed;
   config.threads = threads;
   config.quiet_tolerance = quiet_tolerance;
@@ -332,6 +333,17 @@ void bind_pipeline(py::module_& m) {
                                return d;
                              })
       .def_property_readonly("sync_groups", [](const ModelHandle& h) { return named_groups(h.model); })
+      .def_property_readonly(
+          "order_constraints",
+          [](const ModelHandle& h) {
+            const auto names = h.model.mp_names();
+            std::vector<NamedOrder> out;
+            for (const auto& oc : h.model.order_constraints)
+              out.push_back({named(h.model.task, names, oc.before, false), named(h.model.task, names, oc.after, false),
+                             oc.min_lag, oc.support});
+            return out;
+          },
+          "[OrderConstraint]: the executor holds a flow choosing `after` until `before` happened min_lag earlier")
       .def_property_readonly("provenance",
                              [](const ModelHandle& h) {
                                py::dict d;
@@ -359,6 +371,7 @@ void bind_pipeline(py::module_& m) {
         py::arg("joint_gate") = learner.joint_gate, py::arg("seed") = learner.seed,
         py::arg("threads") = learner.threads, py::arg("quiet_tolerance") = learner.quiet_tolerance,
         py::arg("min_support") = learner.sync.min_support, py::arg("thresholds") = "fixed",
+        py::arg("order_constraints") = learner.order_constraints,
         "Learns a model from a labelled set (as `seqsync learn`; the same settings give the same model file).");
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 
 #include "seqsync/data/error.hpp"
@@ -12,17 +13,20 @@
 namespace seqsync::eval {
 
 const std::vector<std::string>& approach_names() {
-  static const std::vector<std::string> names = {"sync", "sync-nogate", "implicit", "local", "hierarchical", "mixed"};
+  static const std::vector<std::string> names = {"sync",  "sync-nogate",  "sync-noorder", "implicit",
+                                                 "local", "hierarchical", "mixed"};
   return names;
 }
 
 bool approach_config(const std::string& name, LearnerConfig& out) {
-  if (name == "sync-nogate") {
+  out.joint_gate = true;
+  out.order_constraints = true;
+  if (name == "sync-nogate" || name == "sync-noorder") {
     out.approach = Approach::sync;
-    out.joint_gate = false;
+    out.joint_gate = name != "sync-nogate";
+    out.order_constraints = name != "sync-noorder";
     return true;
   }
-  out.joint_gate = true;
   return parse_approach(name, out.approach);
 }
 
@@ -54,6 +58,33 @@ std::pair<double, double> wilson95(int k, int n) {
   const double centre = (p + z * z / (2.0 * n)) / denom;
   const double half = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / denom;
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double fisher_exact_p(int k1, int n1, int k2, int n2) {
+  if (n1 < 0 || n2 < 0 || k1 < 0 || k2 < 0 || k1 > n1 || k2 > n2) return std::numeric_limits<double>::quiet_NaN();
+  // Margins: the first row (n1), the successes (k1 + k2), the total; x = the first row's successes.
+  const int successes = k1 + k2, total = n1 + n2;
+  auto log_choose = [](int n, int k) { return std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0); };
+  auto log_p = [&](int x) { return log_choose(n1, x) + log_choose(n2, successes - x) - log_choose(total, successes); };
+  const int lo = std::max(0, successes - n2), hi = std::min(n1, successes);
+  const double observed = log_p(k1);
+  // Tables as probable as the observed one up to rounding count as no more probable (R's 1e-7).
+  const double bound = observed + std::log1p(1e-7);
+  double p = 0.0;
+  for (int x = lo; x <= hi; ++x) {
+    const double lp = log_p(x);
+    if (lp <= bound) p += std::exp(lp);
+  }
+  return std::min(1.0, p);
+}
+
+std::map<std::string, double> versus_sync(const EvalResult& result) {
+  std::map<std::string, double> out;
+  const auto sync = result.approaches.find("sync");
+  if (sync == result.approaches.end()) return out;
+  for (const auto& [name, s] : result.approaches)
+    if (name != "sync") out[name] = fisher_exact_p(sync->second.successes, sync->second.trials, s.successes, s.trials);
+  return out;
 }
 
 namespace {

@@ -60,19 +60,22 @@ std::string dot_svg(const std::string& dot) {
 std::string approach_table(const EvalResult& r) {
   std::string h =
       "<table class=\"results\"><tr><th>approach</th><th>successes</th><th>rate</th><th>95% Wilson</th>"
-      "<th>early</th><th>late</th><th>wrong successor</th><th>async SP</th><th>stuck</th>"
+      "<th>p vs sync (Fisher)</th><th>early</th><th>late</th><th>wrong successor</th><th>async SP</th><th>stuck</th>"
       "<th>max sync gap (ticks)</th><th>failures</th></tr>\n";
+  const std::map<std::string, double> p = versus_sync(r);
   for (const auto& name : r.config.approaches) {
     const ApproachSummary& s = r.approaches.at(name);
     const auto [lo, hi] = wilson95(s.successes, s.trials);
+    const auto pv = p.find(name);
     std::string failures;
     for (const auto& [reason, n] : s.failures) failures += escape(reason) + " " + std::to_string(n) + "<br>";
     const auto& e = s.error_cases;
     h += "<tr><td>" + escape(name) + "</td><td>" + std::to_string(s.successes) + "/" + std::to_string(s.trials) +
          "</td><td>" + fmt("%.0f%%", 100 * s.rate()) + "</td><td>[" + fmt("%.0f%%", 100 * lo) + ", " +
-         fmt("%.0f%%", 100 * hi) + "]</td><td>" + std::to_string(e.early) + "</td><td>" + std::to_string(e.late) +
-         "</td><td>" + std::to_string(e.wrong_successor) + "</td><td>" + std::to_string(e.async_sync_point) +
-         "</td><td>" + std::to_string(e.stuck) + "</td><td>" + std::to_string(s.sync_gap_max) +
+         fmt("%.0f%%", 100 * hi) + "]</td><td>" + (pv == p.end() ? std::string("-") : fmt("%.2g", pv->second)) +
+         "</td><td>" + std::to_string(e.early) + "</td><td>" + std::to_string(e.late) + "</td><td>" +
+         std::to_string(e.wrong_successor) + "</td><td>" + std::to_string(e.async_sync_point) + "</td><td>" +
+         std::to_string(e.stuck) + "</td><td>" + std::to_string(s.sync_gap_max) +
          (s.sync_gaps_missing > 0 ? " (" + std::to_string(s.sync_gaps_missing) + " missing)" : "") + "</td><td>" +
          failures + "</td></tr>\n";
   }

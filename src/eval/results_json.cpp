@@ -53,7 +53,8 @@ nlohmann::json eval_json(const EvalResult& result) {
           {"teacher", sim::to_string(result.config.teacher)},
           {"labelling", result.config.thesis_labelling ? "thesis" : "seqsync"},
           {"seed", result.config.seed},
-          {"approaches", approaches}};
+          {"approaches", approaches},
+          {"versus_sync", versus_sync(result)}};
 }
 
 }  // namespace seqsync::eval

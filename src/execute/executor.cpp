@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace seqsync {
 
@@ -61,6 +62,7 @@ ExecutorState::ExecutorState(const SkillModel& model) {
   }
   group_votes.resize(model.sync_groups.size());
   fired_groups.resize(model.sync_groups.size());
+  order_since.resize(model.order_constraints.size());
   reset(model, *this);
 }
 
@@ -76,6 +78,7 @@ void reset(const SkillModel& model, ExecutorState& state, const std::vector<doub
     for (const FlowState& f : state.flows) earliest = std::min(earliest, f.start_time);
     for (FlowState& f : state.flows) f.start_time = earliest;
   }
+  std::fill(state.order_since.begin(), state.order_since.end(), std::numeric_limits<double>::quiet_NaN());
   state.combination = -1;
   state.num_fired = 0;
   state.has_last_t = false;
@@ -89,6 +92,27 @@ int gate_of(const ExecutorState& state, int c, int from, int to) {
     if (e.id.flow == c && e.id.from == from && e.id.to == to) return e.group;
   }
   return -1;
+}
+
+// Whether flow c must not take edge from -> to at time t yet: an order constraint puts it after a
+// transition of another flow that has not happened, or happened less than min_lag ago.
+bool order_blocked(const SkillModel& model, const ExecutorState& state, int c, int from, int to, double t) {
+  constexpr double kTickSlack = 1e-9;  // a lag of exactly min_lag is enough
+  for (size_t k = 0; k < model.order_constraints.size(); ++k) {
+    const TransitionId& after = model.order_constraints[k].after;
+    if (after.flow != c || after.from != from || after.to != to) continue;
+    if (!(state.order_since[k] + model.order_constraints[k].min_lag <= t + kTickSlack)) return true;
+  }
+  return false;
+}
+
+// Notes the time of every order constraint's `before` transition that happened for the first time.
+void note_order(const SkillModel& model, ExecutorState& state, double t) {
+  for (size_t k = 0; k < model.order_constraints.size(); ++k) {
+    const TransitionId& before = model.order_constraints[k].before;
+    if (std::isnan(state.order_since[k]) && state.counts[before.flow](before.from, before.to) > 0)
+      state.order_since[k] = t;
+  }
 }
 
 void enter(FlowState& f, int node, double t) {
@@ -167,13 +191,13 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
     const ModelNode& node = model.flows[c].nodes[f.node];
     const int chosen = f.decided == kStay ? -1 : node.successors[f.decided - 1];
     if (f.pending < 0 && chosen >= 0) {
-      if (gate_of(state, c, f.node, chosen) < 0) {
-        take_edge(state, c, chosen, t);
-        continue;
-      }
       f.pending = chosen;
       f.status = FlowStatus::waiting;
     }
+    // A latched transition outside the gate goes as soon as its order constraints allow.
+    if (f.pending >= 0 && gate_of(state, c, f.node, f.pending) < 0 &&
+        !order_blocked(model, state, c, f.node, f.pending, t))
+      take_edge(state, c, f.pending, t);
   }
   // 3. A group fires when every member flow is latched on one of its member transitions (a flow
   // may have alternative entries into one MP) and votes for it.
@@ -182,7 +206,8 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
   for (const auto& e : state.gates) {
     const FlowState& f = state.flows[e.id.flow];
     const bool ready = f.node == e.id.from && f.pending == e.id.to && f.decided != kStay &&
-                       model.flows[e.id.flow].nodes[f.node].successors[f.decided - 1] == e.id.to;
+                       model.flows[e.id.flow].nodes[f.node].successors[f.decided - 1] == e.id.to &&
+                       !order_blocked(model, state, e.id.flow, e.id.from, e.id.to, t);
     if (ready) state.flow_ready[static_cast<size_t>(e.group * F + e.id.flow)] = 1;
   }
   for (int g = 0; g < static_cast<int>(state.group_votes.size()); ++g) {
@@ -217,6 +242,8 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
       if (all) state.fired_groups[state.num_fired++] = g;
     }
   }
+
+  note_order(model, state, t);
 
   // 4. Start the flows whose time has come.
   for (int c = 0; c < num_flows; ++c) {

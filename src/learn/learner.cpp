@@ -379,6 +379,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   model.provenance.demonstrations = static_cast<int>(set.demos.size());
   const bool with_sync = uses_sync_points(config.approach);
   if (with_sync) model.sync_groups = analysis.groups;
+  if (with_sync && config.order_constraints) model.order_constraints = analysis.order_constraints;
 
   const FeatureScaling scaling = set_scaling(set);
   const Eigen::VectorXd noise = noise_levels(set);

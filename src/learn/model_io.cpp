@@ -417,7 +417,8 @@ json sync_groups_json(const SkillModel& model) {
   return groups;
 }
 
-TransitionId read_group_member(const JsonField& m, const SkillModel& model) {
+// A transition of the model's flows, written by model_transition_json.
+TransitionId read_model_transition(const JsonField& m, const SkillModel& model) {
   check_keys(m, {"flow", "from", "to"}, {"occurrence", "repeats"});
   TransitionId id;
   const JsonField flow_name = m["flow"];
@@ -448,7 +449,7 @@ void read_sync_groups(const JsonField& groups, SkillModel& model) {
     std::vector<TransitionId> group;
     std::map<int, TransitionId> flows_seen;  // flow -> a member of it
     for (const JsonField& m : members.items()) {
-      const TransitionId id = read_group_member(m, model);
+      const TransitionId id = read_model_transition(m, model);
       // Two members of one flow must be alternative entries into one MP.
       if (const auto [seen, added] = flows_seen.emplace(id.flow, id); !added) {
         if (seen->second.to != id.to || seen->second.is_start() || id.is_start())
@@ -458,6 +459,52 @@ void read_sync_groups(const JsonField& groups, SkillModel& model) {
       group.push_back(id);
     }
     model.sync_groups.push_back(std::move(group));
+  }
+}
+
+// ---- order constraints ----
+
+const std::vector<Field<OrderConstraint>>& order_constraint_numbers() {
+  static const std::vector<Field<OrderConstraint>> fields = {
+      {"min_lag", true, [](const OrderConstraint& c, json& o) { o["min_lag"] = c.min_lag; },
+       [](const JsonField& f, OrderConstraint& c) {
+         c.min_lag = read_number(f);
+         if (!(c.min_lag >= 0.0) || c.min_lag > 1e6) f.fail("expected a lag in [0, 1e6] s");
+       },
+       nullptr},
+      {"support", true, [](const OrderConstraint& c, json& o) { o["support"] = c.support; },
+       [](const JsonField& f, OrderConstraint& c) {
+         c.support = read_number(f);
+         if (!(c.support > 0.0 && c.support <= 1.0)) f.fail("expected a fraction in (0, 1]");
+       },
+       nullptr},
+      {"demonstrations", true, [](const OrderConstraint& c, json& o) { o["demonstrations"] = c.demonstrations; },
+       [](const JsonField& f, OrderConstraint& c) { c.demonstrations = read_count(f); }, nullptr},
+  };
+  return fields;
+}
+
+json order_constraints_json(const SkillModel& model) {
+  json out = json::array();
+  for (const OrderConstraint& c : model.order_constraints) {
+    json o = json{{"before", model_transition_json(model, c.before)}, {"after", model_transition_json(model, c.after)}};
+    o.update(write_fields(order_constraint_numbers(), c));
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+void read_order_constraints(const JsonField& list, SkillModel& model) {
+  if (!list.value().is_array()) list.fail("expected an array");
+  for (const JsonField& item : list.items()) {
+    check_keys(item, {"before", "after", "min_lag", "support", "demonstrations"});
+    OrderConstraint c;
+    c.before = read_model_transition(item["before"], model);
+    c.after = read_model_transition(item["after"], model);
+    if (c.before.is_start() || c.after.is_start()) item.fail("a flow's start cannot be ordered");
+    if (c.before.flow == c.after.flow) item.fail("'before' and 'after' must be transitions of different flows");
+    for (const Field<OrderConstraint>& field : order_constraint_numbers()) field.read(item[field.name], c);
+    model.order_constraints.push_back(c);
   }
 }
 
@@ -538,6 +585,10 @@ const std::vector<Field<SkillModel>>& model_fields() {
       {"flows", true, [](const SkillModel& m, json& o) { o["flows"] = flows_json(m); }, read_flows, nullptr},
       {"sync_groups", true, [](const SkillModel& m, json& o) { o["sync_groups"] = sync_groups_json(m); },
        read_sync_groups, nullptr},
+      // Absent in model files written before order constraints: none.
+      {"order_constraints", false,
+       [](const SkillModel& m, json& o) { o["order_constraints"] = order_constraints_json(m); }, read_order_constraints,
+       [](const JsonField&, SkillModel&) {}},
       {"hierarchy", false,
        [](const SkillModel& m, json& o) {
          if (m.approach == Approach::hierarchical) o["hierarchy"] = hierarchy_json(m);

@@ -531,6 +531,30 @@ TEST_F(CliTest, SyncPointsJsonReportsOrderConstraints) {
       << r.out;
 }
 
+// learn stores the order constraints in the model (its executor enforces them);
+// --no-order-constraints leaves them out.
+TEST_F(CliTest, LearnStoresOrderConstraintsUnlessTurnedOff) {
+  const fs::path dir = root_ / "simple";
+  Result r = run("generate " + quote(dir.string()) + " --task simple --demos 8 --rate 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path with = root_ / "with.json", without = root_ / "without.json";
+  r = run("learn " + quote(dir.string()) + " -o " + quote(with.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("1 order constraints"), std::string::npos) << r.err;
+  const json oc = json::parse(read(with)).at("order_constraints");
+  ASSERT_EQ(oc.size(), 1u) << oc;
+  EXPECT_EQ(oc[0].at("before"),
+            json({{"flow", "right"}, {"from", "AboveHead"}, {"to", "Sideways"}, {"occurrence", 1}}));
+  EXPECT_EQ(oc[0].at("after"), json({{"flow", "left"}, {"from", "AboveHead"}, {"to", "Sideways"}, {"occurrence", 1}}));
+  r = run("learn " + quote(dir.string()) + " -o " + quote(without.string()) + " --no-order-constraints");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(read(without)).at("order_constraints"), json::array());
+  // Baselines without synchronisation points have none either.
+  r = run("learn " + quote(dir.string()) + " -o " + quote((root_ / "implicit.json").string()) + " --approach implicit");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(read(root_ / "implicit.json")).at("order_constraints"), json::array());
+}
+
 TEST_F(CliTest, SyncPointsJsonOnBoxSet) {
   const fs::path dir = generate_box(6);
   const Result r = run("sync-points " + quote(dir.string()) + " --json");

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "seqsync/eval/evaluate.hpp"
 
 namespace seqsync::eval {
@@ -59,6 +61,40 @@ TEST(Wilson, MatchesPublishedIntervals) {
   std::tie(lo, hi) = wilson95(6, 6);
   EXPECT_NEAR(lo, 0.6097, 1e-4);
   EXPECT_NEAR(hi, 1.0, 1e-12);
+}
+
+// Hand-worked: 3/4 against 1/4 (Fisher's tea tasting). With the margins fixed, the first row's
+// successes x = 0..4 have probabilities 1, 16, 36, 16, 1 (/70); the tables no more probable than
+// x = 3 are x = 0, 1, 3, 4: p = 34/70.
+TEST(Fisher, TeaTastingByHand) {
+  EXPECT_NEAR(fisher_exact_p(3, 4, 1, 4), 34.0 / 70.0, 1e-12);
+  EXPECT_NEAR(fisher_exact_p(1, 4, 3, 4), 34.0 / 70.0, 1e-12);  // symmetric
+  EXPECT_NEAR(fisher_exact_p(4, 4, 0, 4), 2.0 / 70.0, 1e-12);
+  EXPECT_NEAR(fisher_exact_p(2, 4, 2, 4), 1.0, 1e-12);
+}
+
+// Against scipy.stats.fisher_exact (SciPy 1.10, two-sided), the evaluation's table sizes.
+TEST(Fisher, MatchesScipy) {
+  EXPECT_NEAR(fisher_exact_p(95, 100, 80, 100), 0.002197232551984906, 1e-12);
+  EXPECT_NEAR(fisher_exact_p(96, 100, 83, 100), 0.0045906189921709, 1e-12);
+  EXPECT_NEAR(fisher_exact_p(100, 100, 90, 100), 0.0015420521254357008, 1e-12);
+  EXPECT_NEAR(fisher_exact_p(7, 10, 0, 10), 0.0030959752321981426, 1e-12);
+  EXPECT_NEAR(fisher_exact_p(20, 20, 0, 20) / 1.4508889103849688e-11, 1.0, 1e-9);
+  EXPECT_EQ(fisher_exact_p(50, 100, 50, 100), 1.0);
+  EXPECT_TRUE(std::isnan(fisher_exact_p(5, 4, 0, 4)));
+}
+
+TEST(Fisher, VersusSyncComparesEveryOtherApproach) {
+  EvalResult r;
+  r.approaches["sync"].successes = 95;
+  r.approaches["sync"].trials = 100;
+  r.approaches["implicit"].successes = 80;
+  r.approaches["implicit"].trials = 100;
+  const std::map<std::string, double> p = versus_sync(r);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NEAR(p.at("implicit"), 0.002197232551984906, 1e-12);
+  r.approaches.erase("sync");
+  EXPECT_TRUE(versus_sync(r).empty());
 }
 
 }  // namespace

@@ -224,6 +224,105 @@ TEST(Executor, WaitingFlowTakesNoOtherSuccessor) {
   EXPECT_EQ(s.flows[0].node, 2);
 }
 
+// b's P -> Q must come at least 0.2 s after a's X -> Y (an order constraint, no sync group).
+SkillModel ordered_model() {
+  SkillModel m = two_flow_model(false);
+  m.sync_groups.clear();
+  OrderConstraint c;
+  c.before = {0, 0, 1};
+  c.after = {1, 0, 1};
+  c.min_lag = 0.2;
+  c.support = 1.0;
+  c.demonstrations = 4;
+  m.order_constraints = {c};
+  return m;
+}
+
+TEST(Executor, OrderConstraintHoldsAFlowUntilTheEarlierTransition) {
+  const SkillModel m = ordered_model();
+  ExecutorState s(m);
+  double x[2] = {0, 0};
+  step(m, s, 0.0, x, 2);
+  x[1] = 1;  // b wants to switch before a did: it waits
+  step(m, s, 0.1, x, 2);
+  EXPECT_EQ(s.flows[1].node, 0);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::waiting);
+  x[1] = 0;  // the decision is latched: b goes once allowed, whatever it says meanwhile
+  x[0] = 1;  // a switches at 0.2
+  step(m, s, 0.2, x, 2);
+  EXPECT_EQ(s.flows[0].node, 1);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::waiting);
+  step(m, s, 0.3, x, 2);  // 0.1 s after a: too soon
+  EXPECT_EQ(s.flows[1].node, 0);
+  step(m, s, 0.4, x, 2);  // 0.2 s after a: now
+  EXPECT_EQ(s.flows[1].node, 1);
+  EXPECT_TRUE(s.flows[1].switched);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::running);
+  // After a reset the earlier transition has not happened in the new run.
+  reset(m, s);
+  x[0] = 0;
+  x[1] = 1;
+  step(m, s, 0.0, x, 2);
+  step(m, s, 1.0, x, 2);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::waiting);
+}
+
+TEST(Executor, OrderConstraintLetsTheLaterFlowGoWhenTheOrderHolds) {
+  const SkillModel m = ordered_model();
+  ExecutorState s(m);
+  double x[2] = {1, 0};
+  step(m, s, 0.0, x, 2);
+  step(m, s, 0.1, x, 2);  // a goes first
+  EXPECT_EQ(s.flows[0].node, 1);
+  x[1] = 1;
+  step(m, s, 0.5, x, 2);  // b decides 0.4 s later: nothing to wait for
+  EXPECT_EQ(s.flows[1].node, 1);
+  // The same model without its constraint: b goes at once, before a.
+  SkillModel free = m;
+  free.order_constraints.clear();
+  ExecutorState f(free);
+  double y[2] = {0, 1};
+  step(free, f, 0.0, y, 2);
+  step(free, f, 0.1, y, 2);
+  EXPECT_EQ(f.flows[1].node, 1);
+  EXPECT_EQ(f.flows[0].node, 0);
+}
+
+// An order constraint on a gated member: the group fires only when the constraint allows it.
+TEST(Executor, OrderConstraintHoldsASyncGroup) {
+  // Three flows: a, b in a sync group (X -> Y, P -> Q); c's U -> V must come first.
+  SkillModel m = two_flow_model(true);
+  m.task.features = {"a.go", "b.go", "c.go"};
+  m.task.flows.push_back({"c", {2}, {}});
+  ModelFlow c = m.flows[0];
+  c.name = "c";
+  c.nodes[0].mp = "U";
+  c.nodes[1].mp = "V";
+  c.nodes[0].classifier = threshold_classifier(2);
+  m.flows.push_back(c);
+  OrderConstraint oc;
+  oc.before = {2, 0, 1};
+  oc.after = {0, 0, 1};
+  oc.support = 1.0;
+  m.order_constraints = {oc};
+  ExecutorState s(m);
+  double x[3] = {0, 0, 0};
+  step(m, s, 0.0, x, 3);
+  x[0] = x[1] = 1;  // both members vote, but a must wait for c
+  step(m, s, 0.1, x, 3);
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[1].node, 0);
+  EXPECT_EQ(s.num_fired, 0);
+  x[2] = 1;  // c goes at 0.2; the group fires on the next tick
+  step(m, s, 0.2, x, 3);
+  EXPECT_EQ(s.flows[2].node, 1);
+  EXPECT_EQ(s.flows[0].node, 0);
+  step(m, s, 0.3, x, 3);
+  EXPECT_EQ(s.flows[0].node, 1);
+  EXPECT_EQ(s.flows[1].node, 1);
+  EXPECT_EQ(s.num_fired, 1);
+}
+
 TEST(Executor, FlowsStartAtTheirStartTimes) {
   const SkillModel m = two_flow_model(true);
   ExecutorState s(m);
@@ -415,6 +514,19 @@ TEST(Executor, StepAllocatesNothing) {
       EXPECT_EQ(seqsync::test::g_allocations.load(), 0) << to_string(type) << " " << to_string(approach);
       EXPECT_GE(switches, 9);  // the run did go through the task
     }
+  // Order constraints: the wait and the bookkeeping allocate nothing either.
+  const SkillModel ordered = ordered_model();
+  ExecutorState s(ordered);
+  double x[2] = {0, 1};
+  seqsync::test::g_allocations = 0;
+  seqsync::test::g_counting = true;
+  for (int i = 0; i < 10; ++i) {
+    x[0] = i >= 5 ? 1 : 0;
+    step(ordered, s, 0.1 * i, x, 2);
+  }
+  seqsync::test::g_counting = false;
+  EXPECT_EQ(seqsync::test::g_allocations.load(), 0);
+  EXPECT_EQ(s.flows[1].node, 1);
 #endif
 }
 

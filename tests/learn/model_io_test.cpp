@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -208,7 +209,7 @@ TEST(ModelFile, EveryWrittenFieldIsReadBack) {
       {"flows/0/nodes/0", "flows[0].nodes[0]: "},
       {"flows/0/transitions/0", "flows[0].transitions[0]: "},
       {"sync_groups/0/0", "sync_groups[0][0]: "}};
-  const std::set<std::string> optional = {"options/min_support", "options/thresholds"};
+  const std::set<std::string> optional = {"options/min_support", "options/thresholds", "order_constraints"};
   // A transition is either a single one ("occurrence": 1) or a loop: one of the two must be there.
   const std::set<std::string> one_of = {"flows/0/transitions/0/occurrence", "sync_groups/0/0/occurrence"};
   int checked = 0;
@@ -242,6 +243,73 @@ TEST(ModelFile, EveryWrittenFieldIsReadBack) {
   const SkillModel defaults = parse_model_json(j.dump(), "m.json");
   EXPECT_EQ(defaults.sync.min_support, 1.0);
   EXPECT_EQ(defaults.sync.method, ThresholdMethod::fixed);
+}
+
+// The box model with one order constraint: the schunk's Lift -> MoveLeft after the wam's Push -> Lift.
+SkillModel ordered_model() {
+  SkillModel m = box_model(ClassifierType::sparse_lr);
+  const ModelFlow& wam = m.flows[0];
+  const ModelFlow& schunk = m.flows[1];
+  OrderConstraint c;
+  c.before = {0, wam.node_index("Push"), wam.node_index("Lift")};
+  c.after = {1, schunk.node_index("Lift"), schunk.node_index("MoveLeft")};
+  c.min_lag = 0.25;
+  c.support = 0.75;
+  c.demonstrations = 3;
+  m.order_constraints = {c};
+  return m;
+}
+
+TEST(ModelFile, OrderConstraintsRoundTrip) {
+  const SkillModel m = ordered_model();
+  const std::string text = model_to_json(m);
+  const auto j = nlohmann::json::parse(text);
+  ASSERT_EQ(j.at("order_constraints").size(), 1u);
+  EXPECT_EQ(j.at("order_constraints")[0].at("before"),
+            nlohmann::json({{"flow", "wam"}, {"from", "Push"}, {"to", "Lift"}, {"occurrence", 1}}));
+  EXPECT_EQ(j.at("order_constraints")[0].at("min_lag"), 0.25);
+  const SkillModel back = parse_model_json(text, "model.json");
+  ASSERT_EQ(back.order_constraints.size(), 1u);
+  EXPECT_EQ(back.order_constraints[0].before, m.order_constraints[0].before);
+  EXPECT_EQ(back.order_constraints[0].after, m.order_constraints[0].after);
+  EXPECT_EQ(back.order_constraints[0].min_lag, 0.25);
+  EXPECT_EQ(back.order_constraints[0].support, 0.75);
+  EXPECT_EQ(back.order_constraints[0].demonstrations, 3);
+  EXPECT_EQ(model_to_json(back), text);
+  // A model file from before order constraints has none.
+  auto old = j;
+  old.erase("order_constraints");
+  EXPECT_TRUE(parse_model_json(old.dump(), "m.json").order_constraints.empty());
+}
+
+TEST(ModelFile, OrderConstraintDefectsAreRefused) {
+  const auto good = nlohmann::json::parse(model_to_json(ordered_model()));
+  for (const char* key : {"before", "after", "min_lag", "support", "demonstrations"}) {
+    auto j = good;
+    j["order_constraints"][0].erase(key);
+    EXPECT_NE(message_of(j.dump()).find(std::string("order_constraints[0]: missing \"") + key + "\""),
+              std::string::npos)
+        << key;
+  }
+  const std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>> defects = {
+      {[](nlohmann::json& c) { c["before"]["from"] = nullptr; }, "order_constraints[0]: a flow's start cannot"},
+      {[](nlohmann::json& c) { c["after"] = c["before"]; }, "must be transitions of different flows"},
+      {[](nlohmann::json& c) { c["after"]["to"] = "Lfit"; }, "order_constraints[0].after.to: unknown MP"},
+      {[](nlohmann::json& c) { c["after"]["to"] = "Init"; }, "no edge Lift -> Init in flow schunk"},
+      {[](nlohmann::json& c) { c["min_lag"] = -0.1; }, "order_constraints[0].min_lag: expected a lag"},
+      {[](nlohmann::json& c) { c["support"] = 0; }, "order_constraints[0].support: expected a fraction"},
+      {[](nlohmann::json& c) { c["support"] = 1.5; }, "order_constraints[0].support: expected a fraction"},
+      {[](nlohmann::json& c) { c["extra"] = 1; }, "order_constraints[0]: unknown field \"extra\""},
+  };
+  for (const auto& [edit, expected] : defects) {
+    auto j = good;
+    edit(j["order_constraints"][0]);
+    const std::string msg = message_of(j.dump());
+    EXPECT_NE(msg.find(expected), std::string::npos) << expected << " | " << msg;
+  }
+  auto j = good;
+  j["order_constraints"] = nlohmann::json::object();
+  EXPECT_NE(message_of(j.dump()).find("order_constraints: expected an array"), std::string::npos);
 }
 
 TEST(ModelFile, SyntaxErrorsNameTheLine) {

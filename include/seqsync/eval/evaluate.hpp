@@ -15,8 +15,8 @@
 
 namespace seqsync::eval {
 
-// The approaches compared: the thesis's (sync), the same without the joint gate (sync-nogate),
-// and the baselines implicit, local, hierarchical, mixed.
+// The approaches compared: the thesis's (sync), the same without the joint gate (sync-nogate) or
+// without order constraints (sync-noorder), and the baselines implicit, local, hierarchical, mixed.
 const std::vector<std::string>& approach_names();
 // The learner config of an approach name; false when unknown.
 bool approach_config(const std::string& name, LearnerConfig& out);
@@ -24,7 +24,7 @@ bool approach_config(const std::string& name, LearnerConfig& out);
 struct EvalConfig {
   std::string scene = "box";  // a built-in scene's name or a scene file's path
   int trials = 10;
-  std::vector<std::string> approaches = {"sync", "sync-nogate", "implicit", "local", "hierarchical"};
+  std::vector<std::string> approaches = {"sync", "sync-noorder", "sync-nogate", "implicit", "local", "hierarchical"};
   bool segmented = false;                                 // learn from the Segmenter's labels instead of the teacher's
   sim::TeacherKind teacher = sim::TeacherKind::scripted;  // the teacher of every trial's demonstrations
   bool thesis_labelling = false;  // learn without seqsync's two labelling rules (LearnerConfig::quiet_tolerance 0)
@@ -77,6 +77,14 @@ EvalResult evaluate(const EvalConfig& config);
 
 // The 95% Wilson score interval of k successes in n trials.
 std::pair<double, double> wilson95(int k, int n);
+
+// The two-sided p-value of Fisher's exact test on the 2x2 table (k1 of n1 successes against k2 of
+// n2): the probability, under the hypergeometric law of the table with its margins fixed, of the
+// tables no more probable than the observed one (R's fisher.test, scipy's fisher_exact).
+double fisher_exact_p(int k1, int n1, int k2, int n2);
+
+// Per approach other than sync, Fisher's p of its successes against sync's (empty without sync).
+std::map<std::string, double> versus_sync(const EvalResult& result);
 
 // The seed of trial `trial` (its teacher, segmenter, learner folds and noise).
 std::uint64_t trial_seed(std::uint64_t seed, int trial);

@@ -15,7 +15,8 @@ namespace seqsync {
 enum class FlowStatus : std::uint8_t {
   not_started,  // before its start time: no active MP
   running,      // executing its active MP
-  waiting,      // its classifier chose a sync-group transition; waiting for the partners
+  waiting,      // its classifier chose a sync-group transition and waits for the partners, or a
+                // transition with an order constraint and waits for the other flow's earlier one
   rejected,     // this tick's input was rejected; the MP is held
 };
 const char* to_string(FlowStatus s);
@@ -35,7 +36,7 @@ struct FlowState {
   double start_time = 0.0;    // when the flow starts
   double entered_at = 0.0;    // when the active node became active
   double time_in_node = 0.0;  // t - entered_at at the last step
-  int pending = -1;           // successor node latched while waiting for a sync group, else -1
+  int pending = -1;           // successor latched while waiting (sync group, order constraint), else -1
   int previous = -1;          // the node before the last switch, -1 before the first
   bool switched = false;      // the flow changed node (or started) in the last step
   int decided = kStay;        // the classifier's class in the last step (internal)
@@ -57,6 +58,9 @@ struct ExecutorState {
   std::vector<std::uint8_t> group_flows;  // [group * flows + flow]: 1 when the flow has gated members (fixed)
   std::vector<std::uint8_t> flow_ready;   // [group * flows + flow]: scratch for this tick
   std::vector<int> fired_groups;          // groups that fired in the last step (first num_fired)
+  // Per order constraint of the model: when its `before` transition first happened in this run,
+  // NaN until then.
+  std::vector<double> order_since;
   int num_fired = 0;
   int combination = -1;  // hierarchical approach: the active higher-level node
   DecisionScratch scratch;
@@ -76,7 +80,9 @@ void reset(const SkillModel& model, ExecutorState& state, const std::vector<doub
 // One control tick. features: `size` values in the model's feature order (model.task.features).
 // Starts the flows whose start time has come, evaluates the classifier of every running flow,
 // switches the flows that decide to, and switches the members of a sync group together on one
-// tick (when the model's joint gate is on). No heap allocation, bounded time, never throws.
+// tick (when the model's joint gate is on). A flow that chooses the `after` transition of an order
+// constraint waits until the `before` transition happened at least min_lag earlier. No heap
+// allocation, bounded time, never throws.
 StepResult step(const SkillModel& model, ExecutorState& state, double t, const double* features, int size);
 
 }  // namespace seqsync

@@ -16,6 +16,9 @@ struct LearnerConfig {
   ClassifierConfig classifier;
   SyncConfig sync;
   bool joint_gate = true;
+  // Store the analysis's order constraints (thesis 6.4) in the model, for the executor to enforce
+  // (approaches with synchronisation points only; `learn --no-order-constraints` turns it off).
+  bool order_constraints = true;
   std::uint64_t seed = 1;
   int threads = 0;  // classifiers trained in parallel; 0 = hardware concurrency
   // The quiet tail before a switch: the last samples before a transition whose state (the

@@ -85,6 +85,10 @@ struct SkillModel {
   std::uint64_t seed = 1;
   std::vector<ModelFlow> flows;                        // task order
   std::vector<std::vector<TransitionId>> sync_groups;  // empty unless uses_sync_points(approach)
+  // Transitions of one flow that wait for another flow's earlier transition (thesis 6.4): the
+  // executor holds a flow that chose `after` until `before` happened at least `min_lag` ago in
+  // this run. Empty unless uses_sync_points(approach) and the learner's order_constraints is on.
+  std::vector<OrderConstraint> order_constraints;
   // Only for Approach::hierarchical (then the flows' own node classifiers are terminal: the
   // higher level decides).
   std::vector<HierarchyNode> hierarchy;
