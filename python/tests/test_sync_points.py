@@ -106,3 +106,14 @@ def test_order_constraints_are_those_of_the_label_times(box_dir, simple_dir):
     lags = [transition_times(d, "left", "Sideways") - transition_times(d, "right", "Sideways") for d in demos]
     assert oc.min_lag == pytest.approx(min(lags), abs=1e-12)
     assert oc.support == 1.0
+
+
+def test_learned_model_holds_the_order_constraints(simple_dir):
+    # learn stores the analysis's order constraints (the executor enforces them); turned off, none.
+    demos = seqsync.DemoSet.load(simple_dir)
+    (expected,) = seqsync.sync_points(demos).order_constraints
+    (oc,) = seqsync.learn(demos).order_constraints
+    assert (oc.before, oc.after) == (expected.before, expected.after)
+    assert oc.min_lag == expected.min_lag
+    assert seqsync.learn(demos, order_constraints=False).order_constraints == []
+    assert seqsync.learn(demos, approach="implicit").order_constraints == []

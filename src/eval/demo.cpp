@@ -1,5 +1,6 @@
 #include "seqsync/eval/demo.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -125,6 +126,21 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
   ec.approaches = report.approaches;
   report.eval = evaluate(ec);
   log("evaluated " + std::to_string(config.trials) + " trials");
+  // The failures teach most: one failed trial of each approach, run again, as it ended.
+  if (renderer) {
+    for (const std::string& approach : report.approaches) {
+      const auto failed = std::find_if(report.eval.runs.begin(), report.eval.runs.end(),
+                                       [&](const TrialRun& r) { return r.approach == approach && !r.success; });
+      if (failed == report.eval.runs.end()) continue;
+      const ReproduceRun again = rerun_trial(ec, failed->trial, approach, simulation);
+      char caption[160];
+      std::snprintf(caption, sizeof(caption), "%s, trial %d (seed %llu), %.2f s: %s", approach.c_str(),
+                    failed->trial, static_cast<unsigned long long>(trial_seed(ec.seed, failed->trial)),
+                    simulation.time(), failure_reason(again).c_str());
+      report.failure_pictures.push_back(
+          {std::string(caption) + ", " + again.outcome.detail, renderer->render_png(simulation, camera)});
+    }
+  }
   return report;
 }
 

@@ -89,45 +89,64 @@ std::map<std::string, double> versus_sync(const EvalResult& result) {
 
 namespace {
 
-// One trial: teach, (segment,) learn every approach, reproduce each.
-std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
-                                const std::shared_ptr<const sim::SceneModel>& scene) {
-  const std::uint64_t seed = trial_seed(config.seed, trial);
+// A trial's demonstrations and start offsets, from its seed alone.
+struct TrialData {
+  std::uint64_t seed = 0;
+  DemoSet set;
+  std::vector<SequenceGraph> graphs;
+  std::vector<double> offsets;
+};
+
+TrialData trial_data(const EvalConfig& config, int trial, const std::shared_ptr<const sim::SceneModel>& scene) {
+  TrialData d;
+  d.seed = trial_seed(config.seed, trial);
   sim::TeacherConfig tc;
   tc.scene = scene;
   tc.kind = config.teacher;
   tc.demonstrations = config.demos;
-  tc.seed = seed;
-  DemoSet set = sim::teach(tc).set;
+  tc.seed = d.seed;
+  d.set = sim::teach(tc).set;
   if (config.segmented) {
     SegmenterConfig sc;
-    sc.hmm.seed = seed;
-    set = apply_segmentation(set, segment(set, sc));
+    sc.hmm.seed = d.seed;
+    d.set = apply_segmentation(d.set, segment(d.set, sc));
   }
   // The start offset: one flow (in turn, so each start order gets its share of the trials) starts
   // up to max_start_offset later.
-  SeededRandom rng(seed);
-  const int late_flow = trial % static_cast<int>(set.task.flows.size());
-  std::vector<double> offsets(set.task.flows.size(), 0.0);
-  offsets[static_cast<size_t>(late_flow)] = rng.uniform(0.0, config.max_start_offset);
+  SeededRandom rng(d.seed);
+  const int late_flow = trial % static_cast<int>(d.set.task.flows.size());
+  d.offsets.assign(d.set.task.flows.size(), 0.0);
+  d.offsets[static_cast<size_t>(late_flow)] = rng.uniform(0.0, config.max_start_offset);
+  d.graphs = build_sequence_graphs(d.set);
+  return d;
+}
 
-  const auto graphs = build_sequence_graphs(set);
+// Learns approach `name` from the trial's data and reproduces it in `simulation`.
+ReproduceRun run_approach(const EvalConfig& config, const TrialData& d, const std::string& name,
+                          sim::Simulation& simulation, ReproduceConfig& rc) {
+  LearnerConfig lc;
+  approach_config(name, lc);
+  lc.classifier.type = config.classifier;
+  lc.seed = d.seed;
+  lc.threads = 1;  // trials are the parallel unit
+  if (config.thesis_labelling) lc.quiet_tolerance = 0.0;
+  const SyncAnalysis analysis = find_sync_points(d.graphs, static_cast<int>(d.set.demos.size()), lc.sync);
+  const SkillModel model = learn(d.set, d.graphs, analysis, lc);
+  rc.noise = config.noise;
+  rc.seed = d.seed;
+  if (lc.approach != Approach::hierarchical) rc.start_offsets = d.offsets;
+  return reproduce(model, simulation, rc);
+}
+
+// One trial: teach, (segment,) learn every approach, reproduce each.
+std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
+                                const std::shared_ptr<const sim::SceneModel>& scene) {
+  const TrialData d = trial_data(config, trial, scene);
   std::vector<TrialRun> runs;
   sim::Simulation simulation(scene);
   for (const std::string& name : config.approaches) {
-    LearnerConfig lc;
-    approach_config(name, lc);
-    lc.classifier.type = config.classifier;
-    lc.seed = seed;
-    lc.threads = 1;  // trials are the parallel unit
-    if (config.thesis_labelling) lc.quiet_tolerance = 0.0;
-    const SyncAnalysis analysis = find_sync_points(graphs, static_cast<int>(set.demos.size()), lc.sync);
-    const SkillModel model = learn(set, graphs, analysis, lc);
     ReproduceConfig rc;
-    rc.noise = config.noise;
-    rc.seed = seed;
-    if (lc.approach != Approach::hierarchical) rc.start_offsets = offsets;
-    const ReproduceRun r = reproduce(model, simulation, rc);
+    const ReproduceRun r = run_approach(config, d, name, simulation, rc);
     TrialRun out;
     out.trial = trial;
     out.approach = name;
@@ -193,6 +212,18 @@ EvalResult evaluate(const EvalConfig& config) {
   for (auto& [name, s] : result.approaches)
     if (s.sync_gaps_measured > 0) s.sync_gap_mean /= s.sync_gaps_measured;
   return result;
+}
+
+ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string& approach,
+                         sim::Simulation& simulation, const ReproduceConfig::SwitchCallback& on_switch) {
+  if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
+  if (std::find(config.approaches.begin(), config.approaches.end(), approach) == config.approaches.end())
+    throw ConfigError("approach '" + approach + "' is not one of the evaluated ones");
+  if (trial < 0 || trial >= config.trials) throw ConfigError("no trial " + std::to_string(trial));
+  const TrialData d = trial_data(config, trial, simulation.scene_ptr());
+  ReproduceConfig rc;
+  rc.on_switch = on_switch;
+  return run_approach(config, d, approach, simulation, rc);
 }
 
 }  // namespace seqsync::eval

@@ -161,18 +161,21 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
       const std::string verdict = run.outcome.success() ? "success" : std::string("failure: ") + run.outcome.reason;
       h += activation_svg(run.t, rows, name + " (" + verdict + ")");
     }
-    if (!s.pictures.empty()) {
-      h += "<h3>The sync model at key moments</h3>\n<div class=\"pictures\">";
-      for (const ScenePicture& p : s.pictures)
+    auto pictures = [&](const std::string& heading, const std::vector<ScenePicture>& list) {
+      if (list.empty()) return;
+      h += "<h3>" + escape(heading) + "</h3>\n<div class=\"pictures\">";
+      for (const ScenePicture& p : list)
         h += "<figure><img alt=\"" + escape(p.caption) + "\" src=\"data:image/png;base64," + base64(p.png) +
              "\"><figcaption>" + escape(p.caption) + "</figcaption></figure>\n";
       h += "</div>\n";
-    }
+    };
+    pictures("The sync model at key moments", s.pictures);
     h += "<h3>Evaluation over " + std::to_string(s.eval.config.trials) +
          " trials</h3>\n<p>Each trial teaches a fresh set, learns every "
          "approach from it and reproduces with one flow starting up to " +
          fmt("%.1f", s.eval.config.max_start_offset) + " s late (none for hierarchical) and " +
          fmt("%.0f", 1000 * s.eval.config.noise) + " mm of sensor noise.</p>\n" + approach_table(s.eval);
+    pictures("One failed trial per approach (the end of the run, as it failed)", s.failure_pictures);
   }
   return h + "</body></html>\n";
 }

@@ -71,6 +71,32 @@ TEST(Evaluate, ResultDependsOnlyOnTheSeed) {
   }
 }
 
+// A trial run again (for the report's pictures of a failure) is the very run of the evaluation:
+// local fails on the simple task in most trials, sync succeeds.
+TEST(Evaluate, RerunTrialRepeatsTheEvaluatedRun) {
+  EvalConfig config;
+  config.scene = "simple";
+  config.trials = 2;
+  config.approaches = {"sync", "local"};
+  config.teacher = sim::TeacherKind::human;
+  const EvalResult r = evaluate(config);
+  const auto scene = sim::SceneModel::load("simple");
+  sim::Simulation simulation(scene);
+  for (const TrialRun& run : r.runs) {
+    int switches = 0;
+    const ReproduceRun again =
+        rerun_trial(config, run.trial, run.approach, simulation, [&](const sim::Simulation&, const std::string&) {
+          ++switches;
+        });
+    EXPECT_EQ(again.outcome.success(), run.success) << run.approach << " " << run.trial;
+    EXPECT_EQ(failure_reason(again), run.reason);
+    EXPECT_EQ(again.outcome.time, run.time);
+    EXPECT_GT(switches, 0);
+  }
+  EXPECT_THROW(rerun_trial(config, 2, "sync", simulation), ConfigError);
+  EXPECT_THROW(rerun_trial(config, 0, "implicit", simulation), ConfigError);
+}
+
 // The teacher and the labelling of an evaluation are part of its result (eval --json).
 TEST(Evaluate, TeacherAndLabellingAreRecorded) {
   EvalConfig config;

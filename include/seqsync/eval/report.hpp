@@ -32,6 +32,8 @@ struct SceneReport {
   std::vector<double> run_offsets;           // start offsets of those runs
   EvalResult eval;
   std::vector<ScenePicture> pictures;
+  // Per approach with a failed evaluation trial: its first one, re-run, at the end of the run.
+  std::vector<ScenePicture> failure_pictures;
 };
 
 // The HTML report. Sequence graphs are drawn with Graphviz `dot` when it is installed (else

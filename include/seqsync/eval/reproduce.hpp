@@ -27,7 +27,8 @@ struct ReproduceConfig {
   Eigen::Vector3d knock_velocity = Eigen::Vector3d(0.0, 1.5, 0.5);
   // Called after every tick on which a flow switched (not for starts), with the simulation and a
   // description ("wam: Push -> Lift"), e.g. to take pictures.
-  std::function<void(const sim::Simulation&, const std::string&)> on_switch;
+  using SwitchCallback = std::function<void(const sim::Simulation&, const std::string&)>;
+  SwitchCallback on_switch;
 };
 
 std::string check(const ReproduceConfig& config, const SkillModel& model);

@@ -67,6 +67,7 @@ class Simulation {
   void reset(const SimConfig& config);  // with a new config (throws InputError when invalid)
 
   const SceneModel& scene() const { return *scene_; }
+  const std::shared_ptr<const SceneModel>& scene_ptr() const { return scene_; }
   const SimConfig& config() const { return config_; }
   const Task& task() const { return task_; }
   int num_flows() const { return static_cast<int>(flows_.size()); }
