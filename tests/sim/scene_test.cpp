@@ -149,14 +149,14 @@ TEST(Scene, TaskFeaturesAreTheIssuesNames) {
 }
 
 TEST(Scene, ScenesAreNamedOrGivenByPath) {
-  EXPECT_EQ(builtin_scenes(), (std::vector<std::string>{"box", "simple"}));
+  EXPECT_EQ(builtin_scenes(), (std::vector<std::string>{"box", "simple", "tray"}));
   EXPECT_EQ(resolve_scene("box"), kModels / "box.json");
   EXPECT_EQ(resolve_scene("some/where.json"), fs::path("some/where.json"));
   try {
     resolve_scene("Box");
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("built-in scenes: box, simple"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("built-in scenes: box, simple, tray"), std::string::npos) << e.what();
   }
   EXPECT_EQ(load_scene((kModels / "simple.json").string())->name(), "simple");
 }
