@@ -16,7 +16,7 @@
      (MuJoCo's rolling friction, a torque per unit normal force) is a rolling-resistance coefficient
      of 0.002 / 0.0335 = 0.06, that of a felt ball on a rubber mat (a hard ball on a hard tray is
      0.001-0.005). So the ball stays put while the tray is tilted less than atan(0.06) = 3.4 degrees
-     (2.7 cm of height difference between the palms, 0.39 m apart) and accelerated less than
+     (2.3 cm of height difference between the palms, 0.39 m apart) and accelerated less than
      0.06 g = 0.59 m/s^2; beyond that it starts to roll, and there is no rim to stop it. MuJoCo uses
      the larger of two geoms' friction coefficients, so the ball's coefficients are those of its
      contacts with the mat.
