@@ -30,6 +30,7 @@ sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node)
   sim::MovementPrimitive mp;
   mp.name = n.mp;
   mp.frame = n.goal_frame;
+  mp.max_speed = n.max_speed;  // 0: the simulation's default
   for (int a = 0; a < 3 && a < n.goal.size(); ++a) mp.goal[a] = n.goal[a];
   return mp;
 }

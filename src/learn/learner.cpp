@@ -319,6 +319,24 @@ MpGoal estimate_goal(const DemoSet& set, const SequenceGraph& g, const SequenceN
   return goal;
 }
 
+double estimate_speed(const DemoSet& set, const SequenceGraph& g, const SequenceNode& n) {
+  const std::vector<int>& controls = set.task.flows[g.flow].controls;
+  std::vector<double> peaks;
+  for (const auto& s : n.segments) {
+    if (s.size() < kMinSpeedSamples) continue;
+    const Demonstration& demo = set.demos[s.demo];
+    const Eigen::VectorXd v = flow_speed(demo.t.segment(s.begin, s.size()), demo.F.middleCols(s.begin, s.size()),
+                                         controls, kSpeedSmoothing_s);
+    peaks.push_back(v.maxCoeff());
+  }
+  if (peaks.empty()) return 0.0;
+  const auto mid = peaks.begin() + static_cast<std::ptrdiff_t>(peaks.size() / 2);
+  std::nth_element(peaks.begin(), mid, peaks.end());
+  double median = *mid;
+  if (peaks.size() % 2 == 0) median = 0.5 * (median + *std::max_element(peaks.begin(), mid));
+  return std::max(median, kMinMpSpeed);
+}
+
 // ---- feature choice per approach ----
 
 bool reads_global_state(Approach approach, bool leaves_through_sync_group) {
@@ -399,6 +417,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       const MpGoal goal = estimate_goal(set, g, n);
       node.goal = goal.goal;
       node.goal_frame = goal.frame;
+      node.max_speed = estimate_speed(set, g, n);
       if (n.initial_count > g.nodes[best_initial].initial_count) best_initial = n.mp;
       bool in_group = false;
       for (const TrainingJob& job : plan)

@@ -286,6 +286,7 @@ json node_json(const Task& task, const ModelFlow& flow, const ModelNode& node) {
   n["mp"] = node.mp;
   n["goal"] = vector_json(node.goal);
   n["goal_frame"] = node.goal_frame;
+  if (node.max_speed > 0.0) n["max_speed"] = node.max_speed;
   n["initial_count"] = node.initial_count;
   json succ = json::array();
   for (int s : node.successors) succ.push_back(flow.nodes[s].mp);
@@ -302,6 +303,12 @@ void read_node(const JsonField& n, const SkillModel& model, int flow_index, cons
   node.goal_frame = read_string(frame);
   if (!valid_goal_frame(task, node.goal_frame))
     frame.fail("'" + node.goal_frame + "' is neither \"world\" nor an object of the task");
+  // Absent in model files written before learned speeds (and for an MP seen at rest only): the
+  // executor's default attractor speed.
+  if (n.has("max_speed")) {
+    node.max_speed = read_number(n["max_speed"]);
+    if (!(node.max_speed > 0.0 && node.max_speed <= 100.0)) n["max_speed"].fail("expected a speed in (0, 100] m/s");
+  }
   node.initial_count = read_count(n["initial_count"]);
   const JsonField successors = n["successors"];
   if (!successors.value().is_array()) successors.fail("expected an array");
@@ -373,7 +380,7 @@ ModelFlow read_flow(const JsonField& f, const SkillModel& model, int c) {
   if (nodes.size() == 0) nodes.fail("a flow needs at least one node");
   const std::vector<JsonField> items = nodes.items();
   for (const JsonField& n : items) {
-    check_keys(n, kNodeFields);
+    check_keys(n, kNodeFields, {"max_speed"});
     ModelNode node;
     const JsonField mp = n["mp"];
     node.mp = read_string(mp);

@@ -196,6 +196,38 @@ TEST(Learner, QuietTailBeforeASwitchIsLabelledSwitch) {
   for (int i = 0; i < 20; ++i) EXPECT_EQ(plain.y[i], kStay) << i;
 }
 
+// MP speeds, worked by hand: one flow, dt = 0.1 s. X ramps at 0.2 m/s (demo 0) and 0.3 m/s
+// (demo 1), then rests; Y ramps at 1.0 and 2.0 m/s; Z holds still. A local linear fit of a ramp
+// has the ramp's slope, so the peaks are the ramp speeds; X's median of two is their mean, Y's the
+// same, Z (at rest) gets the floor kMinMpSpeed.
+TEST(Learner, MpSpeedIsTheMedianPeakSpeedOfItsSegments) {
+  DemoSet set = test::labelled_set({"a"}, {{std::string(20, 'X') + std::string(10, 'Y') + std::string(10, 'Z')},
+                                           {std::string(20, 'X') + std::string(10, 'Y') + std::string(10, 'Z')}});
+  const double vx[2] = {0.2, 0.3}, vy[2] = {1.0, 2.0};
+  for (int m = 0; m < 2; ++m) {
+    Demonstration& d = set.demos[static_cast<size_t>(m)];
+    double x = 0.0;
+    for (int i = 0; i < 40; ++i) {
+      d.F(0, i) = x;
+      const double v = i < 10 ? vx[m] : i < 20 ? 0.0 : i < 30 ? vy[m] : 0.0;
+      if (i + 1 < 40 && !(i >= 29)) x += v * 0.1;
+    }
+  }
+  const auto graphs = build_sequence_graphs(set);
+  const auto& g = graphs[0];
+  auto node = [&](const std::string& mp) -> const SequenceNode& {
+    for (size_t k = 0; k < g.mp_names.size(); ++k)
+      if (g.mp_names[k] == mp) return g.nodes[k];
+    throw std::runtime_error("no MP " + mp);
+  };
+  EXPECT_NEAR(estimate_speed(set, g, node("X")), 0.25, 1e-9);
+  EXPECT_NEAR(estimate_speed(set, g, node("Y")), 1.5, 1e-9);
+  EXPECT_EQ(estimate_speed(set, g, node("Z")), kMinMpSpeed);
+  // The model carries them; reproduce drives the attractors with them.
+  const SkillModel model = learn(set, LearnerConfig{});
+  EXPECT_NEAR(model.flows[0].nodes[static_cast<size_t>(model.flows[0].node_index("Y"))].max_speed, 1.5, 1e-9);
+}
+
 // Variable order: demo 0 switches from the start state after resting there; demo 1 rests in the
 // same state and only switches later, elsewhere. Demo 1's stay samples at the start state are
 // dropped: switching there was demonstrated.

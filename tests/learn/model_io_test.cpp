@@ -209,7 +209,8 @@ TEST(ModelFile, EveryWrittenFieldIsReadBack) {
       {"flows/0/nodes/0", "flows[0].nodes[0]: "},
       {"flows/0/transitions/0", "flows[0].transitions[0]: "},
       {"sync_groups/0/0", "sync_groups[0][0]: "}};
-  const std::set<std::string> optional = {"options/min_support", "options/thresholds", "order_constraints"};
+  const std::set<std::string> optional = {"options/min_support", "options/thresholds", "order_constraints",
+                                          "flows/0/nodes/0/max_speed"};
   // A transition is either a single one ("occurrence": 1) or a loop: one of the two must be there.
   const std::set<std::string> one_of = {"flows/0/transitions/0/occurrence", "sync_groups/0/0/occurrence"};
   int checked = 0;
@@ -310,6 +311,23 @@ TEST(ModelFile, OrderConstraintDefectsAreRefused) {
   auto j = good;
   j["order_constraints"] = nlohmann::json::object();
   EXPECT_NE(message_of(j.dump()).find("order_constraints: expected an array"), std::string::npos);
+}
+
+TEST(ModelFile, MpSpeedsRoundTripAndAreChecked) {
+  const SkillModel& m = box_model(ClassifierType::svm);
+  const double v = m.flows[0].nodes[0].max_speed;
+  EXPECT_GT(v, 0.0);
+  const auto good = nlohmann::json::parse(model_to_json(m));
+  EXPECT_EQ(good["flows"][0]["nodes"][0]["max_speed"], v);
+  EXPECT_EQ(parse_model_json(good.dump(), "m.json").flows[0].nodes[0].max_speed, v);
+  auto j = good;
+  j["flows"][0]["nodes"][0].erase("max_speed");  // an older model file: the executor's default
+  EXPECT_EQ(parse_model_json(j.dump(), "m.json").flows[0].nodes[0].max_speed, 0.0);
+  for (double bad : {0.0, -1.0, 1e9}) {
+    j = good;
+    j["flows"][0]["nodes"][0]["max_speed"] = bad;
+    EXPECT_NE(message_of(j.dump()).find("flows[0].nodes[0].max_speed: expected a speed"), std::string::npos) << bad;
+  }
 }
 
 TEST(ModelFile, SyntaxErrorsNameTheLine) {

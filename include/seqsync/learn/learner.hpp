@@ -83,6 +83,14 @@ std::vector<int> classifier_features(const Task& task, int flow, bool global);
 // frame).
 MpGoal estimate_goal(const DemoSet& set, const SequenceGraph& g, const SequenceNode& n);
 
+// Speed estimation: the attractor's speed limit of node `n` (m/s): the median over the MP's segments
+// of the peak speed of the flow's controls (flow_speed, +-kSpeedSmoothing_s), at least
+// kMinMpSpeed; 0 when no segment has kMinSpeedSamples samples. A demonstration carried slowly (a
+// tray with a loose ball) is reproduced as slowly, not at the executor's default speed.
+inline constexpr double kSpeedSmoothing_s = 0.04, kMinMpSpeed = 0.05;
+inline constexpr int kMinSpeedSamples = 3;
+double estimate_speed(const DemoSet& set, const SequenceGraph& g, const SequenceNode& n);
+
 // Feature choice: whether a node's classifier reads the global state (all features) under an
 // approach, or only its flow's controls and contacts (local; mixed outside sync groups).
 bool reads_global_state(Approach approach, bool leaves_through_sync_group);

@@ -47,8 +47,11 @@ struct ModelNode {
   // else the mean end point of the MP's segments in the world frame.
   Eigen::VectorXd goal;
   std::string goal_frame = "world";  // "world" or an object (feature prefix, e.g. "box")
-  int initial_count = 0;             // demonstrations starting in it
-  std::vector<int> successors;       // node indices; classifier class k >= 1 is successors[k-1]
+  // m/s: the attractor's speed limit, the median over the MP's segments of the hand's peak speed
+  // (estimate_speed); 0: not learned (the executor's default).
+  double max_speed = 0.0;
+  int initial_count = 0;        // demonstrations starting in it
+  std::vector<int> successors;  // node indices; classifier class k >= 1 is successors[k-1]
   TransitionClassifier classifier;
 };
 
