@@ -64,7 +64,7 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("--scene", opt->scene, scene_option_help())->capture_default_str();
   sub->add_option("--trials", opt->config.trials, "Number of trials")->required();
   sub->add_option("--approaches", opt->approaches,
-                  "Comma-separated: sync,sync-noorder,sync-nogate,implicit,local,hierarchical,mixed")
+                  "Comma-separated: sync,sync-noorder,sync-nogate,implicit,local,hierarchical,combination,mixed")
       ->capture_default_str();
   sub->add_option("--labels", opt->labels, "Learn from the teacher's labels (truth) or the Segmenter's (segmented)")
       ->check(CLI::IsMember({"truth", "segmented"}))

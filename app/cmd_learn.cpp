@@ -32,8 +32,10 @@ Runner add_learn(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("learn", "Learn a skill model from a labelled demonstration set");
   sub->add_option("DEMO_DIR", opt->dir, "Demonstration-set folder (task.json + labelled CSVs)")->required();
   sub->add_option("-o,--output", opt->output, "Model file to write (JSON)")->required();
-  sub->add_option("--approach", opt->approach, "sync | implicit | local | mixed | hierarchical")
-      ->check(CLI::IsMember({"sync", "implicit", "local", "mixed", "hierarchical"}))
+  std::vector<std::string> approaches;
+  for (Approach a : all_approaches()) approaches.push_back(to_string(a));
+  sub->add_option("--approach", opt->approach, approach_choices(" | "))
+      ->check(CLI::IsMember(approaches))
       ->capture_default_str();
   sub->add_option("--classifier", opt->classifier, classifier_help())
       ->check(CLI::IsMember(classifier_names()))
@@ -76,7 +78,12 @@ Runner add_learn(CLI::App& app) {
     auto trained = [](const TransitionClassifier& c) { return is_trained(c.kind) ? 1 : 0; };
     for (const auto& f : model.flows)
       for (const auto& n : f.nodes) classifiers += trained(n.classifier);
-    for (const auto& h : model.hierarchy) classifiers += trained(h.classifier);
+    for (const auto& h : model.combinations) classifiers += trained(h.classifier);
+    for (const auto& p : model.phases) {
+      classifiers += trained(p.classifier);
+      for (const auto& f : p.flows)
+        for (const auto& m : f.mps) classifiers += trained(m.classifier);
+    }
     char buf[256];
     std::snprintf(buf, sizeof(buf),
                   "learned %d classifiers, %zu sync groups, %zu order constraints from %zu demonstrations (%s, %s) in "

@@ -125,7 +125,7 @@ ModelPtr run_learn(const DemoSetPtr& demos, const std::string& approach, const s
                    double quiet_tolerance, double min_support, const std::string& thresholds, bool order_constraints) {
   LearnerConfig config;
   if (!parse_approach(approach, config.approach))
-    throw py::value_error("approach must be one of sync, implicit, local, mixed, hierarchical; got '" + approach + "'");
+    throw py::value_error("approach must be one of " + approach_choices() + "; got '" + approach + "'");
   if (!parse_classifier_type(classifier, config.classifier.type))
     throw py::value_error("classifier must be " + classifier_choices_quoted() + ", got '" + classifier + "'");
   config.sync = sync_config(mean_threshold, var_threshold, min_support, thresholds);

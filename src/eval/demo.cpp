@@ -108,7 +108,7 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
     ReproduceConfig rc;
     rc.noise = 0.002;
     rc.seed = config.seed;
-    if (lc.approach != Approach::hierarchical) rc.start_offsets = report.run_offsets;
+    if (lc.approach != Approach::combination) rc.start_offsets = report.run_offsets;  // it starts all flows together
     if (approach == "sync") rc.on_switch = picture;
     report.runs.emplace(approach, reproduce(model, simulation, rc));
     if (approach == "sync") picture(simulation, report.runs.at(approach).outcome.detail);

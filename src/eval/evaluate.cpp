@@ -14,7 +14,7 @@ namespace seqsync::eval {
 
 const std::vector<std::string>& approach_names() {
   static const std::vector<std::string> names = {"sync",  "sync-nogate",  "sync-noorder", "implicit",
-                                                 "local", "hierarchical", "mixed"};
+                                                 "local", "hierarchical", "combination", "mixed"};
   return names;
 }
 
@@ -126,7 +126,7 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
     ReproduceConfig rc;
     rc.noise = config.noise;
     rc.seed = seed;
-    if (lc.approach != Approach::hierarchical) rc.start_offsets = offsets;
+    if (lc.approach != Approach::combination) rc.start_offsets = offsets;  // it starts all flows together
     const ReproduceRun r = reproduce(model, simulation, rc);
     TrialRun out;
     out.trial = trial;

@@ -171,7 +171,7 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
     h += "<h3>Evaluation over " + std::to_string(s.eval.config.trials) +
          " trials</h3>\n<p>Each trial teaches a fresh set, learns every "
          "approach from it and reproduces with one flow starting up to " +
-         fmt("%.1f", s.eval.config.max_start_offset) + " s late (none for hierarchical) and " +
+         fmt("%.1f", s.eval.config.max_start_offset) + " s late (none for combination) and " +
          fmt("%.0f", 1000 * s.eval.config.noise) + " mm of sensor noise.</p>\n" + approach_table(s.eval);
   }
   return h + "</body></html>\n";

@@ -44,8 +44,14 @@ ExecutorState::ExecutorState(const SkillModel& model) {
     for (const ModelNode& node : f.nodes)
       if (is_trained(node.classifier.kind)) scratch.reserve(node.classifier);
   }
-  for (const HierarchyNode& h : model.hierarchy)
+  for (const CombinationNode& h : model.combinations)
     if (is_trained(h.classifier.kind)) scratch.reserve(h.classifier);
+  for (const PhaseNode& p : model.phases) {
+    if (is_trained(p.classifier.kind)) scratch.reserve(p.classifier);
+    for (const PhaseFlow& f : p.flows)
+      for (const PhaseMp& m : f.mps)
+        if (is_trained(m.classifier.kind)) scratch.reserve(m.classifier);
+  }
   // Flow starts cannot be gated: a flow's start is set by reset(), not by a classifier.
   if (model.joint_gate) {
     for (size_t g = 0; g < model.sync_groups.size(); ++g)
@@ -73,13 +79,16 @@ void reset(const SkillModel& model, ExecutorState& state, const std::vector<doub
     f.start_time = c < start_times.size() ? start_times[c] : 0.0;
     state.counts[c].setZero();
   }
-  if (model.approach == Approach::hierarchical) {
+  // A change of combination may switch several flows at once, so a combination model knows no
+  // state with one flow started and another not: all start together at the earliest time.
+  if (model.approach == Approach::combination) {
     double earliest = state.flows.empty() ? 0.0 : state.flows[0].start_time;
     for (const FlowState& f : state.flows) earliest = std::min(earliest, f.start_time);
     for (FlowState& f : state.flows) f.start_time = earliest;
   }
   std::fill(state.order_since.begin(), state.order_since.end(), std::numeric_limits<double>::quiet_NaN());
   state.combination = -1;
+  state.phase = -1;
   state.num_fired = 0;
   state.has_last_t = false;
 }
@@ -132,23 +141,61 @@ void take_edge(ExecutorState& state, int c, int to, double t) {
   f.previous = from;
 }
 
-// The hierarchical approach: the higher-level classifier of the active combination decides, and a
+// The combination approach: the higher-level classifier of the active combination decides, and a
 // change of combination switches every flow whose MP differs, on this tick.
-StepResult step_hierarchy(const SkillModel& model, ExecutorState& state, double t, const double* features) {
+StepResult step_combination(const SkillModel& model, ExecutorState& state, double t, const double* features) {
   if (state.combination < 0) {
     if (state.flows.empty() || t < state.flows[0].start_time) return StepResult::ok;
-    state.combination = model.hierarchy_initial;
-    const HierarchyNode& h = model.hierarchy[state.combination];
+    state.combination = model.combination_initial;
+    const CombinationNode& h = model.combinations[state.combination];
     for (size_t c = 0; c < state.flows.size(); ++c) enter(state.flows[c], h.mps[c], t);
   } else {
-    const HierarchyNode& h = model.hierarchy[state.combination];
+    const CombinationNode& h = model.combinations[state.combination];
     const int decided = decide(h.classifier, features, state.scratch);
     if (decided != kStay) {
       state.combination = h.successors[decided - 1];
-      const HierarchyNode& next = model.hierarchy[state.combination];
+      const CombinationNode& next = model.combinations[state.combination];
       for (size_t c = 0; c < state.flows.size(); ++c)
         if (next.mps[c] != state.flows[c].node) take_edge(state, static_cast<int>(c), next.mps[c], t);
     }
+  }
+  for (FlowState& f : state.flows)
+    if (f.node >= 0) f.time_in_node = t - f.entered_at;
+  return StepResult::ok;
+}
+
+// The hierarchical approach (Manschitz et al.): the active phase's classifier may switch the
+// phase, and then every started flow enters the new phase's entry MP; otherwise each flow's own
+// classifier within the phase decides for that flow alone, as in the implicit approach, so the
+// flows of one phase keep no order among their transitions. The phase begins with the first flow;
+// a flow starts at its own start time, in the entry MP of the phase active then.
+StepResult step_hierarchy(const SkillModel& model, ExecutorState& state, double t, const double* features) {
+  const int num_flows = static_cast<int>(state.flows.size());
+  if (state.phase >= 0) {
+    const PhaseNode& phase = model.phases[state.phase];
+    const int decided = decide(phase.classifier, features, state.scratch);
+    if (decided != kStay) {
+      state.phase = phase.successors[decided - 1];
+      const PhaseNode& next = model.phases[state.phase];
+      for (int c = 0; c < num_flows; ++c) {
+        const int entry = next.flows[c].entry;
+        if (state.flows[c].node >= 0 && state.flows[c].node != entry) take_edge(state, c, entry, t);
+      }
+    } else {
+      for (int c = 0; c < num_flows; ++c) {
+        FlowState& f = state.flows[c];
+        if (f.node < 0) continue;
+        const PhaseMp* mp = phase.flows[c].find(f.node);
+        f.decided = mp != nullptr ? decide(mp->classifier, features, state.scratch) : kStay;
+        if (f.decided != kStay) take_edge(state, c, mp->successors[f.decided - 1], t);
+      }
+    }
+  }
+  for (int c = 0; c < num_flows; ++c) {
+    FlowState& f = state.flows[c];
+    if (f.node >= 0 || t < f.start_time) continue;
+    if (state.phase < 0) state.phase = model.phase_initial;
+    enter(f, model.phases[state.phase].flows[c].entry, t);
   }
   for (FlowState& f : state.flows)
     if (f.node >= 0) f.time_in_node = t - f.entered_at;
@@ -172,13 +219,17 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
   if (state.has_last_t && !(t > state.last_t)) return StepResult::time_not_increasing;
   state.last_t = t;
   state.has_last_t = true;
+  // A flow held by a rejected input runs (or waits) again.
+  for (FlowState& f : state.flows)
+    if (f.node >= 0 && f.status == FlowStatus::rejected)
+      f.status = f.pending >= 0 ? FlowStatus::waiting : FlowStatus::running;
   if (model.approach == Approach::hierarchical) return step_hierarchy(model, state, t, features);
+  if (model.approach == Approach::combination) return step_combination(model, state, t, features);
 
   // 1. Decide, for every flow that was already running.
   for (int c = 0; c < num_flows; ++c) {
     FlowState& f = state.flows[c];
     if (f.node < 0) continue;
-    if (f.status == FlowStatus::rejected) f.status = f.pending >= 0 ? FlowStatus::waiting : FlowStatus::running;
     const ModelNode& node = model.flows[c].nodes[f.node];
     f.decided = decide(node.classifier, features, state.scratch);
   }

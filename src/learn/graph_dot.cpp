@@ -1,9 +1,39 @@
 #include "seqsync/learn/graph_dot.hpp"
 
+#include "seqsync/learn/hierarchy.hpp"
+
 namespace seqsync {
 
 namespace {
 std::string node_id(const ModelFlow& f, int node) { return "\"" + f.name + "." + f.nodes[node].mp + "\""; }
+
+// The higher-level graph (approaches hierarchical and combination) as one more cluster: a node
+// per phase (its contacts and every flow's entry MP) or per combination (every flow's MP).
+std::string higher_level_dot(const SkillModel& model) {
+  const bool phases = model.approach == Approach::hierarchical;
+  const size_t count = phases ? model.phases.size() : model.combinations.size();
+  const std::string name = phases ? "phase" : "combination";
+  const std::vector<int> contacts = contact_features(model.task);
+  std::string out = "  subgraph \"cluster_" + name + "s\" {\n    label=\"" + name + "s\";\n";
+  out += "    \"" + name + ".start\" [shape=point];\n";
+  for (size_t h = 0; h < count; ++h) {
+    std::string label = name + " " + std::to_string(h);
+    if (phases)
+      for (size_t k = 0; k < contacts.size(); ++k)
+        label += "\\n" + model.task.features[contacts[k]] + "=" + std::to_string(model.phases[h].contacts[k]);
+    for (size_t c = 0; c < model.flows.size(); ++c) {
+      const int mp = phases ? model.phases[h].flows[c].entry : model.combinations[h].mps[c];
+      label += "\\n" + model.flows[c].name + (phases ? " enters " : ": ") + model.flows[c].nodes[mp].mp;
+    }
+    out += "    \"" + name + "." + std::to_string(h) + "\" [label=\"" + label + "\"];\n";
+  }
+  const int initial = phases ? model.phase_initial : model.combination_initial;
+  out += "    \"" + name + ".start\" -> \"" + name + "." + std::to_string(initial) + "\";\n";
+  for (size_t h = 0; h < count; ++h)
+    for (int s : phases ? model.phases[h].successors : model.combinations[h].successors)
+      out += "    \"" + name + "." + std::to_string(h) + "\" -> \"" + name + "." + std::to_string(s) + "\";\n";
+  return out + "  }\n";
+}
 }  // namespace
 
 std::string graph_dot(const SkillModel& model, const std::string& flow) {
@@ -32,6 +62,7 @@ std::string graph_dot(const SkillModel& model, const std::string& flow) {
              " [dir=none, style=dashed, color=red, constraint=false, label=\"sync " + std::to_string(g) + "\"];\n";
     }
   }
+  if (flow.empty() && has_higher_level(model.approach)) out += higher_level_dot(model);
   return out + "}\n";
 }
 

@@ -293,6 +293,22 @@ FeatureScaling set_scaling(const DemoSet& set) {
   return fit_feature_scaling(all);
 }
 
+// A classifier not trained yet: terminal, reading the global state (every higher-level and
+// phase classifier does, as in the implicit approach).
+TransitionClassifier untrained(const Task& task) {
+  TransitionClassifier c;
+  c.kind = ClassifierKind::terminal;
+  c.features = classifier_features(task, 0, true);
+  return c;
+}
+
+// One classifier to train: a flow node of the training plan, a combination, a phase, or a flow's
+// MP within a phase (index: the plan entry, combination or phase).
+struct Job {
+  enum Kind { flow_node, combination, phase, phase_mp } kind;
+  int index, flow, mp;  // phase_mp: flow and the position in the phase flow's mps
+};
+
 std::string hex64(std::uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
@@ -326,6 +342,7 @@ bool reads_global_state(Approach approach, bool leaves_through_sync_group) {
     case Approach::sync:
     case Approach::implicit:
     case Approach::hierarchical:
+    case Approach::combination:
       return true;
     case Approach::local:
       return false;
@@ -340,7 +357,7 @@ bool reads_global_state(Approach approach, bool leaves_through_sync_group) {
 std::vector<TrainingJob> training_plan(const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis,
                                        const LearnerConfig& config) {
   std::vector<TrainingJob> plan;
-  if (config.approach == Approach::hierarchical) return plan;  // the higher level decides
+  if (has_higher_level(config.approach)) return plan;  // the higher level decides
   const bool with_sync = uses_sync_points(config.approach);
   for (const auto& g : graphs) {
     for (const auto& n : g.nodes) {
@@ -413,45 +430,95 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
     model.flows.push_back(std::move(flow));
   }
 
-  // The hierarchical baseline: one classifier per combination, on the global state.
-  std::vector<CombinationGraph> combination;  // empty unless hierarchical
-  if (config.approach == Approach::hierarchical) {
-    combination.push_back(build_combination_graph(set));
-    const CombinationGraph& cg = combination.front();
-    const std::vector<int> global = classifier_features(set.task, 0, true);
-    for (size_t h = 0; h < cg.combinations.size(); ++h) {
-      HierarchyNode node;
-      node.mps = cg.combinations[h];
-      node.initial_count = cg.initial_count[h];
-      node.successors = cg.successors[h];
-      node.classifier.kind = ClassifierKind::terminal;
-      node.classifier.features = global;
-      model.hierarchy.push_back(std::move(node));
+  // The higher levels: one classifier per combination or phase on the global state, and per
+  // phase and flow the lower level's node classifiers.
+  std::vector<Job> jobs;
+  for (size_t j = 0; j < plan.size(); ++j) jobs.push_back({Job::flow_node, static_cast<int>(j), 0, 0});
+  CombinationGraph combinations;
+  PhaseGraph phases;
+  std::vector<std::vector<NodeTrainingData>> implicit_data;  // [flow][mp]: the lower level's labelling
+  if (config.approach == Approach::combination) {
+    combinations = build_combination_graph(set);
+    for (size_t h = 0; h < combinations.combinations.size(); ++h) {
+      CombinationNode node;
+      node.mps = combinations.combinations[h];
+      node.initial_count = combinations.initial_count[h];
+      node.successors = combinations.successors[h];
+      node.classifier = untrained(set.task);
+      if (!node.successors.empty()) jobs.push_back({Job::combination, static_cast<int>(h), 0, 0});
+      model.combinations.push_back(std::move(node));
+      if (combinations.initial_count[h] > combinations.initial_count[model.combination_initial])
+        model.combination_initial = static_cast<int>(h);
     }
-    for (size_t h = 0; h < cg.combinations.size(); ++h)
-      if (cg.initial_count[h] > cg.initial_count[model.hierarchy_initial])
-        model.hierarchy_initial = static_cast<int>(h);
+  }
+  if (config.approach == Approach::hierarchical) {
+    phases = build_phase_graph(set);
+    for (const auto& g : graphs) {
+      implicit_data.emplace_back();
+      for (const auto& n : g.nodes) implicit_data.back().push_back(node_training_data(g, n.mp, graphs, nullptr));
+    }
+    for (size_t p = 0; p < phases.phases.size(); ++p) {
+      const Phase& phase = phases.phases[p];
+      PhaseNode node;
+      node.contacts = phase.contacts;
+      node.visit = phase.visit;
+      node.initial_count = phases.initial_count[p];
+      node.successors = phases.successors[p];
+      node.classifier = untrained(set.task);
+      if (!node.successors.empty()) jobs.push_back({Job::phase, static_cast<int>(p), 0, 0});
+      for (size_t c = 0; c < graphs.size(); ++c) {
+        PhaseFlow flow;
+        flow.entry = phase.entry[c];
+        for (int mp : phase.mps[c]) {
+          PhaseMp m;
+          m.mp = mp;
+          m.successors = phase_node_data(implicit_data[c][static_cast<size_t>(mp)], graphs[c].nodes[mp], phase).successors;
+          m.classifier = untrained(set.task);
+          if (!m.successors.empty())
+            jobs.push_back({Job::phase_mp, static_cast<int>(p), static_cast<int>(c), static_cast<int>(flow.mps.size())});
+          flow.mps.push_back(std::move(m));
+        }
+        node.flows.push_back(std::move(flow));
+      }
+      model.phases.push_back(std::move(node));
+      if (phases.initial_count[p] > phases.initial_count[model.phase_initial]) model.phase_initial = static_cast<int>(p);
+    }
   }
 
-  // Training: the flow nodes' jobs, then the hierarchy's, in parallel; each result depends only
-  // on its job's data and seed.
-  const int hierarchy_jobs = combination.empty() ? 0 : static_cast<int>(combination.front().combinations.size());
-  const int jobs = static_cast<int>(plan.size()) + hierarchy_jobs;
-  run_parallel(jobs, config.threads, [&](int j) {
-    if (j < static_cast<int>(plan.size())) {
-      const TrainingJob& job = plan[static_cast<size_t>(j)];
-      TransitionClassifier& out = model.flows[job.flow].nodes[job.node].classifier;
-      const NodeTrainingData data =
-          node_training_data(graphs[job.flow], job.node, graphs, with_sync ? &analysis : nullptr);
-      out = train_on(set, data, out.features, config, job.seed, scaling, noise, fixed);
-      return;
+  // Training, in parallel; each result depends only on its job's data and seed.
+  run_parallel(static_cast<int>(jobs.size()), config.threads, [&](int j) {
+    const Job& job = jobs[static_cast<size_t>(j)];
+    const auto train = [&](const NodeTrainingData& data, TransitionClassifier& out, std::uint64_t seed) {
+      out = train_on(set, data, out.features, config, seed, scaling, noise, fixed);
+    };
+    switch (job.kind) {
+      case Job::flow_node: {
+        const TrainingJob& node = plan[static_cast<size_t>(job.index)];
+        train(node_training_data(graphs[node.flow], node.node, graphs, with_sync ? &analysis : nullptr),
+              model.flows[node.flow].nodes[node.node].classifier, node.seed);
+        return;
+      }
+      case Job::combination: {
+        const auto h = static_cast<size_t>(job.index);
+        train(combinations.training[h], model.combinations[h].classifier, derive_seed(config.seed, kHierarchySeeds, h));
+        return;
+      }
+      case Job::phase: {
+        const auto p = static_cast<size_t>(job.index);
+        train(phases.training[p], model.phases[p].classifier, derive_seed(config.seed, kPhaseSeeds, p));
+        return;
+      }
+      case Job::phase_mp: {
+        const auto p = static_cast<size_t>(job.index);
+        PhaseMp& m = model.phases[p].flows[static_cast<size_t>(job.flow)].mps[static_cast<size_t>(job.mp)];
+        const PhaseNodeData data = phase_node_data(implicit_data[static_cast<size_t>(job.flow)][static_cast<size_t>(m.mp)],
+                                                   graphs[job.flow].nodes[m.mp], phases.phases[p]);
+        // The seed stream of (phase, flow, MP): flow and MP share the second word.
+        const std::uint64_t flow_mp = (static_cast<std::uint64_t>(job.flow) << 32) | static_cast<std::uint64_t>(m.mp);
+        train(data.training, m.classifier, derive_seed(config.seed, kPhaseMpSeeds, p, flow_mp));
+        return;
+      }
     }
-    const size_t h = static_cast<size_t>(j) - plan.size();
-    const CombinationGraph& cg = combination.front();
-    if (cg.successors[h].empty()) return;
-    TransitionClassifier& out = model.hierarchy[h].classifier;
-    out = train_on(set, cg.training[h], out.features, config, derive_seed(config.seed, kHierarchySeeds, h), scaling,
-                   noise, fixed);
   });
   return model;
 }

@@ -10,6 +10,7 @@
 #include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
+#include "seqsync/learn/hierarchy.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_json.hpp"
 
@@ -313,9 +314,9 @@ void read_node(const JsonField& n, const SkillModel& model, int flow_index, cons
       successors.fail("MP '" + name + "' listed twice");
     node.successors.push_back(idx);
   }
-  // With the hierarchical approach the higher level decides: flow nodes are terminal.
-  const bool hierarchical = model.approach == Approach::hierarchical;
-  node.classifier = read_classifier(n["classifier"], task, hierarchical ? 0 : static_cast<int>(node.successors.size()));
+  // With a higher level (hierarchical, combination) it decides: flow nodes are terminal.
+  const bool higher = has_higher_level(model.approach);
+  node.classifier = read_classifier(n["classifier"], task, higher ? 0 : static_cast<int>(node.successors.size()));
 }
 
 json flow_transition_json(const ModelFlow& flow, const ModelTransition& t) {
@@ -508,11 +509,31 @@ void read_order_constraints(const JsonField& list, SkillModel& model) {
   }
 }
 
-// ---- the hierarchy (approach hierarchical only) ----
+// ---- the higher levels: "hierarchy" (approaches hierarchical and combination) ----
 
-json hierarchy_json(const SkillModel& model) {
+// Successors of a higher-level node: distinct indices of the `count` nodes, not the node itself.
+std::vector<int> read_higher_successors(const JsonField& successors, int count, int self) {
+  std::vector<int> out = read_ints(successors, 0, count - 1);
+  if (std::set<int>(out.begin(), out.end()).size() != out.size()) successors.fail("successors must be distinct");
+  if (std::find(out.begin(), out.end(), self) != out.end()) successors.fail("a node cannot succeed itself");
+  return out;
+}
+
+// The nodes array of the hierarchy object: a non-empty array, each item read by `read_node`.
+template <class Node, class ReadNode>
+void read_higher_nodes(const JsonField& nodes, std::vector<Node>& out, ReadNode read_node) {
+  if (!nodes.value().is_array()) nodes.fail("expected an array");
+  if (nodes.size() == 0) nodes.fail("needs at least one node");
+  const int count = static_cast<int>(nodes.size());
+  int index = 0;
+  for (const JsonField& n : nodes.items()) out.push_back(read_node(n, count, index++));
+}
+
+// -- combinations --
+
+json combination_hierarchy_json(const SkillModel& model) {
   json nodes = json::array();
-  for (const HierarchyNode& h : model.hierarchy) {
+  for (const CombinationNode& h : model.combinations) {
     json mps = json::object();
     for (size_t c = 0; c < model.flows.size(); ++c) mps[model.flows[c].name] = model.flows[c].nodes[h.mps[c]].mp;
     nodes.push_back(json{{"mps", mps},
@@ -520,12 +541,12 @@ json hierarchy_json(const SkillModel& model) {
                          {"successors", h.successors},
                          {"classifier", classifier_json(model.task, h.classifier)}});
   }
-  return json{{"initial", model.hierarchy_initial}, {"nodes", nodes}};
+  return json{{"initial", model.combination_initial}, {"nodes", nodes}};
 }
 
-HierarchyNode read_hierarchy_node(const JsonField& n, const SkillModel& model, int count) {
+CombinationNode read_combination_node(const JsonField& n, const SkillModel& model, int count, int self) {
   check_keys(n, {"mps", "initial_count", "successors", "classifier"});
-  HierarchyNode node;
+  CombinationNode node;
   const JsonField mps = n["mps"];
   if (!mps.value().is_object()) mps.fail("expected an object {FLOW: MP}");
   for (const ModelFlow& flow : model.flows) {
@@ -534,23 +555,132 @@ HierarchyNode read_hierarchy_node(const JsonField& n, const SkillModel& model, i
   }
   if (mps.value().size() != model.flows.size()) mps.fail("unknown flow");
   node.initial_count = read_count(n["initial_count"]);
-  const JsonField successors = n["successors"];
-  node.successors = read_ints(successors, 0, count - 1);
-  if (std::set<int>(node.successors.begin(), node.successors.end()).size() != node.successors.size())
-    successors.fail("successors must be distinct");
+  node.successors = read_higher_successors(n["successors"], count, self);
   node.classifier = read_classifier(n["classifier"], model.task, static_cast<int>(node.successors.size()));
   return node;
 }
 
+// -- phases --
+
+json phase_hierarchy_json(const SkillModel& model) {
+  const std::vector<int> contacts = contact_features(model.task);
+  json phases = json::array();
+  for (const PhaseNode& p : model.phases) {
+    json values = json::object();
+    for (size_t k = 0; k < contacts.size(); ++k) values[model.task.features[contacts[k]]] = p.contacts[k];
+    json flows = json::array();
+    for (size_t c = 0; c < model.flows.size(); ++c) {
+      const ModelFlow& flow = model.flows[c];
+      json mps = json::array();
+      for (const PhaseMp& m : p.flows[c].mps) {
+        json succ = json::array();
+        for (int s : m.successors) succ.push_back(flow.nodes[s].mp);
+        mps.push_back(
+            json{{"mp", flow.nodes[m.mp].mp}, {"successors", succ}, {"classifier", classifier_json(model.task, m.classifier)}});
+      }
+      flows.push_back(json{{"name", flow.name}, {"entry", flow.nodes[p.flows[c].entry].mp}, {"mps", mps}});
+    }
+    phases.push_back(json{{"contacts", values},
+                          {"visit", p.visit},
+                          {"initial_count", p.initial_count},
+                          {"successors", p.successors},
+                          {"classifier", classifier_json(model.task, p.classifier)},
+                          {"flows", flows}});
+  }
+  return json{{"initial", model.phase_initial}, {"phases", phases}};
+}
+
+// A flow's sequence graph within a phase: its name (the task flow's), entry MP and MPs.
+PhaseFlow read_phase_flow(const JsonField& f, const SkillModel& model, int c) {
+  check_keys(f, {"name", "entry", "mps"});
+  const ModelFlow& flow = model.flows[c];
+  const JsonField name = f["name"];
+  if (read_string(name) != flow.name) name.fail("'" + name.string() + "' does not match task flow '" + flow.name + "'");
+  PhaseFlow out;
+  const JsonField mps = f["mps"];
+  if (!mps.value().is_array()) mps.fail("expected an array");
+  if (mps.size() == 0) mps.fail("a flow runs at least one MP in a phase");
+  const std::vector<JsonField> items = mps.items();
+  for (const JsonField& m : items) {  // names first, so successors can refer forward
+    check_keys(m, {"mp", "successors", "classifier"});
+    PhaseMp mp;
+    mp.mp = read_mp(m["mp"], flow);
+    if (out.find(mp.mp) != nullptr) m["mp"].fail("MP '" + flow.nodes[mp.mp].mp + "' listed twice");
+    if (!out.mps.empty() && mp.mp < out.mps.back().mp) m["mp"].fail("MPs must be in the flow's node order");
+    out.mps.push_back(mp);
+  }
+  for (size_t i = 0; i < items.size(); ++i) {
+    PhaseMp& mp = out.mps[i];
+    const JsonField successors = items[i]["successors"];
+    if (!successors.value().is_array()) successors.fail("expected an array");
+    for (const JsonField& s : successors.items()) {
+      const int to = read_mp(s, flow);
+      if (out.find(to) == nullptr) successors.fail("MP '" + flow.nodes[to].mp + "' is not one of the phase's");
+      if (to == mp.mp) successors.fail("an MP cannot succeed itself");
+      if (std::find(mp.successors.begin(), mp.successors.end(), to) != mp.successors.end())
+        successors.fail("MP '" + flow.nodes[to].mp + "' listed twice");
+      mp.successors.push_back(to);
+    }
+    mp.classifier = read_classifier(items[i]["classifier"], model.task, static_cast<int>(mp.successors.size()));
+  }
+  const JsonField entry = f["entry"];
+  out.entry = read_mp(entry, flow);
+  if (out.find(out.entry) == nullptr) entry.fail("the entry MP is not one of the phase's");
+  return out;
+}
+
+PhaseNode read_phase(const JsonField& n, const SkillModel& model, int count, int self) {
+  check_keys(n, {"contacts", "visit", "initial_count", "successors", "classifier", "flows"});
+  PhaseNode phase;
+  const JsonField values = n["contacts"];
+  if (!values.value().is_object()) values.fail("expected an object {FEATURE: 0 or 1}");
+  const std::vector<int> contacts = contact_features(model.task);
+  for (int f : contacts) {
+    const std::string& feature = model.task.features[f];
+    if (!values.has(feature.c_str())) values.fail("missing contact feature '" + feature + "'");
+    phase.contacts.push_back(read_int(values[feature.c_str()], 0, 1));
+  }
+  if (values.value().size() != contacts.size()) values.fail("a feature that is not a contact feature of the task");
+  phase.visit = read_count(n["visit"]);
+  phase.initial_count = read_count(n["initial_count"]);
+  phase.successors = read_higher_successors(n["successors"], count, self);
+  phase.classifier = read_classifier(n["classifier"], model.task, static_cast<int>(phase.successors.size()));
+  const JsonField flows = n["flows"];
+  if (!flows.value().is_array()) flows.fail("expected an array");
+  if (flows.size() != model.flows.size())
+    flows.fail("expected one entry per task flow (" + std::to_string(model.flows.size()) + ")");
+  const std::vector<JsonField> items = flows.items();
+  for (size_t c = 0; c < items.size(); ++c) phase.flows.push_back(read_phase_flow(items[c], model, static_cast<int>(c)));
+  return phase;
+}
+
+json hierarchy_json(const SkillModel& model) {
+  return model.approach == Approach::hierarchical ? phase_hierarchy_json(model) : combination_hierarchy_json(model);
+}
+
 void read_hierarchy(const JsonField& h, SkillModel& model) {
-  if (model.approach != Approach::hierarchical) h.fail("only a model of approach hierarchical has a hierarchy");
-  check_keys(h, {"initial", "nodes"});
-  const JsonField nodes = h["nodes"];
-  if (!nodes.value().is_array()) nodes.fail("expected an array");
-  if (nodes.size() == 0) nodes.fail("needs at least one node");
-  const int count = static_cast<int>(nodes.size());
-  for (const JsonField& n : nodes.items()) model.hierarchy.push_back(read_hierarchy_node(n, model, count));
-  model.hierarchy_initial = read_int(h["initial"], 0, count - 1);
+  if (!has_higher_level(model.approach)) h.fail("only a model of approach hierarchical or combination has a hierarchy");
+  if (!h.value().is_object()) h.fail("expected an object");
+  // A model file of a seqsync before phases: its "hierarchical" approach was the combination
+  // graph ("nodes" with "mps"), which is what approach combination runs today.
+  if (model.approach == Approach::hierarchical && h.has("nodes") && !h.has("phases"))
+    model.approach = Approach::combination;
+  if (model.approach == Approach::combination) {
+    check_keys(h, {"initial", "nodes"});
+    read_higher_nodes(h["nodes"], model.combinations, [&](const JsonField& n, int count, int self) {
+      return read_combination_node(n, model, count, self);
+    });
+    model.combination_initial = read_int(h["initial"], 0, static_cast<int>(model.combinations.size()) - 1);
+    return;
+  }
+  check_keys(h, {"initial", "phases"});
+  read_higher_nodes(h["phases"], model.phases,
+                    [&](const JsonField& n, int count, int self) { return read_phase(n, model, count, self); });
+  std::set<std::pair<std::vector<int>, int>> seen;
+  for (size_t p = 0; p < model.phases.size(); ++p)
+    if (!seen.insert({model.phases[p].contacts, model.phases[p].visit}).second)
+      h["phases"].items()[p].fail("another phase has the same contacts and visit");
+  model.phase_initial = read_int(h["initial"], 0, static_cast<int>(model.phases.size()) - 1);
 }
 
 // ---- the document ----
@@ -591,11 +721,12 @@ const std::vector<Field<SkillModel>>& model_fields() {
        [](const JsonField&, SkillModel&) {}},
       {"hierarchy", false,
        [](const SkillModel& m, json& o) {
-         if (m.approach == Approach::hierarchical) o["hierarchy"] = hierarchy_json(m);
+         if (has_higher_level(m.approach)) o["hierarchy"] = hierarchy_json(m);
        },
        read_hierarchy,
        [](const JsonField& doc, SkillModel& m) {
-         if (m.approach == Approach::hierarchical) doc.fail("missing \"hierarchy\" (approach hierarchical)");
+         if (has_higher_level(m.approach))
+           doc.fail(std::string("missing \"hierarchy\" (approach ") + to_string(m.approach) + ")");
        }},
   };
   return fields;

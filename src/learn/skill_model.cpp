@@ -16,6 +16,8 @@ const char* to_string(Approach a) {
       return "mixed";
     case Approach::hierarchical:
       return "hierarchical";
+    case Approach::combination:
+      return "combination";
   }
   return "?";
 }
@@ -29,8 +31,20 @@ const char* to_string(ClassifierKind k) {
   return row != nullptr ? row->name : "?";
 }
 
+const std::vector<Approach>& all_approaches() {
+  static const std::vector<Approach> all = {Approach::sync,  Approach::implicit,     Approach::local,
+                                            Approach::mixed, Approach::hierarchical, Approach::combination};
+  return all;
+}
+
+std::string approach_choices(const char* separator) {
+  std::string out;
+  for (Approach a : all_approaches()) out += (out.empty() ? "" : separator) + std::string(to_string(a));
+  return out;
+}
+
 bool parse_approach(const std::string& s, Approach& out) {
-  for (Approach a : {Approach::sync, Approach::implicit, Approach::local, Approach::mixed, Approach::hierarchical}) {
+  for (Approach a : all_approaches()) {
     if (s == to_string(a)) {
       out = a;
       return true;
@@ -43,6 +57,12 @@ bool parse_classifier_type(const std::string& s, ClassifierType& out) {
   const ClassifierRow* row = find_classifier(s);
   if (row != nullptr) out = row->type;
   return row != nullptr;
+}
+
+const PhaseMp* PhaseFlow::find(int mp) const {
+  for (const PhaseMp& m : mps)
+    if (m.mp == mp) return &m;
+  return nullptr;
 }
 
 int ModelFlow::node_index(const std::string& mp) const {

@@ -429,15 +429,15 @@ TEST(Executor, ReplayReproducesTheSimpleTask) {
   expect_replay_reproduces(set, model);
 }
 
-// The hierarchical baseline reproduces its training demonstrations too (it switches the flows of
+// The combination baseline reproduces its training demonstrations too (it switches the flows of
 // one observed change of combination on one tick), and it starts all flows together.
-TEST(Executor, HierarchicalReplayReproducesTheOrder) {
+TEST(Executor, CombinationReplayReproducesTheOrder) {
   const DemoSet set = box_set(6);
   LearnerConfig config;
-  config.approach = Approach::hierarchical;
+  config.approach = Approach::combination;
   const SkillModel model = learn(set, config);
   ASSERT_TRUE(model.sync_groups.empty());
-  ASSERT_GE(model.hierarchy.size(), 5u);
+  ASSERT_GE(model.combinations.size(), 5u);
   expect_replay_reproduces(set, model);
   ExecutorState s(model);
   reset(model, s, {0.0, 1.0});
@@ -484,7 +484,7 @@ TEST(Executor, StepAllocatesNothing) {
   GTEST_SKIP() << "malloc is interposed by the sanitizer";
 #else
   const DemoSet set = box_set(6);
-  for (Approach approach : {Approach::sync, Approach::hierarchical})
+  for (Approach approach : {Approach::sync, Approach::hierarchical, Approach::combination})
     for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr, ClassifierType::progress}) {
       LearnerConfig config;
       config.classifier.type = type;

@@ -7,7 +7,7 @@
 //  - can be evaluated: the reader promises the executor a consistent model, so every node's
 //    classifier is run once through the allocation-free decide() on a feature vector derived
 //    from the input, and its answer must be kStay or one of the node's successor classes
-//    (flow nodes and, for the hierarchical approach, the higher-level nodes).
+//    (flow nodes and, for the hierarchical and combination approaches, the higher-level nodes).
 // Anything else (another exception, a sanitizer report, an Eigen assertion) is a bug.
 #include <cstddef>
 #include <cstdint>
@@ -43,7 +43,12 @@ void check_decisions(const seqsync::SkillModel& model, const std::string& text) 
   seqsync::DecisionScratch scratch;
   for (const auto& flow : model.flows)
     for (const auto& node : flow.nodes) scratch.reserve(node.classifier);
-  for (const auto& node : model.hierarchy) scratch.reserve(node.classifier);
+  for (const auto& node : model.combinations) scratch.reserve(node.classifier);
+  for (const auto& phase : model.phases) {
+    scratch.reserve(phase.classifier);
+    for (const auto& flow : phase.flows)
+      for (const auto& mp : flow.mps) scratch.reserve(mp.classifier);
+  }
   for (const auto& flow : model.flows) {
     for (const auto& node : flow.nodes) {
       const int k = seqsync::decide(node.classifier, x.data(), scratch);
@@ -51,10 +56,21 @@ void check_decisions(const seqsync::SkillModel& model, const std::string& text) 
         bad_class(k, node.successors.size(), "flow node");
     }
   }
-  for (const auto& node : model.hierarchy) {
+  for (const auto& node : model.combinations) {
     const int k = seqsync::decide(node.classifier, x.data(), scratch);
     if (k < seqsync::kStay || k > static_cast<int>(node.successors.size()))
-      bad_class(k, node.successors.size(), "hierarchy node");
+      bad_class(k, node.successors.size(), "combination node");
+  }
+  for (const auto& phase : model.phases) {
+    const int k = seqsync::decide(phase.classifier, x.data(), scratch);
+    if (k < seqsync::kStay || k > static_cast<int>(phase.successors.size()))
+      bad_class(k, phase.successors.size(), "phase");
+    for (const auto& flow : phase.flows)
+      for (const auto& mp : flow.mps) {
+        const int j = seqsync::decide(mp.classifier, x.data(), scratch);
+        if (j < seqsync::kStay || j > static_cast<int>(mp.successors.size()))
+          bad_class(j, mp.successors.size(), "phase MP");
+      }
   }
 }
 

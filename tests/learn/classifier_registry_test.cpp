@@ -161,13 +161,13 @@ TEST(ClassifierRegistry, LearnSaveLoadDecideRoundTrip) {
 }
 
 // The executor's step through every row allocates nothing (the decision runs in preallocated
-// scratch), for the flow classifiers and the hierarchical baseline's.
+// scratch), for the flow classifiers and the hierarchical and combination baselines'.
 TEST(ClassifierRegistry, StepAllocatesNothingForEveryRow) {
 #if !SEQSYNC_COUNT_MALLOC
   GTEST_SKIP() << "malloc is interposed by the sanitizer";
 #else
   for (const ClassifierRow* row : classifier_rows()) {
-    for (Approach approach : {Approach::sync, Approach::hierarchical}) {
+    for (Approach approach : {Approach::sync, Approach::hierarchical, Approach::combination}) {
       LearnerConfig lc;
       lc.classifier.type = row->type;
       lc.approach = approach;

@@ -62,7 +62,8 @@ struct ExecutorState {
   // NaN until then.
   std::vector<double> order_since;
   int num_fired = 0;
-  int combination = -1;  // hierarchical approach: the active higher-level node
+  int combination = -1;  // combination approach: the active combination node
+  int phase = -1;        // hierarchical approach: the active phase, -1 before the first flow starts
   DecisionScratch scratch;
   double last_t = 0.0;
   bool has_last_t = false;
@@ -73,12 +74,15 @@ struct ExecutorState {
 };
 
 // Restarts execution: flow c starts at start_times[c] (absolute time, same clock as step's t);
-// missing entries start at 0. The hierarchical approach cannot start flows independently: all
-// start together at the earliest start time. Allocates nothing when the state was built for this model.
+// missing entries start at 0. The combination approach cannot start flows independently: all
+// start together at the earliest start time (its higher level switches all flows at once). The
+// hierarchical approach starts each flow at its own time, in the entry MP of the phase active
+// then. Allocates nothing when the state was built for this model.
 void reset(const SkillModel& model, ExecutorState& state, const std::vector<double>& start_times = {});
 
 // One control tick. features: `size` values in the model's feature order (model.task.features).
-// Starts the flows whose start time has come, evaluates the classifier of every running flow,
+// Starts the flows whose start time has come, evaluates the classifier of every running flow
+// (hierarchical: the phase's first, then, while the phase stays, the flows' within the phase),
 // switches the flows that decide to, and switches the members of a sync group together on one
 // tick (when the model's joint gate is on). A flow that chooses the `after` transition of an order
 // constraint waits until the `before` transition happened at least min_lag earlier. No heap

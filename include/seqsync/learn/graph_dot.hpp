@@ -1,5 +1,6 @@
 // The sequence graphs of a model as Graphviz DOT: one cluster per flow, sync groups as dashed
-// red links between the MPs their members enter.
+// red links between the MPs their members enter, and (hierarchical, combination) one cluster for
+// the higher-level graph of phases or combinations.
 #pragma once
 
 #include <string>

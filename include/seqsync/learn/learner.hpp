@@ -90,10 +90,12 @@ bool reads_global_state(Approach approach, bool leaves_through_sync_group);
 // The named seed streams of the learner: derive_seed(config.seed, stream, a, b).
 inline constexpr std::uint64_t kNodeSeeds = 1;       // (flow, node) of a node outside sync groups
 inline constexpr std::uint64_t kSyncGroupSeeds = 2;  // (group): every member node trains alike
-inline constexpr std::uint64_t kHierarchySeeds = 3;  // (hierarchy node) of the hierarchical approach
+inline constexpr std::uint64_t kHierarchySeeds = 3;  // (combination node) of the combination approach
+inline constexpr std::uint64_t kPhaseSeeds = 4;      // (phase) of the hierarchical approach
+inline constexpr std::uint64_t kPhaseMpSeeds = 5;    // (phase, flow << 32 | MP): a flow's MP in a phase
 
-// Training plan: one job per flow node with successors (none for hierarchical, whose higher
-// level decides), with the sync group it leaves through (-1: none) and its seed.
+// Training plan: one job per flow node with successors (none for hierarchical and combination,
+// whose higher level and phases decide), with the sync group it leaves through (-1: none) and its seed.
 struct TrainingJob {
   int flow = 0;
   int node = 0;

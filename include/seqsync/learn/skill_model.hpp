@@ -20,10 +20,20 @@ namespace seqsync {
 //   implicit: no synchronisation points, classifiers on the global state (concurrent baseline)
 //   local:    no synchronisation points, each flow sees only its own controls and contacts
 //   mixed:    synchronisation-point classifiers on the global state, the others local
-//   hierarchical: a higher-level graph over the combinations of MPs active together steers all
-//             flows (the thesis's second baseline, after Manschitz et al. 2017)
-enum class Approach { sync, implicit, local, mixed, hierarchical };
+//   hierarchical: the thesis's second baseline (after Manschitz et al. 2017): a higher-level
+//             graph over phases (stretches of one contact state) switches between concurrent
+//             per-flow sequence graphs, whose classifiers (global state) switch each flow alone
+//   combination: a higher-level graph over the combinations of MPs active together, one
+//             classifier per combination switching all flows at once (seqsync's earlier reading
+//             of the hierarchical baseline, kept as a further baseline)
+enum class Approach { sync, implicit, local, mixed, hierarchical, combination };
 
+// Every approach, in the order choices are listed (CLI, messages).
+const std::vector<Approach>& all_approaches();
+// "sync, implicit, ...": the approach names joined by `separator`.
+std::string approach_choices(const char* separator = ", ");
+// Whether a higher-level graph decides, so the flows' own node classifiers are terminal.
+inline bool has_higher_level(Approach a) { return a == Approach::hierarchical || a == Approach::combination; }
 const char* to_string(Approach a);
 const char* to_string(ClassifierType c);
 const char* to_string(ClassifierKind k);
@@ -60,13 +70,40 @@ struct ModelFlow {
   int node_index(const std::string& mp) const;
 };
 
-// A node of the hierarchical approach's higher-level graph: one combination of MPs active together
+// A node of the combination approach's higher-level graph: one combination of MPs active together
 // in the demonstrations. Its classifier (global state) picks stay or the next combination.
-struct HierarchyNode {
+struct CombinationNode {
   std::vector<int> mps;         // per flow: its node index
   int initial_count = 0;        // demonstrations starting in this combination
-  std::vector<int> successors;  // hierarchy node indices; class k >= 1 is successors[k-1]
+  std::vector<int> successors;  // combination node indices; class k >= 1 is successors[k-1]
   TransitionClassifier classifier;
+};
+
+// The hierarchical approach's lower level: one MP of a flow within a phase, with the successors
+// the flow took from it inside the phase and the classifier (global state) that picks among them.
+struct PhaseMp {
+  int mp = 0;                   // the flow's node index
+  std::vector<int> successors;  // node indices, all MPs of the phase; class k >= 1 is successors[k-1]
+  TransitionClassifier classifier;
+};
+
+// A flow's concurrent sequence graph within a phase.
+struct PhaseFlow {
+  int entry = 0;              // node index the flow enters when the phase begins
+  std::vector<PhaseMp> mps;   // the MPs the flow ran in the phase, ascending node index; has `entry`
+  const PhaseMp* find(int mp) const;  // nullptr when `mp` is not one of the phase's
+};
+
+// A node of the hierarchical approach's higher-level graph: a phase, a stretch of the task over
+// which the contact features keep one value (learn/hierarchy.hpp). Its classifier (global state)
+// picks stay or the next phase; while it stays, the flows switch on their own within the phase.
+struct PhaseNode {
+  std::vector<int> contacts;    // per contact feature (contact_features(task) order): 0 or 1
+  int visit = 0;                // earlier phases of a demonstration with the same contacts
+  int initial_count = 0;        // demonstrations starting in this phase
+  std::vector<int> successors;  // phase indices; class k >= 1 is successors[k-1]
+  TransitionClassifier classifier;
+  std::vector<PhaseFlow> flows;  // per flow, task order
 };
 
 struct Provenance {
@@ -89,10 +126,14 @@ struct SkillModel {
   // executor holds a flow that chose `after` until `before` happened at least `min_lag` ago in
   // this run. Empty unless uses_sync_points(approach) and the learner's order_constraints is on.
   std::vector<OrderConstraint> order_constraints;
-  // Only for Approach::hierarchical (then the flows' own node classifiers are terminal: the
+  // Only for Approach::hierarchical: the phases and the phase a run starts in. The flows' own
+  // node classifiers are terminal; the phases' lower level decides.
+  std::vector<PhaseNode> phases;
+  int phase_initial = 0;
+  // Only for Approach::combination (then the flows' own node classifiers are terminal: the
   // higher level decides).
-  std::vector<HierarchyNode> hierarchy;
-  int hierarchy_initial = 0;
+  std::vector<CombinationNode> combinations;
+  int combination_initial = 0;
   Provenance provenance;
 
   // "flow: from -> to".
