@@ -447,6 +447,146 @@ TEST(Executor, CombinationReplayReproducesTheOrder) {
   EXPECT_EQ(s.flows[1].node, 0);  // started with flow 0 despite the requested offset
 }
 
+// A hand-made hierarchical model: flows a (X, Y, Z) and b (P, Q), features a.go, b.go, next.
+// Phase 0: a enters X, X -> Y on a.go; b enters P, P -> Q on b.go; on `next` the phase switches to
+// phase 1, where a enters Z and b enters Q; nothing switches there.
+SkillModel phase_model() {
+  SkillModel m;
+  m.task.name = "phases";
+  m.task.rate_hz = 10;
+  m.task.features = {"a.go", "b.go", "next"};
+  m.task.flows = {{"a", {0}, {}}, {"b", {1}, {}}};
+  m.approach = Approach::hierarchical;
+  const std::vector<std::vector<std::string>> mps = {{"X", "Y", "Z"}, {"P", "Q"}};
+  for (int c = 0; c < 2; ++c) {
+    ModelFlow f;
+    f.name = m.task.flows[c].name;
+    for (const std::string& name : mps[c]) {
+      ModelNode node;
+      node.mp = name;
+      node.goal = Eigen::VectorXd::Zero(1);
+      f.nodes.push_back(node);
+    }
+    m.flows.push_back(f);
+  }
+  PhaseNode first, second;
+  first.successors = {1};
+  first.classifier = threshold_classifier(2);
+  first.initial_count = 1;
+  PhaseMp x{0, {1}, threshold_classifier(0)}, y{1, {}, {}}, p{0, {1}, threshold_classifier(1)}, q{1, {}, {}};
+  first.flows = {{0, {x, y}}, {0, {p, q}}};
+  second.flows = {{2, {PhaseMp{2, {}, {}}}}, {1, {q}}};
+  m.phases = {first, second};
+  return m;
+}
+
+// Within a phase each flow switches on its own classifier, alone; a phase switch puts every flow
+// into the new phase's entry MP (a flow already there does not switch).
+TEST(Executor, HierarchicalFlowsSwitchAloneWithinAPhaseAndEnterOnAPhaseSwitch) {
+  const SkillModel m = phase_model();
+  ExecutorState s(m);
+  double x[3] = {0, 0, 0};
+  ASSERT_EQ(step(m, s, 0.0, x, 3), StepResult::ok);
+  EXPECT_EQ(s.phase, 0);
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[1].node, 0);
+  x[0] = 1;  // a goes X -> Y; b, whose classifier says stay, does not follow
+  ASSERT_EQ(step(m, s, 0.1, x, 3), StepResult::ok);
+  EXPECT_EQ(s.flows[0].node, 1);
+  EXPECT_TRUE(s.flows[0].switched);
+  EXPECT_EQ(s.flows[1].node, 0);
+  EXPECT_FALSE(s.flows[1].switched);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::running);
+  x[1] = 1;  // now b, on its own
+  ASSERT_EQ(step(m, s, 0.2, x, 3), StepResult::ok);
+  EXPECT_EQ(s.flows[1].node, 1);
+  EXPECT_FALSE(s.flows[0].switched);
+  x[2] = 1;  // the phase switches: a enters Z; b is in Q, phase 1's entry, already
+  ASSERT_EQ(step(m, s, 0.3, x, 3), StepResult::ok);
+  EXPECT_EQ(s.phase, 1);
+  EXPECT_EQ(s.flows[0].node, 2);
+  EXPECT_TRUE(s.flows[0].switched);
+  EXPECT_EQ(s.flows[0].previous, 1);
+  EXPECT_EQ(s.counts[0](1, 2), 1);
+  EXPECT_FALSE(s.flows[1].switched);
+  // A phase switch takes precedence over the flows' own choices: from X, a goes to Z directly.
+  ExecutorState t(m);
+  x[1] = x[2] = 0;
+  x[0] = 0;
+  step(m, t, 0.0, x, 3);
+  x[0] = x[2] = 1;  // a would take X -> Y, but the phase switches on the same tick
+  step(m, t, 0.1, x, 3);
+  EXPECT_EQ(t.phase, 1);
+  EXPECT_EQ(t.flows[0].node, 2);
+  EXPECT_EQ(t.counts[0](0, 1), 0);
+  EXPECT_EQ(t.flows[1].node, 1);
+  EXPECT_TRUE(t.flows[1].switched);
+}
+
+// Flows start at their own start times; a flow starting after a phase switch starts in the entry
+// MP of the phase active then. (The combination approach starts every flow at the earliest time.)
+TEST(Executor, HierarchicalFlowsStartAtTheirOwnOffsets) {
+  const SkillModel m = phase_model();
+  ExecutorState s(m);
+  reset(m, s, {0.0, 0.5});
+  double x[3] = {0, 0, 0};
+  step(m, s, 0.0, x, 3);
+  EXPECT_EQ(s.flows[0].node, 0);
+  EXPECT_EQ(s.flows[1].node, -1);
+  EXPECT_EQ(s.flows[1].status, FlowStatus::not_started);
+  x[1] = 1;  // b's classifier would switch, but b has not started
+  step(m, s, 0.1, x, 3);
+  EXPECT_EQ(s.flows[1].node, -1);
+  step(m, s, 0.5, x, 3);  // b starts in P (and decides from the next tick on)
+  EXPECT_EQ(s.flows[1].node, 0);
+  EXPECT_TRUE(s.flows[1].switched);
+  step(m, s, 0.6, x, 3);
+  EXPECT_EQ(s.flows[1].node, 1);
+  // b late beyond a phase switch: it starts in phase 1's entry, Q.
+  reset(m, s, {0.0, 0.5});
+  x[1] = 0;
+  x[2] = 1;
+  step(m, s, 0.0, x, 3);
+  step(m, s, 0.1, x, 3);
+  EXPECT_EQ(s.phase, 1);
+  EXPECT_EQ(s.flows[0].node, 2);
+  EXPECT_EQ(s.flows[1].node, -1);
+  step(m, s, 0.5, x, 3);
+  EXPECT_EQ(s.flows[1].node, 1);
+  // Before any flow starts there is no phase.
+  reset(m, s, {0.3, 0.5});
+  step(m, s, 0.0, x, 3);
+  EXPECT_EQ(s.phase, -1);
+}
+
+// The learned hierarchical box model: the higher level has the phases of the contacts, and a
+// replay of a training demonstration runs every flow through its demonstrated MPs.
+TEST(Executor, HierarchicalReplayOfTheBoxTask) {
+  const DemoSet set = box_set(6);
+  LearnerConfig config;
+  config.approach = Approach::hierarchical;
+  const SkillModel model = learn(set, config);
+  ASSERT_TRUE(model.sync_groups.empty());
+  ASSERT_GE(model.phases.size(), 2u);
+  int trained = 0;
+  for (const PhaseNode& p : model.phases)
+    for (const PhaseFlow& f : p.flows)
+      for (const PhaseMp& mp : f.mps) trained += is_trained(mp.classifier.kind) ? 1 : 0;
+  EXPECT_GE(trained, 2);  // the flows decide within phases
+  int reproduced = 0;
+  for (const Demonstration& d : set.demos) {
+    ExecutorState s(model);
+    std::vector<std::vector<int>> seq(2);
+    for (int i = 0; i < d.num_samples(); ++i) {
+      ASSERT_EQ(step(model, s, d.t[i], d.F.col(i).data(), static_cast<int>(d.F.rows())), StepResult::ok);
+      for (int c = 0; c < 2; ++c)
+        if (s.flows[c].switched) seq[c].push_back(s.flows[c].node);
+    }
+    reproduced += seq[0] == label_sequence(d, 0) && seq[1] == label_sequence(d, 1) ? 1 : 0;
+  }
+  EXPECT_GE(reproduced, 5) << "of 6";
+}
+
 // The looped sawing task (2-5 synchronous Push/Pull strokes, release at each hand's pace): the
 // replay of every training demonstration runs its number of strokes and enters every stroke MP
 // in both flows on the same sample, over several seeds.

@@ -3,6 +3,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/learn/learner.hpp"
@@ -92,34 +93,185 @@ TEST(ModelFile, LoopedModelRoundTrips) {
   for (const auto& t : box["flows"][0]["transitions"]) EXPECT_EQ(t.at("occurrence"), 1);
 }
 
-TEST(ModelFile, HierarchicalModelRoundTrips) {
+SkillModel higher_level_model(Approach approach) {
   KinematicTeacherConfig tc;
   tc.demonstrations = 3;
   tc.rate_hz = 20;
   LearnerConfig lc;
-  lc.approach = Approach::hierarchical;
+  lc.approach = approach;
   lc.classifier.type = ClassifierType::sparse_lr;
-  const SkillModel model = learn(teach_kinematic(tc), lc);
+  return learn(teach_kinematic(tc), lc);
+}
+
+const SkillModel& hierarchical_model() {
+  static const SkillModel m = higher_level_model(Approach::hierarchical);
+  return m;
+}
+
+TEST(ModelFile, CombinationModelRoundTrips) {
+  const SkillModel model = higher_level_model(Approach::combination);
   const std::string text = model_to_json(model);
   const SkillModel back = parse_model_json(text, "h.json");
   EXPECT_EQ(model_to_json(back), text);
-  ASSERT_EQ(back.hierarchy.size(), model.hierarchy.size());
-  for (size_t h = 0; h < model.hierarchy.size(); ++h) {
-    EXPECT_EQ(back.hierarchy[h].mps, model.hierarchy[h].mps);
-    EXPECT_EQ(back.hierarchy[h].successors, model.hierarchy[h].successors);
+  EXPECT_EQ(back.approach, Approach::combination);
+  ASSERT_EQ(back.combinations.size(), model.combinations.size());
+  for (size_t h = 0; h < model.combinations.size(); ++h) {
+    EXPECT_EQ(back.combinations[h].mps, model.combinations[h].mps);
+    EXPECT_EQ(back.combinations[h].successors, model.combinations[h].successors);
   }
-  // A hierarchical model relabelled as sync has flows that cannot decide; a hierarchy on another
-  // approach, or none on a hierarchical model, is refused.
+  // A combination model relabelled as sync has flows that cannot decide; a hierarchy on another
+  // approach, or none on a combination model, is refused.
   auto j = nlohmann::json::parse(text);
   j["approach"] = "sync";
   EXPECT_NE(message_of(j.dump()).find("terminal classifier on a node with successors"), std::string::npos);
   const auto sync = nlohmann::json::parse(model_to_json(box_model(ClassifierType::sparse_lr)));
   j = sync;
   j["hierarchy"] = nlohmann::json::parse(text)["hierarchy"];
-  EXPECT_NE(message_of(j.dump()).find("only a model of approach hierarchical"), std::string::npos);
+  EXPECT_NE(message_of(j.dump()).find("only a model of approach hierarchical or combination"), std::string::npos);
   j = nlohmann::json::parse(text);
   j.erase("hierarchy");
-  EXPECT_NE(message_of(j.dump()).find("missing \"hierarchy\""), std::string::npos);
+  EXPECT_NE(message_of(j.dump()).find("missing \"hierarchy\" (approach combination)"), std::string::npos);
+  // A model of an older seqsync: approach "hierarchical" with combination nodes. It loads as the
+  // combination model it is, and runs as it ran then.
+  j = nlohmann::json::parse(text);
+  j["approach"] = "hierarchical";
+  const SkillModel old = parse_model_json(j.dump(), "old.json");
+  EXPECT_EQ(old.approach, Approach::combination);
+  EXPECT_EQ(model_to_json(old), text);
+}
+
+TEST(ModelFile, HierarchicalModelRoundTrips) {
+  const SkillModel& model = hierarchical_model();
+  const std::string text = model_to_json(model);
+  const SkillModel back = parse_model_json(text, "h.json");
+  EXPECT_EQ(model_to_json(back), text);
+  EXPECT_EQ(back.approach, Approach::hierarchical);
+  EXPECT_TRUE(back.combinations.empty());
+  ASSERT_EQ(back.phases.size(), model.phases.size());
+  ASSERT_GE(model.phases.size(), 2u);
+  for (size_t p = 0; p < model.phases.size(); ++p) {
+    EXPECT_EQ(back.phases[p].contacts, model.phases[p].contacts);
+    EXPECT_EQ(back.phases[p].visit, model.phases[p].visit);
+    EXPECT_EQ(back.phases[p].successors, model.phases[p].successors);
+    for (size_t c = 0; c < model.flows.size(); ++c) {
+      EXPECT_EQ(back.phases[p].flows[c].entry, model.phases[p].flows[c].entry);
+      ASSERT_EQ(back.phases[p].flows[c].mps.size(), model.phases[p].flows[c].mps.size());
+      for (size_t k = 0; k < model.phases[p].flows[c].mps.size(); ++k) {
+        EXPECT_EQ(back.phases[p].flows[c].mps[k].mp, model.phases[p].flows[c].mps[k].mp);
+        EXPECT_EQ(back.phases[p].flows[c].mps[k].successors, model.phases[p].flows[c].mps[k].successors);
+        EXPECT_EQ(back.phases[p].flows[c].mps[k].classifier.w, model.phases[p].flows[c].mps[k].classifier.w);
+      }
+    }
+  }
+  // The file names contacts by feature and MPs by name.
+  const auto j = nlohmann::json::parse(text);
+  const auto& first = j["hierarchy"]["phases"][0];
+  EXPECT_EQ(first["contacts"].size(), 2u);
+  EXPECT_TRUE(first["contacts"].contains("wam.contact"));
+  EXPECT_EQ(first["flows"][0]["name"], "wam");
+  EXPECT_EQ(first["flows"][0]["entry"], "Init");
+  auto sync = j;
+  sync["approach"] = "sync";
+  sync.erase("hierarchy");
+  EXPECT_NE(message_of(sync.dump()).find("terminal classifier on a node with successors"), std::string::npos);
+  auto none = j;
+  none.erase("hierarchy");
+  EXPECT_NE(message_of(none.dump()).find("missing \"hierarchy\" (approach hierarchical)"), std::string::npos);
+}
+
+// Defects of the phases of a hierarchical model, each refused naming its field.
+TEST(ModelFile, PhaseDefectsAreRefusedClearly) {
+  const auto good = nlohmann::json::parse(model_to_json(hierarchical_model()));
+  // A phase with a trained lower-level MP (its position in the phase's flow).
+  int phase = -1, flow = -1, mp = -1;
+  for (size_t p = 0; p < good["hierarchy"]["phases"].size() && phase < 0; ++p)
+    for (size_t c = 0; c < 2 && phase < 0; ++c)
+      for (size_t k = 0; k < good["hierarchy"]["phases"][p]["flows"][c]["mps"].size(); ++k)
+        if (!good["hierarchy"]["phases"][p]["flows"][c]["mps"][k]["successors"].empty() && phase < 0) {
+          phase = static_cast<int>(p);
+          flow = static_cast<int>(c);
+          mp = static_cast<int>(k);
+        }
+  ASSERT_GE(phase, 0);
+  const std::string at = "hierarchy.phases[" + std::to_string(phase) + "].flows[" + std::to_string(flow) + "]";
+  struct Case {
+    const char* what;
+    std::function<void(nlohmann::json&)> mutate;
+    std::string expected;
+  };
+  const auto lower = [=](nlohmann::json& j) -> nlohmann::json& {
+    return j["hierarchy"]["phases"][phase]["flows"][flow];
+  };
+  const std::vector<Case> cases = {
+      {"old and new", [](auto& j) { j["hierarchy"]["nodes"] = nlohmann::json::array(); }, "unknown field \"nodes\""},
+      {"no phases", [](auto& j) { j["hierarchy"]["phases"] = nlohmann::json::array(); }, "needs at least one node"},
+      {"initial", [](auto& j) { j["hierarchy"]["initial"] = 99; }, "hierarchy.initial"},
+      {"contact value", [](auto& j) { j["hierarchy"]["phases"][0]["contacts"]["wam.contact"] = 2; },
+       "hierarchy.phases[0].contacts.wam.contact"},
+      {"contact feature", [](auto& j) { j["hierarchy"]["phases"][0]["contacts"]["wam.x"] = 0; },
+       "not a contact feature"},
+      {"missing contact", [](auto& j) { j["hierarchy"]["phases"][0]["contacts"].erase("schunk.contact"); },
+       "missing contact feature 'schunk.contact'"},
+      {"twice",
+       [](auto& j) {
+         j["hierarchy"]["phases"][1]["contacts"] = j["hierarchy"]["phases"][0]["contacts"];
+         j["hierarchy"]["phases"][1]["visit"] = j["hierarchy"]["phases"][0]["visit"];
+       },
+       "hierarchy.phases[1]: another phase has the same contacts and visit"},
+      {"self successor", [](auto& j) { j["hierarchy"]["phases"][0]["successors"] = {0}; }, "cannot succeed itself"},
+      {"successor range", [](auto& j) { j["hierarchy"]["phases"][0]["successors"] = {99}; }, "out of range"},
+      {"phase classifier", [](auto& j) { j["hierarchy"]["phases"][0]["classifier"] = {{"kind", "terminal"}}; },
+       "a terminal classifier on a node with successors"},
+      {"flow count", [](auto& j) { j["hierarchy"]["phases"][0]["flows"].erase(1); }, "one entry per task flow"},
+      {"flow name", [=](auto& j) { lower(j)["name"] = "left"; }, at + ".name: 'left' does not match"},
+      {"entry", [=](auto& j) { lower(j)["entry"] = "Nope"; }, at + ".entry: unknown MP"},
+      {"entry outside",
+       [=](auto& j) {
+         std::set<std::string> in_phase;
+         for (const auto& m : lower(j)["mps"]) in_phase.insert(m["mp"].template get<std::string>());
+         for (const auto& n : j["flows"][flow]["nodes"])
+           if (in_phase.count(n["mp"].template get<std::string>()) == 0) lower(j)["entry"] = n["mp"];
+       },
+       at + ".entry: the entry MP is not one of the phase's"},
+      {"mp twice", [=](auto& j) { lower(j)["mps"].push_back(lower(j)["mps"][mp]); }, "listed twice"},
+      {"successor outside", [=](auto& j) { lower(j)["mps"] = {lower(j)["mps"][mp]}; lower(j)["entry"] = lower(j)["mps"][0]["mp"]; },
+       "is not one of the phase's"},
+      {"mp field", [=](auto& j) { lower(j)["mps"][mp]["x"] = 1; }, at + ".mps[" + std::to_string(mp) + "]: unknown field"},
+      {"mp classifier", [=](auto& j) { lower(j)["mps"][mp]["classifier"] = {{"kind", "terminal"}}; },
+       "a terminal classifier on a node with successors"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = good;
+    c.mutate(j);
+    const std::string msg = message_of(j.dump());
+    EXPECT_FALSE(msg.empty()) << c.what;
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << c.what << ": " << msg;
+  }
+}
+
+// Every field of the hierarchy objects is required, and a missing one is named where it was.
+TEST(ModelFile, EveryWrittenHierarchyFieldIsReadBack) {
+  const auto hierarchical = nlohmann::json::parse(model_to_json(hierarchical_model()));
+  const auto combination = nlohmann::json::parse(model_to_json(higher_level_model(Approach::combination)));
+  const std::vector<std::tuple<const nlohmann::json*, std::string, std::string>> objects = {
+      {&hierarchical, "hierarchy", "hierarchy: "},
+      {&hierarchical, "hierarchy/phases/0", "hierarchy.phases[0]: "},
+      {&hierarchical, "hierarchy/phases/0/flows/0", "hierarchy.phases[0].flows[0]: "},
+      {&hierarchical, "hierarchy/phases/0/flows/0/mps/0", "hierarchy.phases[0].flows[0].mps[0]: "},
+      {&combination, "hierarchy", "hierarchy: "},
+      {&combination, "hierarchy/nodes/0", "hierarchy.nodes[0]: "}};
+  int checked = 0;
+  for (const auto& [good, pointer, where] : objects) {
+    const nlohmann::json::json_pointer ptr("/" + pointer);
+    for (const auto& item : (*good)[ptr].items()) {
+      nlohmann::json j = *good;
+      j[ptr].erase(item.key());
+      const std::string msg = message_of(j.dump());
+      ++checked;
+      EXPECT_NE(msg.find(where + "missing \"" + item.key() + "\""), std::string::npos) << pointer << "/" << item.key() << ": " << msg;
+    }
+  }
+  EXPECT_EQ(checked, 2 + 6 + 3 + 3 + 2 + 4);
 }
 
 TEST(ModelFile, HeaderIsVersioned) {
