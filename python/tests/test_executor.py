@@ -22,7 +22,7 @@ def replay(model, demo, start=None):
     return {"flows": flows, "sync_events": events}
 
 
-@pytest.mark.parametrize("approach", ["sync", "implicit", "hierarchical"])
+@pytest.mark.parametrize("approach", ["sync", "implicit", "hierarchical", "combination"])
 def test_replay_decisions_match_the_cli(cli, box_dir, tmp_path, approach):
     model_file = tmp_path / "m.json"
     cli.run("learn", box_dir, "-o", model_file, "--approach", approach)

@@ -10,6 +10,7 @@ SETTINGS = [
     (["--approach", "local"], {"approach": "local"}),
     (["--approach", "mixed", "--seed", 7], {"approach": "mixed", "seed": 7}),
     (["--approach", "hierarchical"], {"approach": "hierarchical"}),
+    (["--approach", "combination"], {"approach": "combination"}),
     (["--no-joint-gate", "--mean-threshold", 0.3, "--var-threshold", 0.1],
      {"joint_gate": False, "mean_threshold": 0.3, "var_threshold": 0.1}),
     (["--min-support", 1, "--thresholds", "auto"], {"min_support": 1.0, "thresholds": "auto"}),

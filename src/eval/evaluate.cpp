@@ -14,7 +14,7 @@ namespace seqsync::eval {
 
 const std::vector<std::string>& approach_names() {
   static const std::vector<std::string> names = {"sync",  "sync-nogate",  "sync-noorder", "implicit",
-                                                 "local", "hierarchical", "combination", "mixed"};
+                                                 "local", "hierarchical", "combination",  "mixed"};
   return names;
 }
 

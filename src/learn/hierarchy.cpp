@@ -169,9 +169,8 @@ PhaseNodeData phase_node_data(const NodeTrainingData& data, const SequenceNode& 
     if (std::find(successor_of.begin(), successor_of.end(), s) != successor_of.end()) out.successors.push_back(s);
   for (size_t r = 0; r < kept.classes.size(); ++r) {
     if (successor_of[r] < 0) continue;
-    kept.classes[r] =
-        1 + static_cast<int>(std::find(out.successors.begin(), out.successors.end(), successor_of[r]) -
-                             out.successors.begin());
+    kept.classes[r] = 1 + static_cast<int>(std::find(out.successors.begin(), out.successors.end(), successor_of[r]) -
+                                           out.successors.begin());
   }
   out.training = std::move(kept);
   return out;

@@ -472,16 +472,19 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
         for (int mp : phase.mps[c]) {
           PhaseMp m;
           m.mp = mp;
-          m.successors = phase_node_data(implicit_data[c][static_cast<size_t>(mp)], graphs[c].nodes[mp], phase).successors;
+          m.successors =
+              phase_node_data(implicit_data[c][static_cast<size_t>(mp)], graphs[c].nodes[mp], phase).successors;
           m.classifier = untrained(set.task);
           if (!m.successors.empty())
-            jobs.push_back({Job::phase_mp, static_cast<int>(p), static_cast<int>(c), static_cast<int>(flow.mps.size())});
+            jobs.push_back(
+                {Job::phase_mp, static_cast<int>(p), static_cast<int>(c), static_cast<int>(flow.mps.size())});
           flow.mps.push_back(std::move(m));
         }
         node.flows.push_back(std::move(flow));
       }
       model.phases.push_back(std::move(node));
-      if (phases.initial_count[p] > phases.initial_count[model.phase_initial]) model.phase_initial = static_cast<int>(p);
+      if (phases.initial_count[p] > phases.initial_count[model.phase_initial])
+        model.phase_initial = static_cast<int>(p);
     }
   }
 
@@ -511,8 +514,9 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       case Job::phase_mp: {
         const auto p = static_cast<size_t>(job.index);
         PhaseMp& m = model.phases[p].flows[static_cast<size_t>(job.flow)].mps[static_cast<size_t>(job.mp)];
-        const PhaseNodeData data = phase_node_data(implicit_data[static_cast<size_t>(job.flow)][static_cast<size_t>(m.mp)],
-                                                   graphs[job.flow].nodes[m.mp], phases.phases[p]);
+        const PhaseNodeData data =
+            phase_node_data(implicit_data[static_cast<size_t>(job.flow)][static_cast<size_t>(m.mp)],
+                            graphs[job.flow].nodes[m.mp], phases.phases[p]);
         // The seed stream of (phase, flow, MP): flow and MP share the second word.
         const std::uint64_t flow_mp = (static_cast<std::uint64_t>(job.flow) << 32) | static_cast<std::uint64_t>(m.mp);
         train(data.training, m.classifier, derive_seed(config.seed, kPhaseMpSeeds, p, flow_mp));

@@ -575,8 +575,9 @@ json phase_hierarchy_json(const SkillModel& model) {
       for (const PhaseMp& m : p.flows[c].mps) {
         json succ = json::array();
         for (int s : m.successors) succ.push_back(flow.nodes[s].mp);
-        mps.push_back(
-            json{{"mp", flow.nodes[m.mp].mp}, {"successors", succ}, {"classifier", classifier_json(model.task, m.classifier)}});
+        mps.push_back(json{{"mp", flow.nodes[m.mp].mp},
+                           {"successors", succ},
+                           {"classifier", classifier_json(model.task, m.classifier)}});
       }
       flows.push_back(json{{"name", flow.name}, {"entry", flow.nodes[p.flows[c].entry].mp}, {"mps", mps}});
     }
@@ -650,7 +651,8 @@ PhaseNode read_phase(const JsonField& n, const SkillModel& model, int count, int
   if (flows.size() != model.flows.size())
     flows.fail("expected one entry per task flow (" + std::to_string(model.flows.size()) + ")");
   const std::vector<JsonField> items = flows.items();
-  for (size_t c = 0; c < items.size(); ++c) phase.flows.push_back(read_phase_flow(items[c], model, static_cast<int>(c)));
+  for (size_t c = 0; c < items.size(); ++c)
+    phase.flows.push_back(read_phase_flow(items[c], model, static_cast<int>(c)));
   return phase;
 }
 

@@ -22,7 +22,8 @@ DemoSet contact_set(const std::vector<std::vector<std::string>>& labels,
     Demonstration& d = set.demos[m];
     d.F.conservativeResize(4, d.F.cols());
     for (int c = 0; c < 2; ++c)
-      for (int i = 0; i < d.num_samples(); ++i) d.F(2 + c, i) = contacts[m][c][static_cast<size_t>(i)] == '1' ? 1.0 : 0.0;
+      for (int i = 0; i < d.num_samples(); ++i)
+        d.F(2 + c, i) = contacts[m][c][static_cast<size_t>(i)] == '1' ? 1.0 : 0.0;
   }
   return set;
 }
@@ -82,10 +83,9 @@ TEST(PhaseGraph, ContactStretchesMergeShortOnes) {
     std::vector<int> contacts;
     int begin, end;
   };
-  const std::vector<std::vector<Expected>> expected = {
-      {{{0, 0}, 0, 10}, {{1, 0}, 10, 20}, {{0, 0}, 20, 30}},
-      {{{0, 0}, 0, 8}, {{1, 0}, 8, 22}, {{0, 0}, 22, 30}},
-      {{{0, 0}, 0, 10}, {{1, 0}, 10, 20}, {{0, 0}, 20, 30}}};
+  const std::vector<std::vector<Expected>> expected = {{{{0, 0}, 0, 10}, {{1, 0}, 10, 20}, {{0, 0}, 20, 30}},
+                                                       {{{0, 0}, 0, 8}, {{1, 0}, 8, 22}, {{0, 0}, 22, 30}},
+                                                       {{{0, 0}, 0, 10}, {{1, 0}, 10, 20}, {{0, 0}, 20, 30}}};
   for (size_t m = 0; m < 3; ++m) {
     const auto stretches = contact_stretches(set.demos[m], contacts, 5);
     ASSERT_EQ(stretches.size(), expected[m].size()) << m;

@@ -4,6 +4,7 @@
 
 #include "../test_util.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/learn/hierarchy.hpp"
 #include "seqsync/teach/kinematic_teacher.hpp"
 
 namespace seqsync {
@@ -292,6 +293,68 @@ TEST(Learner, QuietTailToleratesSensorNoise) {
   const LabelledSamples with = node_samples(set, data, {0}, config, spread, &noise);
   for (int i = 10; i < 20; ++i) EXPECT_EQ(with.y[i], 1) << i;
   for (int i = 0; i < 9; ++i) EXPECT_EQ(with.y[i], kStay) << i;
+}
+
+// Every approach's name parses back to it, and the choices list them all.
+TEST(Learner, ApproachNamesRoundTrip) {
+  EXPECT_EQ(all_approaches().size(), 6u);
+  for (Approach a : all_approaches()) {
+    Approach back = Approach::sync;
+    ASSERT_TRUE(parse_approach(to_string(a), back)) << to_string(a);
+    EXPECT_EQ(back, a);
+  }
+  EXPECT_EQ(approach_choices(), "sync, implicit, local, mixed, hierarchical, combination");
+  Approach unused;
+  EXPECT_FALSE(parse_approach("hierarchy", unused));
+}
+
+// The hierarchical approach: the flows' own nodes are terminal; one higher-level node per phase of
+// the phase graph with its successors; each flow's MP in a phase is trained exactly when the flow
+// switched from it inside the phase, and then reads the global state (as the implicit approach).
+TEST(Learner, HierarchicalLearnsPhasesAndTheirLowerLevel) {
+  const DemoSet set = box_set(4);
+  LearnerConfig config;
+  config.approach = Approach::hierarchical;
+  config.classifier.type = ClassifierType::sparse_lr;
+  const SkillModel model = learn(set, config);
+  for (const ModelFlow& f : model.flows)
+    for (const ModelNode& n : f.nodes) EXPECT_EQ(n.classifier.kind, ClassifierKind::terminal) << f.name << n.mp;
+  const PhaseGraph g = build_phase_graph(set);
+  ASSERT_EQ(model.phases.size(), g.phases.size());
+  int trained = 0;
+  for (size_t p = 0; p < g.phases.size(); ++p) {
+    const PhaseNode& phase = model.phases[p];
+    EXPECT_EQ(phase.successors, g.successors[p]);
+    EXPECT_EQ(is_trained(phase.classifier.kind) || phase.classifier.kind == ClassifierKind::constant,
+              !phase.successors.empty());
+    for (size_t c = 0; c < model.flows.size(); ++c) {
+      EXPECT_EQ(phase.flows[c].entry, g.phases[p].entry[c]);
+      ASSERT_EQ(phase.flows[c].mps.size(), g.phases[p].mps[c].size());
+      for (const PhaseMp& m : phase.flows[c].mps) {
+        EXPECT_EQ(m.classifier.kind == ClassifierKind::terminal, m.successors.empty());
+        if (m.successors.empty()) continue;
+        ++trained;
+        EXPECT_EQ(m.classifier.features.size(), set.task.features.size());
+        // Independently of the learner: the flow did enter each successor from m inside the phase.
+        for (int to : m.successors) {
+          bool seen = false;
+          for (const SampleRange& s : g.phases[p].stretches)
+            for (int i = s.begin + 1; i < s.end && !seen; ++i)
+              seen = set.demos[s.demo].labels[c][i] == to && set.demos[s.demo].labels[c][i - 1] == m.mp;
+          const bool at_begin = [&] {
+            for (const SampleRange& s : g.phases[p].stretches)
+              if (s.begin > 0 && set.demos[s.demo].labels[c][s.begin] == to &&
+                  set.demos[s.demo].labels[c][s.begin - 1] == m.mp)
+                return true;
+            return false;
+          }();
+          EXPECT_TRUE(seen || at_begin) << "phase " << p << " flow " << c << " " << m.mp << " -> " << to;
+        }
+      }
+    }
+  }
+  EXPECT_GE(trained, 4);              // at least Lift -> MoveLeft of both flows, and more
+  EXPECT_EQ(model.phase_initial, 0);  // every demonstration starts touching nothing
 }
 
 }  // namespace

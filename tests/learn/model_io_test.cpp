@@ -220,7 +220,10 @@ TEST(ModelFile, PhaseDefectsAreRefusedClearly) {
        "hierarchy.phases[1]: another phase has the same contacts and visit"},
       {"self successor", [](auto& j) { j["hierarchy"]["phases"][0]["successors"] = {0}; }, "cannot succeed itself"},
       {"successor range", [](auto& j) { j["hierarchy"]["phases"][0]["successors"] = {99}; }, "out of range"},
-      {"phase classifier", [](auto& j) { j["hierarchy"]["phases"][0]["classifier"] = {{"kind", "terminal"}}; },
+      {"phase classifier",
+       [](auto& j) {
+         j["hierarchy"]["phases"][0]["classifier"] = {{"kind", "terminal"}};
+       },
        "a terminal classifier on a node with successors"},
       {"flow count", [](auto& j) { j["hierarchy"]["phases"][0]["flows"].erase(1); }, "one entry per task flow"},
       {"flow name", [=](auto& j) { lower(j)["name"] = "left"; }, at + ".name: 'left' does not match"},
@@ -234,10 +237,18 @@ TEST(ModelFile, PhaseDefectsAreRefusedClearly) {
        },
        at + ".entry: the entry MP is not one of the phase's"},
       {"mp twice", [=](auto& j) { lower(j)["mps"].push_back(lower(j)["mps"][mp]); }, "listed twice"},
-      {"successor outside", [=](auto& j) { lower(j)["mps"] = {lower(j)["mps"][mp]}; lower(j)["entry"] = lower(j)["mps"][0]["mp"]; },
+      {"successor outside",
+       [=](auto& j) {
+         lower(j)["mps"] = {lower(j)["mps"][mp]};
+         lower(j)["entry"] = lower(j)["mps"][0]["mp"];
+       },
        "is not one of the phase's"},
-      {"mp field", [=](auto& j) { lower(j)["mps"][mp]["x"] = 1; }, at + ".mps[" + std::to_string(mp) + "]: unknown field"},
-      {"mp classifier", [=](auto& j) { lower(j)["mps"][mp]["classifier"] = {{"kind", "terminal"}}; },
+      {"mp field", [=](auto& j) { lower(j)["mps"][mp]["x"] = 1; },
+       at + ".mps[" + std::to_string(mp) + "]: unknown field"},
+      {"mp classifier",
+       [=](auto& j) {
+         lower(j)["mps"][mp]["classifier"] = {{"kind", "terminal"}};
+       },
        "a terminal classifier on a node with successors"},
   };
   for (const Case& c : cases) {
@@ -268,7 +279,8 @@ TEST(ModelFile, EveryWrittenHierarchyFieldIsReadBack) {
       j[ptr].erase(item.key());
       const std::string msg = message_of(j.dump());
       ++checked;
-      EXPECT_NE(msg.find(where + "missing \"" + item.key() + "\""), std::string::npos) << pointer << "/" << item.key() << ": " << msg;
+      EXPECT_NE(msg.find(where + "missing \"" + item.key() + "\""), std::string::npos)
+          << pointer << "/" << item.key() << ": " << msg;
     }
   }
   EXPECT_EQ(checked, 2 + 6 + 3 + 3 + 2 + 4);

@@ -89,8 +89,8 @@ struct PhaseMp {
 
 // A flow's concurrent sequence graph within a phase.
 struct PhaseFlow {
-  int entry = 0;              // node index the flow enters when the phase begins
-  std::vector<PhaseMp> mps;   // the MPs the flow ran in the phase, ascending node index; has `entry`
+  int entry = 0;                      // node index the flow enters when the phase begins
+  std::vector<PhaseMp> mps;           // the MPs the flow ran in the phase, ascending node index; has `entry`
   const PhaseMp* find(int mp) const;  // nullptr when `mp` is not one of the phase's
 };
 
