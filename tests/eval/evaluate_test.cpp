@@ -99,6 +99,17 @@ TEST(Evaluate, ConfigIsChecked) {
   config = EvalConfig{};
   config.trials = 0;
   EXPECT_NE(check(config), "");
+  // Every listed name is an approach; the default list is the thesis's comparison.
+  config = EvalConfig{};
+  config.approaches = approach_names();
+  EXPECT_EQ(check(config), "");
+  LearnerConfig lc;
+  ASSERT_TRUE(approach_config("combination", lc));
+  EXPECT_EQ(lc.approach, Approach::combination);
+  ASSERT_TRUE(approach_config("hierarchical", lc));
+  EXPECT_EQ(lc.approach, Approach::hierarchical);
+  EXPECT_EQ(EvalConfig{}.approaches,
+            (std::vector<std::string>{"sync", "sync-noorder", "sync-nogate", "implicit", "local", "hierarchical"}));
 }
 
 }  // namespace
