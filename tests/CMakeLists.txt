@@ -32,6 +32,7 @@ target_include_directories(decision_test PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINE
 target_link_libraries(decision_test PRIVATE ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY})
 seqsync_test(learner_test learn/learner_test.cpp seqsync::learn seqsync::teach)
 seqsync_test(hierarchy_test learn/hierarchy_test.cpp seqsync::learn seqsync::teach)
+seqsync_test(graph_dot_test learn/graph_dot_test.cpp seqsync::learn seqsync::teach)
 seqsync_test(model_io_test learn/model_io_test.cpp seqsync::learn seqsync::teach)
 seqsync_test(executor_test execute/executor_test.cpp seqsync::execute seqsync::teach)
 seqsync_test(kinematic_teacher_test teach/kinematic_teacher_test.cpp seqsync::teach seqsync::sync)
