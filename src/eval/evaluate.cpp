@@ -14,7 +14,7 @@ namespace seqsync::eval {
 
 const std::vector<std::string>& approach_names() {
   static const std::vector<std::string> names = {"sync",  "sync-nogate",  "sync-noorder", "implicit",
-                                                 "local", "hierarchical", "mixed"};
+                                                 "local", "hierarchical", "combination",  "mixed"};
   return names;
 }
 
@@ -134,7 +134,7 @@ ReproduceRun run_approach(const EvalConfig& config, const TrialData& d, const st
   const SkillModel model = learn(d.set, d.graphs, analysis, lc);
   rc.noise = config.noise;
   rc.seed = d.seed;
-  if (lc.approach != Approach::hierarchical) rc.start_offsets = d.offsets;
+  if (lc.approach != Approach::combination) rc.start_offsets = d.offsets;  // it starts all flows together
   return reproduce(model, simulation, rc);
 }
 
