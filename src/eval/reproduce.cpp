@@ -31,6 +31,8 @@ sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node)
   mp.name = n.mp;
   mp.frame = n.goal_frame;
   for (int a = 0; a < 3 && a < n.goal.size(); ++a) mp.goal[a] = n.goal[a];
+  // A learned grip command is the mean of 0/1 samples at the segments' ends: closed from 0.5.
+  mp.grip = n.goal.size() > 3 && n.goal[3] >= 0.5;
   return mp;
 }
 
@@ -50,9 +52,15 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   if (const std::string s = check(config, model); !s.empty()) throw ConfigError(s);
   if (const std::string s = check_feature_names(model, sim.task().features); !s.empty())
     throw ConfigError("the model does not fit the " + sim.scene().name() + " scene: " + s);
-  for (const ModelFlow& f : model.flows)
+  for (size_t c = 0; c < model.flows.size(); ++c) {
+    const ModelFlow& f = model.flows[c];
+    const bool gripper = c < sim.scene().arms().size() && sim.scene().arms()[c].gripper >= 0;
     for (const ModelNode& n : f.nodes)
-      if (n.goal.size() != 3) throw ConfigError("flow " + f.name + ": MP goals must be 3-D hand positions");
+      if (n.goal.size() != (gripper ? 4 : 3))
+        throw ConfigError("flow " + f.name +
+                          (gripper ? ": MP goals must be a hand position and a grip command (4 values)"
+                                   : ": MP goals must be 3-D hand positions"));
+  }
 
   sim.reset();
   ExecutorState state(model);

@@ -25,7 +25,19 @@ std::string check(const SegmenterConfig& config) {
 
 std::vector<std::string> object_frames(const Task& task, int flow) {
   std::vector<std::string> frames;
-  if (task.flows[static_cast<size_t>(flow)].controls.size() != 3) return frames;
+  // A goal relative to an object moves the hand position: three controls, or a hand position
+  // `<prefix>.x/.y/.z` and one more control (a grip command, which no frame changes).
+  const auto& controls = task.flows[static_cast<size_t>(flow)].controls;
+  if (controls.size() == 4) {
+    const std::string& first = task.features[static_cast<size_t>(controls[0])];
+    if (first.size() < 3 || first.compare(first.size() - 2, 2, ".x") != 0) return frames;
+    const std::string hand = first.substr(0, first.size() - 2);
+    if (task.features[static_cast<size_t>(controls[1])] != hand + ".y" ||
+        task.features[static_cast<size_t>(controls[2])] != hand + ".z")
+      return frames;
+  } else if (controls.size() != 3) {
+    return frames;
+  }
   for (const auto& f : task.features) {
     if (f.size() < 3 || f.compare(f.size() - 2, 2, ".x") != 0) continue;
     const std::string prefix = f.substr(0, f.size() - 2);
@@ -75,9 +87,13 @@ GoalData observe(const std::vector<Piece>& pieces, const std::vector<Eigen::Vect
         settled_position(times[static_cast<size_t>(p.demo)].segment(p.begin, p.end - p.begin),
                          controls[static_cast<size_t>(p.demo)].middleCols(p.begin, p.end - p.begin));
     data.points[0].col(j) = end;
-    for (size_t f = 0; f < frames.size(); ++f)
-      data.points[f + 1].col(j) = end - objects[static_cast<size_t>(p.demo)][f].col(p.begin);
+    for (size_t f = 0; f < frames.size(); ++f) {
+      data.points[f + 1].col(j) = end;
+      data.points[f + 1].col(j).head<3>() -= objects[static_cast<size_t>(p.demo)][f].col(p.begin);
+    }
   }
+  // Only the position differs between frames: the frame rule compares the spreads of those rows.
+  if (!frames.empty() && D > 3) data.frame_rows = 3;
   return data;
 }
 

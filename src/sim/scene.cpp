@@ -238,6 +238,21 @@ void validate_arm(const mjModel* m, const ArmSpec& spec, size_t c, SceneModel::A
   }
   arm.site = mj_name2id(m, mjOBJ_SITE, spec.hand_site.c_str());
   if (arm.site < 0) throw InputError(file, 0, at(base + ".hand_site", "no site '" + spec.hand_site + "' in " + robot));
+  if (spec.has_gripper()) {
+    const std::string path = base + ".gripper.actuator";
+    arm.gripper = mj_name2id(m, mjOBJ_ACTUATOR, spec.gripper.c_str());
+    if (arm.gripper < 0) throw InputError(file, 0, at(path, "no actuator '" + spec.gripper + "' in " + robot));
+    if (std::find(arm.actuators.begin(), arm.actuators.end(), arm.gripper) != arm.actuators.end())
+      throw InputError(file, 0, at(path, "actuator '" + spec.gripper + "' is the servo of a flow joint"));
+    // A limited actuator would clamp the commands silently: they must be inside its range.
+    const double lo = m->actuator_ctrlrange[2 * arm.gripper], hi = m->actuator_ctrlrange[2 * arm.gripper + 1];
+    for (const double v : {spec.grip_open, spec.grip_closed})
+      if (m->actuator_ctrllimited[arm.gripper] && (v < lo || v > hi))
+        throw InputError(
+            file, 0,
+            at(base + ".gripper", "the open and closed commands must be inside the ctrlrange of '" + spec.gripper +
+                                      "' [" + number_text(lo) + ", " + number_text(hi) + "]"));
+  }
 }
 
 }  // namespace
@@ -258,7 +273,8 @@ std::shared_ptr<const SceneModel> SceneModel::load(SceneSpec spec) {
   scene->model_ = spec.urdf ? load_urdf(spec) : load_xml(spec.robot, file, "robot.mjcf");
   const mjModel* m = scene->model_;
   std::vector<char> claimed(static_cast<size_t>(m->njnt), 0);
-  int joints = 0;
+  std::vector<char> actuator_claimed(static_cast<size_t>(m->nu), 0);
+  int joints = 0, grippers = 0;
   for (size_t c = 0; c < spec.arms.size(); ++c) {
     SceneModel::ArmIndex arm;
     validate_arm(m, spec.arms[c], c, arm, file, robot);
@@ -269,6 +285,7 @@ std::shared_ptr<const SceneModel> SceneModel::load(SceneSpec spec) {
                             "joint '" + std::string(mj_id2name(m, mjOBJ_JOINT, j)) + "' belongs to two flows"));
       claimed[static_cast<size_t>(j)] = 1;
     }
+    for (int a : arm.actuators) actuator_claimed[static_cast<size_t>(a)] = 1;
     joints += static_cast<int>(arm.joints.size());
     scene->arms_.push_back(std::move(arm));
   }
@@ -301,10 +318,21 @@ std::shared_ptr<const SceneModel> SceneModel::load(SceneSpec spec) {
                      "joint '" + std::string(name ? name : "(unnamed)") + "' of " + robot +
                          " belongs to no flow and no object (list it in robot.passive_joints to leave it unactuated)");
   }
-  if (m->nu != joints)
+  for (size_t c = 0; c < scene->arms_.size(); ++c) {
+    const int g = scene->arms_[c].gripper;
+    if (g < 0) continue;
+    if (actuator_claimed[static_cast<size_t>(g)])
+      throw InputError(file, 0,
+                       at("flows[" + std::to_string(c) + "].gripper.actuator",
+                          "actuator '" + spec.arms[c].gripper + "' is already another flow's"));
+    actuator_claimed[static_cast<size_t>(g)] = 1;
+    ++grippers;
+  }
+  if (m->nu != joints + grippers)
     throw InputError(file, 0,
                      robot + " has " + std::to_string(m->nu) +
-                         " actuators; expected one position servo per flow joint (" + std::to_string(joints) + ")");
+                         " actuators; expected one position servo per flow joint plus one per gripper (" +
+                         std::to_string(joints) + " + " + std::to_string(grippers) + ")");
   scene->membership_.assign(static_cast<size_t>(m->ngeom), 0);
   for (size_t g = 0; g < spec.geom_groups.size(); ++g) {
     std::vector<int> ids;

@@ -116,7 +116,7 @@ class SceneReader {
     const auto items = flows.items();
     if (items.size() < 2 || items.size() > 8) flows.fail("a scene has 2 to 8 flows");
     for (const JsonField& f : items) {
-      f.allow_only({"name", "joints", "hand_site", "hand_axes", "start", "home", "mps"});
+      f.allow_only({"name", "joints", "hand_site", "hand_axes", "start", "home", "gripper", "mps"});
       ArmSpec a;
       a.flow = f["name"].name();
       if (!valid_flow_name(a.flow)) f["name"].fail("a flow name has only letters, digits and '_'");
@@ -139,8 +139,14 @@ class SceneReader {
       a.home = f["home"].vector();
       if (a.home.size() != static_cast<Eigen::Index>(a.joints.size()))
         f["home"].fail("expected one angle per joint (" + std::to_string(a.joints.size()) + ")");
+      if (auto g = f.find("gripper")) {
+        g->allow_only({"actuator", "open", "closed"});
+        a.gripper = (*g)["actuator"].name();
+        a.grip_open = g->has("open") ? (*g)["open"].number() : 0.0;
+        a.grip_closed = g->has("closed") ? (*g)["closed"].number() : 1.0;
+      }
       for (const JsonField& m : f["mps"].items()) {
-        m.allow_only({"name", "goal", "frame", "omega", "max_speed"});
+        m.allow_only({"name", "goal", "frame", "omega", "max_speed", "grip"});
         MovementPrimitive mp;
         mp.name = m["name"].name();
         for (const auto& other : a.mps)
@@ -149,6 +155,9 @@ class SceneReader {
         mp.frame = m.has("frame") ? m["frame"].name() : kWorldFrame;
         mp.omega = m.has("omega") ? m["omega"].positive() : 0.0;
         mp.max_speed = m.has("max_speed") ? m["max_speed"].positive() : 0.0;
+        mp.grip = m.boolean_or("grip", false);
+        if (m.has("grip") && !a.has_gripper())
+          m["grip"].fail("flow '" + a.flow + "' has no gripper (see the flow's \"gripper\")");
         a.mps.push_back(std::move(mp));
       }
       if (a.mps.empty()) f["mps"].fail("a flow needs at least one MP");
@@ -598,8 +607,13 @@ Task scene_task(const SceneSpec& spec, double rate_hz) {
   Task task;
   task.name = spec.task_name;
   task.rate_hz = rate_hz;
-  for (const auto& arm : spec.arms)
+  // A flow's controls are contiguous: its hand position, then its grip command.
+  std::vector<int> first_control;
+  for (const auto& arm : spec.arms) {
+    first_control.push_back(static_cast<int>(task.features.size()));
     for (const char* axis : {".x", ".y", ".z"}) task.features.push_back(arm.flow + axis);
+    if (arm.has_gripper()) task.features.push_back(arm.flow + ".grip");
+  }
   for (const auto& o : spec.objects) {
     for (const char* axis : {".x", ".y", ".z"}) task.features.push_back(o.name + axis);
     if (o.orientation)
@@ -610,8 +624,9 @@ Task scene_task(const SceneSpec& spec, double rate_hz) {
   for (size_t c = 0; c < spec.arms.size(); ++c) {
     FlowSpec f;
     f.name = spec.arms[c].flow;
-    const int k = 3 * static_cast<int>(c);
+    const int k = first_control[c];
     f.controls = {k, k + 1, k + 2};
+    if (spec.arms[c].has_gripper()) f.controls.push_back(k + 3);
     for (size_t i = 0; i < spec.contacts.size(); ++i)
       if (spec.contacts[i].flow == static_cast<int>(c)) f.contacts.push_back(first_contact + static_cast<int>(i));
     task.flows.push_back(f);
@@ -622,7 +637,14 @@ Task scene_task(const SceneSpec& spec, double rate_hz) {
 GoalSet scene_goals(const SceneSpec& spec) {
   GoalSet goals;
   for (const auto& arm : spec.arms)
-    for (const auto& mp : arm.mps) goals.flows[arm.flow][mp.name] = MpGoal{mp.frame, mp.goal};
+    for (const auto& mp : arm.mps) {
+      MpGoal g{mp.frame, mp.goal};
+      if (arm.has_gripper()) {
+        g.goal.conservativeResize(4);
+        g.goal[3] = mp.grip ? 1.0 : 0.0;
+      }
+      goals.flows[arm.flow][mp.name] = std::move(g);
+    }
   return goals;
 }
 

@@ -145,6 +145,8 @@ void Simulation::reset() {
     f.order_pos = -1;
     f.has_mp = false;
     f.joint_mode = false;
+    f.grip = false;
+    if (idx.gripper >= 0) d->ctrl[idx.gripper] = scene_->spec().arms[a].grip_open;
     active_[a] = -1;
     order_broken_[a] = 0;
   }
@@ -173,6 +175,8 @@ bool Simulation::features(double* out, int size) const {
   for (int a = 0; a < num_flows(); ++a) {
     const double* p = data_->site_xpos + 3 * scene_->arms()[a].site;
     for (int i = 0; i < 3; ++i) out[k++] = p[i];
+    // The grip command, not a measurement: what the demonstrator (or the model) decided.
+    if (scene_->arms()[a].gripper >= 0) out[k++] = flows_[a].grip ? 1.0 : 0.0;
   }
   const SceneSpec& spec = scene_->spec();
   for (size_t o = 0; o < spec.objects.size(); ++o) {
@@ -210,6 +214,7 @@ SimStatus Simulation::set_primitive(int flow, const MovementPrimitive& mp) {
   f.mp = mp;
   f.goal = goal;
   f.has_mp = true;
+  f.grip = mp.grip && scene_->arms()[flow].gripper >= 0;
   const int index = spec.mp_index(flow, mp.name);
   if (index != f.mp_index) {
     f.mp_index = index;
@@ -305,6 +310,10 @@ SimStatus Simulation::control_tick() {
     }
     const auto& idx = scene_->arms()[a];
     for (int i = 0; i < f.controller.num_joints(); ++i) d->ctrl[idx.actuators[i]] = f.q_target[i];
+    if (idx.gripper >= 0) {
+      const ArmSpec& arm = scene_->spec().arms[a];
+      d->ctrl[idx.gripper] = f.grip ? arm.grip_closed : arm.grip_open;
+    }
   }
   try {
     for (int s = 0; s < steps_per_tick_; ++s)

@@ -64,7 +64,8 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
 // or invalid_input when the run did not finish and the executor had rejected non-finite input.
 std::string failure_reason(const ReproduceRun& run);
 
-// The MP a model node stands for in the simulation (goal and frame from the model).
+// The MP a model node stands for in the simulation (goal and frame from the model): the goal's
+// first three values are the hand position; a fourth, the grip command, closes the gripper from 0.5.
 sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node);
 
 }  // namespace seqsync::eval

@@ -20,6 +20,8 @@ struct MovementPrimitive {
   // Optional per-MP attractor settings (0: the simulation's defaults), e.g. a human teacher's speed.
   double omega = 0.0;      // rad/s
   double max_speed = 0.0;  // m/s
+  // Whether the flow's gripper is closed while the MP runs (flows with a gripper only).
+  bool grip = false;
 };
 
 struct AttractorConfig {

@@ -31,6 +31,11 @@ struct ArmSpec {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();                 // hand position (world) at reset
   Eigen::VectorXd home;                // joint angles the start posture is solved from (picks the IK branch)
   std::vector<MovementPrimitive> mps;  // the flow's MPs, in the teacher's order
+  // The flow's gripper (e.g. MuJoCo's <adhesion> actuator, a suction cup): "" when it has none.
+  // Its command, open or closed per MP (MovementPrimitive::grip), is the control <flow>.grip.
+  std::string gripper;
+  double grip_open = 0.0, grip_closed = 1.0;  // the actuator's ctrl when open / closed
+  bool has_gripper() const { return !gripper.empty(); }
 };
 
 // A free body of the scene whose position (and, when asked, orientation) are features.
@@ -173,13 +178,15 @@ SceneSpec read_scene_file(const std::filesystem::path& file);
 SceneSpec parse_scene_text(const std::string& text, const std::filesystem::path& file);
 
 // The task description (features, flows with controls and contacts) the scene's teacher writes
-// and Simulation::features() fills: per flow `<flow>.x, .y, .z` (hand position, world frame, m);
+// and Simulation::features() fills: per flow `<flow>.x, .y, .z` (hand position, world frame, m)
+// and, for a flow with a gripper, `<flow>.grip` (the command: 0 open, 1 closed), its controls;
 // per object `<name>.x, .y, .z` (and `.qw, .qx, .qy, .qz` when asked); then the contact features
 // (0/1), each listed in its flow's contacts.
 Task scene_task(const SceneSpec& spec, double rate_hz);
 
-// The scene's MPs as a goal set (goals[flow][mp], frames "world" or an object), to compare learned
-// goals with the ground truth.
+// The scene's MPs as a goal set (goals[flow][mp], frames "world" or an object; one value per
+// control: the hand position, then the grip command 0/1 for a flow with a gripper), to compare
+// learned goals with the ground truth.
 GoalSet scene_goals(const SceneSpec& spec);
 
 // The folder holding the built-in scenes: $SEQSYNC_MODELS_DIR if set; else <prefix>/share/seqsync/
@@ -212,6 +219,7 @@ class SceneModel {
     std::vector<int> joints, qpos, dofs, actuators;  // one per ArmSpec::joints entry
     std::vector<double> lower, upper;                // joint range (rad)
     int site = -1;
+    int gripper = -1;  // the gripper's actuator (-1: none)
   };
   struct ObjectIndex {
     int body = -1, qpos = -1, dof = -1;

@@ -118,7 +118,8 @@ class Simulation {
   Eigen::Vector3d hand_velocity(int flow) const;
   Eigen::Vector3d commanded_hand(int flow) const;  // forward kinematics of the joint targets
   const Attractor& reference(int flow) const { return flows_[flow].attractor; }
-  Eigen::VectorXd joint_positions(int flow) const;  // measured (rad)
+  bool grip(int flow) const { return flows_[flow].grip; }  // the gripper is commanded closed
+  Eigen::VectorXd joint_positions(int flow) const;         // measured (rad)
   const Eigen::VectorXd& joint_targets(int flow) const { return flows_[flow].q_target; }
   // Whether the flow's reference has converged on its goal (within tol) and the hand is slow.
   bool settled(int flow, double tol = 0.003, double hand_speed = 0.03) const;
@@ -138,6 +139,7 @@ class Simulation {
     int order_pos = -1;  // position in the teacher's MP order reached so far
     bool has_mp = false;
     bool joint_mode = false;
+    bool grip = false;                               // the gripper is commanded closed (the active MP's grip)
     Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // world
   };
   SimStatus stop(SimStatus s, const std::string& why);
