@@ -25,10 +25,10 @@ def test_scene(taught):
     s = seqsync.Scene("box")
     assert s.name == "box" and s.file.endswith("box.json") and s.robot.endswith("box_picking.xml")
     assert s.task.features == seqsync.DemoSet.load(taught[0]).task.features
-    assert seqsync.builtin_scenes() == ["box", "simple"]
+    assert seqsync.builtin_scenes() == ["box", "handover", "simple"]
     # A scene file by path (str or os.PathLike) is the same scene.
     assert seqsync.Scene(pathlib.Path(s.file)).task.features == s.task.features
-    with pytest.raises(seqsync.InputError, match="built-in scenes: box, simple"):
+    with pytest.raises(seqsync.InputError, match="built-in scenes: box, handover, simple"):
         seqsync.Scene("kitchen")
     with pytest.raises(seqsync.InputError, match="scene file not found"):
         seqsync.Scene("/nonexistent/box.json")

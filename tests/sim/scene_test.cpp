@@ -35,7 +35,9 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 // scene file (json) or of the robot file (xml) replaced. Returns the scene file's path.
 fs::path edited(const fs::path& dir, const std::string& scene, const std::string& from, const std::string& to,
                 bool in_robot = false) {
-  const std::string robot = scene == "box" ? "box_picking.xml" : "simple_task.xml";
+  const std::string robot = scene == "box"        ? "box_picking.xml"
+                            : scene == "handover" ? "handover.xml"
+                                                  : "simple_task.xml";
   std::string json = read(kModels / (scene + ".json")), xml = read(kModels / robot);
   if (in_robot)
     xml = replaced(xml, from, to);
@@ -149,14 +151,14 @@ TEST(Scene, TaskFeaturesAreTheIssuesNames) {
 }
 
 TEST(Scene, ScenesAreNamedOrGivenByPath) {
-  EXPECT_EQ(builtin_scenes(), (std::vector<std::string>{"box", "simple"}));
+  EXPECT_EQ(builtin_scenes(), (std::vector<std::string>{"box", "handover", "simple"}));
   EXPECT_EQ(resolve_scene("box"), kModels / "box.json");
   EXPECT_EQ(resolve_scene("some/where.json"), fs::path("some/where.json"));
   try {
     resolve_scene("Box");
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("built-in scenes: box, simple"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("built-in scenes: box, handover, simple"), std::string::npos) << e.what();
   }
   EXPECT_EQ(load_scene((kModels / "simple.json").string())->name(), "simple");
 }
@@ -241,6 +243,72 @@ TEST(Scene, SceneFileErrorsNameFileFieldAndProblem) {
                "flows[1].joints[2]: no actuator named 'right_elbow'");
   expect_error(edited(dir.path(), "simple", "</mujoco>", "", true), "MuJoCo cannot load");
   expect_error(dir.path() / "nothing.json", "scene file not found");
+}
+
+// A flow's gripper is one more actuator and one more control, <flow>.grip, after its hand position.
+TEST(Scene, GrippersAreControlsAfterTheHandPosition) {
+  const auto scene = load_scene("handover");
+  const Task task = scene_task(scene->spec(), 100.0);
+  EXPECT_EQ(task.features, (std::vector<std::string>{"giver.x", "giver.y", "giver.z", "giver.grip", "receiver.x",
+                                                     "receiver.y", "receiver.z", "receiver.grip", "block.x", "block.y",
+                                                     "block.z", "giver.contact", "receiver.contact"}));
+  ASSERT_EQ(task.flows.size(), 2u);
+  EXPECT_EQ(task.flows[0].controls, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(task.flows[1].controls, (std::vector<int>{4, 5, 6, 7}));
+  EXPECT_EQ(task.flows[0].contacts, (std::vector<int>{11}));
+  EXPECT_EQ(task.flows[1].contacts, (std::vector<int>{12}));
+  const mjModel* m = scene->mujoco_model();
+  for (size_t c = 0; c < 2; ++c) {
+    const int g = scene->arms()[c].gripper;
+    ASSERT_GE(g, 0);
+    EXPECT_EQ(m->actuator_trntype[g], mjTRN_BODY);  // MuJoCo's adhesion
+    EXPECT_EQ(mj_id2name(m, mjOBJ_ACTUATOR, g), scene->spec().arms[c].gripper);
+  }
+  // The MPs say whether the gripper is closed; the ground-truth goals carry it as their 4th value.
+  const ArmSpec& giver = scene->spec().arms[0];
+  EXPECT_FALSE(giver.mps[1].grip);  // Reach
+  EXPECT_TRUE(giver.mps[2].grip);   // Grasp
+  const GoalSet goals = scene_goals(scene->spec());
+  EXPECT_EQ(goals.find("giver", "Grasp")->goal.size(), 4);
+  EXPECT_EQ(goals.find("giver", "Grasp")->goal[3], 1.0);
+  EXPECT_EQ(goals.find("giver", "Release")->goal[3], 0.0);
+  // Scenes without grippers keep three controls per flow.
+  const Task box = scene_task(load_scene("box")->spec(), 100.0);
+  EXPECT_EQ(box.flows[1].controls, (std::vector<int>{3, 4, 5}));
+  EXPECT_EQ(load_scene("box")->arms()[0].gripper, -1);
+}
+
+TEST(Scene, GripperErrorsNameFileFieldAndProblem) {
+  test::ScratchDir dir;
+  auto expect_error = [&](const fs::path& scene, const std::string& what) {
+    const std::string e = load_error(scene);
+    EXPECT_EQ(e.rfind(scene.string() + ": ", 0), 0u) << e;
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+  };
+  expect_error(edited(dir.path(), "handover", "\"actuator\": \"giver_suction\"", "\"actuator\": \"giver_vacuum\""),
+               "flows[0].gripper.actuator: no actuator 'giver_vacuum' in handover.xml");
+  expect_error(edited(dir.path(), "handover", "\"actuator\": \"giver_suction\"", "\"actuator\": \"giver_j6\""),
+               "flows[0].gripper.actuator: actuator 'giver_j6' is the servo of a flow joint");
+  expect_error(edited(dir.path(), "handover", "\"actuator\": \"giver_suction\"", "\"actuator\": \"receiver_suction\""),
+               "flows[1].gripper.actuator: actuator 'receiver_suction' is already another flow's");
+  expect_error(
+      edited(dir.path(), "handover", "\"actuator\": \"receiver_suction\"",
+             "\"actuator\": \"receiver_suction\", \"closed\": 2"),
+      "flows[1].gripper: the open and closed commands must be inside the ctrlrange of 'receiver_suction' [0, 1]");
+  expect_error(edited(dir.path(), "handover", "\"actuator\": \"giver_suction\"",
+                      "\"actuator\": \"giver_suction\", \"force\": 1"),
+               "flows[0].gripper.force: unknown field");
+  // grip on an MP of a flow without a gripper.
+  expect_error(edited(dir.path(), "box", "{\"name\": \"Lift\", \"goal\": [0, 0.083, 1.00]}",
+                      "{\"name\": \"Lift\", \"goal\": [0, 0.083, 1.00], \"grip\": true}"),
+               "flows[0].mps[2].grip: flow 'wam' has no gripper");
+  // Every actuator is a flow joint's servo or a flow's gripper.
+  expect_error(
+      edited(dir.path(), "box", "</actuator>",
+             "<adhesion name=\"suction\" body=\"wam_hand\" ctrlrange=\"0 1\" gain=\"5\"/></actuator>", true),
+      "box_picking.xml has 13 actuators; expected one position servo per flow joint plus one per gripper (12 + 0)");
+  expect_error(edited(dir.path(), "handover", "\"gripper\": {\"actuator\": \"receiver_suction\"},", ""),
+               "flows[1].mps[2].grip: flow 'receiver' has no gripper");
 }
 
 TEST(Scene, MujocoErrorsThrowInsteadOfExiting) {

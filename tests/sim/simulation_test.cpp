@@ -39,9 +39,39 @@ TEST(Simulation, FeaturesFollowTheTaskOrder) {
   EXPECT_EQ(sim.task().features, scene_task(scene->spec(), 100.0).features);
 }
 
+// The grip feature is the active MP's command (0/1); the gripper's actuator gets its closed value.
+TEST(Simulation, GripFollowsTheActiveMp) {
+  const auto scene = load_scene("handover");
+  Simulation sim(scene);
+  const int grip = sim.task().feature_index("giver.grip");
+  ASSERT_EQ(grip, 3);
+  const int actuator = scene->arms()[0].gripper;
+  EXPECT_EQ(sim.features()[grip], 0.0);
+  const ArmSpec& giver = scene->spec().arms[0];
+  ASSERT_EQ(giver.mps[2].name, "Grasp");
+  ASSERT_EQ(sim.set_primitive(0, giver.mps[2]), SimStatus::ok);
+  EXPECT_EQ(sim.features()[grip], 1.0);  // on the tick the MP starts, like its label
+  EXPECT_TRUE(sim.grip(0));
+  ASSERT_EQ(sim.control_tick(), SimStatus::ok);
+  EXPECT_EQ(sim.mujoco_data()->ctrl[actuator], giver.grip_closed);
+  EXPECT_EQ(sim.features()[sim.task().feature_index("receiver.grip")], 0.0);
+  ASSERT_EQ(sim.set_primitive(0, giver.mps[4]), SimStatus::ok);  // Release
+  ASSERT_EQ(sim.control_tick(), SimStatus::ok);
+  EXPECT_EQ(sim.features()[grip], 0.0);
+  EXPECT_EQ(sim.mujoco_data()->ctrl[actuator], giver.grip_open);
+  sim.reset();
+  EXPECT_FALSE(sim.grip(0));
+  // A flow without a gripper ignores an MP's grip.
+  Simulation box(load_scene("box"));
+  MovementPrimitive mp = box.scene().spec().arms[0].mps[0];
+  mp.grip = true;
+  ASSERT_EQ(box.set_primitive(0, mp), SimStatus::ok);
+  EXPECT_FALSE(box.grip(0));
+}
+
 TEST(Simulation, ArmsHoldStillWithoutPrimitives) {
   // Gravity compensation and the servos keep the start posture.
-  for (const char* kind : {"box", "simple"}) {
+  for (const char* kind : {"box", "simple", "handover"}) {
     Simulation sim(load_scene(kind));
     const Eigen::VectorXd start = sim.features();
     for (int k = 0; k < 200; ++k) ASSERT_EQ(sim.control_tick(), SimStatus::ok);

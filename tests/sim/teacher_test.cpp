@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "../file_util.hpp"
 #include "../test_util.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/sequence/sequence_graph.hpp"
@@ -59,6 +60,57 @@ TEST(BoxTeacher, EveryScriptedDemonstrationSucceedsOver20Seeds) {
     EXPECT_LE(d.t[d.num_samples() - 1], 30.0);
   }
   EXPECT_EQ(successes, seeds);
+}
+
+// The handover scene with its scene file edited: each `first` replaced by its `second`.
+std::shared_ptr<const SceneModel> edited_handover(const std::vector<std::pair<std::string, std::string>>& edits) {
+  const std::filesystem::path file = std::filesystem::path(SEQSYNC_MODELS_SOURCE_DIR) / "handover.json";
+  std::string text = seqsync::test::read(file);
+  for (const auto& [from, to] : edits) {
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  return SceneModel::load(parse_scene_text(text, file));
+}
+
+TEST(HandoverTeacher, EveryScriptedDemonstrationSucceeds) {
+  const int seeds = test::trials(10, 3);
+  TeacherConfig c = config("handover", 1, 1);
+  for (int s = 1; s <= seeds; ++s) {
+    c.seed = static_cast<std::uint64_t>(s);
+    const TeacherRun run = teach(c);
+    const Outcome& o = run.outcomes[0];
+    EXPECT_TRUE(o.success()) << "seed " << s << ": " << o.reason << " " << o.detail;
+    // The giver lets go only after the receiver has started its grasp (an order, not a sync point).
+    const Demonstration& d = run.set.demos[0];
+    EXPECT_GT(onset(run.set, d, 0, "Release"), onset(run.set, d, 1, "Grasp") + 0.3) << "seed " << s;
+  }
+  EXPECT_TRUE(c.scene->spec().sync_points.empty());
+}
+
+// The order matters: a giver that lets go 0.3 s before the receiver closes its grasp (the two
+// steps' conditions swapped, data only) drops the block (measured: 10 of 10, docs/simulation.md).
+TEST(HandoverTeacher, ReleasingBeforeTheReceiverGraspsDropsTheBlock) {
+  const std::string both_there =
+      "{\"all\": [{\"reached\": \"giver.Bring\", \"hand_speed\": 0.02}, {\"reached\": \"receiver.Approach\", "
+      "\"hand_speed\": 0.02}]}";
+  TeacherConfig c = config("handover", 1, 1);
+  c.scene =
+      edited_handover({{"{\"mp\": \"Release\", \"when\": {\"all\": [{\"started\": \"receiver.Grasp\"}, {\"reached\": "
+                        "\"receiver.Grasp\", \"hand_speed\": 0.02}, {\"contact\": [\"receiver_hand\", \"block\"]}]}, "
+                        "\"wait\": [0.3, 1.5]}",
+                        "{\"mp\": \"Release\", \"when\": " + both_there + ", \"wait\": [0.3, 1.0]}"},
+                       {"{\"mp\": \"Grasp\", \"when\": " + both_there + ", \"wait\": [0.3, 1.0]}",
+                        "{\"mp\": \"Grasp\", \"when\": {\"started\": \"giver.Release\"}, \"wait\": [0.3, 0.3]}"}});
+  const int trials = test::trials(10, 3);
+  int dropped = 0;
+  for (int s = 1; s <= trials; ++s) {
+    c.seed = static_cast<std::uint64_t>(s);
+    const Outcome o = teach(c).outcomes[0];
+    dropped += o.reason == "object_dropped";
+  }
+  EXPECT_GE(dropped, (trials * 7 + 9) / 10) << dropped << " of " << trials;
 }
 
 TEST(BoxTeacher, DemonstrationsFollowTheThesisScript) {
@@ -281,7 +333,7 @@ TEST(Teacher, SceneMpsNameTheTasksMps) {
 }
 
 TEST(Teacher, SceneGoalsAreAValidGoalSetOfTheTask) {
-  for (const char* kind : {"box", "simple"}) {
+  for (const char* kind : {"box", "simple", "handover"}) {
     const auto scene = load_scene(kind);
     const GoalSet goals = scene_goals(scene->spec());
     const Task task = scene_task(scene->spec(), 100.0);
@@ -292,7 +344,9 @@ TEST(Teacher, SceneGoalsAreAValidGoalSetOfTheTask) {
         const MpGoal* g = parsed.find(task.flows[c].name, mp.name);
         ASSERT_NE(g, nullptr) << mp.name;
         EXPECT_EQ(g->frame, mp.frame);
-        EXPECT_LT((g->goal - mp.goal).norm(), 1e-12);
+        ASSERT_EQ(g->goal.size(), static_cast<Eigen::Index>(task.flows[c].controls.size()));
+        EXPECT_LT((g->goal.head<3>() - mp.goal).norm(), 1e-12);
+        if (g->goal.size() == 4) EXPECT_EQ(g->goal[3], mp.grip ? 1.0 : 0.0);
       }
   }
 }
