@@ -5,8 +5,8 @@
      pitch, wrist roll; links 0.42 and 0.38 m), each with a suction-cup gripper: a rubber pad on the
      hand and an <adhesion> actuator on the hand body (ctrl 0 off, 1 on; force = gain x ctrl, spread
      over the pad's contacts). A small suction cup of 40 mm at 40 kPa vacuum holds about 50 N; the
-     gain of 20 N holds the 0.2 kg block (1.96 N) with a margin of about 10 (from above) and, through
-     the pad's friction 1.0, about 10 from the side as well.
+     gain of 20 N holds the 0.2 kg block (1.96 N) through the whole task, where 8 N is the weakest
+     gain measured to work and 5 N drops it (docs/simulation.md).
 
      Contacts: only the block collides (contype 1); table, floor, bin and the pads have contype 0 /
      conaffinity 1, so they touch the block and nothing else; arm links never collide. -->
