@@ -29,8 +29,7 @@ def main():
     groups = peer.find_sync_groups(graphs, len(ds["demos"]))
     group_of = {tid: g for g in groups for tid in g}
     allF = np.concatenate([d["F"] for d in ds["demos"]])
-    mean, scale = allF.mean(axis=0), allF.std(axis=0)
-    scale[scale < peer.MIN_SCALE] = 1.0
+    mean, scale = peer.set_scaling(ds, allF)
     feats = list(range(len(ds["features"])))
     ok = True
     n_groups = len(model["sync_groups"])

@@ -287,15 +287,27 @@ def train_classifier(X, y, feats, mean, scale, seed, n_jobs):
     return clf
 
 
+def set_scaling(ds, allF):
+    """seqsync's "metric" set scaling: each feature's mean and standard deviation over the set,
+    the positions (names ending in .x/.y/.z, not contacts) sharing the root mean square of theirs."""
+    mean = allF.mean(axis=0)
+    scale = allF.std(axis=0)
+    scale[scale < MIN_SCALE] = 1.0
+    contacts = {c for f in ds["flows"] for c in f.get("contacts", [])}
+    positions = [i for i, n in enumerate(ds["features"])
+                 if len(n) > 2 and n[-2] == "." and n[-1] in "xyz" and i not in contacts]
+    if positions:
+        scale[positions] = np.sqrt(np.mean(scale[positions] ** 2))
+    return mean, scale
+
+
 def learn(ds, seed=1, n_jobs=1, parallel="grid"):
     graphs = build_sequence_graphs(ds)
     groups = find_sync_groups(graphs, len(ds["demos"]))
     group_of = {tid: groups[g] for g in range(len(groups)) for tid in groups[g]}
     group_index = {tid: g for g in range(len(groups)) for tid in groups[g]}
     allF = np.concatenate([d["F"] for d in ds["demos"]])
-    mean = allF.mean(axis=0)
-    scale = allF.std(axis=0)
-    scale[scale < MIN_SCALE] = 1.0
+    mean, scale = set_scaling(ds, allF)
     feats = list(range(len(ds["features"])))  # approach sync: the global state
 
     flows, jobs = [], []

@@ -134,9 +134,9 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
       if (failed == report.eval.runs.end()) continue;
       const ReproduceRun again = rerun_trial(ec, failed->trial, approach, simulation);
       char caption[160];
-      std::snprintf(caption, sizeof(caption), "%s, trial %d (seed %llu), %.2f s: %s", approach.c_str(),
-                    failed->trial, static_cast<unsigned long long>(trial_seed(ec.seed, failed->trial)),
-                    simulation.time(), failure_reason(again).c_str());
+      std::snprintf(caption, sizeof(caption), "%s, trial %d (seed %llu), %.2f s: %s", approach.c_str(), failed->trial,
+                    static_cast<unsigned long long>(trial_seed(ec.seed, failed->trial)), simulation.time(),
+                    failure_reason(again).c_str());
       report.failure_pictures.push_back(
           {std::string(caption) + ", " + again.outcome.detail, renderer->render_png(simulation, camera)});
     }

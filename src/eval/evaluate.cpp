@@ -214,8 +214,8 @@ EvalResult evaluate(const EvalConfig& config) {
   return result;
 }
 
-ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string& approach,
-                         sim::Simulation& simulation, const ReproduceConfig::SwitchCallback& on_switch) {
+ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string& approach, sim::Simulation& simulation,
+                         const ReproduceConfig::SwitchCallback& on_switch) {
   if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   if (std::find(config.approaches.begin(), config.approaches.end(), approach) == config.approaches.end())
     throw ConfigError("approach '" + approach + "' is not one of the evaluated ones");

@@ -280,8 +280,9 @@ TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, 
   return train_classifier(s.X, s.y, features, lc.classifier, seed, scaling, &s.phase);
 }
 
-// The mean and spread of every feature over all samples of the set.
-FeatureScaling set_scaling(const DemoSet& set) {
+// The mean and spread of every feature over all samples of the set; with `metric`, the positions
+// share one spread (ClassifierConfig::metric_positions).
+FeatureScaling set_scaling(const DemoSet& set, bool metric) {
   Eigen::Index n = 0;
   for (const auto& d : set.demos) n += d.F.cols();
   Eigen::MatrixXd all(static_cast<Eigen::Index>(set.task.features.size()), n);
@@ -290,7 +291,25 @@ FeatureScaling set_scaling(const DemoSet& set) {
     all.middleCols(col, d.F.cols()) = d.F;
     col += d.F.cols();
   }
-  return fit_feature_scaling(all);
+  FeatureScaling s = fit_feature_scaling(all);
+  if (!metric) return s;
+  std::vector<bool> contact(set.task.features.size(), false);
+  for (const FlowSpec& f : set.task.flows)
+    for (int c : f.contacts) contact[static_cast<size_t>(c)] = true;
+  std::vector<int> positions;
+  for (size_t f = 0; f < set.task.features.size(); ++f) {
+    const std::string& name = set.task.features[f];
+    const bool axis = name.size() > 2 && name[name.size() - 2] == '.' &&
+                      (name.back() == 'x' || name.back() == 'y' || name.back() == 'z');
+    if (axis && !contact[f]) positions.push_back(static_cast<int>(f));
+  }
+  double sum = 0.0;
+  for (int f : positions) sum += s.scale[f] * s.scale[f];
+  if (!positions.empty()) {
+    const double common = std::sqrt(sum / static_cast<double>(positions.size()));
+    for (int f : positions) s.scale[f] = common;
+  }
+  return s;
 }
 
 // A classifier not trained yet: terminal, reading the global state (every higher-level and
@@ -416,7 +435,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   if (with_sync) model.sync_groups = analysis.groups;
   if (with_sync && config.order_constraints) model.order_constraints = analysis.order_constraints;
 
-  const FeatureScaling scaling = set_scaling(set);
+  const FeatureScaling scaling = set_scaling(set, config.classifier.metric_positions);
   const Eigen::VectorXd noise = noise_levels(set);
   const FeatureScaling* fixed = config.classifier.set_scaling ? &scaling : nullptr;
 

@@ -160,11 +160,16 @@ const std::vector<Field<SkillModel>>& option_fields() {
        [](const JsonField& f, SkillModel& m) { m.classifier.lr_C = read_doubles(f); }, nullptr},
       {"eps", true, [](const SkillModel& m, json& o) { o["eps"] = m.classifier.eps; },
        [](const JsonField& f, SkillModel& m) { m.classifier.eps = read_number(f); }, nullptr},
-      {"scaling", true, [](const SkillModel& m, json& o) { o["scaling"] = m.classifier.set_scaling ? "set" : "node"; },
+      {"scaling", true,
+       [](const SkillModel& m, json& o) {
+         o["scaling"] = !m.classifier.set_scaling ? "node" : m.classifier.metric_positions ? "metric" : "set";
+       },
        [](const JsonField& f, SkillModel& m) {
          const std::string scaling = read_string(f);
-         if (scaling != "set" && scaling != "node") f.fail("expected \"set\" or \"node\"");
-         m.classifier.set_scaling = scaling == "set";
+         if (scaling != "set" && scaling != "node" && scaling != "metric")
+           f.fail("expected \"metric\", \"set\" or \"node\"");
+         m.classifier.set_scaling = scaling != "node";
+         m.classifier.metric_positions = scaling == "metric";
        },
        nullptr},
       {"quiet_tolerance", true, [](const SkillModel& m, json& o) { o["quiet_tolerance"] = m.quiet_tolerance; },

@@ -84,10 +84,8 @@ TEST(Evaluate, RerunTrialRepeatsTheEvaluatedRun) {
   sim::Simulation simulation(scene);
   for (const TrialRun& run : r.runs) {
     int switches = 0;
-    const ReproduceRun again =
-        rerun_trial(config, run.trial, run.approach, simulation, [&](const sim::Simulation&, const std::string&) {
-          ++switches;
-        });
+    const ReproduceRun again = rerun_trial(config, run.trial, run.approach, simulation,
+                                           [&](const sim::Simulation&, const std::string&) { ++switches; });
     EXPECT_EQ(again.outcome.success(), run.success) << run.approach << " " << run.trial;
     EXPECT_EQ(failure_reason(again), run.reason);
     EXPECT_EQ(again.outcome.time, run.time);

@@ -158,7 +158,8 @@ TEST(Scene, ScenesAreNamedOrGivenByPath) {
     resolve_scene("Box");
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("built-in scenes: box, handover, simple, tray"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("built-in scenes: box, handover, simple, tray"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(load_scene((kModels / "simple.json").string())->name(), "simple");
 }

@@ -79,8 +79,8 @@ EvalResult evaluate(const EvalConfig& config);
 // scene), calling `on_switch` at its switches: the same demonstrations, model, offsets and noise,
 // so the same run as in evaluate(config) (for pictures of a failed trial). Throws ConfigError on
 // a bad config, trial or approach.
-ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string& approach,
-                         sim::Simulation& simulation, const ReproduceConfig::SwitchCallback& on_switch = {});
+ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string& approach, sim::Simulation& simulation,
+                         const ReproduceConfig::SwitchCallback& on_switch = {});
 
 // The 95% Wilson score interval of k successes in n trials.
 std::pair<double, double> wilson95(int k, int n);

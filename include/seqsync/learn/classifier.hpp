@@ -96,6 +96,13 @@ struct ClassifierConfig {
   // its goal) would otherwise get a tiny scale, and millimetres of difference in closed loop would
   // flip the decision.
   bool set_scaling = true;
+  // With set scaling: the task-space positions (every feature named *.x, *.y or *.z that is not a
+  // contact: hands and objects) share one scale, the root mean square of their spreads, so the
+  // kernel measures distance in metres (true, "scaling": "metric"), rather than each its own
+  // (false, "set"). An axis that moves only by the teacher's jitter (the tray across the table:
+  // +-1 cm) would otherwise weigh as much as one the task moves along (the carry: 0.30 m), and the
+  // demonstrations' switch states become isolated points that a closed loop never reaches.
+  bool metric_positions = true;
 };
 
 // A fixed standardisation of the whole feature vector: z_f = (x_f - mean[f]) / scale[f].
