@@ -27,6 +27,14 @@ int Task::flow_index(const std::string& flow) const {
   return -1;
 }
 
+std::vector<int> contact_features(const Task& task) {
+  std::vector<int> out;
+  for (const FlowSpec& flow : task.flows)
+    for (int f : flow.contacts)
+      if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
+  return out;
+}
+
 int DemoSet::intern_mp(int flow, const std::string& mp) {
   if (mp_names.size() <= static_cast<size_t>(flow)) mp_names.resize(flow + 1);
   auto& names = mp_names[flow];

@@ -61,14 +61,6 @@ CombinationGraph build_combination_graph(const DemoSet& set) {
 
 // ---- phases ----
 
-std::vector<int> contact_features(const Task& task) {
-  std::vector<int> out;
-  for (const FlowSpec& flow : task.flows)
-    for (int f : flow.contacts)
-      if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
-  return out;
-}
-
 std::vector<ContactStretch> contact_stretches(const Demonstration& demo, const std::vector<int>& contacts,
                                               int min_samples) {
   std::vector<ContactStretch> raw;

@@ -32,6 +32,9 @@ struct Task {
   int flow_index(const std::string& flow) const;
 };
 
+// The task's contact features: every flow's `contacts`, in flow order, each once.
+std::vector<int> contact_features(const Task& task);
+
 // One recorded demonstration: n samples of d features and, when labelled, one MP label per flow.
 struct Demonstration {
   std::string name;   // file name, e.g. "demo_01.csv"

@@ -44,9 +44,6 @@ CombinationGraph build_combination_graph(const DemoSet& set);
 // a contact that flickers while a hand settles on an object does not begin a phase.
 inline constexpr double kMinPhaseDuration = 0.1;  // s
 
-// The task's contact features: every flow's `contacts`, in flow order, each once.
-std::vector<int> contact_features(const Task& task);
-
 // One stretch of a demonstration with one contact value vector: samples [begin, end).
 struct ContactStretch {
   std::vector<int> contacts;  // per contact feature: 1 when the value is above 0.5, else 0
