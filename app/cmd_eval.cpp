@@ -19,8 +19,15 @@
 namespace seqsync::cli {
 
 namespace {
+// "a,b,c": the form --approaches takes.
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+  return out;
+}
+
 struct Options {
-  std::string scene = "box", approaches = "sync,sync-nogate,implicit,local,hierarchical", labels = "truth", output;
+  std::string scene = "box", approaches = joined(eval::EvalConfig{}.approaches), labels = "truth", output;
   std::string classifier = "svm", teacher = "scripted", labelling = "seqsync";
   eval::EvalConfig config;
   bool json = false, force = false;
@@ -63,8 +70,7 @@ Runner add_eval(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("eval", "Compare the approaches over many closed-loop trials in a scene");
   sub->add_option("--scene", opt->scene, scene_option_help())->capture_default_str();
   sub->add_option("--trials", opt->config.trials, "Number of trials")->required();
-  sub->add_option("--approaches", opt->approaches,
-                  "Comma-separated: sync,sync-noorder,sync-nogate,implicit,local,hierarchical,combination,mixed")
+  sub->add_option("--approaches", opt->approaches, "Comma-separated: " + joined(eval::approach_names()))
       ->capture_default_str();
   sub->add_option("--labels", opt->labels, "Learn from the teacher's labels (truth) or the Segmenter's (segmented)")
       ->check(CLI::IsMember({"truth", "segmented"}))

@@ -12,9 +12,18 @@
 
 namespace seqsync::eval {
 
+// The evaluation's variants of sync; every other name is one of the learner's approaches.
+constexpr const char* kSyncVariants[] = {"sync-nogate", "sync-noorder"};
+
 const std::vector<std::string>& approach_names() {
-  static const std::vector<std::string> names = {"sync",  "sync-nogate",  "sync-noorder", "implicit",
-                                                 "local", "hierarchical", "combination",  "mixed"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (Approach a : all_approaches()) {
+      out.push_back(to_string(a));
+      if (a == Approach::sync) out.insert(out.end(), std::begin(kSyncVariants), std::end(kSyncVariants));
+    }
+    return out;
+  }();
   return names;
 }
 
