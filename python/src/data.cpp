@@ -263,11 +263,13 @@ py::dict task_dict(const Task& task) {
   for (const auto& f : task.flows) {
     py::dict d;
     d["name"] = f.name;
-    py::list controls, contacts;
+    py::list controls, contacts, commands;
     for (int i : f.controls) controls.append(task.features[i]);
     for (int i : f.contacts) contacts.append(task.features[i]);
+    for (int i : f.commands) commands.append(task.features[i]);
     d["controls"] = controls;
     d["contacts"] = contacts;
+    d["commands"] = commands;
     flows.append(d);
   }
   py::dict d;
@@ -317,7 +319,8 @@ std::vector<double> per_flow_values(py::handle obj, const Task& task, const std:
 void bind_data(py::module_& m) {
   py::class_<Task>(m, "Task", "What was demonstrated: feature names (the column order of every F) and flows.")
       .def(py::init(&task_from_parts), py::arg("name"), py::arg("rate_hz"), py::arg("features"), py::arg("flows"),
-           "flows: [{'name': str, 'controls': [feature], 'contacts': [feature]}]; checked as task.json is.")
+           "flows: [{'name': str, 'controls': [feature], 'contacts': [feature], 'commands': [feature]}] "
+           "('commands' optional: controls the flow sets, read by no classifier); checked as task.json is.")
       .def_static(
           "from_dict", [](const py::dict& d) { return task_from_object(d); }, py::arg("task"),
           "A task from a dict in task.json's layout.")

@@ -220,6 +220,11 @@ std::uint64_t content_hash(const DemoSet& set) {
     for (int i : flow.controls) h.str(set.task.features[i]);
     h.count(flow.contacts.size());
     for (int i : flow.contacts) h.str(set.task.features[i]);
+    if (!flow.commands.empty()) {  // hashed only when present: sets without commands keep their hashes
+      h.str("commands");
+      h.count(flow.commands.size());
+      for (int i : flow.commands) h.str(set.task.features[i]);
+    }
   }
   h.count(set.demos.size());
   for (const auto& demo : set.demos) {

@@ -1,4 +1,5 @@
 // Reader and writer of task.json (format: docs/formats.md).
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -62,6 +63,12 @@ Task task_from_json(const JsonField& j, const char* expected_format) {
     if (task.flow_index(flow.name) >= 0) name.fail("flow '" + flow.name + "' is listed twice");
     flow.controls = parse_feature_list(f, "controls", task, true);
     flow.contacts = parse_feature_list(f, "contacts", task, false);
+    flow.commands = parse_feature_list(f, "commands", task, false);
+    if (f.has("commands"))
+      for (size_t i = 0; i < flow.commands.size(); ++i)
+        if (std::find(flow.controls.begin(), flow.controls.end(), flow.commands[i]) == flow.controls.end())
+          f["commands"].items()[i].fail("command '" + task.features[flow.commands[i]] +
+                                        "' is not one of the flow's controls");
     task.flows.push_back(std::move(flow));
   }
   return task;
@@ -94,6 +101,11 @@ nlohmann::json task_to_json_value(const Task& task, bool with_format) {
     for (int i : flow.contacts) contacts.push_back(task.features[i]);
     f["controls"] = controls;
     f["contacts"] = contacts;
+    if (!flow.commands.empty()) {
+      nlohmann::json commands = nlohmann::json::array();
+      for (int i : flow.commands) commands.push_back(task.features[i]);
+      f["commands"] = commands;
+    }
     flows.push_back(f);
   }
   j["flows"] = flows;

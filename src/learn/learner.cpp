@@ -27,13 +27,16 @@ std::vector<int> classifier_features(const Task& task, int flow, bool global) {
   std::vector<int> f;
   if (global) {
     for (int i = 0; i < static_cast<int>(task.features.size()); ++i) f.push_back(i);
-    return f;
+  } else {
+    const FlowSpec& spec = task.flows[flow];
+    f = spec.controls;
+    f.insert(f.end(), spec.contacts.begin(), spec.contacts.end());
+    std::sort(f.begin(), f.end());
+    f.erase(std::unique(f.begin(), f.end()), f.end());
   }
-  const FlowSpec& spec = task.flows[flow];
-  f = spec.controls;
-  f.insert(f.end(), spec.contacts.begin(), spec.contacts.end());
-  std::sort(f.begin(), f.end());
-  f.erase(std::unique(f.begin(), f.end()), f.end());
+  // Commands echo the executor's own decision in closed loop: no classifier reads them.
+  for (const FlowSpec& spec : task.flows)
+    for (int c : spec.commands) f.erase(std::remove(f.begin(), f.end(), c), f.end());
   return f;
 }
 

@@ -626,7 +626,10 @@ Task scene_task(const SceneSpec& spec, double rate_hz) {
     f.name = spec.arms[c].flow;
     const int k = first_control[c];
     f.controls = {k, k + 1, k + 2};
-    if (spec.arms[c].has_gripper()) f.controls.push_back(k + 3);
+    if (spec.arms[c].has_gripper()) {
+      f.controls.push_back(k + 3);
+      f.commands.push_back(k + 3);
+    }
     for (size_t i = 0; i < spec.contacts.size(); ++i)
       if (spec.contacts[i].flow == static_cast<int>(c)) f.contacts.push_back(first_contact + static_cast<int>(i));
     task.flows.push_back(f);

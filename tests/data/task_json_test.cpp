@@ -51,6 +51,21 @@ TEST(TaskJsonTest, FullTask) {
   EXPECT_EQ(task.flow_index("hand2"), -1);
 }
 
+// A flow's commands (a gripper's open/close) are a subset of its controls, absent unless given,
+// and written only when there are some, so task files without them are unchanged.
+TEST(TaskJsonTest, CommandsAreOptionalControlsWrittenOnlyWhenPresent) {
+  const Task task = parse_task_json(task_text("", R"([{"name": "L", "controls": ["a", "b c"], "commands": ["b c"]},
+                                                     {"name": "R", "controls": ["d"]}])",
+                                              R"(["a", "b c", "d"])"),
+                                    "task.json");
+  EXPECT_EQ(task.flows[0].commands, (std::vector<int>{1}));
+  EXPECT_TRUE(task.flows[1].commands.empty());
+  const nlohmann::json j = nlohmann::json::parse(task_to_json(task));
+  EXPECT_EQ(j["flows"][0]["commands"], nlohmann::json::array({"b c"}));
+  EXPECT_FALSE(j["flows"][1].contains("commands"));
+  EXPECT_EQ(parse_task_json(j.dump(), "task.json").flows[0].commands, task.flows[0].commands);
+}
+
 TEST(TaskJsonTest, FormatAndVersionMayBeAbsent) {
   for (const std::string extra : {"", R"("version": 1, )", R"("format": "seqsync-demoset", )"}) {
     const Task task = parse_task_json(task_text(extra), "task.json");
@@ -113,6 +128,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "flows[0].controls[1]: unknown feature 'zz'"},
         BadTask{"ContactsUnknownFeature", task_text("", R"([{"name": "L", "controls": ["a"], "contacts": ["b"]}])"),
                 "flows[0].contacts[0]: unknown feature 'b'"},
+        BadTask{"CommandNotAControl", task_text("", R"([{"name": "L", "controls": ["a"], "commands": ["b c"]}])"),
+                "flows[0].commands[0]: command 'b c' is not one of the flow's controls"},
+        BadTask{"CommandUnknownFeature", task_text("", R"([{"name": "L", "controls": ["a"], "commands": ["g"]}])"),
+                "flows[0].commands[0]: unknown feature 'g'"},
         BadTask{"ControlsMissing", task_text("", R"([{"name": "L"}])"), "flows[0]: missing \"controls\""},
         BadTask{"ControlsNotArray", task_text("", R"([{"name": "L", "controls": "a"}])"),
                 "flows[0].controls: expected an array, found a string"},

@@ -118,6 +118,21 @@ TEST(Learner, ApproachesChooseTheirFeatures) {
   EXPECT_EQ(static_cast<int>(mixed.flows[0].nodes[mp(set, 0, "Push")].classifier.features.size()), all);
 }
 
+// A command (a gripper's open/close) is in the goal but read by no classifier, local or global:
+// in closed loop it echoes the executor's own decision.
+TEST(Learner, NoClassifierReadsACommand) {
+  Task task;
+  task.features = {"a.x", "a.grip", "b.x", "b.grip", "a.contact", "obj.x"};
+  task.flows = {{"a", {0, 1}, {4}, {1}}, {"b", {2, 3}, {}, {3}}};
+  EXPECT_EQ(classifier_features(task, 0, false), (std::vector<int>{0, 4}));
+  EXPECT_EQ(classifier_features(task, 1, false), (std::vector<int>{2}));
+  EXPECT_EQ(classifier_features(task, 0, true), (std::vector<int>{0, 2, 4, 5}));
+  task.flows[0].commands.clear();
+  task.flows[1].commands.clear();
+  EXPECT_EQ(classifier_features(task, 0, false), (std::vector<int>{0, 1, 4}));
+  EXPECT_EQ(classifier_features(task, 1, true), (std::vector<int>{0, 1, 2, 3, 4, 5}));
+}
+
 TEST(Learner, SameInputAndSeedGiveTheSameModelWhateverTheThreads) {
   const DemoSet set = box_set(4);
   for (ClassifierType type : {ClassifierType::svm, ClassifierType::sparse_lr}) {

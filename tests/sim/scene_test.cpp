@@ -258,6 +258,9 @@ TEST(Scene, GrippersAreControlsAfterTheHandPosition) {
   EXPECT_EQ(task.flows[1].controls, (std::vector<int>{4, 5, 6, 7}));
   EXPECT_EQ(task.flows[0].contacts, (std::vector<int>{11}));
   EXPECT_EQ(task.flows[1].contacts, (std::vector<int>{12}));
+  // The grip is a command the flow sets, not a state it senses.
+  EXPECT_EQ(task.flows[0].commands, (std::vector<int>{3}));
+  EXPECT_EQ(task.flows[1].commands, (std::vector<int>{7}));
   const mjModel* m = scene->mujoco_model();
   for (size_t c = 0; c < 2; ++c) {
     const int g = scene->arms()[c].gripper;
@@ -276,6 +279,7 @@ TEST(Scene, GrippersAreControlsAfterTheHandPosition) {
   // Scenes without grippers keep three controls per flow.
   const Task box = scene_task(load_scene("box")->spec(), 100.0);
   EXPECT_EQ(box.flows[1].controls, (std::vector<int>{3, 4, 5}));
+  EXPECT_TRUE(box.flows[1].commands.empty());
   EXPECT_EQ(load_scene("box")->arms()[0].gripper, -1);
 }
 

@@ -18,6 +18,10 @@ struct FlowSpec {
   std::string name;           // matches [A-Za-z0-9_]+
   std::vector<int> controls;  // indices into Task::features: the features this flow moves
   std::vector<int> contacts;  // indices into Task::features: its 0/1 contact or grasp signals
+  // The controls that are commands the flow sets rather than states it measures (a gripper's
+  // open/close): part of every goal, read by no classifier, since in closed loop they echo the
+  // executor's own decision. A subset of `controls`, usually empty.
+  std::vector<int> commands = {};
 };
 
 // What was demonstrated: feature names (the column order of every feature matrix) and flows.

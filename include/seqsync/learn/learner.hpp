@@ -73,7 +73,8 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& data, c
 // successive samples over all demonstrations, scaled to a standard deviation (1.4826 / sqrt 2).
 Eigen::VectorXd noise_levels(const DemoSet& set);
 
-// The feature indices a node's classifier reads under an approach.
+// The feature indices a node's classifier reads under an approach: the flow's controls and contacts,
+// or every feature when `global`; never a command (FlowSpec::commands).
 std::vector<int> classifier_features(const Task& task, int flow, bool global);
 
 // ---- the stages of learn() ----
