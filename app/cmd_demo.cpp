@@ -1,5 +1,5 @@
-// seqsync demo [-o DIR] [--scene S]... [--trials N] [--demos K] [--seed S] [--force]: the main job
-// (eval/demo.hpp). On the box and the simple scene (or the scenes given): teach, segment, find
+// seqsync demo [-o DIR] [--scene S]... [--trials N] [--demos K] [--teacher T] [--seed S] [--force]: the
+// main job (eval/demo.hpp). On the box, simple, tray and handover scenes (or those given): teach, segment, find
 // synchronisation points, learn every approach, reproduce, evaluate, and write one self-contained
 // HTML report.
 #include <iostream>
@@ -15,6 +15,7 @@ namespace {
 struct Options {
   std::string output = "seqsync-demo";
   eval::DemoConfig config;
+  std::string teacher = sim::to_string(eval::DemoConfig{}.teacher);
   bool force = false;
 };
 }  // namespace
@@ -22,7 +23,7 @@ struct Options {
 Runner add_demo(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
-      "demo", "The whole pipeline on the box and simple scenes (or others), with an HTML report (the main job)");
+      "demo", "The whole pipeline on the box, simple, tray and handover scenes (or others), with an HTML report (the main job)");
   sub->add_option("-o,--output", opt->output, "Folder to write (demonstrations, models, report.html)")
       ->capture_default_str();
   sub->add_option("--scene", opt->config.scenes, "Scenes to run, in order: " + scene_option_help())
@@ -33,6 +34,9 @@ Runner add_demo(CLI::App& app) {
   sub->add_option("--demos", opt->config.demos, "Demonstrations per set")
       ->check(CLI::Range(2, 1000))
       ->capture_default_str();
+  sub->add_option("--teacher", opt->teacher, teacher_option_help())
+      ->check(CLI::IsMember({"scripted", "human"}))
+      ->capture_default_str();
   sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")
       ->check(non_negative_integer())
       ->capture_default_str();
@@ -41,6 +45,7 @@ Runner add_demo(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
+    sim::parse_teacher_kind(opt->teacher, opt->config.teacher);
     opt->config.log = [](const std::string& line) { log(line); };
     const eval::DemoResult result = eval::run_demo(opt->config, opt->output, opt->force);
     for (const auto& s : result.scenes) {

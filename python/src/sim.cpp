@@ -207,8 +207,9 @@ void bind_sim(py::module_& m) {
   m.def(
       "demo",
       [](const py::object& output, const std::vector<py::object>& scenes, int trials, int demos, std::uint64_t seed,
-         int threads, bool force, const py::object& log) {
+         int threads, bool force, const py::object& log, const std::string& teacher) {
         eval::DemoConfig c;
+        c.teacher = teacher_kind(teacher);
         c.scenes.clear();
         for (const auto& s : scenes) c.scenes.push_back(scene_name(s));
         c.trials = trials;
@@ -237,6 +238,7 @@ void bind_sim(py::module_& m) {
       py::arg("output") = "seqsync-demo", py::arg("scenes") = std::vector<std::string>(d.scenes),
       py::arg("trials") = d.trials, py::arg("demos") = d.demos, py::arg("seed") = d.seed,
       py::arg("threads") = d.threads, py::arg("force") = false, py::arg("log") = py::none(),
+      py::arg("teacher") = sim::to_string(d.teacher),
       "The main job (as `seqsync demo`): teach, segment, learn every approach, reproduce, evaluate and write the "
       "HTML report into `output`. Returns {'report': path, 'scenes': {name: evaluate()'s dict}}. log: called with "
       "each progress line.");

@@ -1,5 +1,6 @@
 #include "seqsync/data/goals.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,38 @@ bool valid_goal_frame(const Task& task, const std::string& frame) {
         if (c == f) return false;
   }
   return true;
+}
+
+std::vector<std::string> object_frames(const Task& task, int flow) {
+  std::vector<std::string> frames;
+  // A goal relative to an object moves the hand position: three controls, or a hand position
+  // `<prefix>.x/.y/.z` and one more control (a grip command, which no frame changes).
+  const auto& controls = task.flows[static_cast<size_t>(flow)].controls;
+  if (controls.size() == 4) {
+    const std::string& first = task.features[static_cast<size_t>(controls[0])];
+    if (first.size() < 3 || first.compare(first.size() - 2, 2, ".x") != 0) return frames;
+    const std::string hand = first.substr(0, first.size() - 2);
+    if (task.features[static_cast<size_t>(controls[1])] != hand + ".y" ||
+        task.features[static_cast<size_t>(controls[2])] != hand + ".z")
+      return frames;
+  } else if (controls.size() != 3) {
+    return frames;
+  }
+  for (const auto& f : task.features) {
+    if (f.size() < 3 || f.compare(f.size() - 2, 2, ".x") != 0) continue;
+    const std::string prefix = f.substr(0, f.size() - 2);
+    if (valid_goal_frame(task, prefix) && std::find(frames.begin(), frames.end(), prefix) == frames.end())
+      frames.push_back(prefix);
+  }
+  return frames;
+}
+
+int choose_frame(const std::vector<double>& spread, double margin) {
+  int best = 0;
+  for (int f = 1; f < static_cast<int>(spread.size()); ++f) {
+    if (spread[f] < margin * spread[0] && (best == 0 || spread[f] < spread[best])) best = f;
+  }
+  return best;
 }
 
 GoalSet parse_goals_json(const std::string& text, const std::string& file, const Task* task) {

@@ -52,6 +52,7 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
 
   sim::TeacherConfig tc;
   tc.scene = scene;
+  tc.kind = config.teacher;
   tc.demonstrations = config.demos;
   tc.seed = config.seed;
   const DemoSet truth = sim::teach(tc).set;
@@ -123,6 +124,7 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
   ec.demos = config.demos;
   ec.seed = config.seed;
   ec.threads = config.threads;
+  ec.teacher = config.teacher;
   ec.approaches = report.approaches;
   report.eval = evaluate(ec);
   log("evaluated " + std::to_string(config.trials) + " trials");

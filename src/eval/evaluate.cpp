@@ -12,8 +12,9 @@
 
 namespace seqsync::eval {
 
-// The evaluation's variants of sync; every other name is one of the learner's approaches.
+// The evaluation's variants of sync and mixed; every other name is one of the learner's approaches.
 constexpr const char* kSyncVariants[] = {"sync-nogate", "sync-noorder"};
+constexpr const char* kMixedVariants[] = {"mixed-noorder"};
 
 const std::vector<std::string>& approach_names() {
   static const std::vector<std::string> names = [] {
@@ -21,6 +22,7 @@ const std::vector<std::string>& approach_names() {
     for (Approach a : all_approaches()) {
       out.push_back(to_string(a));
       if (a == Approach::sync) out.insert(out.end(), std::begin(kSyncVariants), std::end(kSyncVariants));
+      if (a == Approach::mixed) out.insert(out.end(), std::begin(kMixedVariants), std::end(kMixedVariants));
     }
     return out;
   }();
@@ -34,6 +36,11 @@ bool approach_config(const std::string& name, LearnerConfig& out) {
     out.approach = Approach::sync;
     out.joint_gate = name != "sync-nogate";
     out.order_constraints = name != "sync-noorder";
+    return true;
+  }
+  if (name == "mixed-noorder") {
+    out.approach = Approach::mixed;
+    out.order_constraints = false;
     return true;
   }
   return parse_approach(name, out.approach);

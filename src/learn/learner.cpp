@@ -2,11 +2,13 @@
 #include "seqsync/learn/learner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/goals.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/random.hpp"
 #include "seqsync/data/speed.hpp"
@@ -346,14 +348,42 @@ MpGoal estimate_goal(const DemoSet& set, const SequenceGraph& g, const SequenceN
   if (set.goals) {
     if (const MpGoal* learned = set.goals->find(g.flow_name, g.mp_names[n.mp])) return *learned;
   }
-  MpGoal goal;
-  goal.goal = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(controls.size()));
-  for (const auto& s : n.segments) {
+  // Where the flow came to rest in each segment, in every frame the Segmenter offers: the world,
+  // then relative to each object's position at the segment's start; the frame by the same rule.
+  const std::vector<std::string> objects = object_frames(set.task, g.flow);
+  const auto D = static_cast<Eigen::Index>(controls.size());
+  const auto N = static_cast<Eigen::Index>(n.segments.size());
+  std::vector<std::array<int, 3>> object_xyz;
+  for (const std::string& o : objects)
+    object_xyz.push_back(
+        {set.task.feature_index(o + ".x"), set.task.feature_index(o + ".y"), set.task.feature_index(o + ".z")});
+  std::vector<Eigen::MatrixXd> points(objects.size() + 1, Eigen::MatrixXd(D, N));
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const SampleRange& s = n.segments[static_cast<size_t>(j)];
     const Demonstration& demo = set.demos[s.demo];
-    goal.goal += settled_position(demo.t.segment(s.begin, s.size()),
-                                  feature_rows(demo.F.middleCols(s.begin, s.size()), controls));
+    const Eigen::VectorXd end = settled_position(demo.t.segment(s.begin, s.size()),
+                                                 feature_rows(demo.F.middleCols(s.begin, s.size()), controls));
+    points[0].col(j) = end;
+    for (size_t f = 0; f < objects.size(); ++f) {
+      points[f + 1].col(j) = end;
+      for (int axis = 0; axis < 3; ++axis)
+        points[f + 1](axis, j) -= demo.F(object_xyz[f][static_cast<size_t>(axis)], s.begin);
+    }
   }
-  if (!n.segments.empty()) goal.goal /= static_cast<double>(n.segments.size());
+  MpGoal goal;
+  if (N == 0) {
+    goal.goal = Eigen::VectorXd::Zero(D);
+    return goal;
+  }
+  std::vector<double> spread;  // object frames exist only for flows whose first three controls are a position
+  for (const Eigen::MatrixXd& p : points) {
+    if (objects.empty()) break;
+    const Eigen::MatrixXd centred = p.topRows(3).colwise() - p.topRows(3).rowwise().mean();
+    spread.push_back(centred.squaredNorm() / static_cast<double>(N));  // trace of the position covariance
+  }
+  const int frame = choose_frame(spread, kFrameMargin);
+  goal.frame = frame == 0 ? "world" : objects[static_cast<size_t>(frame - 1)];
+  goal.goal = points[static_cast<size_t>(frame)].rowwise().mean();
   return goal;
 }
 

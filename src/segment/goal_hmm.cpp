@@ -21,14 +21,6 @@ std::string check(const GoalHmmConfig& c) {
   return "";
 }
 
-int choose_frame(const std::vector<double>& spread, double margin) {
-  int best = 0;
-  for (int f = 1; f < static_cast<int>(spread.size()); ++f) {
-    if (spread[f] < margin * spread[0] && (best == 0 || spread[f] < spread[best])) best = f;
-  }
-  return best;
-}
-
 void weighted_moments(const Eigen::MatrixXd& points, const Eigen::VectorXd& weights, Eigen::VectorXd& mean,
                       Eigen::MatrixXd& covariance) {
   const Eigen::Index D = points.rows();

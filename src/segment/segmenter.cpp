@@ -23,30 +23,6 @@ std::string check(const SegmenterConfig& config) {
   return check(config.sync);
 }
 
-std::vector<std::string> object_frames(const Task& task, int flow) {
-  std::vector<std::string> frames;
-  // A goal relative to an object moves the hand position: three controls, or a hand position
-  // `<prefix>.x/.y/.z` and one more control (a grip command, which no frame changes).
-  const auto& controls = task.flows[static_cast<size_t>(flow)].controls;
-  if (controls.size() == 4) {
-    const std::string& first = task.features[static_cast<size_t>(controls[0])];
-    if (first.size() < 3 || first.compare(first.size() - 2, 2, ".x") != 0) return frames;
-    const std::string hand = first.substr(0, first.size() - 2);
-    if (task.features[static_cast<size_t>(controls[1])] != hand + ".y" ||
-        task.features[static_cast<size_t>(controls[2])] != hand + ".z")
-      return frames;
-  } else if (controls.size() != 3) {
-    return frames;
-  }
-  for (const auto& f : task.features) {
-    if (f.size() < 3 || f.compare(f.size() - 2, 2, ".x") != 0) continue;
-    const std::string prefix = f.substr(0, f.size() - 2);
-    if (valid_goal_frame(task, prefix) && std::find(frames.begin(), frames.end(), prefix) == frames.end())
-      frames.push_back(prefix);
-  }
-  return frames;
-}
-
 std::vector<int> orientation_features(const Task& task, int flow) {
   const auto& controls = task.flows[static_cast<size_t>(flow)].controls;
   if (controls.size() != 3) return {};

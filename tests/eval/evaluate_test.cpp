@@ -132,6 +132,11 @@ TEST(Evaluate, ConfigIsChecked) {
   EXPECT_EQ(lc.approach, Approach::combination);
   ASSERT_TRUE(approach_config("hierarchical", lc));
   EXPECT_EQ(lc.approach, Approach::hierarchical);
+  ASSERT_TRUE(approach_config("mixed-noorder", lc));
+  EXPECT_EQ(lc.approach, Approach::mixed);
+  EXPECT_FALSE(lc.order_constraints);
+  ASSERT_TRUE(approach_config("mixed", lc));
+  EXPECT_TRUE(lc.order_constraints);
   EXPECT_EQ(EvalConfig{}.approaches,
             (std::vector<std::string>{"sync", "sync-noorder", "sync-nogate", "implicit", "local", "hierarchical"}));
 }

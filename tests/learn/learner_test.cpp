@@ -85,12 +85,63 @@ TEST(Learner, NoisyGoalsAreTheMeanSegmentEndPoints) {
   for (size_t c = 0; c < graphs.size(); ++c) {
     const auto& controls = set.task.flows[c].controls;
     for (const auto& node : graphs[c].nodes) {
+      // In the frame the model chose: the world, or relative to the box where the segment starts.
+      const ModelNode& learned = model.flows[c].nodes[node.mp];
+      const bool box_frame = learned.goal_frame == "box";
+      EXPECT_TRUE(box_frame || learned.goal_frame == "world") << learned.goal_frame;
       Eigen::VectorXd expected = Eigen::VectorXd::Zero(3);
       for (const auto& s : node.segments)
-        for (int j = 0; j < 3; ++j) expected[j] += set.demos[s.demo].F(controls[j], s.end - 1) / node.segments.size();
-      EXPECT_TRUE(model.flows[c].nodes[node.mp].goal.isApprox(expected, 1e-12));
+        for (int j = 0; j < 3; ++j) {
+          const double origin = box_frame ? set.demos[s.demo].F(set.task.feature_index(std::string("box.") + "xyz"[j]),
+                                                                s.begin)
+                                          : 0.0;
+          expected[j] += (set.demos[s.demo].F(controls[j], s.end - 1) - origin) / node.segments.size();
+        }
+      EXPECT_TRUE(learned.goal.isApprox(expected, 1e-12)) << learned.mp;
     }
   }
+}
+
+// The goal's frame by the Segmenter's rule: an MP that ends at the same place relative to an object
+// that lies elsewhere in every demonstration gets the object's frame; one that ends at the same
+// world place keeps the world's. Two demonstrations, hand h: A (rest), B ends 0.1 above the
+// object, C ends at (1, 1, 1); the object lies at x = 0 in the first and at x = 0.4 in the second.
+TEST(Learner, GoalFrameIsTheFrameWhereTheEndPointsAgree) {
+  DemoSet set;
+  set.task.name = "frames";
+  set.task.rate_hz = 10.0;
+  set.task.features = {"h.x", "h.y", "h.z", "obj.x", "obj.y", "obj.z"};
+  set.task.flows = {{"h", {0, 1, 2}, {}}};
+  set.mp_names.resize(1);
+  for (int m = 0; m < 2; ++m) {
+    const double ox = 0.4 * m;
+    Demonstration d;
+    d.name = "demo_" + std::to_string(m) + ".csv";
+    const int n = 30;
+    d.t = Eigen::VectorXd::LinSpaced(n, 0.0, (n - 1) * 0.1);
+    d.F.setZero(6, n);
+    d.labels.resize(1);
+    for (int i = 0; i < n; ++i) {
+      const char mp = i < 10 ? 'A' : i < 20 ? 'B' : 'C';
+      d.labels[0].push_back(set.intern_mp(0, std::string(1, mp)));
+      d.F(3, i) = ox;
+      if (mp == 'B') d.F.block(0, i, 3, 1) << ox, 0.0, 0.1;
+      if (mp == 'C') d.F.block(0, i, 3, 1) << 1.0, 1.0, 1.0;
+    }
+    set.demos.push_back(std::move(d));
+  }
+  const SkillModel model = learn(set, LearnerConfig{});
+  const auto node = [&](const std::string& mp) -> const ModelNode& {
+    for (const auto& n : model.flows[0].nodes)
+      if (n.mp == mp) return n;
+    throw std::runtime_error("no MP " + mp);
+  };
+  EXPECT_EQ(node("B").goal_frame, "obj");
+  EXPECT_TRUE(node("B").goal.isApprox(Eigen::Vector3d(0.0, 0.0, 0.1), 1e-12));
+  EXPECT_EQ(node("C").goal_frame, "world");
+  EXPECT_TRUE(node("C").goal.isApprox(Eigen::Vector3d(1.0, 1.0, 1.0), 1e-12));
+  // A rests at the origin in both: no frame explains it better than the world.
+  EXPECT_EQ(node("A").goal_frame, "world");
 }
 
 TEST(Learner, ApproachesChooseTheirFeatures) {

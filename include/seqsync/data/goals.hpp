@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace seqsync {
 
@@ -24,6 +25,19 @@ struct GoalSet {
 // The object frames a task offers: prefixes P such that P.x, P.y and P.z are features (and
 // are not the controls of any flow).
 bool valid_goal_frame(const Task& task, const std::string& frame);
+
+// The object frames a flow's goals may use: prefixes P with P.x/P.y/P.z features that are no
+// flow's controls (valid_goal_frame), when the flow has three controls, or four whose first three
+// are a hand position `<prefix>.x/.y/.z` (the fourth, e.g. a grip command, is not moved by a
+// frame); otherwise none.
+std::vector<std::string> object_frames(const Task& task, int flow);
+
+// The frame rule of every learned goal (the Segmenter's and the learner's): the frame with the
+// lowest spread (spread[f]: e.g. the trace of the covariance of the goal's end points in frame f;
+// spread[0] is the world's), where an object frame must beat the world by `margin` (spread <
+// margin * world spread).
+int choose_frame(const std::vector<double>& spread, double margin);
+inline constexpr double kFrameMargin = 0.5;
 
 // Parses goals.json; when `task` is given, checks flows, goal sizes and frames against it.
 // Throws InputError naming `file`.

@@ -9,17 +9,22 @@
 #include <string>
 #include <vector>
 
+#include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/report.hpp"
+#include "seqsync/sim/teacher.hpp"
 
 namespace seqsync::eval {
 
 struct DemoConfig {
-  std::vector<std::string> scenes = {"box", "simple"};  // built-in names or scene files
-  int trials = 10;                                      // evaluation trials per scene
-  int demos = 10;                                       // demonstrations per set
-  int threads = 0;                                      // trials in parallel (0: all cores)
+  std::vector<std::string> scenes = {"box", "simple", "tray", "handover"};  // built-in names or scene files
+  int trials = 10;                                                          // evaluation trials per scene
+  int demos = 10;                                                           // demonstrations per set
+  int threads = 0;  // trials in parallel (0: all cores)
   std::uint64_t seed = 1;
-  std::vector<std::string> approaches = {"sync", "sync-nogate", "implicit", "local", "hierarchical"};
+  // The teacher of every demonstration: human-like reaction times, so synchronised switches
+  // differ as a person's do (docs/simulation.md).
+  sim::TeacherKind teacher = sim::TeacherKind::human;
+  std::vector<std::string> approaches = EvalConfig{}.approaches;
   // Progress lines ("box: taught 10 demonstrations (2.1 s)"); may be empty.
   std::function<void(const std::string&)> log;
 };

@@ -16,7 +16,9 @@
 namespace seqsync::eval {
 
 // The approaches compared: the thesis's (sync), the same without the joint gate (sync-nogate) or
-// without order constraints (sync-noorder), and the baselines implicit, local, hierarchical, mixed.
+// without order constraints (sync-noorder), and the baselines implicit, local, hierarchical, mixed
+// (and mixed without order constraints, mixed-noorder: local classifiers cannot see the other flow,
+// so there the constraints carry the order alone).
 const std::vector<std::string>& approach_names();
 // The learner config of an approach name; false when unknown.
 bool approach_config(const std::string& name, LearnerConfig& out);

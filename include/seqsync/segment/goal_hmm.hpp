@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "seqsync/data/goals.hpp"
 #include "seqsync/segment/hmm.hpp"
 
 namespace seqsync {
@@ -35,7 +36,7 @@ struct GoalHmmConfig {
   int max_iterations = 200;        // Baum-Welch iterations per start
   double tolerance = 1e-7;         // stop when the log-likelihood gains less than this, relatively
   double covariance_floor = 0.02;  // SD added to every covariance, as a fraction of the RMS spread of all end points
-  double frame_margin = 0.5;       // an object frame is chosen when its spread is below this fraction of the world's
+  double frame_margin = kFrameMargin;  // an object frame is chosen when its spread is below this fraction of the world's
   std::uint64_t seed = 1;
 };
 
@@ -55,11 +56,6 @@ struct GoalHmm {
   int parameters = 0;             // free parameters (initial, transitions, means, covariances)
   double bic = 0.0;               // -2 log-likelihood + parameters ln(N)
 };
-
-// The frame rule, shared by the fit and the final goals: the frame with the lowest spread
-// (spread[f]: e.g. the trace of the covariance in frame f; spread[0] is the world's), where an
-// object frame must beat the world by `margin` (spread < margin * world spread).
-int choose_frame(const std::vector<double>& spread, double margin);
 
 // Weighted mean (D) and covariance (D x D, divided by the total weight) of points (D x N);
 // weights: N non-negative (all ones when empty).

@@ -72,10 +72,4 @@ void name_mps_and_learn_goals(const DemoSet& set, int flow, FlowSegmentation& ou
 // `set` labelled by `segmentation` (replacing any labels), with its goals as set.goals.
 DemoSet apply_segmentation(const DemoSet& set, const Segmentation& segmentation);
 
-// The object frames a flow's goals may use: prefixes P with P.x/P.y/P.z features that are no
-// flow's controls (valid_goal_frame), when the flow has three controls, or four whose first three
-// are a hand position `<prefix>.x/.y/.z` (the fourth, e.g. a grip command, is not moved by a
-// frame); otherwise none.
-std::vector<std::string> object_frames(const Task& task, int flow);
-
 }  // namespace seqsync
