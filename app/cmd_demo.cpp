@@ -22,8 +22,9 @@ struct Options {
 
 Runner add_demo(CLI::App& app) {
   auto opt = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand(
-      "demo", "The whole pipeline on the box, simple, tray and handover scenes (or others), with an HTML report (the main job)");
+  CLI::App* sub = app.add_subcommand("demo",
+                                     "The whole pipeline on the box, simple, tray and handover scenes (or others), "
+                                     "with an HTML report (the main job)");
   sub->add_option("-o,--output", opt->output, "Folder to write (demonstrations, models, report.html)")
       ->capture_default_str();
   sub->add_option("--scene", opt->config.scenes, "Scenes to run, in order: " + scene_option_help())

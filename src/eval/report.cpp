@@ -124,8 +124,8 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
       "closed loop, evaluate. Synchronisation points (SPs) are highlighted in green.</p>\n";
   for (const SceneReport& s : scenes) {
     h += "<h2>The " + escape(s.scene) + " scene</h2>\n<p>" + std::to_string(s.demonstrations) +
-         " demonstrations by the " +
-         (s.eval.config.teacher == sim::TeacherKind::human ? "human-like" : "scripted") + " teacher.</p>\n";
+         " demonstrations by the " + (s.eval.config.teacher == sim::TeacherKind::human ? "human-like" : "scripted") +
+         " teacher.</p>\n";
     h += "<h3>Synchronisation points (teacher's labels)</h3>\n<div class=\"tables\">" +
          sync_table_html(s.graphs, s.analysis, 0, 1, false) + sync_table_html(s.graphs, s.analysis, 0, 1, true) +
          "</div>\n";

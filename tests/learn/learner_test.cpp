@@ -92,9 +92,8 @@ TEST(Learner, NoisyGoalsAreTheMeanSegmentEndPoints) {
       Eigen::VectorXd expected = Eigen::VectorXd::Zero(3);
       for (const auto& s : node.segments)
         for (int j = 0; j < 3; ++j) {
-          const double origin = box_frame ? set.demos[s.demo].F(set.task.feature_index(std::string("box.") + "xyz"[j]),
-                                                                s.begin)
-                                          : 0.0;
+          const double origin =
+              box_frame ? set.demos[s.demo].F(set.task.feature_index(std::string("box.") + "xyz"[j]), s.begin) : 0.0;
           expected[j] += (set.demos[s.demo].F(controls[j], s.end - 1) - origin) / node.segments.size();
         }
       EXPECT_TRUE(learned.goal.isApprox(expected, 1e-12)) << learned.mp;

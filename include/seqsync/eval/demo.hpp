@@ -19,7 +19,7 @@ struct DemoConfig {
   std::vector<std::string> scenes = {"box", "simple", "tray", "handover"};  // built-in names or scene files
   int trials = 10;                                                          // evaluation trials per scene
   int demos = 10;                                                           // demonstrations per set
-  int threads = 0;  // trials in parallel (0: all cores)
+  int threads = 0;                                                          // trials in parallel (0: all cores)
   std::uint64_t seed = 1;
   // The teacher of every demonstration: human-like reaction times, so synchronised switches
   // differ as a person's do (docs/simulation.md).

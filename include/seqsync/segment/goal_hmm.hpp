@@ -36,7 +36,8 @@ struct GoalHmmConfig {
   int max_iterations = 200;        // Baum-Welch iterations per start
   double tolerance = 1e-7;         // stop when the log-likelihood gains less than this, relatively
   double covariance_floor = 0.02;  // SD added to every covariance, as a fraction of the RMS spread of all end points
-  double frame_margin = kFrameMargin;  // an object frame is chosen when its spread is below this fraction of the world's
+  double frame_margin =
+      kFrameMargin;  // an object frame is chosen when its spread is below this fraction of the world's
   std::uint64_t seed = 1;
 };
 
