@@ -1,10 +1,12 @@
 #include "cli_common.hpp"
 
+#include <thread>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/sync/sync_json.hpp"
@@ -30,6 +32,21 @@ CLI::Validator non_negative_integer() {
       [](std::string& s) -> std::string {
         if (s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string::npos)
           return "must be a non-negative integer, got '" + s + "'";
+        return "";
+      },
+      "UINT");
+}
+
+CLI::Validator thread_count() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (std::string e = non_negative_integer()(s); !e.empty()) return e;
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        if (s.size() > 9 || std::stoul(s) > cores) {
+          log("--threads " + (s.size() > 9 ? s.substr(0, 9) + "..." : s) + " is more than the " +
+              std::to_string(cores) + " cores of this machine: using " + std::to_string(cores));
+          s = std::to_string(cores);
+        }
         return "";
       },
       "UINT");

@@ -18,6 +18,9 @@ void log(const std::string& line);
 // Option validators with seqsync's wording (CLI11's own range messages print 1.8e308).
 CLI::Validator positive_number();
 CLI::Validator non_negative_integer();
+// --threads: a non-negative integer; above the machine's cores it is clamped to them, with a notice
+// (threads the machine cannot start, or their simulations' memory, would end the run).
+CLI::Validator thread_count();
 
 // Parses FLOW=SECONDS entries into per-flow offsets (0 where not given). Throws ConfigError.
 std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task);

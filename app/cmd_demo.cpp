@@ -39,7 +39,7 @@ Runner add_demo(CLI::App& app) {
       ->check(CLI::IsMember({"scripted", "human"}))
       ->capture_default_str();
   sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")
-      ->check(non_negative_integer())
+      ->transform(thread_count())
       ->capture_default_str();
   sub->add_option("--seed", opt->config.seed, "Seed of everything")
       ->check(non_negative_integer())

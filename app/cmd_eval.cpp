@@ -87,7 +87,7 @@ Runner add_eval(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--demos", opt->config.demos, "Demonstrations per trial")->capture_default_str();
   sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")
-      ->check(non_negative_integer())
+      ->transform(thread_count())
       ->capture_default_str();
   sub->add_option("--seed", opt->config.seed, "Seed of the whole evaluation")
       ->check(non_negative_integer())

@@ -54,7 +54,7 @@ Runner add_learn(CLI::App& app) {
       ->check(non_negative_integer())
       ->capture_default_str();
   sub->add_option("--threads", opt->config.threads, "Classifiers trained in parallel (0: all cores)")
-      ->check(non_negative_integer())
+      ->transform(thread_count())
       ->capture_default_str();
   sub->add_flag("--force", opt->force, "Overwrite an existing model file");
   return [opt]() {

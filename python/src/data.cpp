@@ -122,6 +122,8 @@ Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string
     if (!std::isfinite(demo.t[i]))
       throw InputError(name, 0,
                        "sample " + std::to_string(i) + ": t: " + number_text(demo.t[i]) + " is not a finite number");
+    if (const std::string p = value_range_problem(demo.t[i]); !p.empty())
+      throw InputError(name, 0, "sample " + std::to_string(i) + ": t: " + number_text(demo.t[i]) + " " + p);
     if (i > 0 && !(demo.t[i] > demo.t[i - 1]))
       throw InputError(name, 0,
                        "sample " + std::to_string(i) + ": t is not strictly increasing (" + number_text(demo.t[i]) +
@@ -141,6 +143,10 @@ Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string
         throw InputError(name, 0,
                          "sample " + std::to_string(i) + ": column '" + set.task.features[j] +
                              "': " + number_text(demo.F(j, i)) + " is not a finite number");
+      else if (const std::string p = value_range_problem(demo.F(j, i)); !p.empty())
+        throw InputError(name, 0,
+                         "sample " + std::to_string(i) + ": column '" + set.task.features[j] +
+                             "': " + number_text(demo.F(j, i)) + " " + p);
   demo.labels = labels_from_object(e.size() == 3 ? py::object(e[2]) : py::none(), static_cast<int>(n), set, name);
   return demo;
 }

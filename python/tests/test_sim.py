@@ -124,3 +124,11 @@ def test_demo_writes_what_the_cli_writes(cli, tmp_path):
             assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
     with pytest.raises(seqsync.InputError, match="not empty|exists|--force|force"):
         seqsync.demo(tmp_path / "py", scenes=["simple"], trials=1, demos=4)
+    # The human-like teacher is the default, as the CLI's; the scripted one writes other demonstrations.
+    assert "human-like teacher" in (tmp_path / "py" / "report.html").read_text()
+    seqsync.demo(tmp_path / "scripted", scenes=["simple"], trials=1, demos=4, seed=3, threads=1, teacher="scripted")
+    assert "scripted teacher" in (tmp_path / "scripted" / "report.html").read_text()
+    demo_file = pathlib.Path("simple") / "demos" / "demo_000.csv"
+    assert (tmp_path / "scripted" / demo_file).read_bytes() != (tmp_path / "py" / demo_file).read_bytes()
+    with pytest.raises(seqsync.ConfigError, match="teacher"):
+        seqsync.demo(tmp_path / "bad", scenes=["simple"], trials=1, demos=4, teacher="robot")

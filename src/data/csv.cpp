@@ -13,12 +13,6 @@
 
 namespace seqsync {
 
-namespace {
-
-std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
-
-}  // namespace
-
 Demonstration parse_demo_csv(const std::string& text, const std::string& file, DemoSet& set) {
   const Task& task = set.task;
   const int d = static_cast<int>(task.features.size());
@@ -49,13 +43,13 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
   std::vector<int> flow_of_column(num_columns, -1);
   std::vector<int> column_of_feature(d, -1);
   std::vector<int> column_of_flow(num_flows, -1);
-  if (fields[0] != "t") throw InputError(file, 1, "first column must be 't', found " + in_quotes(fields[0]));
+  if (fields[0] != "t") throw InputError(file, 1, "first column must be 't', found " + quoted_value(fields[0]));
   for (int c = 1; c < num_columns; ++c) {
     const std::string name(fields[c]);
     if (name.rfind("label:", 0) == 0) {
       const int flow = task.flow_index(name.substr(6));
-      if (flow < 0) throw InputError(file, 1, "unknown column " + in_quotes(name) + " (no such flow)");
-      if (column_of_flow[flow] >= 0) throw InputError(file, 1, "duplicate column " + in_quotes(name));
+      if (flow < 0) throw InputError(file, 1, "unknown column " + quoted_value(name) + " (no such flow)");
+      if (column_of_flow[flow] >= 0) throw InputError(file, 1, "duplicate column " + quoted_value(name));
       column_of_flow[flow] = c;
       flow_of_column[c] = flow;
       continue;
@@ -63,14 +57,14 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
     const int feature = task.feature_index(name);
     if (feature < 0) {
       if (name == "t") throw InputError(file, 1, "duplicate column 't'");
-      throw InputError(file, 1, "unknown column " + in_quotes(name));
+      throw InputError(file, 1, "unknown column " + quoted_value(name));
     }
-    if (column_of_feature[feature] >= 0) throw InputError(file, 1, "duplicate column " + in_quotes(name));
+    if (column_of_feature[feature] >= 0) throw InputError(file, 1, "duplicate column " + quoted_value(name));
     column_of_feature[feature] = c;
     feature_of_column[c] = feature;
   }
   for (int f = 0; f < d; ++f) {
-    if (column_of_feature[f] < 0) throw InputError(file, 1, "missing column " + in_quotes(task.features[f]));
+    if (column_of_feature[f] < 0) throw InputError(file, 1, "missing column " + quoted_value(task.features[f]));
   }
   int labelled_flows = 0;
   for (int k = 0; k < num_flows; ++k) labelled_flows += column_of_flow[k] >= 0 ? 1 : 0;
@@ -79,7 +73,7 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
       if (column_of_flow[k] < 0)
         throw InputError(
             file, 1,
-            "labels for some flows but not others: missing column " + in_quotes("label:" + task.flows[k].name));
+            "labels for some flows but not others: missing column " + quoted_value("label:" + task.flows[k].name));
     }
   }
   const bool labelled = labelled_flows == num_flows && num_flows > 0;
@@ -106,7 +100,9 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
     }
     double t = 0.0;
     if (!parse_decimal(fields[0], t))
-      throw InputError(file, line_no, "column 't': " + in_quotes(fields[0]) + " is not a finite number");
+      throw InputError(file, line_no, "column 't': " + quoted_value(fields[0]) + " is not a finite number");
+    if (const std::string p = value_range_problem(t); !p.empty())
+      throw InputError(file, line_no, "column 't': " + quoted_value(fields[0]) + " " + p);
     if (!times.empty() && !(t > times.back())) {
       throw InputError(
           file, line_no,
@@ -120,17 +116,21 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
         double v = 0.0;
         if (!parse_decimal(fields[c], v)) {
           throw InputError(file, line_no,
-                           "column " + in_quotes(task.features[feature_of_column[c]]) + ": " + in_quotes(fields[c]) +
+                           "column " + quoted_value(task.features[feature_of_column[c]]) + ": " + quoted_value(fields[c]) +
                                " is not a finite number");
         }
+        if (const std::string p = value_range_problem(v); !p.empty())
+          throw InputError(file, line_no,
+                           "column " + quoted_value(task.features[feature_of_column[c]]) + ": " + quoted_value(fields[c]) +
+                               " " + p);
         values[row + feature_of_column[c]] = v;
       } else {
         const int flow = flow_of_column[c];
         const std::string mp(fields[c]);
-        if (mp.empty()) throw InputError(file, line_no, "empty label for flow " + in_quotes(task.flows[flow].name));
+        if (mp.empty()) throw InputError(file, line_no, "empty label for flow " + quoted_value(task.flows[flow].name));
         if (!valid_mp_name(mp)) {
           throw InputError(file, line_no,
-                           "label " + in_quotes(mp) + " for flow " + in_quotes(task.flows[flow].name) +
+                           "label " + quoted_value(mp) + " for flow " + quoted_value(task.flows[flow].name) +
                                " is not a valid MP name ([A-Za-z0-9_-]+)");
         }
         labels[flow].push_back(intern(flow, mp));

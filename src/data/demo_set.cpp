@@ -55,7 +55,9 @@ bool valid_mp_name(const std::string& s) {
   });
 }
 
-bool valid_feature_name(const std::string& s) { return !s.empty() && s.find_first_of(",\"\n\r") == std::string::npos; }
+bool valid_feature_name(const std::string& s) {
+  return !s.empty() && s.find_first_of(",\"\n\r") == std::string::npos && valid_utf8(s);
+}
 
 Eigen::MatrixXd feature_rows(const Eigen::Ref<const Eigen::MatrixXd>& F, const std::vector<int>& features) {
   Eigen::MatrixXd out(static_cast<Eigen::Index>(features.size()), F.cols());
@@ -107,7 +109,21 @@ DemoSet load_demo_set(const fs::path& dir) {
     set.demos.push_back(std::move(demo));
   }
   const fs::path goals_path = dir / "goals.json";
-  if (fs::exists(goals_path, ec)) set.goals = parse_goals_json(read_file(goals_path), goals_path.string(), &set.task);
+  if (fs::exists(goals_path, ec)) {
+    set.goals = parse_goals_json(read_file(goals_path), goals_path.string(), &set.task);
+    // Goals are the labels' MPs' goals: one for an MP no demonstration is labelled with is a
+    // mistake (a renamed label, the goals of another segmentation).
+    if (set.labelled()) {
+      for (const auto& [flow, mps] : set.goals->flows) {
+        const auto& names = set.mp_names[static_cast<size_t>(set.task.flow_index(flow))];
+        for (const auto& [mp, goal] : mps)
+          if (std::find(names.begin(), names.end(), mp) == names.end())
+            throw InputError(goals_path.string(), 0,
+                             "flows." + flow + "." + mp + ": no demonstration labels flow '" + flow + "' with MP '" +
+                                 mp + "'");
+      }
+    }
+  }
   return set;
 }
 

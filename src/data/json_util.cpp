@@ -1,5 +1,6 @@
 #include "seqsync/data/json_util.hpp"
 
+#include <set>
 #include <algorithm>
 #include <cmath>
 
@@ -9,8 +10,21 @@
 namespace seqsync {
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& file) {
+  // A key given twice in one object would silently keep the last value: refused.
+  std::vector<std::set<std::string>> keys;  // per open object, its keys so far
+  const auto unique_keys = [&](int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    if (event == E::object_end && !keys.empty()) keys.pop_back();
+    if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second) {
+      std::string key = parsed.get<std::string>();
+      if (key.size() > 80) key = key.substr(0, 80) + "...";
+      throw InputError(file, 0, "invalid JSON: the key '" + key + "' is given twice in one object");
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, unique_keys);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is 1-based; count the lines before it.
     const size_t end = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());

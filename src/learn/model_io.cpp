@@ -173,7 +173,7 @@ const std::vector<Field<SkillModel>>& option_fields() {
        },
        nullptr},
       {"quiet_tolerance", true, [](const SkillModel& m, json& o) { o["quiet_tolerance"] = m.quiet_tolerance; },
-       [](const JsonField& f, SkillModel& m) { m.quiet_tolerance = read_number(f); }, nullptr},
+       [](const JsonField& f, SkillModel& m) { m.quiet_tolerance = f.number(0.0, 10.0); }, nullptr},
   };
   return fields;
 }
@@ -191,7 +191,13 @@ const std::vector<Field<Provenance>>& provenance_fields() {
       {"seqsync_version", true, [](const Provenance& p, json& o) { o["seqsync_version"] = p.seqsync_version; },
        [](const JsonField& f, Provenance& p) { p.seqsync_version = read_string(f); }, nullptr},
       {"input_hash", true, [](const Provenance& p, json& o) { o["input_hash"] = p.input_hash; },
-       [](const JsonField& f, Provenance& p) { p.input_hash = read_string(f); }, nullptr},
+       [](const JsonField& f, Provenance& p) {
+         p.input_hash = read_string(f);
+         if (p.input_hash.size() != 16 ||
+             p.input_hash.find_first_not_of("0123456789abcdef") != std::string::npos)
+           f.fail("expected 16 lowercase hexadecimal digits (the set's content hash)");
+       },
+       nullptr},
       {"demonstrations", true, [](const Provenance& p, json& o) { o["demonstrations"] = p.demonstrations; },
        [](const JsonField& f, Provenance& p) { p.demonstrations = read_count(f); }, nullptr},
   };
@@ -277,8 +283,8 @@ TransitionClassifier read_classifier(const JsonField& j, const Task& task, int n
   c.labels = read_ints(labels, 0, num_successors);
   if (c.labels.size() < 2) labels.fail("a trained classifier needs at least two classes");
   if (std::set<int>(c.labels.begin(), c.labels.end()).size() != c.labels.size()) labels.fail("labels must be distinct");
-  c.C = read_number(j["C"]);
-  c.cv_accuracy = read_number(j["cv_accuracy"]);
+  c.C = j["C"].positive();
+  c.cv_accuracy = j["cv_accuracy"].number(0.0, 1.0);
   row->read(j, c);
   return c;
 }
@@ -359,7 +365,7 @@ ModelTransition read_transition(const JsonField& t, int flow_index, const ModelF
     mt.max_per_demo = read_int(t["max_per_demo"], 2, 100000000);
   }
   mt.demonstrations = read_count(t["demonstrations"]);
-  mt.mean_time = read_number(t["mean_time"]);
+  mt.mean_time = t["mean_time"].non_negative();
   return mt;
 }
 
@@ -401,6 +407,23 @@ ModelFlow read_flow(const JsonField& f, const SkillModel& model, int c) {
   const JsonField transitions = f["transitions"];
   if (!transitions.value().is_array()) transitions.fail("expected an array");
   for (const JsonField& t : transitions.items()) flow.transitions.push_back(read_transition(t, c, flow));
+  // Every edge of the graph is an observed transition, and every transition an edge.
+  for (size_t i = 0; i < flow.nodes.size(); ++i)
+    for (int to : flow.nodes[i].successors) {
+      const auto observed = std::find_if(flow.transitions.begin(), flow.transitions.end(), [&](const ModelTransition& t) {
+        return t.id.from == static_cast<int>(i) && t.id.to == to;
+      });
+      if (observed == flow.transitions.end())
+        transitions.fail("no transition " + flow.nodes[i].mp + " -> " + flow.nodes[static_cast<size_t>(to)].mp +
+                         " for the edge of nodes[" + std::to_string(i) + "].successors");
+    }
+  for (const ModelTransition& t : flow.transitions) {
+    if (t.id.from == kNoMp) continue;
+    const auto& succ = flow.nodes[static_cast<size_t>(t.id.from)].successors;
+    if (std::find(succ.begin(), succ.end(), t.id.to) == succ.end())
+      transitions.fail("transition " + flow.nodes[static_cast<size_t>(t.id.from)].mp + " -> " +
+                       flow.nodes[static_cast<size_t>(t.id.to)].mp + " is no edge of the graph (the nodes' successors)");
+  }
   return flow;
 }
 

@@ -21,8 +21,6 @@ namespace seqsync {
 
 namespace {
 
-std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
-
 // Qualisys writes occluded samples as "nan" (or leaves the field empty, or writes 0 0 0).
 bool is_nan_text(std::string_view f) {
   return f.size() == 3 && (f[0] == 'n' || f[0] == 'N') && (f[1] == 'a' || f[1] == 'A') && (f[2] == 'n' || f[2] == 'N');
@@ -69,7 +67,7 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
     if (fields[0] == "Frame") break;
     if (fields.size() < 2 || fields[0].empty())
       throw InputError(file, lines.number(),
-                       "expected a header line KEY<TAB>value, found " + in_quotes(line.substr(0, 40)));
+                       "expected a header line KEY<TAB>value, found " + quoted_value(line.substr(0, 40)));
     if (fields[0] == "FREQUENCY") {
       if (fields.size() != 2 || !parse_decimal(fields[1], rec.frequency) || !(rec.frequency > 0.0))
         throw InputError(file, lines.number(), "FREQUENCY must be one positive number");
@@ -100,16 +98,17 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
     const std::string_view x = fields[c];
     if (x.size() < 3 || x.substr(x.size() - 2) != " X")
       throw InputError(file, column_line,
-                       "column " + std::to_string(c + 1) + ": expected '<marker> X', found " + in_quotes(x));
+                       "column " + std::to_string(c + 1) + ": expected '<marker> X', found " + quoted_value(x));
     const std::string name(x.substr(0, x.size() - 2));
     if (fields[c + 1] != name + " Y" || fields[c + 2] != name + " Z")
       throw InputError(file, column_line,
                        "columns " + std::to_string(c + 2) + "-" + std::to_string(c + 3) + ": expected " +
-                           in_quotes(name + " Y") + " and " + in_quotes(name + " Z"));
+                           quoted_value(name + " Y") + " and " + quoted_value(name + " Z"));
     if (!valid_feature_name(name + ".x") || name.rfind("label:", 0) == 0)
-      throw InputError(file, column_line, "marker name " + in_quotes(name) + " cannot be a feature name");
+      throw InputError(file, column_line, "marker name " + quoted_value(name) +
+                                                      " cannot be a feature name (UTF-8, no comma, double quote or newline)");
     if (std::find(rec.markers.begin(), rec.markers.end(), name) != rec.markers.end())
-      throw InputError(file, column_line, "duplicate marker " + in_quotes(name));
+      throw InputError(file, column_line, "duplicate marker " + quoted_value(name));
     rec.markers.push_back(name);
   }
   const auto M = static_cast<int>(rec.markers.size());
@@ -140,13 +139,15 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
     int frame = 0;
     double t = 0.0;
     if (!parse_int(fields[0], frame))
-      throw InputError(file, line_no, "Frame " + in_quotes(fields[0]) + " is not an integer");
+      throw InputError(file, line_no, "Frame " + quoted_value(fields[0]) + " is not an integer");
     if (!rec.frames.empty() && frame <= rec.frames.back())
       throw InputError(
           file, line_no,
           "Frame " + std::to_string(frame) + " does not increase (after " + std::to_string(rec.frames.back()) + ")");
     if (!parse_decimal(fields[1], t))
-      throw InputError(file, line_no, "Time " + in_quotes(fields[1]) + " is not a finite number");
+      throw InputError(file, line_no, "Time " + quoted_value(fields[1]) + " is not a finite number");
+    if (const std::string p = value_range_problem(t); !p.empty())
+      throw InputError(file, line_no, "Time " + quoted_value(fields[1]) + " " + p);
     if (!times.empty() && !(t > times.back()))
       throw InputError(file, line_no, "Time " + std::string(fields[1]) + " does not increase");
     rec.frames.push_back(frame);
@@ -162,14 +163,19 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
         } else if (!parse_decimal(f, xyz[a])) {
           static const char* const kAxis[] = {"X", "Y", "Z"};
           throw InputError(file, line_no,
-                           "marker " + in_quotes(rec.markers[static_cast<size_t>(j)]) + " " + kAxis[a] + ": " +
-                               in_quotes(f) + " is not a finite number");
+                           "marker " + quoted_value(rec.markers[static_cast<size_t>(j)]) + " " + kAxis[a] + ": " +
+                               quoted_value(f) + " is not a finite number");
+        } else if (const std::string p = value_range_problem(xyz[a]); !p.empty()) {
+          static const char* const kAxis[] = {"X", "Y", "Z"};
+          throw InputError(file, line_no,
+                           "marker " + quoted_value(rec.markers[static_cast<size_t>(j)]) + " " + kAxis[a] + ": " +
+                               quoted_value(f) + " " + p);
         }
       }
       const bool gap = empty || (xyz[0] == 0.0 && xyz[1] == 0.0 && xyz[2] == 0.0);
       if (gap && !fill_gaps)
         throw InputError(file, line_no,
-                         "marker " + in_quotes(rec.markers[static_cast<size_t>(j)]) + " is missing at frame " +
+                         "marker " + quoted_value(rec.markers[static_cast<size_t>(j)]) + " is missing at frame " +
                              std::to_string(frame) + " (" + (empty ? "empty or nan field" : "0 0 0, an occlusion") +
                              "); --fill-gaps interpolates such gaps");
       missing.push_back(gap ? 1 : 0);
@@ -188,7 +194,7 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
       if (i < n && missing[static_cast<size_t>(i) * M + j] != 0) continue;
       if (i == n && previous < 0)
         throw InputError(file, column_line,
-                         "marker " + in_quotes(rec.markers[static_cast<size_t>(j)]) + " has no valid sample");
+                         "marker " + quoted_value(rec.markers[static_cast<size_t>(j)]) + " has no valid sample");
       for (int g = previous + 1; g < i; ++g) {
         Eigen::Vector3d v;
         if (previous < 0) {
@@ -229,9 +235,9 @@ std::vector<ManualSegment> parse_vmci_segmentation(const std::string& text, cons
     s.end = index("end index");
     const JsonField label = item["label"];
     s.label = label.string();
-    if (!valid_mp_name(s.label)) label.fail(in_quotes(s.label) + " is not a valid MP name ([A-Za-z0-9_-]+)");
+    if (!valid_mp_name(s.label)) label.fail(quoted_value(s.label) + " is not a valid MP name ([A-Za-z0-9_-]+)");
     if (!(s.start < s.end))
-      item.fail("segment " + in_quotes(s.label) + ": start index " + std::to_string(s.start) +
+      item.fail("segment " + quoted_value(s.label) + ": start index " + std::to_string(s.start) +
                 " is not before end index " + std::to_string(s.end));
     out.push_back(std::move(s));
   }
@@ -249,8 +255,8 @@ std::vector<ManualSegment> movement_segments(const std::vector<ManualSegment>& s
   for (size_t k = 1; k < out.size(); ++k) {
     if (out[k].start < out[k - 1].end)
       throw InputError(file, 0,
-                       "segments " + in_quotes(out[k - 1].label) + " [" + std::to_string(out[k - 1].start) + ", " +
-                           std::to_string(out[k - 1].end) + ") and " + in_quotes(out[k].label) + " [" +
+                       "segments " + quoted_value(out[k - 1].label) + " [" + std::to_string(out[k - 1].start) + ", " +
+                           std::to_string(out[k - 1].end) + ") and " + quoted_value(out[k].label) + " [" +
                            std::to_string(out[k].start) + ", " + std::to_string(out[k].end) + ") overlap");
   }
   return out;

@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../file_util.hpp"
@@ -192,6 +193,13 @@ TEST_F(CliTest, ManyThreadsDoNotAbort) {
       run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()) + " --threads 600");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(root_ / "out" / "m.json"));
+  // Issue 15, finding 4: more threads than cores are clamped to the cores, with a notice.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  if (cores < 600)
+    EXPECT_NE(r.err.find("seqsync: --threads 600 is more than the " + std::to_string(cores) +
+                         " cores of this machine: using " + std::to_string(cores)),
+              std::string::npos)
+        << r.err;
 }
 
 // Configuration that cannot work is exit 2 with the error line, like bad input.
@@ -302,6 +310,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadSet{"WrongFieldCount", {{"b.csv", H + "0,0,0,A,A\n0.1,0,0,A\n"}}, "b.csv:3", "expected 5 fields, found 4"},
         BadSet{"NotFinite", {{"c.csv", H + "0,0,0,A,A\n0.1,inf,0,A,A\n"}}, "c.csv:3", "is not a finite number"},
         BadSet{"NotANumber", {{"a.csv", H + "0,zero,0,A,A\n"}}, "a.csv:2", "is not a finite number"},
+        // Issue 15, finding 2: finite values of +-1e308 were learned into a model whose mean was null.
+        BadSet{"HugeFeature",
+               {{"b.csv", H + "0,0,0,A,A\n0.1,1e308,0,A,A\n0.2,-1e308,1,B,B\n"}},
+               "b.csv:3",
+               "column 'l x': '1e308' is out of range: values must be within +-1e100"},
+        // Issue 15, finding 11: goals.json entries for MPs that do not exist were accepted.
+        BadSet{"GoalOfNoMp",
+               {{"goals.json",
+                 R"({"format": "seqsync-goals", "version": 1, "flows": {"l": {"A": {"frame": "world", "goal": [0]},
+                     "Lfit": {"frame": "world", "goal": [1]}}}})"}},
+               "goals.json",
+               "flows.l.Lfit: no demonstration labels flow 'l' with MP 'Lfit'"},
+        BadSet{"HugeTime", {{"c.csv", H + "0,0,0,A,A\n1e101,1,1,B,B\n"}}, "c.csv:3", "column 't': '1e101' is out of range"},
         BadSet{"TimeNotIncreasing",
                {{"b.csv", H + "0,0,0,A,A\n0.2,0,0,A,A\n0.1,0,0,B,B\n"}},
                "b.csv:4",

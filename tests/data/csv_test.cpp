@@ -8,6 +8,7 @@
 
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 namespace {
@@ -120,6 +121,42 @@ TEST(CsvTest, ColumnsInAnyOrderMapToTaskOrder) {
   EXPECT_EQ(set.mp_names[1], (std::vector<std::string>{"r0", "r1"}));
   EXPECT_EQ(d.labels[0], (std::vector<int>{0, 0}));
   EXPECT_EQ(d.labels[1], (std::vector<int>{0, 1}));
+}
+
+// Feature names must be UTF-8 (they go into task.json and model files). Hand-checked byte sequences
+// from RFC 3629 and the Unicode standard's table 3-7.
+TEST(CsvTest, FeatureNamesMustBeUtf8) {
+  EXPECT_TRUE(valid_utf8("hand x"));
+  EXPECT_TRUE(valid_utf8("Kn\xc3\xb6" "chel"));             // o with diaeresis
+  EXPECT_TRUE(valid_utf8("\xe2\x82\xac"));                // euro sign
+  EXPECT_TRUE(valid_utf8("\xf0\x9f\xa4\x96"));            // U+1F916, four bytes
+  EXPECT_TRUE(valid_utf8("\xf4\x8f\xbf\xbf"));            // U+10FFFF, the last code point
+  EXPECT_FALSE(valid_utf8("Box\xe9"));                     // Latin-1
+  EXPECT_FALSE(valid_utf8("\xc0\x80"));                    // overlong NUL
+  EXPECT_FALSE(valid_utf8("\xe0\x80\xaf"));                // overlong '/'
+  EXPECT_FALSE(valid_utf8("\xed\xa0\x80"));                // a surrogate, U+D800
+  EXPECT_FALSE(valid_utf8("\xf4\x90\x80\x80"));            // above U+10FFFF
+  EXPECT_FALSE(valid_utf8("\xe2\x82"));                    // truncated
+  EXPECT_FALSE(valid_utf8("\x80"));                        // a lone continuation byte
+  EXPECT_FALSE(valid_feature_name("Box\xe9.x"));
+  EXPECT_TRUE(valid_feature_name("Kn\xc3\xb6" "chel.x"));
+}
+
+// Issue 15, finding 7: a bad 50 MB field gave a 50 MB error line. Messages quote 80 bytes of it.
+TEST(CsvTest, ErrorsQuoteAtMost80BytesOfABadValue) {
+  DemoSet set;
+  set.task = parse_task_json(R"({"name": "n", "rate_hz": 10, "features": ["a"], "flows": [{"name": "L", "controls": ["a"]}]})",
+                             "task.json");
+  const std::string huge(5'000'000, 'x');
+  try {
+    parse_demo_csv("t,a\n0," + huge + "\n", "d.csv", set);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "d.csv:2: column 'a': '" + std::string(80, 'x') + "...' (5000000 bytes) is not a finite number");
+  }
+  EXPECT_EQ(quoted_value("short"), "'short'");
+  EXPECT_EQ(quoted_value(std::string(80, 'y')), "'" + std::string(80, 'y') + "'");
 }
 
 TEST(CsvTest, CrlfLineEndings) {

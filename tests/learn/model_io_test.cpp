@@ -349,6 +349,21 @@ TEST(ModelFile, DefectsAreRefusedClearly) {
       {"group twice", [](auto& j) { j["sync_groups"][1] = j["sync_groups"][0]; }, "in two sync groups"},
       {"nan", [](auto& j) { j["options"]["eps"] = "nan"; }, "options.eps: expected a number"},
       {"not json", [](auto& j) { j = "[1, 2"; }, ""},
+      // Issue 15, finding 11: values out of their documented ranges were accepted.
+      {"cv_accuracy 7", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["cv_accuracy"] = 7; },
+       "flows[0].nodes[0].classifier.cv_accuracy: expected a number in [0, 1]"},
+      {"cv_accuracy -1", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["cv_accuracy"] = -1; },
+       "cv_accuracy: expected a number in [0, 1]"},
+      {"negative C", [](auto& j) { j["flows"][0]["nodes"][0]["classifier"]["C"] = -1; },
+       "classifier.C: expected a positive number"},
+      {"negative quiet_tolerance", [](auto& j) { j["options"]["quiet_tolerance"] = -0.1; },
+       "options.quiet_tolerance: expected a number in [0, 10]"},
+      {"negative mean_time", [](auto& j) { j["flows"][0]["transitions"][1]["mean_time"] = -2; },
+       "transitions[1].mean_time: expected a non-negative number"},
+      {"input hash", [](auto& j) { j["provenance"]["input_hash"] = "zz"; },
+       "provenance.input_hash: expected 16 lowercase hexadecimal digits"},
+      {"emptied transitions", [](auto& j) { j["flows"][0]["transitions"] = nlohmann::json::array(); },
+       "flows[0].transitions: no transition Init -> Push for the edge of nodes[0].successors"},
   };
   for (const Case& c : cases) {
     nlohmann::json j = good;
@@ -492,6 +507,17 @@ TEST(ModelFile, MpSpeedsRoundTripAndAreChecked) {
     j["flows"][0]["nodes"][0]["max_speed"] = bad;
     EXPECT_NE(message_of(j.dump()).find("flows[0].nodes[0].max_speed: expected a speed"), std::string::npos) << bad;
   }
+}
+
+// Issue 15, finding 11: with a key given twice the last value won, silently.
+TEST(ModelFile, DuplicateKeysAreRefused) {
+  std::string text = model_to_json(box_model(ClassifierType::svm));
+  const size_t at = text.find("\"approach\"");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "\"approach\": \"local\", ");
+  EXPECT_EQ(message_of(text), "model.json: invalid JSON: the key 'approach' is given twice in one object");
+  // The same key in two different objects is fine.
+  EXPECT_EQ(message_of(model_to_json(box_model(ClassifierType::svm))), "");
 }
 
 TEST(ModelFile, SyntaxErrorsNameTheLine) {

@@ -15,6 +15,21 @@ void split_fields(std::string_view line, char separator, std::vector<std::string
 // inf or nan. (strtod based: libc++ 14, used by the fuzzers, lacks std::from_chars for doubles.)
 bool parse_decimal(std::string_view field, double& value);
 
+// The largest magnitude of a time or feature value the demonstration readers accept (CSV and
+// Python arrays): beyond it the learner's statistics (sums of squares over all samples) would
+// overflow to infinity.
+inline constexpr double kMaxValueMagnitude = 1e100;
+// Why the finite value `x` cannot be stored ("is out of range: ..."), or "" when it can.
+std::string value_range_problem(double x);
+
+// A value quoted for an error message: 'value', or its first 80 bytes and how long it was
+// ('aaaa...' (50000000 bytes)), so a bad field of a huge file does not become a huge message.
+std::string quoted_value(std::string_view s);
+
+// Whether `s` is well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF):
+// every name seqsync writes into JSON must be.
+bool valid_utf8(std::string_view s);
+
 // The shortest decimal text that reads back as the same double ("0.1", "-1", "nan"): how seqsync
 // writes numbers to files and into messages.
 std::string number_text(double v);
