@@ -195,11 +195,12 @@ TEST_F(CliTest, ManyThreadsDoNotAbort) {
   EXPECT_TRUE(fs::is_regular_file(root_ / "out" / "m.json"));
   // Issue 15, finding 4: more threads than cores are clamped to the cores, with a notice.
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  if (cores < 600)
+  if (cores < 600) {
     EXPECT_NE(r.err.find("seqsync: --threads 600 is more than the " + std::to_string(cores) +
                          " cores of this machine: using " + std::to_string(cores)),
               std::string::npos)
         << r.err;
+  }
 }
 
 // Configuration that cannot work is exit 2 with the error line, like bad input.

@@ -191,7 +191,7 @@ TEST(CsvTest, UnlabelledFile) {
 TEST(CsvTest, NumbersParseExactly) {
   DemoSet set = make_set();
   const Demonstration d = parse_demo_csv(
-      "t,a,b c\n-1.5,0.1,1e-3\n0,-0,+4\n2.5e1,4.9406564584124654e-324,1.7976931348623157e308\n", "d.csv", set);
+      "t,a,b c\n-1.5,0.1,1e-3\n0,-0,+4\n2.5e1,4.9406564584124654e-324,1e100\n", "d.csv", set);
   ASSERT_EQ(d.num_samples(), 3);
   EXPECT_EQ(d.t[0], -1.5);
   EXPECT_EQ(d.t[2], 25.0);
@@ -201,7 +201,13 @@ TEST(CsvTest, NumbersParseExactly) {
   EXPECT_TRUE(std::signbit(d.F(0, 1)));
   EXPECT_EQ(d.F(1, 1), 4.0);
   EXPECT_EQ(d.F(0, 2), 4.9406564584124654e-324);  // subnormal: finite
-  EXPECT_EQ(d.F(1, 2), 1.7976931348623157e308);
+  EXPECT_EQ(d.F(1, 2), 1e100);  // the largest magnitude a demonstration may hold (kMaxValueMagnitude)
+  // The number reader itself is exact up to the largest double; the CSV reader refuses it.
+  double v = 0.0;
+  EXPECT_TRUE(parse_decimal("1.7976931348623157e308", v));
+  EXPECT_EQ(v, 1.7976931348623157e308);
+  EXPECT_EQ(value_range_problem(v).rfind("is out of range", 0), 0u);
+  EXPECT_EQ(value_range_problem(-1e100), "");
 }
 
 TEST(CsvTest, LabelsInternedInOrderOfFirstAppearanceAcrossFiles) {
