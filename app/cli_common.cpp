@@ -1,6 +1,5 @@
 #include "cli_common.hpp"
 
-#include <thread>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>

@@ -92,7 +92,8 @@ def test_from_arrays_unlabelled_and_names(tmp_path):
         ((np.array([0.0, 0.1]), np.array([[0.0, np.inf], [0.0, 1.0]])), seqsync.InputError,
          "demo_01.csv: sample 0: column 'r.x': inf is not a finite number"),
         ((np.array([0.0, 0.1]), np.array([[0.0, 1.0], [0.0, -1e308]])), seqsync.InputError,
-         "demo_01.csv: sample 1: column 'r.x': -1e+308 is out of range: values must be within +-1e100"),
+         "demo_01.csv: sample 1: column 'r.x': -1e+308 is out of range: values must be within +-1e100 "
+         "(the learner's statistics would overflow)"),
         ((np.array([0.0, 0.0]), np.zeros((2, 2))), seqsync.InputError,
          "demo_01.csv: sample 1: t is not strictly increasing (0 after 0)"),
         ((np.array([0.0, np.nan]), np.zeros((2, 2))), seqsync.InputError, "demo_01.csv: sample 1: t: nan is not a finite number"),

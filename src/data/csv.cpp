@@ -116,13 +116,13 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
         double v = 0.0;
         if (!parse_decimal(fields[c], v)) {
           throw InputError(file, line_no,
-                           "column " + quoted_value(task.features[feature_of_column[c]]) + ": " + quoted_value(fields[c]) +
-                               " is not a finite number");
+                           "column " + quoted_value(task.features[feature_of_column[c]]) + ": " +
+                               quoted_value(fields[c]) + " is not a finite number");
         }
         if (const std::string p = value_range_problem(v); !p.empty())
-          throw InputError(file, line_no,
-                           "column " + quoted_value(task.features[feature_of_column[c]]) + ": " + quoted_value(fields[c]) +
-                               " " + p);
+          throw InputError(
+              file, line_no,
+              "column " + quoted_value(task.features[feature_of_column[c]]) + ": " + quoted_value(fields[c]) + " " + p);
         values[row + feature_of_column[c]] = v;
       } else {
         const int flow = flow_of_column[c];

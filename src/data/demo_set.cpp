@@ -118,9 +118,9 @@ DemoSet load_demo_set(const fs::path& dir) {
         const auto& names = set.mp_names[static_cast<size_t>(set.task.flow_index(flow))];
         for (const auto& [mp, goal] : mps)
           if (std::find(names.begin(), names.end(), mp) == names.end())
-            throw InputError(goals_path.string(), 0,
-                             "flows." + flow + "." + mp + ": no demonstration labels flow '" + flow + "' with MP '" +
-                                 mp + "'");
+            throw InputError(
+                goals_path.string(), 0,
+                "flows." + flow + "." + mp + ": no demonstration labels flow '" + flow + "' with MP '" + mp + "'");
       }
     }
   }

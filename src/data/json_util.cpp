@@ -1,8 +1,8 @@
 #include "seqsync/data/json_util.hpp"
 
-#include <set>
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_field.hpp"

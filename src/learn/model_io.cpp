@@ -193,8 +193,7 @@ const std::vector<Field<Provenance>>& provenance_fields() {
       {"input_hash", true, [](const Provenance& p, json& o) { o["input_hash"] = p.input_hash; },
        [](const JsonField& f, Provenance& p) {
          p.input_hash = read_string(f);
-         if (p.input_hash.size() != 16 ||
-             p.input_hash.find_first_not_of("0123456789abcdef") != std::string::npos)
+         if (p.input_hash.size() != 16 || p.input_hash.find_first_not_of("0123456789abcdef") != std::string::npos)
            f.fail("expected 16 lowercase hexadecimal digits (the set's content hash)");
        },
        nullptr},
@@ -410,9 +409,9 @@ ModelFlow read_flow(const JsonField& f, const SkillModel& model, int c) {
   // Every edge of the graph is an observed transition, and every transition an edge.
   for (size_t i = 0; i < flow.nodes.size(); ++i)
     for (int to : flow.nodes[i].successors) {
-      const auto observed = std::find_if(flow.transitions.begin(), flow.transitions.end(), [&](const ModelTransition& t) {
-        return t.id.from == static_cast<int>(i) && t.id.to == to;
-      });
+      const auto observed =
+          std::find_if(flow.transitions.begin(), flow.transitions.end(),
+                       [&](const ModelTransition& t) { return t.id.from == static_cast<int>(i) && t.id.to == to; });
       if (observed == flow.transitions.end())
         transitions.fail("no transition " + flow.nodes[i].mp + " -> " + flow.nodes[static_cast<size_t>(to)].mp +
                          " for the edge of nodes[" + std::to_string(i) + "].successors");
@@ -422,7 +421,8 @@ ModelFlow read_flow(const JsonField& f, const SkillModel& model, int c) {
     const auto& succ = flow.nodes[static_cast<size_t>(t.id.from)].successors;
     if (std::find(succ.begin(), succ.end(), t.id.to) == succ.end())
       transitions.fail("transition " + flow.nodes[static_cast<size_t>(t.id.from)].mp + " -> " +
-                       flow.nodes[static_cast<size_t>(t.id.to)].mp + " is no edge of the graph (the nodes' successors)");
+                       flow.nodes[static_cast<size_t>(t.id.to)].mp +
+                       " is no edge of the graph (the nodes' successors)");
   }
   return flow;
 }

@@ -105,8 +105,9 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
                        "columns " + std::to_string(c + 2) + "-" + std::to_string(c + 3) + ": expected " +
                            quoted_value(name + " Y") + " and " + quoted_value(name + " Z"));
     if (!valid_feature_name(name + ".x") || name.rfind("label:", 0) == 0)
-      throw InputError(file, column_line, "marker name " + quoted_value(name) +
-                                                      " cannot be a feature name (UTF-8, no comma, double quote or newline)");
+      throw InputError(
+          file, column_line,
+          "marker name " + quoted_value(name) + " cannot be a feature name (UTF-8, no comma, double quote or newline)");
     if (std::find(rec.markers.begin(), rec.markers.end(), name) != rec.markers.end())
       throw InputError(file, column_line, "duplicate marker " + quoted_value(name));
     rec.markers.push_back(name);

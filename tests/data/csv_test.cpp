@@ -127,26 +127,30 @@ TEST(CsvTest, ColumnsInAnyOrderMapToTaskOrder) {
 // from RFC 3629 and the Unicode standard's table 3-7.
 TEST(CsvTest, FeatureNamesMustBeUtf8) {
   EXPECT_TRUE(valid_utf8("hand x"));
-  EXPECT_TRUE(valid_utf8("Kn\xc3\xb6" "chel"));             // o with diaeresis
-  EXPECT_TRUE(valid_utf8("\xe2\x82\xac"));                // euro sign
-  EXPECT_TRUE(valid_utf8("\xf0\x9f\xa4\x96"));            // U+1F916, four bytes
-  EXPECT_TRUE(valid_utf8("\xf4\x8f\xbf\xbf"));            // U+10FFFF, the last code point
-  EXPECT_FALSE(valid_utf8("Box\xe9"));                     // Latin-1
-  EXPECT_FALSE(valid_utf8("\xc0\x80"));                    // overlong NUL
-  EXPECT_FALSE(valid_utf8("\xe0\x80\xaf"));                // overlong '/'
-  EXPECT_FALSE(valid_utf8("\xed\xa0\x80"));                // a surrogate, U+D800
-  EXPECT_FALSE(valid_utf8("\xf4\x90\x80\x80"));            // above U+10FFFF
-  EXPECT_FALSE(valid_utf8("\xe2\x82"));                    // truncated
-  EXPECT_FALSE(valid_utf8("\x80"));                        // a lone continuation byte
+  EXPECT_TRUE(
+      valid_utf8("Kn\xc3\xb6"
+                 "chel"));                       // o with diaeresis
+  EXPECT_TRUE(valid_utf8("\xe2\x82\xac"));       // euro sign
+  EXPECT_TRUE(valid_utf8("\xf0\x9f\xa4\x96"));   // U+1F916, four bytes
+  EXPECT_TRUE(valid_utf8("\xf4\x8f\xbf\xbf"));   // U+10FFFF, the last code point
+  EXPECT_FALSE(valid_utf8("Box\xe9"));           // Latin-1
+  EXPECT_FALSE(valid_utf8("\xc0\x80"));          // overlong NUL
+  EXPECT_FALSE(valid_utf8("\xe0\x80\xaf"));      // overlong '/'
+  EXPECT_FALSE(valid_utf8("\xed\xa0\x80"));      // a surrogate, U+D800
+  EXPECT_FALSE(valid_utf8("\xf4\x90\x80\x80"));  // above U+10FFFF
+  EXPECT_FALSE(valid_utf8("\xe2\x82"));          // truncated
+  EXPECT_FALSE(valid_utf8("\x80"));              // a lone continuation byte
   EXPECT_FALSE(valid_feature_name("Box\xe9.x"));
-  EXPECT_TRUE(valid_feature_name("Kn\xc3\xb6" "chel.x"));
+  EXPECT_TRUE(
+      valid_feature_name("Kn\xc3\xb6"
+                         "chel.x"));
 }
 
 // Issue 15, finding 7: a bad 50 MB field gave a 50 MB error line. Messages quote 80 bytes of it.
 TEST(CsvTest, ErrorsQuoteAtMost80BytesOfABadValue) {
   DemoSet set;
-  set.task = parse_task_json(R"({"name": "n", "rate_hz": 10, "features": ["a"], "flows": [{"name": "L", "controls": ["a"]}]})",
-                             "task.json");
+  set.task = parse_task_json(
+      R"({"name": "n", "rate_hz": 10, "features": ["a"], "flows": [{"name": "L", "controls": ["a"]}]})", "task.json");
   const std::string huge(5'000'000, 'x');
   try {
     parse_demo_csv("t,a\n0," + huge + "\n", "d.csv", set);
@@ -190,8 +194,8 @@ TEST(CsvTest, UnlabelledFile) {
 
 TEST(CsvTest, NumbersParseExactly) {
   DemoSet set = make_set();
-  const Demonstration d = parse_demo_csv(
-      "t,a,b c\n-1.5,0.1,1e-3\n0,-0,+4\n2.5e1,4.9406564584124654e-324,1e100\n", "d.csv", set);
+  const Demonstration d =
+      parse_demo_csv("t,a,b c\n-1.5,0.1,1e-3\n0,-0,+4\n2.5e1,4.9406564584124654e-324,1e100\n", "d.csv", set);
   ASSERT_EQ(d.num_samples(), 3);
   EXPECT_EQ(d.t[0], -1.5);
   EXPECT_EQ(d.t[2], 25.0);
@@ -201,7 +205,7 @@ TEST(CsvTest, NumbersParseExactly) {
   EXPECT_TRUE(std::signbit(d.F(0, 1)));
   EXPECT_EQ(d.F(1, 1), 4.0);
   EXPECT_EQ(d.F(0, 2), 4.9406564584124654e-324);  // subnormal: finite
-  EXPECT_EQ(d.F(1, 2), 1e100);  // the largest magnitude a demonstration may hold (kMaxValueMagnitude)
+  EXPECT_EQ(d.F(1, 2), 1e100);                    // the largest magnitude a demonstration may hold (kMaxValueMagnitude)
   // The number reader itself is exact up to the largest double; the CSV reader refuses it.
   double v = 0.0;
   EXPECT_TRUE(parse_decimal("1.7976931348623157e308", v));

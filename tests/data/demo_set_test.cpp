@@ -16,6 +16,7 @@
 
 #include "../file_util.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 namespace {
@@ -221,7 +222,7 @@ DemoSet awkward_set() {
                            1.0 / 3.0,
                            -0.0,
                            5e-324,
-                           std::numeric_limits<double>::max(),
+                           -std::nextafter(kMaxValueMagnitude, 0.0),  // the largest a set may hold, 17 digits
                            -std::numeric_limits<double>::min(),
                            3.141592653589793,
                            1e21,

@@ -105,8 +105,10 @@ TEST(Qualisys, MalformedFilesAreRefused) {
             "rec.tsv:9: marker 'Hand top' Y: '2e100' is out of range: values must be within +-1e100 (the learner's "
             "statistics would overflow)");
   // Issue 15, finding 3: a marker name that is not UTF-8 ended in a JSON library exception at import.
-  const std::string latin1 = with_field(6, 5, "Box\xe9 X", with_field(6, 6, "Box\xe9 Y", with_field(6, 7, "Box\xe9 Z", with_field(5, 2, "Box\xe9"))));
-  EXPECT_EQ(error_of(latin1), "rec.tsv:6: marker name 'Box\xe9' cannot be a feature name (UTF-8, no comma, double quote or newline)");
+  const std::string latin1 = with_field(
+      6, 5, "Box\xe9 X", with_field(6, 6, "Box\xe9 Y", with_field(6, 7, "Box\xe9 Z", with_field(5, 2, "Box\xe9"))));
+  EXPECT_EQ(error_of(latin1),
+            "rec.tsv:6: marker name 'Box\xe9' cannot be a feature name (UTF-8, no comma, double quote or newline)");
   EXPECT_EQ(error_of(kTsv + "694\t11.6\t1\n"), "rec.tsv:11: expected 8 fields, found 3");
   EXPECT_EQ(error_of(kTsv + "\n694\t11.6\t1\t2\t3\t4\t5\t6\n"), "rec.tsv:11: empty line");
   EXPECT_EQ(error_of(kTsv.substr(0, kTsv.find("690\t"))), "rec.tsv:7: no frames after the column row");
