@@ -16,6 +16,8 @@ work="$(mktemp -d "${TMPDIR:-/tmp}/seqsync_report_test.XXXXXX")"
 keep=1
 trap 'if [[ $keep -eq 0 ]]; then rm -rf "$work"; else echo "run_report_test: kept $work" >&2; fi' EXIT
 
-"$cli" demo -o "$work/demo" --trials 2 --force
+# Two of the demo's four scenes, one with grippers, and fewer demonstrations: this test also runs
+# under the sanitizers, several times slower; the full demo is `make demo`.
+"$cli" demo -o "$work/demo" --scene simple --scene handover --demos 4 --trials 2 --force
 "$python" "$here/check_report.py" "$work/demo/report.html" --screenshot "$work/screenshot.png"
 keep=0
