@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <set>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/random.hpp"
+#include "seqsync/segment/score.hpp"
 #include "seqsync/segment/segmenter.hpp"
 
 namespace seqsync::eval {
@@ -103,6 +106,30 @@ std::map<std::string, double> versus_sync(const EvalResult& result) {
   return out;
 }
 
+DemoSet named_after(const DemoSet& segmented, const DemoSet& truth) {
+  DemoSet out = segmented;
+  const SegmentationScore score = score_segmentation(segmented, truth, ScoreConfig{});
+  for (size_t c = 0; c < out.mp_names.size(); ++c) {
+    std::vector<std::string>& names = out.mp_names[c];
+    std::vector<std::string> renamed = names;
+    for (size_t k = 0; k < names.size(); ++k) {
+      const std::string name = matched_name(truth, score.flows[c], static_cast<int>(k));
+      if (!name.empty()) renamed[k] = name;
+    }
+    // A matched name that is also a found MP's own name would make two MPs one: keep the flow as it was.
+    if (std::set<std::string>(renamed.begin(), renamed.end()).size() != renamed.size()) continue;
+    if (out.goals) {
+      auto& goals = out.goals->flows[out.task.flows[c].name];
+      std::map<std::string, MpGoal> renamed_goals;
+      for (size_t k = 0; k < names.size(); ++k)
+        if (const auto g = goals.find(names[k]); g != goals.end()) renamed_goals[renamed[k]] = g->second;
+      goals = std::move(renamed_goals);
+    }
+    names = std::move(renamed);
+  }
+  return out;
+}
+
 namespace {
 
 // A trial's demonstrations and start offsets, from its seed alone.
@@ -125,7 +152,7 @@ TrialData trial_data(const EvalConfig& config, int trial, const std::shared_ptr<
   if (config.segmented) {
     SegmenterConfig sc;
     sc.hmm.seed = d.seed;
-    d.set = apply_segmentation(d.set, segment(d.set, sc));
+    d.set = named_after(apply_segmentation(d.set, segment(d.set, sc)), d.set);
   }
   // The start offset: one flow (in turn, so each start order gets its share of the trials) starts
   // up to max_start_offset later.

@@ -98,4 +98,10 @@ std::map<std::string, double> versus_sync(const EvalResult& result);
 // The seed of trial `trial` (its teacher, segmenter, learner folds and noise).
 std::uint64_t trial_seed(std::uint64_t seed, int trial);
 
+// A segmented set whose MPs carry the names of the reference MPs they match (score_segmentation's
+// matching; goals renamed with them), so the scene's outcome rules, which name its MPs ("reached
+// left.Retreat"), judge a model learned from the Segmenter's labels as one learned from the
+// teacher's. A flow whose renaming would merge two MPs keeps its found names.
+DemoSet named_after(const DemoSet& segmented, const DemoSet& truth);
+
 }  // namespace seqsync::eval
