@@ -6,6 +6,7 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_field.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 
@@ -16,11 +17,10 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file)
     using E = nlohmann::json::parse_event_t;
     if (event == E::object_start) keys.emplace_back();
     if (event == E::object_end && !keys.empty()) keys.pop_back();
-    if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second) {
-      std::string key = parsed.get<std::string>();
-      if (key.size() > 80) key = key.substr(0, 80) + "...";
-      throw InputError(file, 0, "invalid JSON: the key '" + key + "' is given twice in one object");
-    }
+    if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
+      throw InputError(
+          file, 0,
+          "invalid JSON: the key " + quoted_value(parsed.get<std::string>()) + " is given twice in one object");
     return true;
   };
   try {

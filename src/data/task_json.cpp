@@ -64,11 +64,12 @@ Task task_from_json(const JsonField& j, const char* expected_format) {
     flow.controls = parse_feature_list(f, "controls", task, true);
     flow.contacts = parse_feature_list(f, "contacts", task, false);
     flow.commands = parse_feature_list(f, "commands", task, false);
-    if (f.has("commands"))
+    if (f.has("commands")) {
+      const std::vector<JsonField> items = f["commands"].items();
       for (size_t i = 0; i < flow.commands.size(); ++i)
         if (std::find(flow.controls.begin(), flow.controls.end(), flow.commands[i]) == flow.controls.end())
-          f["commands"].items()[i].fail("command '" + task.features[flow.commands[i]] +
-                                        "' is not one of the flow's controls");
+          items[i].fail("command '" + task.features[flow.commands[i]] + "' is not one of the flow's controls");
+    }
     task.flows.push_back(std::move(flow));
   }
   return task;

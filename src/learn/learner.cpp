@@ -375,12 +375,11 @@ MpGoal estimate_goal(const DemoSet& set, const SequenceGraph& g, const SequenceN
     goal.goal = Eigen::VectorXd::Zero(D);
     return goal;
   }
-  std::vector<double> spread;  // object frames exist only for flows whose first three controls are a position
-  for (const Eigen::MatrixXd& p : points) {
-    if (objects.empty()) break;
-    const Eigen::MatrixXd centred = p.topRows(3).colwise() - p.topRows(3).rowwise().mean();
-    spread.push_back(centred.squaredNorm() / static_cast<double>(N));  // trace of the position covariance
-  }
+  // Object frames exist only for flows whose first three controls are a position (object_frames).
+  std::vector<double> spread;  // per frame, the trace of the end points' position covariance
+  if (!objects.empty())
+    for (const Eigen::MatrixXd& p : points)
+      spread.push_back((p.topRows(3).colwise() - p.topRows(3).rowwise().mean()).squaredNorm() / static_cast<double>(N));
   const int frame = choose_frame(spread, kFrameMargin);
   goal.frame = frame == 0 ? "world" : objects[static_cast<size_t>(frame - 1)];
   goal.goal = points[static_cast<size_t>(frame)].rowwise().mean();
