@@ -5,9 +5,13 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <new>
+#include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/interrupt.hpp"
 #include "seqsync/sync/sync_json.hpp"
 
 namespace seqsync::cli {
@@ -49,6 +53,19 @@ CLI::Validator thread_count() {
         return "";
       },
       "UINT");
+}
+
+void add_max_memory_option(CLI::App* sub, std::uint64_t& cap) {
+  cap = kDefaultMaxMemoryBytes;
+  sub->add_option_function<std::string>(
+         "--max-memory",
+         [&cap](const std::string& s) {
+           if (!parse_memory_size(s, cap))
+             throw CLI::ValidationError("--max-memory",
+                                        "must be a size such as 8G, 512M or a number of bytes, got '" + s + "'");
+         },
+         "Refuse to start when the estimated memory exceeds this (4G unless given; docs/formats.md, \"Limits\")")
+      ->type_name("SIZE");
 }
 
 std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task) {
@@ -147,6 +164,9 @@ TimingSummary summarise_times(std::vector<double> times) {
 int run_reporting_errors(const Runner& run) {
   try {
     run();
+  } catch (const Interrupted& e) {
+    std::cerr << "seqsync: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const InputError& e) {
     std::cerr << "seqsync: error: " << e.what() << "\n";
     return 2;
@@ -155,6 +175,17 @@ int run_reporting_errors(const Runner& run) {
     return 2;
   } catch (const MachineError& e) {
     std::cerr << "seqsync: machine error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "seqsync: machine error: out of memory: the input or the options need more memory than this "
+                 "machine could give (lower --threads, --demos or --trials, or see docs/formats.md, \"Limits\")\n";
+    return 1;
+  } catch (const std::length_error& e) {
+    std::cerr << "seqsync: machine error: out of memory: a size beyond what can be allocated (" << e.what()
+              << "; see docs/formats.md, \"Limits\")\n";
+    return 1;
+  } catch (const std::system_error& e) {
+    std::cerr << "seqsync: machine error: " << e.what() << " (" << e.code().message() << ")\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "seqsync: error: " << e.what() << "\n";

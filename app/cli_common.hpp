@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "seqsync/data/memory.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_points.hpp"
 
@@ -21,6 +22,10 @@ CLI::Validator non_negative_integer();
 // --threads: a non-negative integer; above the machine's cores it is clamped to them, with a notice
 // (threads the machine cannot start, or their simulations' memory, would end the run).
 CLI::Validator thread_count();
+
+// --max-memory SIZE ("4G", "512M", bytes) of the commands whose memory follows their options
+// (generate, teach, eval, demo): the cap of their estimated memory, kDefaultMaxMemoryBytes unless given.
+void add_max_memory_option(CLI::App* sub, std::uint64_t& cap);
 
 // Parses FLOW=SECONDS entries into per-flow offsets (0 where not given). Throws ConfigError.
 std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task);

@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "seqsync/eval/demo.hpp"
+#include "seqsync/eval/evaluate.hpp"
 
 namespace seqsync::cli {
 
@@ -17,6 +18,7 @@ struct Options {
   eval::DemoConfig config;
   std::string teacher = sim::to_string(eval::DemoConfig{}.teacher);
   bool force = false;
+  std::uint64_t max_memory = 0;
 };
 }  // namespace
 
@@ -45,8 +47,18 @@ Runner add_demo(CLI::App& app) {
       ->check(non_negative_integer())
       ->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
+  add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
     sim::parse_teacher_kind(opt->teacher, opt->config.teacher);
+    for (const std::string& scene : opt->config.scenes) {
+      eval::EvalConfig ec;
+      ec.scene = scene;
+      ec.trials = opt->config.trials;
+      ec.demos = opt->config.demos;
+      ec.threads = opt->config.threads;
+      check_memory(eval::eval_bytes(ec), opt->max_memory, "demo (" + scene + " scene)",
+                   "--demos per trial x the trials running at once (--threads)", "lower --demos or --threads");
+    }
     opt->config.log = [](const std::string& line) { log(line); };
     const eval::DemoResult result = eval::run_demo(opt->config, opt->output, opt->force);
     for (const auto& s : result.scenes) {

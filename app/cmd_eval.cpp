@@ -12,6 +12,7 @@
 #include "cli_common.hpp"
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/interrupt.hpp"
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/results_json.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
@@ -31,6 +32,7 @@ struct Options {
   std::string classifier = "svm", teacher = "scripted", labelling = "seqsync";
   eval::EvalConfig config;
   bool json = false, force = false;
+  std::uint64_t max_memory = 0;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -95,6 +97,7 @@ Runner add_eval(CLI::App& app) {
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->add_option("-o,--output", opt->output, "Also write results.json and trials.csv to this folder");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
+  add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
     opt->config.scene = opt->scene;
     opt->config.approaches = split(opt->approaches);
@@ -103,9 +106,9 @@ Runner add_eval(CLI::App& app) {
     sim::parse_teacher_kind(opt->teacher, opt->config.teacher);
     opt->config.thesis_labelling = opt->labelling == "thesis";
     if (const std::string s = eval::check(opt->config); !s.empty()) throw ConfigError(s);
-    if (!opt->output.empty() && std::filesystem::exists(opt->output) && !std::filesystem::is_empty(opt->output) &&
-        !opt->force)
-      throw InputError(opt->output, 0, "output folder exists and is not empty; use --force to replace it");
+    check_memory(eval::eval_bytes(opt->config), opt->max_memory, "eval",
+                 "--demos per trial x the trials running at once (--threads)", "lower --demos or --threads");
+    if (!opt->output.empty()) check_folder_output(opt->output, opt->force);
     const bool tty = isatty(STDERR_FILENO) != 0;
     opt->config.progress = [tty](int done, int total) {
       if (tty) {
@@ -117,6 +120,8 @@ Runner add_eval(CLI::App& app) {
         std::fprintf(stderr, "seqsync: eval: trial %d/%d done\n", done, total);
       }
     };
+    // Interrupted, eval keeps the trials it finished: printed, and written with -o.
+    const CooperativeInterrupt cooperative;
     const eval::EvalResult result = eval::evaluate(opt->config);
     const nlohmann::json j = eval::eval_json(result);
     if (!opt->output.empty()) {
@@ -137,6 +142,11 @@ Runner add_eval(CLI::App& app) {
       std::cout << j.dump(2) << "\n";
     else
       std::cout << eval_table(result);
+    if (result.interrupted) {
+      throw Interrupted(interrupt_signal(), "interrupted: " + std::to_string(result.finished_trials) + " of " +
+                                                std::to_string(opt->config.trials) + " trials finished and reported" +
+                                                (opt->output.empty() ? "" : " (written to " + opt->output + ")"));
+    }
   };
 }
 

@@ -11,7 +11,11 @@ struct Options {
   std::string dir, task = "box";
   KinematicTeacherConfig config;
   bool force = false;
+  std::uint64_t max_memory = 0;
 };
+// A kinematic task's demonstration lasts at most about 25 s and has at most 14 columns (the sawing
+// task's and the box task's): the estimate takes 30 s and 16.
+constexpr double kKinematicDemoSeconds = 30.0, kKinematicColumns = 16.0;
 }  // namespace
 
 Runner add_generate(CLI::App& app) {
@@ -45,12 +49,16 @@ Runner add_generate(CLI::App& app) {
       ->needs(variants)
       ->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
+  add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
     opt->config.task = find_kinematic_task(opt->task)->task;  // a member: checked by the parser
     // Named by its option, as a validator's message would be (check() says the same without it).
     if (opt->config.variants && opt->config.task != KinematicTask::box)
       throw ConfigError("--variants: only the box task has variants, not the " + opt->task + " task");
     if (const std::string s = check(opt->config); !s.empty()) throw ConfigError(s);
+    check_memory(
+        recording_bytes(opt->config.demonstrations, opt->config.rate_hz, kKinematicDemoSeconds, kKinematicColumns),
+        opt->max_memory, "generate", "--demos x --rate x up to 30 s per demonstration", "lower --demos or --rate");
     const DemoSet set = teach_kinematic(opt->config);
     save_demo_set(set, opt->dir, opt->force);
     log("wrote " + std::to_string(set.demos.size()) + " demonstrations of the " + opt->task + " task to " + opt->dir);

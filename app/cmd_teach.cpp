@@ -29,6 +29,7 @@ struct Options {
   std::string scene, dir, teacher = "scripted";
   sim::TeacherConfig config;
   bool force = false;
+  std::uint64_t max_memory = 0;
 };
 }  // namespace
 
@@ -44,10 +45,13 @@ Runner add_teach(CLI::App& app) {
   sub->add_option("--seed", opt->config.seed, "Seed of the random delays, jitter and scatter")->capture_default_str();
   sub->add_option("--rate", opt->config.control_rate_hz, "Control and recording rate (Hz)")->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
+  add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
     opt->config.scene = sim::load_scene(opt->scene);
     sim::parse_teacher_kind(opt->teacher, opt->config.kind);
     if (const std::string s = sim::check(opt->config); !s.empty()) throw ConfigError(s);
+    check_memory(sim::teaching_bytes(opt->config), opt->max_memory, "teach",
+                 "--demos x --rate x the scene's longest demonstration", "lower --demos or --rate");
     const sim::TeacherRun run = sim::teach(opt->config);
     double seconds = 0.0;
     for (size_t m = 0; m < run.outcomes.size(); ++m) {

@@ -1,15 +1,18 @@
 // seqsync: the command-line tool, a thin layer over the library.
 // Exit codes: 0 success, 2 bad input or configuration, 1 a failing machine or any other failure
-// (run_reporting_errors, cli_common.hpp).
+// (run_reporting_errors, cli_common.hpp), 130 and 143 interrupted by SIGINT and SIGTERM.
 #include <iostream>
 
 #include "cli_common.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/interrupt.hpp"
 #include "seqsync/learn/classifier.hpp"
 #include "seqsync/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace seqsync;
+  // First, before any thread starts: SIGINT and SIGTERM remove temporary outputs (exit 130, 143).
+  install_interrupt_handling();
   seqsync::silence_libraries();
   CLI::App app{"seqsync: learn sequential bimanual skills from demonstrations, with synchronisation points"};
   app.set_version_flag("--version", std::string("seqsync ") + kVersion);

@@ -18,6 +18,7 @@ seqsync_test(task_json_test data/task_json_test.cpp seqsync::data)
 seqsync_test(json_field_test data/json_field_test.cpp seqsync::data)
 seqsync_test(atomic_output_test data/atomic_output_test.cpp seqsync::data)
 seqsync_test(speed_test data/speed_test.cpp seqsync::data)
+seqsync_test(memory_test data/memory_test.cpp seqsync::data)
 seqsync_test(parallel_test data/parallel_test.cpp seqsync::data)
 seqsync_test(sequence_graph_test sequence/sequence_graph_test.cpp seqsync::sequence)
 seqsync_test(sync_points_test sync/sync_points_test.cpp seqsync::sync seqsync::teach)
@@ -37,6 +38,9 @@ seqsync_test(model_io_test learn/model_io_test.cpp seqsync::learn seqsync::teach
 seqsync_test(executor_test execute/executor_test.cpp seqsync::execute seqsync::teach)
 seqsync_test(kinematic_teacher_test teach/kinematic_teacher_test.cpp seqsync::teach seqsync::sync)
 seqsync_test(cli_test app/cli_test.cpp seqsync::data)
+if(SEQSYNC_BUILD_SIM)
+  target_compile_definitions(cli_test PRIVATE SEQSYNC_WITH_SIM=1)  # the tests of teach, eval and demo
+endif()
 # The shipped seqsync keeps the system allocator; only seqsync-bench replaces malloc.
 if(SEQSYNC_SANITIZE)
   set(seqsync_sanitized 1)

@@ -34,10 +34,12 @@ inline std::string read(const std::filesystem::path& path) {
   return ss.str();
 }
 
-// The names in a folder.
+// The names in a folder, without the marker of the output folders seqsync writes
+// (".seqsync-output", data/atomic_output.hpp: AtomicOutputTest checks it).
 inline std::set<std::string> listing(const std::filesystem::path& dir) {
   std::set<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) names.insert(e.path().filename().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename() != ".seqsync-output") names.insert(e.path().filename().string());
   return names;
 }
 

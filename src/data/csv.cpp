@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "seqsync/data/demo_set.hpp"
@@ -37,24 +38,37 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
 
   // Header: map every column to a feature row, a flow's labels, or t.
   std::vector<std::string_view> fields;
-  split_fields(line, ',', fields);
+  // t, every feature, a label column per flow: more than that is refused before it is split.
+  if (!split_fields(line, ',', fields, 1 + task.features.size() + task.flows.size())) {
+    throw InputError(file, 1,
+                     std::to_string(field_count(line, ',')) + " columns, more than t, the task's " + std::to_string(d) +
+                         " features and " + std::to_string(num_flows) + " label columns");
+  }
   const int num_columns = static_cast<int>(fields.size());
   std::vector<int> feature_of_column(num_columns, -1);
   std::vector<int> flow_of_column(num_columns, -1);
   std::vector<int> column_of_feature(d, -1);
   std::vector<int> column_of_flow(num_flows, -1);
+  // Column names looked up through a hash map: linear in the number of columns.
+  std::unordered_map<std::string_view, int> feature_of_name;
+  feature_of_name.reserve(task.features.size());
+  for (int f = 0; f < d; ++f) feature_of_name.emplace(task.features[f], f);
+  std::unordered_map<std::string_view, int> flow_of_name;
+  for (int k = 0; k < num_flows; ++k) flow_of_name.emplace(task.flows[k].name, k);
   if (fields[0] != "t") throw InputError(file, 1, "first column must be 't', found " + quoted_value(fields[0]));
   for (int c = 1; c < num_columns; ++c) {
     const std::string name(fields[c]);
     if (name.rfind("label:", 0) == 0) {
-      const int flow = task.flow_index(name.substr(6));
+      const auto known = flow_of_name.find(std::string_view(name).substr(6));
+      const int flow = known == flow_of_name.end() ? -1 : known->second;
       if (flow < 0) throw InputError(file, 1, "unknown column " + quoted_value(name) + " (no such flow)");
       if (column_of_flow[flow] >= 0) throw InputError(file, 1, "duplicate column " + quoted_value(name));
       column_of_flow[flow] = c;
       flow_of_column[c] = flow;
       continue;
     }
-    const int feature = task.feature_index(name);
+    const auto known = feature_of_name.find(name);
+    const int feature = known == feature_of_name.end() ? -1 : known->second;
     if (feature < 0) {
       if (name == "t") throw InputError(file, 1, "duplicate column 't'");
       throw InputError(file, 1, "unknown column " + quoted_value(name));
@@ -93,10 +107,11 @@ Demonstration parse_demo_csv(const std::string& text, const std::string& file, D
       }
       throw InputError(file, line_no, "empty line");
     }
-    split_fields(line, ',', fields);
-    if (static_cast<int>(fields.size()) != num_columns) {
-      throw InputError(file, line_no,
-                       "expected " + std::to_string(num_columns) + " fields, found " + std::to_string(fields.size()));
+    if (!split_fields(line, ',', fields, static_cast<size_t>(num_columns)) ||
+        static_cast<int>(fields.size()) != num_columns) {
+      throw InputError(
+          file, line_no,
+          "expected " + std::to_string(num_columns) + " fields, found " + std::to_string(field_count(line, ',')));
     }
     double t = 0.0;
     if (!parse_decimal(fields[0], t))

@@ -1,6 +1,10 @@
 // Demonstration sets: loading a folder, writing one, validation helpers and the content hash.
 #include "seqsync/data/demo_set.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstring>
 #include <fstream>
@@ -55,6 +59,16 @@ bool valid_mp_name(const std::string& s) {
   });
 }
 
+const char* const kDemoFileNameRule =
+    "a plain name ending in .csv, not starting with '.', without '/', '\\' or control characters, in UTF-8";
+
+bool valid_demo_file_name(const std::string& s) {
+  return s.size() > 4 && s.compare(s.size() - 4, 4, ".csv") == 0 && s[0] != '.' &&
+         std::none_of(s.begin(), s.end(),
+                      [](unsigned char c) { return c == '/' || c == '\\' || c < 0x20 || c == 0x7f; }) &&
+         valid_utf8(s);
+}
+
 bool valid_feature_name(const std::string& s) {
   return !s.empty() && s.find_first_of(",\"\n\r") == std::string::npos && valid_utf8(s);
 }
@@ -65,15 +79,48 @@ Eigen::MatrixXd feature_rows(const Eigen::Ref<const Eigen::MatrixXd>& F, const s
   return out;
 }
 
-std::string read_file(const fs::path& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "is a folder, expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path.string(), 0, "read error");
-  return ss.str();
+std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+  // Opened without blocking (a FIFO would wait for a writer), then checked on the open file itself,
+  // so what is read is what was checked.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "is a folder, expected a file");
+    throw InputError(path.string(), 0, std::string("cannot open: ") + std::strerror(err));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(path.string(), 0, std::string("cannot read: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(path.string(), 0, "is a folder, expected a file");
+  if (!S_ISREG(st.st_mode)) {
+    const char* kind = S_ISCHR(st.st_mode)    ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw InputError(path.string(), 0, std::string("is ") + kind + ", expected a regular file");
+  }
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  if (size > max_bytes) {
+    throw InputError(path.string(), 0,
+                     "is " + std::to_string(size) + " bytes, more than the limit of " + std::to_string(max_bytes) +
+                         " bytes for an input file (docs/formats.md, \"Limits\")");
+  }
+  std::string text(static_cast<size_t>(size), '\0');
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t got = ::read(fd, text.data() + done, text.size() - done);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) throw InputError(path.string(), 0, std::string("read error: ") + std::strerror(errno));
+    if (got == 0) break;  // shrank while reading
+    done += static_cast<size_t>(got);
+  }
+  text.resize(done);
+  return text;
 }
 
 DemoSet load_demo_set(const fs::path& dir) {
@@ -90,8 +137,16 @@ DemoSet load_demo_set(const fs::path& dir) {
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0 && entry.is_regular_file())
-      names.push_back(name);
+    // Hidden files (".demo.csv", "..csv": editors' and other tools' copies) are not demonstrations.
+    if (name.size() <= 4 || name.compare(name.size() - 4, 4, ".csv") != 0 || name[0] == '.') continue;
+    // Every demonstration is read and written back under its name (segment, teach): one rule for both.
+    if (!valid_demo_file_name(name))
+      throw InputError((dir / name).string(), 0,
+                       "invalid demonstration file name " + quoted_value(name) + " (" + kDemoFileNameRule + ")");
+    std::error_code kind;
+    if (!entry.is_regular_file(kind))
+      throw InputError((dir / name).string(), 0, "is not a regular file (a demonstration is a CSV file)");
+    names.push_back(name);
   }
   if (ec) throw InputError(dir.string(), 0, "cannot list folder: " + ec.message());
   std::sort(names.begin(), names.end());  // byte-wise order
@@ -118,9 +173,9 @@ DemoSet load_demo_set(const fs::path& dir) {
         const auto& names = set.mp_names[static_cast<size_t>(set.task.flow_index(flow))];
         for (const auto& [mp, goal] : mps)
           if (std::find(names.begin(), names.end(), mp) == names.end())
-            throw InputError(
-                goals_path.string(), 0,
-                "flows." + flow + "." + mp + ": no demonstration labels flow '" + flow + "' with MP '" + mp + "'");
+            throw InputError(goals_path.string(), 0,
+                             "flows." + flow + "." + mp + ": no demonstration labels flow " + quoted_value(flow) +
+                                 " with MP " + quoted_value(mp));
       }
     }
   }
@@ -171,9 +226,9 @@ void save_demo_set(const DemoSet& set, const fs::path& dir, bool force) {
   std::vector<std::string> names;
   for (const auto& demo : set.demos) {
     const std::string& n = demo.name;
-    if (n.size() <= 4 || n.compare(n.size() - 4, 4, ".csv") != 0 || n.find('/') != std::string::npos ||
-        n.find('\\') != std::string::npos || n[0] == '.')
-      throw InputError(dir.string(), 0, "invalid demonstration file name '" + n + "' (a plain name ending in .csv)");
+    if (!valid_demo_file_name(n))
+      throw InputError(dir.string(), 0,
+                       "invalid demonstration file name " + quoted_value(n) + " (" + kDemoFileNameRule + ")");
     names.push_back(n);
   }
   std::sort(names.begin(), names.end());

@@ -8,6 +8,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 
@@ -76,7 +77,7 @@ GoalSet parse_goals_json(const std::string& text, const std::string& file, const
     int controls = -1;
     if (task != nullptr) {
       const int c = task->flow_index(name);
-      if (c < 0) flows.fail("unknown flow '" + name + "'");
+      if (c < 0) flows.fail("unknown flow " + quoted_value(name));
       controls = static_cast<int>(task->flows[c].controls.size());
     }
     if (!flow.value().is_object()) flow.fail("must be an object {MP: goal}");
@@ -87,7 +88,7 @@ GoalSet parse_goals_json(const std::string& text, const std::string& file, const
       MpGoal goal;
       goal.frame = g["frame"].string();
       if (task != nullptr && !valid_goal_frame(*task, goal.frame))
-        g["frame"].fail("'" + goal.frame + "' is neither \"world\" nor an object with .x/.y/.z features");
+        g["frame"].fail(quoted_value(goal.frame) + " is neither \"world\" nor an object with .x/.y/.z features");
       const JsonField v = g["goal"];
       if (!v.value().is_array() || v.value().empty()) v.fail("must be a non-empty array of numbers");
       const std::vector<JsonField> values = v.items();

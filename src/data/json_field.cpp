@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 
@@ -11,7 +12,9 @@ JsonField::JsonField(const nlohmann::json& value, std::string file, std::string 
     : value_(&value), file_(std::move(file)), path_(std::move(path)) {}
 
 void JsonField::fail(const std::string& what) const {
-  throw InputError(file_, 0, path_.empty() ? what : path_ + ": " + what);
+  // A path is built from the file's own keys: a hostile key is cut like a bad value (quoted_value).
+  const std::string path = path_.size() <= 200 ? path_ : path_.substr(0, 80) + "..." + path_.substr(path_.size() - 80);
+  throw InputError(file_, 0, path.empty() ? what : path + ": " + what);
 }
 
 std::string JsonField::type_name() const {
@@ -175,7 +178,8 @@ std::pair<double, double> JsonField::interval(double min, double max) const {
 void JsonField::check_format(const char* expected, bool required) const {
   if (required || has("format")) {
     const std::string format = (*this)["format"].string();
-    if (format != expected) (*this)["format"].fail("is '" + format + "', expected '" + expected + "'");
+    if (format != expected)
+      (*this)["format"].fail("is " + quoted_value(format) + ", expected " + quoted_value(expected));
   }
   if (required || has("version")) {
     const JsonField version = (*this)["version"];

@@ -1,33 +1,38 @@
 // Reader and writer of task.json (format: docs/formats.md).
 #include <algorithm>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
 
 namespace {
 
-// flows[i].controls or .contacts: feature names, each known and listed once.
-std::vector<int> parse_feature_list(const JsonField& flow, const char* key, const Task& task, bool required) {
+using FeatureIndex = std::unordered_map<std::string, int>;
+
+// flows[i].controls, .contacts or .commands: feature names, each known and listed once.
+std::vector<int> parse_feature_list(const JsonField& flow, const char* key, const FeatureIndex& index_of,
+                                    bool required) {
   std::vector<int> out;
   if (!flow.has(key)) {
     if (required) flow.fail(std::string("missing \"") + key + "\"");
     return out;
   }
   const JsonField list = flow[key];
-  std::set<int> seen;
+  std::unordered_set<int> seen;
   for (const JsonField& item : list.items()) {
     const std::string name = item.string();
-    const int index = task.feature_index(name);
-    if (index < 0) item.fail("unknown feature '" + name + "'");
-    if (!seen.insert(index).second) item.fail("feature '" + name + "' is listed twice");
-    out.push_back(index);
+    const auto it = index_of.find(name);
+    if (it == index_of.end()) item.fail("unknown feature " + quoted_value(name));
+    if (!seen.insert(it->second).second) item.fail("feature " + quoted_value(name) + " is listed twice");
+    out.push_back(it->second);
   }
   if (required && out.empty()) list.fail("must not be empty");
   return out;
@@ -43,12 +48,16 @@ Task task_from_json(const JsonField& j, const char* expected_format) {
   task.rate_hz = j["rate_hz"].positive();
   if (!j.has("features")) j.fail("missing \"features\": an array of feature names");
   const JsonField features = j["features"];
+  // Names looked up through hash maps: a task of 100,000 features is read in linear time.
+  FeatureIndex index_of;
+  std::unordered_set<std::string> flow_names;
   for (const JsonField& f : features.items()) {
     const std::string name = f.string();
     if (!valid_feature_name(name))
-      f.fail("invalid feature name '" + name + "' (non-empty, no comma, double quote or newline)");
-    if (name == "t" || name.rfind("label:", 0) == 0) f.fail("feature name '" + name + "' is reserved");
-    if (task.feature_index(name) >= 0) f.fail("feature '" + name + "' is listed twice");
+      f.fail("invalid feature name " + quoted_value(name) + " (non-empty, no comma, double quote or newline)");
+    if (name == "t" || name.rfind("label:", 0) == 0) f.fail("feature name " + quoted_value(name) + " is reserved");
+    if (!index_of.emplace(name, static_cast<int>(task.features.size())).second)
+      f.fail("feature " + quoted_value(name) + " is listed twice");
     task.features.push_back(name);
   }
   if (task.features.empty()) features.fail("must not be empty");
@@ -59,15 +68,17 @@ Task task_from_json(const JsonField& j, const char* expected_format) {
     FlowSpec flow;
     const JsonField name = f["name"];
     flow.name = name.string();
-    if (!valid_flow_name(flow.name)) name.fail("invalid flow name '" + flow.name + "' (must match [A-Za-z0-9_]+)");
-    if (task.flow_index(flow.name) >= 0) name.fail("flow '" + flow.name + "' is listed twice");
-    flow.controls = parse_feature_list(f, "controls", task, true);
-    flow.contacts = parse_feature_list(f, "contacts", task, false);
-    flow.commands = parse_feature_list(f, "commands", task, false);
+    if (!valid_flow_name(flow.name))
+      name.fail("invalid flow name " + quoted_value(flow.name) + " (must match [A-Za-z0-9_]+)");
+    if (!flow_names.insert(flow.name).second) name.fail("flow " + quoted_value(flow.name) + " is listed twice");
+    flow.controls = parse_feature_list(f, "controls", index_of, true);
+    flow.contacts = parse_feature_list(f, "contacts", index_of, false);
+    flow.commands = parse_feature_list(f, "commands", index_of, false);
     if (f.has("commands")) {
+      const std::unordered_set<int> controls(flow.controls.begin(), flow.controls.end());
       const std::vector<JsonField> items = f["commands"].items();
       for (size_t i = 0; i < flow.commands.size(); ++i)
-        if (std::find(flow.controls.begin(), flow.controls.end(), flow.commands[i]) == flow.controls.end())
+        if (controls.count(flow.commands[i]) == 0)
           items[i].fail("command '" + task.features[flow.commands[i]] + "' is not one of the flow's controls");
     }
     task.flows.push_back(std::move(flow));

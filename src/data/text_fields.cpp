@@ -1,5 +1,6 @@
 #include "seqsync/data/text_fields.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -8,14 +9,19 @@
 
 namespace seqsync {
 
-void split_fields(std::string_view line, char separator, std::vector<std::string_view>& out) {
+size_t field_count(std::string_view line, char separator) {
+  return static_cast<size_t>(std::count(line.begin(), line.end(), separator)) + 1;
+}
+
+bool split_fields(std::string_view line, char separator, std::vector<std::string_view>& out, size_t max_fields) {
   out.clear();
+  if (field_count(line, separator) > max_fields) return false;
   size_t begin = 0;
   while (true) {
     const size_t at = line.find(separator, begin);
     if (at == std::string_view::npos) {
       out.push_back(line.substr(begin));
-      return;
+      return true;
     }
     out.push_back(line.substr(begin, at - begin));
     begin = at + 1;

@@ -6,8 +6,10 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <thread>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/interrupt.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/random.hpp"
 #include "seqsync/segment/score.hpp"
@@ -62,6 +64,16 @@ std::string check(const EvalConfig& config) {
   if (!(config.max_start_offset >= 0.0) || !std::isfinite(config.max_start_offset))
     return "the start offset bound must be non-negative";
   return "";
+}
+
+std::uint64_t eval_bytes(const EvalConfig& config) {
+  sim::TeacherConfig tc;
+  tc.scene = sim::SceneModel::load(config.scene);
+  tc.demonstrations = config.demos;
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int parallel = std::min(config.trials, config.threads > 0 ? config.threads : cores);
+  const double bytes = 2.0 * static_cast<double>(sim::teaching_bytes(tc)) * parallel;
+  return bytes >= 1.8e19 ? UINT64_MAX : static_cast<std::uint64_t>(bytes);
 }
 
 std::uint64_t trial_seed(std::uint64_t seed, int trial) {
@@ -188,6 +200,7 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
   std::vector<TrialRun> runs;
   sim::Simulation simulation(scene);
   for (const std::string& name : config.approaches) {
+    if (interrupt_requested()) return {};  // an unfinished trial is not counted
     ReproduceConfig rc;
     const ReproduceRun r = run_approach(config, d, name, simulation, rc);
     TrialRun out;
@@ -213,6 +226,7 @@ EvalResult evaluate(const EvalConfig& config) {
   int done = 0;
   std::mutex progress_mutex;
   run_parallel(config.trials, config.threads, [&](int t) {
+    if (interrupt_requested()) return;
     std::exception_ptr failure;
     try {
       per_trial[t] = run_trial(config, t, scene);
@@ -232,6 +246,7 @@ EvalResult evaluate(const EvalConfig& config) {
   result.scene = scene->name();
   for (const auto& name : config.approaches) result.approaches[name];
   for (auto& runs : per_trial) {
+    result.finished_trials += runs.empty() ? 0 : 1;
     for (TrialRun& r : runs) {
       ApproachSummary& s = result.approaches[r.approach];
       ++s.trials;
@@ -254,6 +269,7 @@ EvalResult evaluate(const EvalConfig& config) {
   }
   for (auto& [name, s] : result.approaches)
     if (s.sync_gaps_measured > 0) s.sync_gap_mean /= s.sync_gaps_measured;
+  result.interrupted = result.finished_trials < config.trials;
   return result;
 }
 

@@ -47,14 +47,20 @@ nlohmann::json eval_json(const EvalResult& result) {
         {"error_cases", error_cases_json(s.error_cases)},
         {"sync_gap_ticks", {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}}};
   }
-  return {{"scene", result.scene},
-          {"trials", result.config.trials},
-          {"labels", result.config.segmented ? "segmented" : "truth"},
-          {"teacher", sim::to_string(result.config.teacher)},
-          {"labelling", result.config.thesis_labelling ? "thesis" : "seqsync"},
-          {"seed", result.config.seed},
-          {"approaches", approaches},
-          {"versus_sync", versus_sync(result)}};
+  nlohmann::json j = {{"scene", result.scene},
+                      {"trials", result.config.trials},
+                      {"labels", result.config.segmented ? "segmented" : "truth"},
+                      {"teacher", sim::to_string(result.config.teacher)},
+                      {"labelling", result.config.thesis_labelling ? "thesis" : "seqsync"},
+                      {"seed", result.config.seed},
+                      {"approaches", approaches},
+                      {"versus_sync", versus_sync(result)}};
+  // Only an interrupted evaluation has these (docs/formats.md): the trials asked for stay in "trials".
+  if (result.interrupted) {
+    j["interrupted"] = true;
+    j["finished_trials"] = result.finished_trials;
+  }
+  return j;
 }
 
 }  // namespace seqsync::eval

@@ -9,6 +9,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/learn/hierarchy.hpp"
 #include "seqsync/learn/skill_model.hpp"
@@ -119,7 +120,7 @@ const std::vector<Field<SkillModel>>& option_fields() {
        [](const JsonField& f, SkillModel& m) {
          const std::string name = read_string(f);
          if (!parse_classifier_type(name, m.classifier.type))
-           f.fail("unknown classifier '" + name + "' (expected " + classifier_choices() + ")");
+           f.fail("unknown classifier " + quoted_value(name) + " (expected " + classifier_choices() + ")");
        },
        nullptr},
       {"joint_gate", true, [](const SkillModel& m, json& o) { o["joint_gate"] = m.joint_gate; },
@@ -237,8 +238,8 @@ std::vector<int> read_classifier_features(const JsonField& features, const Task&
   for (const JsonField& item : features.items()) {
     const std::string name = read_string(item);
     const int f = task.feature_index(name);
-    if (f < 0) features.fail("unknown feature '" + name + "'");
-    if (!seen.insert(f).second) features.fail("feature '" + name + "' listed twice");
+    if (f < 0) features.fail("unknown feature " + quoted_value(name));
+    if (!seen.insert(f).second) features.fail("feature " + quoted_value(name) + " listed twice");
     out.push_back(f);
   }
   if (out.empty()) features.fail("must not be empty");
@@ -266,7 +267,7 @@ TransitionClassifier read_classifier(const JsonField& j, const Task& task, int n
     return c;
   }
   const ClassifierRow* row = find_classifier(kind);
-  if (row == nullptr) kind_field.fail("unknown classifier kind '" + kind + "'");
+  if (row == nullptr) kind_field.fail("unknown classifier kind " + quoted_value(kind));
   std::vector<const char*> fields = kTrainedFields;
   fields.insert(fields.end(), row->fields.begin(), row->fields.end());
   check_keys(j, fields);
@@ -313,7 +314,7 @@ void read_node(const JsonField& n, const SkillModel& model, int flow_index, cons
   const JsonField frame = n["goal_frame"];
   node.goal_frame = read_string(frame);
   if (!valid_goal_frame(task, node.goal_frame))
-    frame.fail("'" + node.goal_frame + "' is neither \"world\" nor an object of the task");
+    frame.fail(quoted_value(node.goal_frame) + " is neither \"world\" nor an object of the task");
   // Absent in model files written before learned speeds (and for an MP seen at rest only): the
   // executor's default attractor speed.
   if (n.has("max_speed")) {
@@ -326,9 +327,9 @@ void read_node(const JsonField& n, const SkillModel& model, int flow_index, cons
   for (const JsonField& s : successors.items()) {
     const std::string name = read_string(s);
     const int idx = flow.node_index(name);
-    if (idx < 0) successors.fail("unknown MP '" + name + "'");
+    if (idx < 0) successors.fail("unknown MP " + quoted_value(name));
     if (std::find(node.successors.begin(), node.successors.end(), idx) != node.successors.end())
-      successors.fail("MP '" + name + "' listed twice");
+      successors.fail("MP " + quoted_value(name) + " listed twice");
     node.successors.push_back(idx);
   }
   // With a higher level (hierarchical, combination) it decides: flow nodes are terminal.
@@ -385,7 +386,8 @@ ModelFlow read_flow(const JsonField& f, const SkillModel& model, int c) {
   const JsonField name = f["name"];
   flow.name = read_string(name);
   const std::string& task_flow = model.task.flows[c].name;
-  if (flow.name != task_flow) name.fail("'" + flow.name + "' does not match task flow '" + task_flow + "'");
+  if (flow.name != task_flow)
+    name.fail(quoted_value(flow.name) + " does not match task flow " + quoted_value(task_flow));
   const JsonField nodes = f["nodes"];
   if (!nodes.value().is_array()) nodes.fail("expected an array");
   if (nodes.size() == 0) nodes.fail("a flow needs at least one node");
@@ -395,14 +397,14 @@ ModelFlow read_flow(const JsonField& f, const SkillModel& model, int c) {
     ModelNode node;
     const JsonField mp = n["mp"];
     node.mp = read_string(mp);
-    if (!valid_mp_name(node.mp)) mp.fail("invalid MP name '" + node.mp + "'");
-    if (flow.node_index(node.mp) >= 0) mp.fail("MP '" + node.mp + "' listed twice");
+    if (!valid_mp_name(node.mp)) mp.fail("invalid MP name " + quoted_value(node.mp));
+    if (flow.node_index(node.mp) >= 0) mp.fail("MP " + quoted_value(node.mp) + " listed twice");
     flow.nodes.push_back(std::move(node));
   }
   for (size_t i = 0; i < items.size(); ++i) read_node(items[i], model, c, flow, flow.nodes[i]);
   const JsonField initial = f["initial"];
   flow.initial_node = flow.node_index(read_string(initial));
-  if (flow.initial_node < 0) initial.fail("unknown MP '" + initial.string() + "'");
+  if (flow.initial_node < 0) initial.fail("unknown MP " + quoted_value(initial.string()));
   const JsonField transitions = f["transitions"];
   if (!transitions.value().is_array()) transitions.fail("expected an array");
   for (const JsonField& t : transitions.items()) flow.transitions.push_back(read_transition(t, c, flow));
@@ -585,7 +587,7 @@ CombinationNode read_combination_node(const JsonField& n, const SkillModel& mode
   const JsonField mps = n["mps"];
   if (!mps.value().is_object()) mps.fail("expected an object {FLOW: MP}");
   for (const ModelFlow& flow : model.flows) {
-    if (!mps.has(flow.name.c_str())) mps.fail("missing flow '" + flow.name + "'");
+    if (!mps.has(flow.name.c_str())) mps.fail("missing flow " + quoted_value(flow.name));
     node.mps.push_back(read_mp(mps[flow.name.c_str()], flow));
   }
   if (mps.value().size() != model.flows.size()) mps.fail("unknown flow");
@@ -631,7 +633,8 @@ PhaseFlow read_phase_flow(const JsonField& f, const SkillModel& model, int c) {
   check_keys(f, {"name", "entry", "mps"});
   const ModelFlow& flow = model.flows[c];
   const JsonField name = f["name"];
-  if (read_string(name) != flow.name) name.fail("'" + name.string() + "' does not match task flow '" + flow.name + "'");
+  if (read_string(name) != flow.name)
+    name.fail(quoted_value(name.string()) + " does not match task flow " + quoted_value(flow.name));
   PhaseFlow out;
   const JsonField mps = f["mps"];
   if (!mps.value().is_array()) mps.fail("expected an array");
@@ -673,7 +676,7 @@ PhaseNode read_phase(const JsonField& n, const SkillModel& model, int count, int
   const std::vector<int> contacts = contact_features(model.task);
   for (int f : contacts) {
     const std::string& feature = model.task.features[f];
-    if (!values.has(feature.c_str())) values.fail("missing contact feature '" + feature + "'");
+    if (!values.has(feature.c_str())) values.fail("missing contact feature " + quoted_value(feature));
     phase.contacts.push_back(read_int(values[feature.c_str()], 0, 1));
   }
   if (values.value().size() != contacts.size()) values.fail("a feature that is not a contact feature of the task");
@@ -741,7 +744,7 @@ const std::vector<Field<SkillModel>>& model_fields() {
       {"approach", true, [](const SkillModel& m, json& o) { o["approach"] = to_string(m.approach); },
        [](const JsonField& f, SkillModel& m) {
          const std::string name = read_string(f);
-         if (!parse_approach(name, m.approach)) f.fail("unknown approach '" + name + "'");
+         if (!parse_approach(name, m.approach)) f.fail("unknown approach " + quoted_value(name));
        },
        nullptr},
       {"options", true, [](const SkillModel& m, json& o) { o["options"] = write_fields(option_fields(), m); },

@@ -63,7 +63,11 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
     if (!lines.next(line))
       throw InputError(file, lines.number(), "no 'Frame<TAB>Time<TAB>...' column row: not a Qualisys TSV export");
     if (line.empty()) continue;
-    split_fields(line, '\t', fields);
+    if (!split_fields(line, '\t', fields)) {
+      throw InputError(file, lines.number(),
+                       std::to_string(field_count(line, '\t')) + " fields, more than the limit of " +
+                           std::to_string(kMaxLineFields) + " (docs/formats.md, \"Limits\")");
+    }
     if (fields[0] == "Frame") break;
     if (fields.size() < 2 || fields[0].empty())
       throw InputError(file, lines.number(),
@@ -132,11 +136,15 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
       if (!lines.next(rest) && !text.empty() && text.back() == '\n') break;  // one empty line at the very end
       throw InputError(file, line_no, "empty line");
     }
-    split_fields(line, '\t', fields);
-    if (fields.size() == static_cast<size_t>(3 * M + 3) && fields.back().empty()) fields.pop_back();
+    // A trailing tab is allowed: one empty field more.
+    if (!split_fields(line, '\t', fields, static_cast<size_t>(3 * M + 3)))
+      fields.clear();
+    else if (fields.size() == static_cast<size_t>(3 * M + 3) && fields.back().empty())
+      fields.pop_back();
     if (fields.size() != static_cast<size_t>(3 * M + 2))
       throw InputError(file, line_no,
-                       "expected " + std::to_string(3 * M + 2) + " fields, found " + std::to_string(fields.size()));
+                       "expected " + std::to_string(3 * M + 2) + " fields, found " +
+                           std::to_string(fields.empty() ? field_count(line, '\t') : fields.size()));
     int frame = 0;
     double t = 0.0;
     if (!parse_int(fields[0], frame))

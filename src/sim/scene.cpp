@@ -32,7 +32,15 @@ namespace fs = std::filesystem;
 std::mutex warning_mutex;
 std::string warning_text;
 
-void on_mujoco_error(const char* msg) { throw std::runtime_error(std::string("MuJoCo error: ") + msg); }
+// MuJoCo's errors end the call that raised them. Running out of memory is the machine's failure, said
+// with what to change; anything else is MuJoCo's own message.
+void on_mujoco_error(const char* msg) {
+  const std::string text(msg);
+  if (text.find("allocate") != std::string::npos || text.find("memory") != std::string::npos)
+    throw MachineError("out of memory: MuJoCo could not allocate a simulation (" + text +
+                       "); run fewer simulations at once (--threads) or free memory");
+  throw std::runtime_error("MuJoCo error: " + text);
+}
 
 void on_mujoco_warning(const char* msg) {
   std::lock_guard<std::mutex> lock(warning_mutex);

@@ -9,9 +9,11 @@
 #include <set>
 #include <sstream>
 
+#include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/sim/outcome.hpp"
 #include "seqsync/sim/scene.hpp"
 
@@ -82,7 +84,7 @@ class SceneReader {
     std::filesystem::path p(s);
     if (p.is_relative()) p = spec_.file.parent_path() / p;
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(p, ec)) f.fail("no such file '" + p.string() + "'");
+    if (!std::filesystem::is_regular_file(p, ec)) f.fail("no such file " + quoted_value(p.string()));
     return p;
   }
 
@@ -120,7 +122,7 @@ class SceneReader {
       ArmSpec a;
       a.flow = f["name"].name();
       if (!valid_flow_name(a.flow)) f["name"].fail("a flow name has only letters, digits and '_'");
-      if (spec_.flow_index(a.flow) >= 0) f["name"].fail("flow '" + a.flow + "' is listed twice");
+      if (spec_.flow_index(a.flow) >= 0) f["name"].fail("flow " + quoted_value(a.flow) + " is listed twice");
       a.joints = f["joints"].names();
       if (a.joints.size() < 3 || a.joints.size() > 8) f["joints"].fail("an arm has 3 to 8 joints");
       a.hand_site = f["hand_site"].name();
@@ -150,14 +152,14 @@ class SceneReader {
         MovementPrimitive mp;
         mp.name = m["name"].name();
         for (const auto& other : a.mps)
-          if (other.name == mp.name) m["name"].fail("MP '" + mp.name + "' is listed twice");
+          if (other.name == mp.name) m["name"].fail("MP " + quoted_value(mp.name) + " is listed twice");
         mp.goal = m["goal"].vector3();
         mp.frame = m.has("frame") ? m["frame"].name() : kWorldFrame;
         mp.omega = m.has("omega") ? m["omega"].positive() : 0.0;
         mp.max_speed = m.has("max_speed") ? m["max_speed"].positive() : 0.0;
         mp.grip = m.boolean_or("grip", false);
         if (m.has("grip") && !a.has_gripper())
-          m["grip"].fail("flow '" + a.flow + "' has no gripper (see the flow's \"gripper\")");
+          m["grip"].fail("flow " + quoted_value(a.flow) + " has no gripper (see the flow's \"gripper\")");
         a.mps.push_back(std::move(mp));
       }
       if (a.mps.empty()) f["mps"].fail("a flow needs at least one MP");
@@ -172,7 +174,7 @@ class SceneReader {
       s.name = o["name"].name();
       if (!valid_flow_name(s.name)) o["name"].fail("an object name has only letters, digits and '_'");
       if (spec_.flow_index(s.name) >= 0 || spec_.object_index(s.name) >= 0 || s.name == kWorldFrame)
-        o["name"].fail("'" + s.name + "' is already a flow, an object or the world");
+        o["name"].fail(quoted_value(s.name) + " is already a flow, an object or the world");
       s.body = o["body"].name();
       s.orientation = o.boolean_or("orientation", false);
       if (auto j = o.find("jitter")) {
@@ -197,7 +199,7 @@ class SceneReader {
     const std::string name = f.name();
     for (size_t g = 0; g < spec_.geom_groups.size(); ++g)
       if (spec_.geom_groups[g].name == name) return static_cast<int>(g);
-    f.fail("no geom group named '" + name + "' (see \"geom_groups\")");
+    f.fail("no geom group named " + quoted_value(name) + " (see \"geom_groups\")");
   }
 
   std::pair<int, int> group_pair(const JsonField& f) const {
@@ -237,7 +239,8 @@ class SceneReader {
       for (size_t k = 0; k < mps.size(); ++k) {
         const std::string& frame = spec_.arms[c].mps[k].frame;
         if (frame != kWorldFrame && spec_.object_index(frame) < 0)
-          mps[k]["frame"].fail("goal frame '" + frame + "' is neither \"world\" nor an object of the scene");
+          mps[k]["frame"].fail("goal frame " + quoted_value(frame) +
+                               " is neither \"world\" nor an object of the scene");
       }
     }
   }
@@ -261,13 +264,13 @@ class SceneReader {
     const std::string s = f.name();
     if (s == "any") return -1;
     const int flow = spec_.flow_index(s);
-    if (flow < 0) f.fail("no flow named '" + s + "' (or \"any\")");
+    if (flow < 0) f.fail("no flow named " + quoted_value(s) + " (or \"any\")");
     return flow;
   }
 
   int object(const JsonField& f) const {
     const int o = spec_.object_index(f.name());
-    if (o < 0) f.fail("no object named '" + f.name() + "'");
+    if (o < 0) f.fail("no object named " + quoted_value(f.name()));
     return o;
   }
 
@@ -336,7 +339,7 @@ class SceneReader {
       const std::string r = f["region"].name();
       for (size_t i = 0; i < spec_.regions.size(); ++i)
         if (spec_.regions[i].name == r) c.region = static_cast<int>(i);
-      if (c.region < 0) f["region"].fail("no region named '" + r + "' (see \"regions\")");
+      if (c.region < 0) f["region"].fail("no region named " + quoted_value(r) + " (see \"regions\")");
     } else if (k == "height") {
       f.allow_only({kind, "above", "below", "from_start", "for"});
       if (f.has("above") == f.has("below")) f.fail("a height condition has exactly one of \"above\" and \"below\"");
@@ -372,11 +375,11 @@ class SceneReader {
   int named(const JsonField& ref) {
     const std::string name = ref.name();
     if (const auto it = named_index_.find(name); it != named_index_.end()) {
-      if (it->second < 0) ref.fail("condition '" + name + "' refers to itself");
+      if (it->second < 0) ref.fail("condition " + quoted_value(name) + " refers to itself");
       return it->second;
     }
     if (!named_field_ || !named_field_->has(name.c_str()))
-      ref.fail("no condition named '" + name + "' (see \"conditions\")");
+      ref.fail("no condition named " + quoted_value(name) + " (see \"conditions\")");
     named_index_[name] = -1;  // being read: a cycle refers back to it
     const int i = condition((*named_field_)[name.c_str()]);
     named_index_[name] = i;
@@ -420,7 +423,7 @@ class SceneReader {
     TeacherVariant out;
     out.flows.resize(spec_.arms.size());
     for (const std::string& name : v.keys())
-      if (spec_.flow_index(name) < 0) v[name.c_str()].fail("no flow named '" + name + "'");
+      if (spec_.flow_index(name) < 0) v[name.c_str()].fail("no flow named " + quoted_value(name));
     for (size_t c = 0; c < spec_.arms.size(); ++c) {
       const JsonField steps = v[spec_.arms[c].flow.c_str()];
       for (const JsonField& s : steps.items()) {
@@ -456,7 +459,7 @@ class SceneReader {
         rule.reason = r["failure"].name();
         if (!valid_flow_name(rule.reason)) r["failure"].fail("a reason has only letters, digits and '_'");
         if (rule.reason == kTimeout || rule.reason == kSimError)
-          r["failure"].fail("'" + rule.reason + "' is seqsync's own reason");
+          r["failure"].fail(quoted_value(rule.reason) + " is seqsync's own reason");
       }
       rule.when = condition(r["when"]);
       rule.detail = r.has("detail") ? r["detail"].string() : (rule.success ? "the task was solved" : rule.reason);
@@ -592,15 +595,9 @@ SceneSpec parse_scene_text(const std::string& text, const std::filesystem::path&
 }
 
 SceneSpec read_scene_file(const std::filesystem::path& file) {
-  const std::string name = file.string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name, 0, "scene file not found");
-  if (std::filesystem::file_size(file, ec) > (16u << 20)) throw InputError(name, 0, "a scene file is at most 16 MB");
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in.good() && !in.eof()) throw InputError(name, 0, "cannot read the scene file");
-  return parse_scene_text(text.str(), file);
+  if (!std::filesystem::exists(file, ec)) throw InputError(file.string(), 0, "scene file not found");
+  return parse_scene_text(read_file(file, kMaxSceneFileBytes), file);
 }
 
 Task scene_task(const SceneSpec& spec, double rate_hz) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/memory.hpp"
 #include "seqsync/data/random.hpp"
 #include "seqsync/sim/simulation.hpp"
 
@@ -32,6 +33,14 @@ std::string check(const TeacherConfig& config) {
     return "control rate must be in [10, 500] Hz";
   if (!(config.max_duration >= 0.0 && config.max_duration <= 600.0)) return "max duration must be in [0, 600] s";
   return "";
+}
+
+std::uint64_t teaching_bytes(const TeacherConfig& config) {
+  const SceneSpec& spec = config.scene->spec();
+  const double seconds = config.max_duration > 0.0 ? config.max_duration : spec.teacher.max_duration;
+  const Task task = scene_task(spec, config.control_rate_hz);
+  return recording_bytes(config.demonstrations, config.control_rate_hz, seconds,
+                         static_cast<double>(task.features.size() + 1 + task.flows.size()));
 }
 
 namespace {

@@ -212,6 +212,20 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     throw InputError(where, 0,
                      "synchronisation points need at least two demonstrations, found " + std::to_string(num_demos));
   }
+  // The limits come first, on counts alone: nothing product-sized is allocated before them.
+  {
+    long long transitions = 0;
+    for (const auto& g : graphs) transitions += static_cast<long long>(g.transitions.size());
+    if (transitions > kMaxSyncTransitions) {
+      throw InputError(where, 0,
+                       std::to_string(transitions) +
+                           " different transitions in the flows' sequence graphs, more than "
+                           "the limit of " +
+                           std::to_string(kMaxSyncTransitions) +
+                           " for synchronisation points (docs/formats.md, \"Limits\"); are the labels right? A "
+                           "label that changes every sample makes every sample an MP");
+    }
+  }
   SyncAnalysis out;
   out.demonstrations = num_demos;
   out.config = given;
@@ -267,6 +281,24 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
     }
   }
 
+  // Matching pairs entries' switches demonstration by demonstration, min(count a, count b) of them:
+  // counted before any is stored.
+  {
+    long long matched = 0;
+    for (size_t ea = 0; ea < entries.size(); ++ea)
+      for (size_t eb = ea + 1; eb < entries.size(); ++eb) {
+        if (!entries[ea].eligible || !entries[eb].eligible || entries[ea].flow == entries[eb].flow) continue;
+        for (int m = 0; m < num_demos; ++m)
+          matched += static_cast<long long>(std::min(entries[ea].by_demo[m].size(), entries[eb].by_demo[m].size()));
+      }
+    if (matched > kMaxMatchedSwitches) {
+      throw InputError(where, 0,
+                       std::to_string(matched) + " matched pairs of switches to compare, more than the limit of " +
+                           std::to_string(kMaxMatchedSwitches) +
+                           " for synchronisation points (docs/formats.md, \"Limits\"); are the labels right?");
+    }
+  }
+
   // Match every pair of eligible entries of different flows, demonstration by demonstration;
   // each matched pair of switches is also attributed to its pair of edges.
   struct EntryPair {
@@ -318,13 +350,13 @@ SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_
         for (size_t kb = 0; kb < graphs[fb].transitions.size(); ++kb) {
           const int eb = entry_of[fb][kb];
           if (!entries[eb].eligible) continue;
-          const EntryPair& ep = compare(ea, eb);
+          EntryPair& ep = compare(ea, eb);
           const auto it = ep.by_edges.find({static_cast<int>(ka), static_cast<int>(kb)});
           if (it == ep.by_edges.end()) continue;
           TransitionPair p;
           p.a = graphs[fa].transitions[ka].id;
           p.b = graphs[fb].transitions[kb].id;
-          p.occurrences = it->second;
+          p.occurrences = std::move(it->second);  // each edge pair is read once
           std::vector<double> diffs;
           int demos = 0;
           for (size_t k = 0; k < p.occurrences.size(); ++k) {

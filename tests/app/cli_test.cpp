@@ -1,10 +1,15 @@
 // The seqsync binary, run as a user would: exit codes, "seqsync: error: FILE:LINE: ..." on
 // stderr, outputs refused or written whole, and the JSON/DOT outputs other tools parse.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -907,6 +912,295 @@ TEST_F(CliTest, GraphAndReplayRefuseBadModels) {
   const fs::path broken = root_ / "broken.json";
   write(broken, "{\n\"format\": \"seqsync-model\",\n");
   expect_error(run("graph " + quote(broken.string())), "seqsync: error: " + broken.string() + ":", "invalid JSON");
+}
+
+// ---- Issue 15: hostile input that parses, concurrent and interrupted writers, resource bounds ----
+
+// Starts `seqsync ARGS` without a shell, stdout and stderr to root_/io/spawn.{out,err}; its PID.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& io) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  const int out = ::open((io / "spawn.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int err = ::open((io / "spawn.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ::dup2(out, 1);
+  ::dup2(err, 2);
+  std::vector<char*> argv;
+  std::string cli = cli_path();
+  argv.push_back(cli.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(cli.c_str(), argv.data());
+  ::_exit(127);
+}
+
+// The exit code of `pid` (128 + N if a signal N ended it), waiting at most `seconds`.
+int wait_exit(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > end) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Waits until `file` contains `text` (or `seconds` pass); whether it did.
+bool wait_for_text(const fs::path& file, const std::string& text, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (read(file).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// Names in `dir` that are temporaries of an atomic output (".NAME.tmp-PID-N").
+std::vector<std::string> temporaries(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& name : listing(dir))
+    if (name.find(".tmp-") != std::string::npos) out.push_back(name);
+  return out;
+}
+
+// A two-flow set (the box task's columns) of two demonstrations of `rows` samples, its labels given
+// per sample by `label(i)`.
+std::map<std::string, std::string> labelled_rows(int rows, const std::function<std::string(int)>& label) {
+  std::map<std::string, std::string> files;
+  files["task.json"] = kTask;
+  for (const char* name : {"a.csv", "b.csv"}) {
+    std::string csv = kHeader;
+    for (int i = 0; i < rows; ++i)
+      csv += std::to_string(0.1 * i) + "," + std::to_string(i % 7) + ",0," + label(i) + "," + label(i) + "\n";
+    files[name] = csv;
+  }
+  return files;
+}
+
+// Issue 15, finding 1: labels that change every sample made sync-points compare every pair of
+// transitions (2,000 per flow: 3.8 GB, then std::bad_alloc). A documented limit refuses such a set
+// at once (exit 2, naming the set and the limit); a label alternating between two MPs over as many
+// samples is a small analysis, and runs.
+TEST_F(CliTest, SyncPointsRefusesAnMpPerSampleBeforeAllocating) {
+  const fs::path set = make_set(labelled_rows(2000, [](int i) { return "M" + std::to_string(i); }), "per-sample");
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run("sync-points " + quote(set.string()));
+  expect_error(r, "seqsync: error: " + set.string() + ": ", "more than the limit of 1000");
+  EXPECT_NE(r.err.find("docs/formats.md"), std::string::npos) << r.err;
+  const Result l = run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()));
+  expect_error(l, "seqsync: error: " + set.string() + ": ", "more than the limit of 1000");
+  EXPECT_FALSE(fs::exists(root_ / "out" / "m.json"));
+
+  const fs::path alternating =
+      make_set(labelled_rows(2000, [](int i) { return std::string(i % 2 == 0 ? "A" : "B"); }), "alternating");
+  const Result a = run("sync-points " + quote(alternating.string()) + " --json");
+  EXPECT_EQ(a.code, 0) << a.err;
+  EXPECT_TRUE(json::parse(a.out).contains("pairs")) << a.out.substr(0, 200);
+  (void)start;
+}
+
+// Issue 15, finding 6: task.json as a link to /dev/zero read for 18 s and 2.1 GB; a FIFO waited for
+// ever. Readers take regular files only, checked on the open file (opened without blocking).
+TEST_F(CliTest, ReadersRefuseDevicesAndFifos) {
+  const fs::path zero = make_set(kGoodSet, "zero");
+  fs::remove(zero / "task.json");
+  fs::create_symlink("/dev/zero", zero / "task.json");
+  expect_error(run("sync-points " + quote(zero.string())), "seqsync: error: " + (zero / "task.json").string() + ": ",
+               "is a character device, expected a regular file");
+
+  const fs::path fifo = make_set(kGoodSet, "fifo");
+  fs::remove(fifo / "task.json");
+  ASSERT_EQ(::mkfifo((fifo / "task.json").c_str(), 0600), 0);
+  const pid_t pid = spawn({"sync-points", fifo.string()}, root_ / "io");
+  EXPECT_EQ(wait_exit(pid, 60.0), 2) << "a FIFO must be refused, not waited on";
+  EXPECT_NE(read(root_ / "io" / "spawn.err").find((fifo / "task.json").string() + ": is a FIFO"), std::string::npos)
+      << read(root_ / "io" / "spawn.err");
+
+  // A demonstration that is a FIFO, and a model that is one.
+  const fs::path csv = make_set(kGoodSet, "csvfifo");
+  fs::remove(csv / "c.csv");
+  ASSERT_EQ(::mkfifo((csv / "c.csv").c_str(), 0600), 0);
+  expect_error(run("sync-points " + quote(csv.string())), "seqsync: error: " + (csv / "c.csv").string() + ": ",
+               "not a regular file");
+  const fs::path model = root_ / "model.json";
+  ASSERT_EQ(::mkfifo(model.c_str(), 0600), 0);
+  expect_error(run("graph " + quote(model.string())), "seqsync: error: " + model.string() + ": ", "is a FIFO");
+}
+
+// Issue 15, finding 6: a 50 MB line of commas took 1.15 GB and a 200 MB header ended in
+// std::bad_alloc without FILE:LINE. A line with more fields than the format allows is refused
+// before it is split: FILE:LINE, and memory of the order of the file.
+TEST_F(CliTest, LinesOfCommasAreRefusedWithoutTheirMemory) {
+  const fs::path row = make_set(kGoodSet, "row");
+  write(row / "c.csv", std::string(kHeader) + "0,0,0,A,A\n" + std::string(50u << 20, ',') + "\n");
+  const Result r = run("sync-points " + quote(row.string()));
+  expect_error(r, "seqsync: error: " + (row / "c.csv").string() + ":3: ", "expected 5 fields, found 52428801");
+
+  const fs::path header = make_set(kGoodSet, "header");
+  write(header / "c.csv", std::string(50u << 20, ',') + "\n0,0,0,A,A\n");
+  expect_error(run("sync-points " + quote(header.string())), "seqsync: error: " + (header / "c.csv").string() + ":1: ",
+               "52428801 columns, more than t, the task's 2 features and 2 label columns");
+  // Both runs above, and every other child of this test: well below the 1.15 GB of before.
+  rusage usage{};
+  ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &usage), 0);
+  EXPECT_LT(usage.ru_maxrss, 600L * 1024) << "KiB";
+}
+
+// Issue 15, finding 8: a set holding ".hidden.csv", "..csv" or "a\b.csv" loaded and learned, but
+// segment then refused to write it back. Hidden files are not demonstrations (skipped); other names
+// every command could not write back are refused at load, naming the file.
+TEST_F(CliTest, HiddenAndUnwritableDemonstrationNames) {
+  std::map<std::string, std::string> files = kGoodSet;
+  files[".hidden.csv"] = "not a demonstration";
+  files["..csv"] = "nor this";
+  const fs::path hidden = make_set(files, "hidden");
+  const Result s = run("sync-points " + quote(hidden.string()) + " --json");
+  EXPECT_EQ(s.code, 0) << s.err;
+  EXPECT_EQ(json::parse(s.out).at("demonstrations"), 3);
+  const fs::path out = root_ / "segmented";
+  const Result g = run("segment " + quote(hidden.string()) + " -o " + quote(out.string()));
+  EXPECT_EQ(g.code, 0) << g.err;
+  EXPECT_EQ(listing(out), (std::set<std::string>{"task.json", "a.csv", "b.csv", "c.csv", "goals.json"}));
+
+  for (const std::string bad : {"a\\b.csv", "tab\tname.csv"}) {
+    std::map<std::string, std::string> odd = kGoodSet;
+    odd[bad] = odd["c.csv"];
+    const fs::path dir = make_set(odd, "odd" + std::to_string(bad.size()));
+    expect_error(run("learn " + quote(dir.string()) + " -o " + quote((root_ / "out" / "m.json").string())),
+                 "seqsync: error: " + (dir / bad).string() + ": ", "invalid demonstration file name");
+    EXPECT_FALSE(fs::exists(root_ / "out" / "m.json"));
+  }
+}
+
+// Issue 15, finding 9: size caps were per option, not on their product: `generate --demos 10000
+// --rate 10000` ended in std::bad_alloc after 16 s at 3.8 GB, `teach --demos 10000` was accepted
+// (3.8 MB per demo). The memory estimated from the options is checked against --max-memory first.
+TEST_F(CliTest, MemoryEstimateRefusesBeforeStarting) {
+  const fs::path gen = root_ / "gen";
+  const Result g = run("generate " + quote(gen.string()) + " --demos 10000 --rate 10000");
+  expect_error(g, "seqsync: error: generate needs about ", "more than the --max-memory of 4.0 GiB");
+  EXPECT_NE(g.err.find("lower --demos or --rate, or raise --max-memory"), std::string::npos) << g.err;
+  EXPECT_FALSE(fs::exists(gen));
+#ifdef SEQSYNC_WITH_SIM
+  const Result t = run("teach box -o " + quote(gen.string()) + " --demos 10000");
+  expect_error(t, "seqsync: error: teach needs about ", "--max-memory");
+  const Result e = run("eval --scene simple --trials 2 --demos 1000 --max-memory 100M");
+  expect_error(e, "seqsync: error: eval needs about ", "more than the --max-memory of 100 MiB");
+#endif
+  // The cap is the user's to set, both ways.
+  expect_error(run("generate " + quote(gen.string()) + " --demos 4 --max-memory 1k"),
+               "seqsync: error: generate needs about ", "more than the --max-memory of 1.0 KiB");
+  expect_error(run("generate " + quote(gen.string()) + " --max-memory lots"), "seqsync: error: ", "--max-memory");
+  const Result ok = run("generate " + quote(gen.string()) + " --demos 2 --rate 20 --max-memory 64M");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+// Issue 15, finding 10: two `generate` runs into one folder both succeeded every time. Without
+// --force exactly one of two concurrent writers wins; the other exits 2 saying the output exists.
+TEST_F(CliTest, OfTwoConcurrentGeneratesExactlyOneWins) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const fs::path dir = root_ / ("race" + std::to_string(attempt));
+    fs::create_directories(root_ / "io" / "a");
+    fs::create_directories(root_ / "io" / "b");
+    const pid_t a =
+        spawn({"generate", dir.string(), "--demos", "3", "--rate", "20", "--seed", "1"}, root_ / "io" / "a");
+    const pid_t b =
+        spawn({"generate", dir.string(), "--demos", "3", "--rate", "20", "--seed", "2"}, root_ / "io" / "b");
+    const int ca = wait_exit(a, 120.0), cb = wait_exit(b, 120.0);
+    EXPECT_EQ(std::min(ca, cb), 0) << attempt;
+    EXPECT_EQ(std::max(ca, cb), 2) << attempt << ": " << read(root_ / "io" / "a" / "spawn.err")
+                                   << read(root_ / "io" / "b" / "spawn.err");
+    const fs::path loser = root_ / "io" / (ca == 0 ? "b" : "a") / "spawn.err";
+    EXPECT_NE(read(loser).find(dir.string() + ": output folder exists"), std::string::npos) << read(loser);
+    EXPECT_EQ(listing(dir).size(), 4u);
+  }
+  EXPECT_TRUE(temporaries(root_).empty());
+}
+
+// Issue 15, finding 10: SIGINT and SIGTERM left ".NAME.tmp-PID-N" siblings (up to 2.3 GB) that
+// nothing removed. An interrupted command removes its temporaries and exits 130 or 143.
+TEST_F(CliTest, InterruptedCommandsLeaveNoTemporary) {
+#ifdef SEQSYNC_WITH_SIM
+  // demo fills its output folder's temporary sibling from the start.
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const fs::path out = root_ / ("demo" + std::to_string(sig));
+    const pid_t pid =
+        spawn({"demo", "-o", out.string(), "--scene", "simple", "--demos", "2", "--trials", "50", "--threads", "1"},
+              root_ / "io");
+    // Interrupted once its temporary exists.
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (temporaries(root_).empty() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_FALSE(temporaries(root_).empty()) << read(root_ / "io" / "spawn.err");
+    ::kill(pid, sig);
+    EXPECT_EQ(wait_exit(pid, 120.0), 128 + sig) << read(root_ / "io" / "spawn.err");
+    EXPECT_NE(read(root_ / "io" / "spawn.err").find("seqsync: interrupted"), std::string::npos);
+    EXPECT_TRUE(temporaries(root_).empty()) << temporaries(root_).front();
+    EXPECT_FALSE(fs::exists(out));
+  }
+#else
+  GTEST_SKIP() << "built without the simulator";
+#endif
+}
+
+// Issue 15, finding 10: eval interrupted lost the trials it had finished. The first SIGINT lets the
+// trial under way end (before its next approach), then prints and writes the finished trials and
+// exits 130.
+TEST_F(CliTest, InterruptedEvalKeepsTheFinishedTrials) {
+#ifdef SEQSYNC_WITH_SIM
+  const fs::path out = root_ / "eval";
+  const int trials = 200;
+  const pid_t pid = spawn({"eval", "--scene", "simple", "--trials", std::to_string(trials), "--demos", "2", "--threads",
+                           "1", "--approaches", "sync,implicit", "-o", out.string()},
+                          root_ / "io");
+  ASSERT_TRUE(wait_for_text(root_ / "io" / "spawn.err", "trial 2/", 300.0)) << read(root_ / "io" / "spawn.err");
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(wait_exit(pid, 300.0), 130) << read(root_ / "io" / "spawn.err");
+  const std::string err = read(root_ / "io" / "spawn.err");
+  EXPECT_NE(err.find("trials finished and reported (written to " + out.string() + ")"), std::string::npos) << err;
+  ASSERT_TRUE(fs::is_regular_file(out / "results.json")) << err;
+  const json j = json::parse(read(out / "results.json"));
+  EXPECT_EQ(j.at("interrupted"), true);
+  EXPECT_EQ(j.at("trials"), trials);
+  const int finished = j.at("finished_trials");
+  EXPECT_GE(finished, 2);
+  EXPECT_LT(finished, trials);
+  EXPECT_EQ(j.at("approaches").at("sync").at("trials"), finished);
+  EXPECT_EQ(j.at("approaches").at("implicit").at("trials"), finished);
+  EXPECT_EQ(lines(read(out / "trials.csv")).size(), 1u + 2u * static_cast<size_t>(finished));
+  EXPECT_NE(read(root_ / "io" / "spawn.out").find("sync"), std::string::npos);  // the table was printed
+  EXPECT_TRUE(temporaries(root_).empty());
+#else
+  GTEST_SKIP() << "built without the simulator";
+#endif
+}
+
+// Issue 15, finding 10: `learn -o /dev/null --force` renamed the model over the device node (a FIFO
+// stands in for it: tests make no device nodes). A stale temporary of a killed learn is removed by
+// the next learn of the same model.
+TEST_F(CliTest, OutputsReplaceOnlyRegularFilesAndSweepStaleTemporaries) {
+  const fs::path set = make_set(kGoodSet);
+  const fs::path fifo = root_ / "out" / "fifo.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expect_error(run("learn " + quote(set.string()) + " -o " + quote(fifo.string()) + " --force"),
+               "seqsync: error: " + fifo.string() + ": ", "is a FIFO: seqsync replaces only regular files");
+  struct stat st {};
+  ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  const fs::path stale = root_ / "out" / (".m.json.tmp-" + std::to_string(child) + "-0");
+  write(stale, "half a model of a killed learn");
+  const Result l = run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()));
+  EXPECT_EQ(l.code, 0) << l.err;
+  EXPECT_FALSE(fs::exists(stale));
 }
 
 }  // namespace

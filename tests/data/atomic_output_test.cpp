@@ -3,6 +3,8 @@
 #include "seqsync/data/atomic_output.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -11,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "../file_util.hpp"
 #include "seqsync/data/error.hpp"
@@ -122,8 +126,7 @@ TEST_F(AtomicOutputTest, FolderAppearsOnlyComplete) {
 
 TEST_F(AtomicOutputTest, FolderRefusesNonEmptyUnlessForced) {
   const fs::path out = dir_ / "out";
-  fs::create_directory(out);
-  write(out / "old.txt", "old");
+  write_folder_atomically(out, false, [](const fs::path& tmp) { write(tmp / "old.txt", "old"); });
   bool called = false;
   try {
     write_folder_atomically(out, false, [&](const fs::path&) { called = true; });
@@ -173,8 +176,7 @@ TEST_F(AtomicOutputTest, FailingFillLeavesAbsentTargetAbsent) {
 
 TEST_F(AtomicOutputTest, FailingFillLeavesOldContentIntact) {
   const fs::path out = dir_ / "out";
-  fs::create_directory(out);
-  write(out / "old.txt", "old");
+  write_folder_atomically(out, false, [](const fs::path& tmp) { write(tmp / "old.txt", "old"); });
   try {
     write_folder_atomically(out, true, [](const fs::path& tmp) {
       write(tmp / "half.txt", "half");
@@ -208,6 +210,120 @@ TEST_F(AtomicOutputTest, FolderWithTrailingSlash) {
   EXPECT_EQ(read(dir_ / "out" / "x"), "x");
   EXPECT_EQ(listing(dir_ / "out"), (std::set<std::string>{"x"}));
   EXPECT_EQ(listing(dir_), (std::set<std::string>{"out"}));
+}
+
+// The folder holds the marker that lets --force replace it later, written after `fill` (which
+// starts from an empty folder).
+TEST_F(AtomicOutputTest, OutputFolderCarriesTheMarker) {
+  const fs::path out = dir_ / "out";
+  write_folder_atomically(out, false, [](const fs::path& tmp) { EXPECT_TRUE(fs::is_empty(tmp)); });
+  EXPECT_TRUE(fs::is_regular_file(out / kOutputMarker));
+  EXPECT_EQ(std::string(kOutputMarker), ".seqsync-output");
+  EXPECT_EQ(read(out / kOutputMarker).rfind("written by seqsync ", 0), 0u);
+}
+
+// Issue 15, finding 10: --force moved any existing folder aside and removed it (`generate -o ~
+// --force` would have removed a home folder). It replaces only folders seqsync wrote.
+TEST_F(AtomicOutputTest, ForceReplacesOnlyFoldersSeqsyncWrote) {
+  const fs::path mine = dir_ / "mine";
+  fs::create_directory(mine);
+  write(mine / "notes.txt", "mine");
+  bool called = false;
+  try {
+    write_folder_atomically(mine, true, [&](const fs::path&) { called = true; });
+    ADD_FAILURE() << "replaced a folder seqsync did not write";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), mine.string());
+    EXPECT_NE(e.message().find("not written by seqsync"), std::string::npos) << e.message();
+  }
+  EXPECT_FALSE(called);  // refused before any work
+  EXPECT_EQ(read(mine / "notes.txt"), "mine");
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"mine"}));
+  EXPECT_THROW(check_folder_output(mine, true), InputError);
+  EXPECT_NO_THROW(check_folder_output(dir_ / "absent", false));
+}
+
+// Issue 15, finding 10: `learn -o /dev/null --force` renamed the model over the device node. A
+// FIFO stands in for the device here (tests make no device nodes): refused even with --force, left
+// as it was, and never opened (opening a FIFO for writing would block).
+TEST_F(AtomicOutputTest, RefusesSpecialFilesEvenForced) {
+  const fs::path fifo = dir_ / "model.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const bool force : {false, true}) {
+    try {
+      write_file_atomically(fifo, "{}", force);
+      ADD_FAILURE() << "wrote over a FIFO, force " << force;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), fifo.string());
+      if (force) {
+        EXPECT_NE(e.message().find("is a FIFO"), std::string::npos) << e.message();
+      }
+    }
+  }
+  struct stat st {};
+  ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"model.json"}));
+}
+
+// Issue 15, finding 10: two writers of one new output without --force both succeeded in some runs
+// (the second silently replaced the first). Exactly one wins now, in 100 of 100 races, for a file
+// and for a folder; the loser is told the output exists, and the output is the winner's whole.
+TEST_F(AtomicOutputTest, OfTwoConcurrentCreatorsExactlyOneWins) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const fs::path file = dir_ / ("m" + std::to_string(attempt) + ".json");
+    const fs::path folder = dir_ / ("out" + std::to_string(attempt));
+    int file_wins[2] = {0, 0}, folder_wins[2] = {0, 0};
+    bool file_refused[2] = {false, false}, folder_refused[2] = {false, false};
+    std::vector<std::thread> writers;
+    for (int w = 0; w < 2; ++w) {
+      writers.emplace_back([&, w]() {
+        const std::string content = "writer " + std::to_string(w) + "\n";
+        try {
+          write_file_atomically(file, content, false);
+          file_wins[w] = 1;
+        } catch (const InputError& e) {
+          file_refused[w] = e.message().find("output exists") != std::string::npos;
+        }
+        try {
+          write_folder_atomically(folder, false, [&](const fs::path& tmp) { write(tmp / "who", content); });
+          folder_wins[w] = 1;
+        } catch (const InputError& e) {
+          folder_refused[w] = e.message().find("exists") != std::string::npos;
+        }
+      });
+    }
+    for (auto& t : writers) t.join();
+    ASSERT_EQ(file_wins[0] + file_wins[1], 1) << "attempt " << attempt;
+    ASSERT_EQ(folder_wins[0] + folder_wins[1], 1) << "attempt " << attempt;
+    const int fw = file_wins[0] == 1 ? 0 : 1, dw = folder_wins[0] == 1 ? 0 : 1;
+    EXPECT_TRUE(file_refused[1 - fw]) << "attempt " << attempt;
+    EXPECT_TRUE(folder_refused[1 - dw]) << "attempt " << attempt;
+    EXPECT_EQ(read(file), "writer " + std::to_string(fw) + "\n");
+    EXPECT_EQ(read(folder / "who"), "writer " + std::to_string(dw) + "\n");
+  }
+  // Nothing but the outputs: no temporary sibling of either writer.
+  EXPECT_EQ(listing(dir_).size(), 200u);
+}
+
+// Issue 15, finding 10: SIGKILL leaves a ".NAME.tmp-PID-N" sibling that nothing removed. The next
+// write of the same output removes those of processes that are gone, and no other.
+TEST_F(AtomicOutputTest, StaleSiblingsOfDeadProcessesAreRemoved) {
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);  // reaped: its PID names no process now
+  const std::string dead = std::to_string(child), alive = std::to_string(::getpid());
+  write(dir_ / (".m.json.tmp-" + dead + "-0"), "half a model");
+  fs::create_directories(dir_ / (".out.tmp-" + dead + "-3") / "sub");
+  write(dir_ / (".out.tmp-" + dead + "-3") / "sub" / "x.csv", "half");
+  write(dir_ / (".m.json.tmp-" + alive + "-99"), "a live writer's");     // this process: left alone
+  write(dir_ / (".other.json.tmp-" + dead + "-0"), "another output's");  // another output: left alone
+  write_file_atomically(dir_ / "m.json", "model", false);
+  write_folder_atomically(dir_ / "out", false, [](const fs::path&) {});
+  EXPECT_EQ(listing(dir_),
+            (std::set<std::string>{"m.json", "out", ".m.json.tmp-" + alive + "-99", ".other.json.tmp-" + dead + "-0"}));
 }
 
 }  // namespace

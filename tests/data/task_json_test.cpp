@@ -2,6 +2,8 @@
 // for JSON syntax errors), and the writer's round trip.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -188,6 +190,54 @@ TEST(TaskJsonTest, EmptyTextIsASyntaxError) {
   EXPECT_EQ(e->file(), "set/task.json");
   EXPECT_EQ(e->line(), 1);
   EXPECT_NE(e->message().find("invalid JSON"), std::string::npos) << e->message();
+}
+
+// Issue 15, finding 5: task.json validation was quadratic in the number of features (100,000
+// features: 8 s before any work), and so was a CSV header's. Both are linear now: four times the
+// features takes about four times as long (sixteen when quadratic). Best of three runs per size.
+TEST(TaskJsonTest, ManyFeaturesAreReadInLinearTime) {
+  const auto seconds_for = [](int features) {
+    nlohmann::json j = {{"name", "wide"}, {"rate_hz", 10}};
+    std::vector<std::string> names;
+    for (int i = 0; i < features; ++i) names.push_back("f" + std::to_string(i));
+    j["features"] = names;
+    j["flows"] = {{{"name", "a"}, {"controls", names}}};
+    const std::string text = j.dump();
+    std::string csv = "t";
+    for (const auto& n : names) csv += "," + n;
+    csv += "\n0";
+    for (int i = 0; i < features; ++i) csv += ",0";
+    csv += "\n";
+    double best = 1e9;
+    for (int run = 0; run < 3; ++run) {
+      const auto start = std::chrono::steady_clock::now();
+      DemoSet set;
+      set.task = parse_task_json(text, "task.json");
+      const Demonstration demo = parse_demo_csv(csv, "wide.csv", set);
+      EXPECT_EQ(demo.F.rows(), features);
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return best;
+  };
+  const double small = seconds_for(10000), large = seconds_for(40000);
+  EXPECT_LT(large / small, 9.0) << "10,000 features: " << small << " s, 40,000: " << large << " s";
+}
+
+// Issue 15, finding 7: error messages repeated a whole bad value. A JSON file's bad value (or key)
+// is quoted with at most 80 bytes, like a CSV field's.
+TEST(TaskJsonTest, ErrorsQuoteAtMost80BytesOfABadValue) {
+  const std::string huge(1 << 20, 'x');
+  for (const std::string& text :
+       {task_text("", R"([{"name": "L", "controls": [")" + huge + R"("]}])"),
+        task_text("", R"([{"name": "L", "controls": ["a"]}])", R"(["a", "bad,)" + huge + R"("])"),
+        task_text("", R"([{"name": ")" + huge + R"(-", "controls": ["a"]}])")}) {
+    const auto e = parse_error(text);
+    ASSERT_TRUE(e.has_value());
+    EXPECT_LT(std::string(e->what()).size(), 400u) << std::string(e->what()).substr(0, 400);
+    if (std::string(e->what()).find("bytes)") == std::string::npos &&
+        std::string(e->what()).find("...") == std::string::npos)
+      ADD_FAILURE() << "not cut: " << std::string(e->what()).substr(0, 400);
+  }
 }
 
 }  // namespace

@@ -78,13 +78,18 @@ Task parse_task_json(const std::string& text, const std::string& file);
 // into `set.mp_names`. Throws InputError(file, line, ...) on any defect.
 Demonstration parse_demo_csv(const std::string& text, const std::string& file, DemoSet& set);
 
-// Loads a demonstration-set folder: task.json, every *.csv in byte-wise name order, and
-// goals.json when present.
+// Loads a demonstration-set folder: task.json, every *.csv in byte-wise name order (hidden files,
+// starting with '.', are skipped; other names must be valid_demo_file_name), and goals.json when
+// present.
 // All CSVs must agree on being labelled or not.
 DemoSet load_demo_set(const std::filesystem::path& dir);
 
-// Reads a whole file; throws InputError(path, 0, ...) when it cannot be read.
-std::string read_file(const std::filesystem::path& path);
+// The largest input file seqsync reads (docs/formats.md, "Limits"): 1 GiB.
+inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{1} << 30;
+// Reads a whole regular file of at most `max_bytes`; throws InputError(path, 0, ...) when it cannot
+// be read, is not a regular file (a folder, a device, a FIFO or a socket: never opened for reading
+// in a way that could block) or is larger.
+std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxInputFileBytes);
 
 // ---- writing ----
 
@@ -107,5 +112,10 @@ std::uint64_t content_hash(const DemoSet& set);
 bool valid_flow_name(const std::string& s);
 bool valid_mp_name(const std::string& s);
 bool valid_feature_name(const std::string& s);
+// A demonstration's file name, read and written back under it by every command: a plain name
+// ending in .csv, not hidden, without '/', '\\' or control characters, UTF-8. (A set's loader skips
+// hidden *.csv files and refuses other invalid names.)
+bool valid_demo_file_name(const std::string& s);
+extern const char* const kDemoFileNameRule;  // that rule in words, for messages
 
 }  // namespace seqsync

@@ -8,8 +8,15 @@
 
 namespace seqsync {
 
-// Splits one line on `separator` into `out` (cleared first); fields hold no quoting.
-void split_fields(std::string_view line, char separator, std::vector<std::string_view>& out);
+// The most fields a line of a CSV or TSV may hold where the format does not fix the count (a header
+// line): docs/formats.md, "Limits".
+inline constexpr size_t kMaxLineFields = 1000000;
+// Splits one line on `separator` into `out` (cleared first); fields hold no quoting. A line of more
+// than `max_fields` fields is not split (false; `out` is left empty), so a hostile line of commas
+// costs no memory: field_count() then says how many it has.
+bool split_fields(std::string_view line, char separator, std::vector<std::string_view>& out,
+                  size_t max_fields = kMaxLineFields);
+size_t field_count(std::string_view line, char separator);
 
 // A finite decimal number filling the whole field: no leading space, no hexadecimal floats, no
 // inf or nan. (strtod based: libc++ 14, used by the fuzzers, lacks std::from_chars for doubles.)

@@ -41,6 +41,9 @@ struct EvalConfig {
 };
 
 std::string check(const EvalConfig& config);
+// The memory evaluate(config) needs at most: per trial running at once, its demonstrations (as
+// sim::teaching_bytes) twice (the teacher's and the Segmenter's labels).
+std::uint64_t eval_bytes(const EvalConfig& config);
 
 // One reproduction of one approach in one trial.
 struct TrialRun {
@@ -71,10 +74,16 @@ struct EvalResult {
   std::string scene;  // the scene's name
   std::map<std::string, ApproachSummary> approaches;
   std::vector<TrialRun> runs;  // by trial, then approach order
+  // Stopped by an interrupt (interrupt_requested(), data/interrupt.hpp): only the trials that
+  // finished every approach are counted, in runs and in the summaries.
+  bool interrupted = false;
+  int finished_trials = 0;
 };
 
 // Runs the evaluation. Trials run in parallel and the result depends only on the config (and
-// not on the number of threads). Throws InputError on an invalid config.
+// not on the number of threads). Throws InputError on an invalid config. Once an interrupt is
+// requested no trial starts and a trial under way stops before its next approach: the result holds
+// the finished trials and says it was interrupted.
 EvalResult evaluate(const EvalConfig& config);
 
 // Runs trial `trial` of `config` again for one of its approaches, in `simulation` (of the config's

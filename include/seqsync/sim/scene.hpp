@@ -171,6 +171,8 @@ struct SceneSpec {
   int object_index(const std::string& name) const;      // -1 if none
 };
 
+// The largest scene file read (docs/formats.md, "Limits").
+inline constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t{16} << 20;
 // Reads and resolves a scene file. Throws InputError naming the scene file and the field path
 // ("box.json: teacher.flows.wam[2].when.reached: unknown MP 'Lfit' of flow 'wam'").
 SceneSpec read_scene_file(const std::filesystem::path& file);

@@ -39,6 +39,9 @@ struct TeacherConfig {
 
 // Returns "" when valid, otherwise what is wrong.
 std::string check(const TeacherConfig& config);
+// The memory the demonstrations of teach(config) need at most (recording_bytes: every
+// demonstration as long as the scene's max duration), for a check against a cap before teaching.
+std::uint64_t teaching_bytes(const TeacherConfig& config);
 
 // Deliberate desynchronisation, for the experiments of thesis figs 5.9/5.11: every flow but
 // `early_flow` starts the MP named `mp` this many seconds after its script says so.

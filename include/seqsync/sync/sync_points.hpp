@@ -151,9 +151,18 @@ std::vector<std::pair<int, int>> match_nearest(const std::vector<double>& a, con
 std::vector<OrderConstraint> find_order_constraints(const std::vector<SequenceGraph>& graphs, int num_demos,
                                                     const SyncAnalysis& analysis);
 
+// The analysis compares transitions pairwise, so its size is a product of counts. These limits
+// (docs/formats.md, "Limits") refuse, before anything is allocated, sets whose analysis would not
+// fit: more transitions (graph edges, all flows together) than kMaxSyncTransitions, or more matched
+// pairs of switches than kMaxMatchedSwitches (32 bytes each). Real tasks are far below both; a label
+// that changes every sample reaches them.
+inline constexpr int kMaxSyncTransitions = 1000;
+inline constexpr long long kMaxMatchedSwitches = 10000000;
+
 // Compares every pair of transitions of different flows that occur in at least min_support of
 // the demonstrations (and in two). Needs at least two demonstrations (throws InputError otherwise;
-// `where` names the input); throws ConfigError when `config` fails check().
+// `where` names the input); throws ConfigError when `config` fails check(), InputError naming
+// `where` and the limit when the set exceeds one of the limits above.
 SyncAnalysis find_sync_points(const std::vector<SequenceGraph>& graphs, int num_demos, const SyncConfig& config,
                               const std::string& where = "");
 
