@@ -139,13 +139,13 @@ DemoSet load_demo_set(const fs::path& dir) {
     const std::string name = entry.path().filename().string();
     // Hidden files (".demo.csv", "..csv": editors' and other tools' copies) are not demonstrations.
     if (name.size() <= 4 || name.compare(name.size() - 4, 4, ".csv") != 0 || name[0] == '.') continue;
+    // A folder named *.csv is not a demonstration; a FIFO or a device is refused by read_file.
+    std::error_code kind;
+    if (entry.is_directory(kind)) continue;
     // Every demonstration is read and written back under its name (segment, teach): one rule for both.
     if (!valid_demo_file_name(name))
       throw InputError((dir / name).string(), 0,
                        "invalid demonstration file name " + quoted_value(name) + " (" + kDemoFileNameRule + ")");
-    std::error_code kind;
-    if (!entry.is_regular_file(kind))
-      throw InputError((dir / name).string(), 0, "is not a regular file (a demonstration is a CSV file)");
     names.push_back(name);
   }
   if (ec) throw InputError(dir.string(), 0, "cannot list folder: " + ec.message());

@@ -1025,7 +1025,7 @@ TEST_F(CliTest, ReadersRefuseDevicesAndFifos) {
   fs::remove(csv / "c.csv");
   ASSERT_EQ(::mkfifo((csv / "c.csv").c_str(), 0600), 0);
   expect_error(run("sync-points " + quote(csv.string())), "seqsync: error: " + (csv / "c.csv").string() + ": ",
-               "not a regular file");
+               "is a FIFO, expected a regular file");
   const fs::path model = root_ / "model.json";
   ASSERT_EQ(::mkfifo(model.c_str(), 0600), 0);
   expect_error(run("graph " + quote(model.string())), "seqsync: error: " + model.string() + ": ", "is a FIFO");

@@ -291,6 +291,10 @@ TEST_F(DemoSetTest, SaveRefusesNonEmptyFolderUnlessForced) {
   write(out / "keep.txt", "old");
   EXPECT_THROW(save_demo_set(set, out, false), InputError);
   EXPECT_EQ(listing(out), (std::set<std::string>{"keep.txt"}));
+  // Forced: only over a folder seqsync wrote (its marker), never over the user's own.
+  EXPECT_THROW(save_demo_set(set, out, true), InputError);
+  EXPECT_EQ(listing(out), (std::set<std::string>{"keep.txt"}));
+  write(out / ".seqsync-output", "written by seqsync\n");
   save_demo_set(set, out, true);
   EXPECT_EQ(listing(out), (std::set<std::string>{"task.json", "a first.csv", "b second.csv"}));
   // No temporaries beside the output.
