@@ -64,6 +64,18 @@ std::string eval_table(const eval::EvalResult& r) {
                   s.error_cases.wrong_successor, s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
     out += buf;
   }
+  if (!r.config.faults.empty()) {
+    std::string faults;
+    for (const auto& f : r.config.faults) faults += (faults.empty() ? "" : ", ") + f;
+    out += "faults: " + faults + "\n";
+    std::snprintf(buf, sizeof(buf), "%-14s %22s %15s\n", "approach", "sync group violations", "stalled trials");
+    out += buf;
+    for (const auto& name : r.config.approaches) {
+      const auto& s = r.approaches.at(name);
+      std::snprintf(buf, sizeof(buf), "%-14s %22d %15d\n", name.c_str(), s.sync_group_violations, s.stalled_trials);
+      out += buf;
+    }
+  }
   return out;
 }
 
@@ -91,6 +103,9 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("--threads", opt->config.threads, "Trials in parallel (0: all cores)")
       ->transform(thread_count())
       ->capture_default_str();
+  sub->add_option("--fault", opt->config.faults,
+                  "Inject a fault in every reproduction (repeatable): block:FLOW:AT:SECONDS, freeze:FEATURE:AT:TICKS, "
+                  "drop:FEATURE:AT:TICKS, nan:AT:TICKS, delay:FLOW:SECONDS, knock:AT[:VX,VY,VZ] (docs/evaluation.md)");
   sub->add_option("--seed", opt->config.seed, "Seed of the whole evaluation")
       ->check(non_negative_integer())
       ->capture_default_str();

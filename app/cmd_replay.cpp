@@ -42,6 +42,7 @@ Runner add_replay(CLI::App& app) {
     nlohmann::json flows = nlohmann::json::object();
     for (const auto& f : model.flows) flows[f.name] = nlohmann::json::array();
     nlohmann::json events = nlohmann::json::array();
+    nlohmann::json stalled = nlohmann::json::object();  // flow -> first tick stalled, in its MP since
     std::vector<double> step_us;
     if (opt->timing) step_us.reserve(demo.num_samples());
     for (int i = 0; i < demo.num_samples(); ++i) {
@@ -53,8 +54,10 @@ Runner add_replay(CLI::App& app) {
       if (r != StepResult::ok)
         throw InputError(opt->csv, i + 2, std::string("executor rejected the sample: ") + to_string(r));
       for (size_t c = 0; c < model.flows.size(); ++c) {
-        if (state.flows[c].switched)
-          flows[model.flows[c].name].push_back({{"mp", model.flows[c].nodes[state.flows[c].node].mp}, {"start", t}});
+        const FlowState& f = state.flows[c];
+        if (f.switched) flows[model.flows[c].name].push_back({{"mp", model.flows[c].nodes[f.node].mp}, {"start", t}});
+        if (f.status == FlowStatus::stalled && !stalled.contains(model.flows[c].name))
+          stalled[model.flows[c].name] = {{"at", t}, {"since", f.entered_at}};
       }
       for (int k = 0; k < state.num_fired; ++k) {
         const int g = state.fired_groups[k];
@@ -69,7 +72,7 @@ Runner add_replay(CLI::App& app) {
       timing = {{"steps", ts.count}, {"p50_us", ts.p50}, {"p99_us", ts.p99}, {"mean_us", ts.mean}, {"max_us", ts.max}};
     }
     if (opt->json) {
-      nlohmann::json out{{"flows", flows}, {"sync_events", events}};
+      nlohmann::json out{{"flows", flows}, {"sync_events", events}, {"stalled", stalled}};
       if (opt->timing) out["timing"] = timing;
       std::cout << out.dump(2) << "\n";
       return;
@@ -82,6 +85,9 @@ Runner add_replay(CLI::App& app) {
     }
     for (const auto& e : events)
       std::printf("sync group %d switched at %.3f s\n", e["group"].get<int>(), e["time"].get<double>());
+    for (const auto& [flow, s] : stalled.items())
+      std::printf("%s stalled at %.3f s (at its sync group since %.3f s)\n", flow.c_str(), s["at"].get<double>(),
+                  s["since"].get<double>());
     if (opt->timing)
       std::printf("executor step: %d steps, p50 %.3f us, p99 %.3f us, mean %.3f us\n", timing["steps"].get<int>(),
                   timing["p50_us"].get<double>(), timing["p99_us"].get<double>(), timing["mean_us"].get<double>());

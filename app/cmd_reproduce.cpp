@@ -14,7 +14,7 @@ namespace seqsync::cli {
 namespace {
 struct Options {
   std::string model, scene, output;
-  std::vector<std::string> starts;
+  std::vector<std::string> starts, faults;
   std::uint64_t seed = 1;
   double noise = 0.0;
   bool force = false;
@@ -45,6 +45,10 @@ Runner add_reproduce(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--noise", opt->noise, "Gaussian noise (m) on the position features the executor sees")
       ->capture_default_str();
+  sub->add_option("--fault", opt->faults,
+                  "Inject a fault (repeatable): block:FLOW:AT:SECONDS (the arm held still), freeze:FEATURE:AT:TICKS, "
+                  "drop:FEATURE:AT:TICKS (NaN), nan:AT:TICKS (every feature), delay:FLOW:SECONDS (at most 10), "
+                  "knock:AT[:VX,VY,VZ] (docs/evaluation.md)");
   sub->add_option("-o,--output", opt->output, "Run folder to write")->required();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty run folder");
   return [opt]() {
@@ -54,6 +58,7 @@ Runner add_reproduce(CLI::App& app) {
     config.start_offsets = parse_start_offsets(opt->starts, model.task);
     config.seed = opt->seed;
     config.noise = opt->noise;
+    for (const std::string& f : opt->faults) config.faults.push_back(eval::parse_fault(f, model.task));
     sim::Simulation simulation(sim::SceneModel::load(opt->scene));
     if (const std::string s = check_feature_names(model, simulation.task().features); !s.empty())
       throw InputError(opt->model, 0, "the model does not fit the " + simulation.scene().name() + " scene: " + s);

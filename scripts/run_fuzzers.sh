@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (tests/fuzz, clang 14 + libc++ 14, ASan + UBSan) in build-fuzz/
-# and runs each for SECONDS (default 30) on a copy of its checked-in seed corpus, one after the
-# other. Exits non-zero if a harness fails to build or any fuzzer finds a crash, leak, timeout or
+# and runs each for SECONDS (default 30) on a copy of its checked-in seed corpus, JOBS at a time.
+# Exits non-zero if a harness fails to build or any fuzzer finds a crash, leak, timeout or
 # out-of-memory input; the reproducer is left in build-fuzz/artifacts/<harness>/.
 #
 #   scripts/run_fuzzers.sh [SECONDS]
 #
-# Environment: FUZZ_CXX (default clang++-14), FUZZERS (default: all six, "fuzz_csv
-# fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene"), JOBS (build parallelism, default 2),
+# Environment: FUZZ_CXX (default clang++-14), FUZZERS (default: all seven, "fuzz_csv
+# fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set"), JOBS (build parallelism, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).
 # Reproduce a crash:  build-fuzz/fuzz_model build-fuzz/artifacts/fuzz_model/crash-...
 set -euo pipefail
@@ -19,7 +19,7 @@ if ! [[ "$duration" =~ ^[0-9]+$ ]] || [[ "$duration" -lt 1 ]]; then
   exit 2
 fi
 cxx="${FUZZ_CXX:-clang++-14}"
-fuzzers="${FUZZERS:-fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene}"
+fuzzers="${FUZZERS:-fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set}"
 jobs="${JOBS:-2}"
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
 
@@ -50,47 +50,64 @@ if [[ -z "${ASAN_SYMBOLIZER_PATH:-}" ]] && command -v llvm-symbolizer-14 >/dev/n
   export ASAN_SYMBOLIZER_PATH
 fi
 
-mkdir -p "$build/corpus" "$build/artifacts" "$build/logs"
-failed=()
-summary=()
-for name in $fuzzers; do
-  seeds="$root/tests/fuzz/corpus/$name"
-  corpus="$build/corpus/$name"
-  artifacts="$build/artifacts/$name"
-  log="$build/logs/$name.log"
+mkdir -p "$build/corpus" "$build/artifacts" "$build/logs" "$build/results"
+# One harness: its result line goes to $build/results/NAME ("ok ..." or "FAILED ...").
+run_one() {
+  local name="$1"
+  local seeds="$root/tests/fuzz/corpus/$name"
+  local corpus="$build/corpus/$name"
+  local artifacts="$build/artifacts/$name"
+  local log="$build/logs/$name.log"
+  local result="$build/results/$name"
   if [[ ! -x "$build/$name" ]]; then
-    echo "run_fuzzers: no harness $build/$name" >&2
-    exit 1
+    echo "FAILED: no harness $build/$name" >"$result"
+    return
   fi
   # Work on a copy, so new inputs never land in the checked-in seed corpus.
   rm -rf "$corpus" "$artifacts"
   mkdir -p "$corpus" "$artifacts"
   if [[ -d "$seeds" ]]; then cp -R "$seeds/." "$corpus/"; fi
-  dict=()
+  local dict=()
   case "$name" in
     fuzz_csv) dict=(-dict="$root/tests/fuzz/csv.dict") ;;
     fuzz_task_json | fuzz_model | fuzz_goals | fuzz_scene) dict=(-dict="$root/tests/fuzz/json.dict") ;;
   esac
-
   echo "run_fuzzers: $name for ${duration}s (log: $log)" >&2
+  local start status=0 elapsed runs
   start=$(date +%s)
-  status=0
   "$build/$name" -max_total_time="$duration" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$artifacts/" "${dict[@]}" "$corpus" >"$log" 2>&1 || status=$?
   elapsed=$(($(date +%s) - start))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   if [[ $status -ne 0 ]] || [[ -n "$(ls -A "$artifacts")" ]]; then
-    failed+=("$name")
-    summary+=("$name: FAILED after ${elapsed}s (exit $status, ${runs:-?} runs); artifacts in $artifacts")
+    echo "FAILED after ${elapsed}s (exit $status, ${runs:-?} runs); artifacts in $artifacts" >"$result"
     echo "---- $name: last lines of $log" >&2
     tail -n 60 "$log" >&2
   else
-    summary+=("$name: ok, ${runs:-?} runs in ${elapsed}s, corpus $(find "$corpus" -type f | wc -l) files")
+    echo "ok, ${runs:-?} runs in ${elapsed}s, corpus $(find "$corpus" -type f | wc -l) files" >"$result"
+  fi
+}
+
+# The harnesses are single-threaded: JOBS of them run at once, each for its full SECONDS.
+rm -f "$build/results/"*
+running=0
+for name in $fuzzers; do
+  run_one "$name" &
+  running=$((running + 1))
+  if [[ $running -ge $jobs ]]; then
+    wait -n || true
+    running=$((running - 1))
   fi
 done
+wait
 
+failed=()
 echo "run_fuzzers: summary" >&2
-for line in "${summary[@]}"; do echo "  $line" >&2; done
+for name in $fuzzers; do
+  line="$(cat "$build/results/$name" 2>/dev/null || echo "FAILED: no result")"
+  echo "  $name: $line" >&2
+  if [[ "$line" != ok* ]]; then failed+=("$name"); fi
+done
 if [[ ${#failed[@]} -gt 0 ]]; then
   echo "run_fuzzers: crashes found in: ${failed[*]}" >&2
   exit 1

@@ -36,6 +36,9 @@ seqsync_test(hierarchy_test learn/hierarchy_test.cpp seqsync::learn seqsync::tea
 seqsync_test(graph_dot_test learn/graph_dot_test.cpp seqsync::learn seqsync::teach)
 seqsync_test(model_io_test learn/model_io_test.cpp seqsync::learn seqsync::teach)
 seqsync_test(executor_test execute/executor_test.cpp seqsync::execute seqsync::teach)
+if(SEQSYNC_SANITIZE)
+  target_compile_definitions(executor_test PRIVATE SEQSYNC_SANITIZED=1)  # the soak test's 10 s
+endif()
 seqsync_test(kinematic_teacher_test teach/kinematic_teacher_test.cpp seqsync::teach seqsync::sync)
 seqsync_test(cli_test app/cli_test.cpp seqsync::data)
 if(SEQSYNC_BUILD_SIM)

@@ -15,8 +15,8 @@ namespace {
 
 constexpr std::array<StepResult, 4> kResults = {StepResult::ok, StepResult::input_rejected, StepResult::wrong_size,
                                                 StepResult::time_not_increasing};
-constexpr std::array<FlowStatus, 4> kStatuses = {FlowStatus::not_started, FlowStatus::running, FlowStatus::waiting,
-                                                 FlowStatus::rejected};
+constexpr std::array<FlowStatus, 5> kStatuses = {FlowStatus::not_started, FlowStatus::running, FlowStatus::waiting,
+                                                 FlowStatus::rejected, FlowStatus::stalled};
 
 class PyExecutor {
  public:

@@ -122,7 +122,8 @@ SyncResultPtr run_sync_points(const DemoSetPtr& demos, double mean_threshold, do
 
 ModelPtr run_learn(const DemoSetPtr& demos, const std::string& approach, const std::string& classifier,
                    double mean_threshold, double var_threshold, bool joint_gate, std::uint64_t seed, int threads,
-                   double quiet_tolerance, double min_support, const std::string& thresholds, bool order_constraints) {
+                   double quiet_tolerance, double min_support, const std::string& thresholds, bool order_constraints,
+                   double stall_after) {
   LearnerConfig config;
   if (!parse_approach(approach, config.approach))
     throw py::value_error("approach must be one of " + approach_choices() + "; got '" + approach + "'");
@@ -134,6 +135,7 @@ ModelPtr run_learn(const DemoSetPtr& demos, const std::string& approach, const s
   config.seed = seed;
   config.threads = threads;
   config.quiet_tolerance = quiet_tolerance;
+  config.stall_after = stall_after;
   auto h = std::make_shared<ModelHandle>();
   py::gil_scoped_release release;
   h->model = learn(demos->set, config, demos->where);
@@ -310,6 +312,7 @@ void bind_pipeline(py::module_& m) {
       .def_property_readonly("classifier",
                              [](const ModelHandle& h) { return std::string(to_string(h.model.classifier.type)); })
       .def_property_readonly("joint_gate", [](const ModelHandle& h) { return h.model.joint_gate; })
+      .def_property_readonly("stall_after", [](const ModelHandle& h) { return h.model.stall_after; })
       .def_property_readonly("seed", [](const ModelHandle& h) { return h.model.seed; })
       .def_property_readonly("flows",
                              [](const ModelHandle& h) {
@@ -371,7 +374,7 @@ void bind_pipeline(py::module_& m) {
         py::arg("joint_gate") = learner.joint_gate, py::arg("seed") = learner.seed,
         py::arg("threads") = learner.threads, py::arg("quiet_tolerance") = learner.quiet_tolerance,
         py::arg("min_support") = learner.sync.min_support, py::arg("thresholds") = "fixed",
-        py::arg("order_constraints") = learner.order_constraints,
+        py::arg("order_constraints") = learner.order_constraints, py::arg("stall_after") = learner.stall_after,
         "Learns a model from a labelled set (as `seqsync learn`; the same settings give the same model file).");
 }
 

@@ -11,15 +11,19 @@ def replay(model, demo, start=None):
     ex = seqsync.Executor(model, start_times=starts)
     flows = {f: [] for f in model.flows}
     events = []
+    stalled = {}
     for t, x in zip(demo.t, demo.F):
         mps, statuses = ex.step(float(t), x)
         assert ex.result == "ok"
         for f, switched in ex.switched.items():
             if switched:
                 flows[f].append({"mp": mps[f], "start": float(t)})
+        for f, status in statuses.items():
+            if status == "stalled" and f not in stalled:
+                stalled[f] = {"at": float(t), "since": flows[f][-1]["start"]}
         for g in ex.fired_groups:
             events.append({"group": g, "time": float(t), "transitions": [m.to_dict() for m in model.sync_groups[g]]})
-    return {"flows": flows, "sync_events": events}
+    return {"flows": flows, "sync_events": events, "stalled": stalled}
 
 
 @pytest.mark.parametrize("approach", ["sync", "implicit", "hierarchical", "combination"])
@@ -186,3 +190,60 @@ def test_steps_keep_no_memory(box_model_file, box_dir):
     finally:
         tracemalloc.stop()
         gc.enable()
+
+
+def test_soak_ten_thousand_steps_per_second(box_model_file, box_dir):
+    # Issue 15: 10,000 steps per second, paced, for SEQSYNC_SOAK_SECONDS (default 60) of wall time,
+    # with random finite, NaN, infinite and out-of-range inputs, times that do not increase and
+    # resets: Python objects kept and resident memory stay flat, every result is a documented one.
+    import os
+    import time
+    import tracemalloc
+
+    seconds = float(os.environ.get("SEQSYNC_SOAK_SECONDS", "60"))
+    model = seqsync.Model.load(box_model_file)
+    demo = seqsync.DemoSet.load(box_dir)[0]
+    ex = seqsync.Executor(model, start_times=[0.0, 0.5])
+    nodes = np.empty(2, dtype=np.int64)
+    rng = np.random.default_rng(15)
+    n, d = demo.F.shape
+    rows = demo.F[np.arange(10000) % n] + rng.normal(0.0, 0.005, (10000, d))
+    u = rng.random(10000)
+    cols = rng.integers(0, d, 10000)
+    rows[u < 0.05, cols[u < 0.05]] = np.nan
+    rows[(u >= 0.05) & (u < 0.08), cols[(u >= 0.05) & (u < 0.08)]] = np.inf
+    far = (u >= 0.08) & (u < 0.15)
+    rows[far, cols[far]] = rng.uniform(-1e6, 1e6, far.sum())
+    batch = [rows[k] for k in range(10000)]  # made once: the loop creates no arrays
+    stale = u > 0.99
+
+    def rss_kib():
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGESIZE") // 1024
+
+    counts = {name: 0 for name in seqsync.STEP_RESULTS}
+    start = time.monotonic()
+    t = 0.0
+    kept_start = rss_start = None
+    for second in range(int(np.ceil(seconds))):
+        if second == 1:
+            tracemalloc.start()
+            kept_start, rss_start = tracemalloc.get_traced_memory()[0], rss_kib()
+        for k in range(10000):
+            if k % n == 0 and u[k] > 0.5:
+                ex.reset([0.0, 0.5])
+                t = 0.0
+            when = t if stale[k] else t + 0.02
+            result = seqsync.STEP_RESULTS[ex.step_indices(when, batch[k], nodes)]
+            counts[result] += 1
+            if result != "time_not_increasing":
+                t = when
+        time.sleep(max(0.0, start + second + 1 - time.monotonic()))
+    kept = tracemalloc.get_traced_memory()[0] - kept_start
+    tracemalloc.stop()
+    assert kept < 64 * 1024, f"{kept} bytes of Python objects kept"
+    assert rss_kib() - rss_start < 2048, "resident memory grew by more than 2 MiB"
+    assert counts["ok"] > 0 and counts["input_rejected"] > 0 and counts["time_not_increasing"] > 0
+    assert counts["wrong_size"] == 0
+    assert sum(counts.values()) == 10000 * int(np.ceil(seconds))
+    assert time.monotonic() - start < np.ceil(seconds) + 5.0, "fewer than 10,000 steps per second"

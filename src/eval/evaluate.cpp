@@ -190,6 +190,8 @@ ReproduceRun run_approach(const EvalConfig& config, const TrialData& d, const st
   rc.noise = config.noise;
   rc.seed = d.seed;
   if (lc.approach != Approach::combination) rc.start_offsets = d.offsets;  // it starts all flows together
+  rc.faults.clear();
+  for (const std::string& f : config.faults) rc.faults.push_back(parse_fault(f, model.task));
   return reproduce(model, simulation, rc);
 }
 
@@ -212,6 +214,8 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
     out.time = r.outcome.time;
     out.error_cases = r.error_cases;
     out.sync_gaps = r.sync_gaps;
+    out.sync_group_violations = r.sync_group_violations;
+    out.stalled = std::any_of(r.stalled_at.begin(), r.stalled_at.end(), [](double s) { return !std::isnan(s); });
     runs.push_back(std::move(out));
   }
   return runs;
@@ -222,6 +226,9 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
 EvalResult evaluate(const EvalConfig& config) {
   if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   const auto scene = sim::SceneModel::load(config.scene);
+  // A bad fault is refused before the first trial, not in each.
+  const Task scene_task = sim::scene_task(scene->spec(), sim::SimConfig{}.control_rate_hz);
+  for (const std::string& f : config.faults) parse_fault(f, scene_task);
   std::vector<std::vector<TrialRun>> per_trial(config.trials);
   int done = 0;
   std::mutex progress_mutex;
@@ -255,6 +262,8 @@ EvalResult evaluate(const EvalConfig& config) {
       else
         ++s.failures[r.reason];
       s.error_cases += r.error_cases;
+      s.sync_group_violations += r.sync_group_violations;
+      s.stalled_trials += r.stalled ? 1 : 0;
       for (const auto& g : r.sync_gaps) {
         if (!g) {
           ++s.sync_gaps_missing;

@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <random>
+#include <sstream>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync::eval {
 
@@ -39,6 +41,116 @@ sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node)
 
 namespace {
 
+// A strict decimal number of a fault's field.
+bool fault_number(const std::string& s, double& v) {
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+}  // namespace
+
+Fault parse_fault(const std::string& text, const Task& task) {
+  const auto fail = [&](const std::string& what) -> void {
+    throw ConfigError("--fault " + quoted_value(text) + ": " + what +
+                      " (block:FLOW:AT:SECONDS, freeze:FEATURE:AT:TICKS, drop:FEATURE:AT:TICKS, nan:AT:TICKS, "
+                      "delay:FLOW:SECONDS, knock:AT[:VX,VY,VZ])");
+  };
+  std::vector<std::string> parts;
+  for (size_t begin = 0;;) {
+    const size_t colon = text.find(':', begin);
+    parts.push_back(text.substr(begin, colon == std::string::npos ? std::string::npos : colon - begin));
+    if (colon == std::string::npos) break;
+    begin = colon + 1;
+  }
+  Fault f;
+  f.text = text;
+  const std::string& kind = parts[0];
+  const auto number = [&](const std::string& s, const char* what, double lo, double hi) {
+    double v = 0.0;
+    if (!fault_number(s, v) || v < lo || v > hi)
+      fail(std::string(what) + " must be a number in [" + number_text(lo) + ", " + number_text(hi) + "], got " +
+           quoted_value(s));
+    return v;
+  };
+  const auto flow = [&](const std::string& s) {
+    const int c = task.flow_index(s);
+    if (c < 0) {
+      std::string names;
+      for (const auto& fl : task.flows) names += (names.empty() ? "" : ", ") + fl.name;
+      fail("unknown flow " + quoted_value(s) + " (flows: " + names + ")");
+    }
+    return c;
+  };
+  const auto feature_and_ticks = [&]() {
+    if (parts.size() < 4) fail("expected " + kind + ":FEATURE:AT:TICKS");
+    std::string name = parts[1];  // a feature name may hold ':'
+    for (size_t k = 2; k + 2 < parts.size(); ++k) name += ":" + parts[k];
+    f.feature = task.feature_index(name);
+    if (f.feature < 0) fail("unknown feature " + quoted_value(name));
+    f.at = number(parts[parts.size() - 2], "AT", 0.0, 3600.0);
+    f.ticks = static_cast<int>(number(parts.back(), "TICKS", 1.0, 1e6));
+  };
+  if (kind == "block") {
+    if (parts.size() != 4) fail("expected block:FLOW:AT:SECONDS");
+    f.kind = Fault::Kind::block;
+    f.flow = flow(parts[1]);
+    f.at = number(parts[2], "AT", 0.0, 3600.0);
+    f.seconds = number(parts[3], "SECONDS", 0.0, 3600.0);
+  } else if (kind == "freeze" || kind == "drop") {
+    f.kind = kind == "freeze" ? Fault::Kind::freeze : Fault::Kind::drop;
+    feature_and_ticks();
+  } else if (kind == "nan") {
+    if (parts.size() != 3) fail("expected nan:AT:TICKS");
+    f.kind = Fault::Kind::nan;
+    f.at = number(parts[1], "AT", 0.0, 3600.0);
+    f.ticks = static_cast<int>(number(parts[2], "TICKS", 1.0, 1e6));
+  } else if (kind == "delay") {
+    if (parts.size() != 3) fail("expected delay:FLOW:SECONDS");
+    f.kind = Fault::Kind::delay;
+    f.flow = flow(parts[1]);
+    f.seconds = number(parts[2], "SECONDS", 0.0, kMaxFaultDelay);
+  } else if (kind == "knock") {
+    if (parts.size() != 2 && parts.size() != 3) fail("expected knock:AT[:VX,VY,VZ]");
+    f.kind = Fault::Kind::knock;
+    f.at = number(parts[1], "AT", 0.0, 3600.0);
+    if (parts.size() == 3) {
+      std::vector<std::string> v;
+      std::stringstream ss(parts[2]);
+      for (std::string item; std::getline(ss, item, ',');) v.push_back(item);
+      if (v.size() != 3) fail("expected a velocity VX,VY,VZ in m/s");
+      for (int a = 0; a < 3; ++a) f.velocity[a] = number(v[static_cast<size_t>(a)], "a velocity", -100.0, 100.0);
+    }
+  } else {
+    fail("unknown fault kind " + quoted_value(kind));
+  }
+  return f;
+}
+
+namespace {
+
+// Whether a sync group switched on this tick with a member missing: some member flow took its
+// member transition while another member flow took none of its own. 1 if any group did, else 0.
+int sync_group_violations(const SkillModel& model, const ExecutorState& state) {
+  for (const auto& group : model.sync_groups) {
+    bool any = false, all = true;
+    for (size_t c = 0; c < model.flows.size(); ++c) {
+      bool member = false, took = false;
+      for (const TransitionId& id : group) {
+        if (id.is_start() || id.flow != static_cast<int>(c)) continue;
+        member = true;
+        const FlowState& f = state.flows[c];
+        took = took || (f.switched && f.previous == id.from && f.node == id.to);
+      }
+      if (!member) continue;
+      any = any || took;
+      all = all && took;
+    }
+    if (any && !all) return 1;
+  }
+  return 0;
+}
+
 // Gives the scene's first object a sudden velocity (a knock), through MuJoCo's state.
 void knock_object(sim::Simulation& sim, const Eigen::Vector3d& velocity) {
   if (sim.scene().objects().empty()) return;
@@ -63,10 +175,17 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
                                    : ": MP goals must be 3-D hand positions"));
   }
 
+  for (const Fault& f : config.faults) {
+    if ((f.flow >= static_cast<int>(model.flows.size())) || f.feature >= static_cast<int>(model.task.features.size()))
+      throw ConfigError("--fault " + quoted_value(f.text) + ": not a flow or feature of the model");
+  }
+
   sim.reset();
   ExecutorState state(model);
   std::vector<double> starts(model.flows.size(), 0.0);
   for (size_t c = 0; c < config.start_offsets.size(); ++c) starts[c] = config.start_offsets[c];
+  for (const Fault& f : config.faults)
+    if (f.kind == Fault::Kind::delay) starts[static_cast<size_t>(f.flow)] += f.seconds;
   reset(model, state, starts);
 
   const sim::SceneSpec& scene = sim.scene().spec();
@@ -82,6 +201,20 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
 
   ReproduceRun run;
   run.nodes.resize(model.flows.size());
+  run.stalled_at.assign(model.flows.size(), std::nan(""));
+  run.stalled_since.assign(model.flows.size(), std::nan(""));
+  // Faults: ticks done per fault, the frozen values, and which flows are held still.
+  std::vector<int> fault_ticks(config.faults.size(), 0);
+  std::vector<double> frozen(config.faults.size(), 0.0);
+  std::vector<bool> blocked(model.flows.size(), false);
+  const auto hand_hold = [&](int c, const std::vector<double>& x) {
+    sim::MovementPrimitive hold;
+    hold.name = "(blocked)";
+    const std::vector<int>& controls = model.task.flows[static_cast<size_t>(c)].controls;
+    for (int a = 0; a < 3 && a < static_cast<int>(controls.size()); ++a) hold.goal[a] = x[controls[a]];
+    hold.grip = controls.size() > 3 && x[controls[3]] >= 0.5;
+    return hold;
+  };
   run.features.name = "features.csv";
   std::vector<double> truth_x(d), seen(d);
   std::vector<std::vector<double>> columns;
@@ -93,6 +226,27 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
     for (int i = 0; i < d; ++i)
       seen[i] = truth_x[i] + (noisy[i] && config.noise > 0.0 ? config.noise * gauss(rng) : 0.0);
     if (config.nan_from >= 0.0 && t >= config.nan_from) seen[config.nan_feature] = std::nan("");
+    for (size_t k = 0; k < config.faults.size(); ++k) {
+      const Fault& f = config.faults[k];
+      if (f.kind == Fault::Kind::block) {
+        const bool on = t >= f.at && t < f.at + f.seconds;
+        if (on && !blocked[f.flow]) sim.set_primitive(f.flow, hand_hold(f.flow, truth_x));
+        if (!on && blocked[f.flow] && state.flows[f.flow].node >= 0)
+          sim.set_primitive(f.flow, primitive_of(model, f.flow, state.flows[f.flow].node));
+        blocked[f.flow] = on;
+        continue;
+      }
+      if (f.kind == Fault::Kind::delay || t < f.at) continue;
+      if (f.kind == Fault::Kind::knock) {
+        if (t < f.at + sim.control_period() / 2) knock_object(sim, f.velocity);
+        continue;
+      }
+      if (fault_ticks[k] >= f.ticks) continue;
+      if (fault_ticks[k]++ == 0) frozen[k] = seen[f.feature >= 0 ? f.feature : 0];
+      if (f.kind == Fault::Kind::freeze) seen[f.feature] = frozen[k];
+      if (f.kind == Fault::Kind::drop) seen[f.feature] = std::nan("");
+      if (f.kind == Fault::Kind::nan) std::fill(seen.begin(), seen.end(), std::nan(""));
+    }
     const StepResult r = step(model, state, t, seen.data(), d);
     if (r == StepResult::input_rejected) ++run.rejected_steps;
     std::string switched;
@@ -104,12 +258,17 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
       }
       if (f.switched) {
         run.switches.push_back({static_cast<int>(c), nodes[c], f.node, t, run.ticks});
-        sim.set_primitive(static_cast<int>(c), primitive_of(model, static_cast<int>(c), f.node));
+        if (!blocked[c]) sim.set_primitive(static_cast<int>(c), primitive_of(model, static_cast<int>(c), f.node));
+      }
+      if (f.status == FlowStatus::stalled && std::isnan(run.stalled_at[c])) {
+        run.stalled_at[c] = t;
+        run.stalled_since[c] = f.entered_at;
       }
       nodes[c] = f.node;
       run.nodes[c].push_back(f.node);
     }
     if (!switched.empty()) config.on_switch(sim, switched);
+    run.sync_group_violations += sync_group_violations(model, state);
     run.t.push_back(t);
     columns.push_back(truth_x);
     judge.observe(run.ticks, sim, nodes);

@@ -17,6 +17,10 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
     const ModelFlow& f = model.flows[s.flow];
     switches.push_back({{"flow", f.name}, {"from", f.nodes[s.from].mp}, {"to", f.nodes[s.to].mp}, {"time", s.time}});
   }
+  nlohmann::json stalled = nlohmann::json::object();
+  for (size_t c = 0; c < run.stalled_at.size() && c < model.flows.size(); ++c)
+    if (!std::isnan(run.stalled_at[c]))
+      stalled[model.flows[c].name] = {{"at", run.stalled_at[c]}, {"since", run.stalled_since[c]}};
   nlohmann::json gaps = nlohmann::json::array();
   for (size_t g = 0; g < run.sync_gaps.size(); ++g)
     gaps.push_back(
@@ -29,7 +33,9 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
           {"sync_gaps", gaps},
           {"error_cases", error_cases_json(run.error_cases)},
           {"error_notes", run.error_notes},
-          {"rejected_steps", run.rejected_steps}};
+          {"rejected_steps", run.rejected_steps},
+          {"sync_group_violations", run.sync_group_violations},
+          {"stalled", stalled}};
 }
 
 nlohmann::json eval_json(const EvalResult& result) {
@@ -45,7 +51,9 @@ nlohmann::json eval_json(const EvalResult& result) {
         {"wilson95", {lo, hi}},
         {"failures", failures},
         {"error_cases", error_cases_json(s.error_cases)},
-        {"sync_gap_ticks", {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}}};
+        {"sync_gap_ticks", {{"max", s.sync_gap_max}, {"mean", s.sync_gap_mean}, {"missing", s.sync_gaps_missing}}},
+        {"sync_group_violations", s.sync_group_violations},
+        {"stalled_trials", s.stalled_trials}};
   }
   nlohmann::json j = {{"scene", result.scene},
                       {"trials", result.config.trials},
@@ -55,6 +63,7 @@ nlohmann::json eval_json(const EvalResult& result) {
                       {"seed", result.config.seed},
                       {"approaches", approaches},
                       {"versus_sync", versus_sync(result)}};
+  if (!result.config.faults.empty()) j["faults"] = result.config.faults;
   // Only an interrupted evaluation has these (docs/formats.md): the trials asked for stay in "trials".
   if (result.interrupted) {
     j["interrupted"] = true;

@@ -16,6 +16,8 @@ const char* to_string(FlowStatus s) {
       return "running";
     case FlowStatus::waiting:
       return "waiting";
+    case FlowStatus::stalled:
+      return "stalled";
     case FlowStatus::rejected:
       return "rejected";
   }
@@ -295,6 +297,19 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
   }
 
   note_order(model, state, t);
+
+  // A flow in the MP before a sync group's transition for longer than stall_after is stalled: the
+  // group is not coming. It goes on as before; the group still fires only whole.
+  if (model.stall_after > 0.0) {
+    for (int c = 0; c < num_flows; ++c) {
+      FlowState& f = state.flows[c];
+      if (f.node < 0 || f.switched || t - f.entered_at <= model.stall_after) continue;
+      bool at_group = false;
+      for (const auto& group : model.sync_groups)
+        for (const TransitionId& id : group) at_group = at_group || (id.flow == c && id.from == f.node);
+      if (at_group) f.status = FlowStatus::stalled;
+    }
+  }
 
   // 4. Start the flows whose time has come.
   for (int c = 0; c < num_flows; ++c) {

@@ -22,7 +22,27 @@ std::string check(const LearnerConfig& config) {
   if (std::string s = check(config.sync); !s.empty()) return s;
   if (config.threads < 0) return "threads must be >= 0";
   if (!(config.quiet_tolerance >= 0.0) || config.quiet_tolerance > 10.0) return "quiet tolerance must be in [0, 10]";
+  if (!(config.stall_after >= 0.0) || config.stall_after > 3600.0) return "stall-after must be in [0, 3600] s";
   return "";
+}
+
+double default_stall_after(const DemoSet& set, const SyncAnalysis& analysis) {
+  if (analysis.groups.empty()) return 0.0;
+  double longest = 0.0;
+  for (const auto& switches : analysis.joint_switches)
+    for (const JointSwitch& js : switches) {
+      if (js.demo < 0 || js.demo >= static_cast<int>(set.demos.size())) continue;
+      const Demonstration& demo = set.demos[static_cast<size_t>(js.demo)];
+      for (const auto& [id, sample] : js.members) {
+        if (id.is_start() || sample <= 0 || sample >= demo.num_samples()) continue;
+        // The MP before the switch: back from the sample before it while the label stays.
+        const std::vector<int>& labels = demo.labels[static_cast<size_t>(id.flow)];
+        int begin = sample - 1;
+        while (begin > 0 && labels[static_cast<size_t>(begin - 1)] == labels[static_cast<size_t>(sample - 1)]) --begin;
+        longest = std::max(longest, demo.t[sample] - demo.t[begin]);
+      }
+    }
+  return std::max(3.0 * longest, kMinStallAfter);
 }
 
 std::vector<int> classifier_features(const Task& task, int flow, bool global) {
@@ -460,6 +480,8 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   model.joint_gate = config.joint_gate;
   model.quiet_tolerance = config.quiet_tolerance;
   model.seed = config.seed;
+  if (uses_sync_points(config.approach) && !analysis.groups.empty())
+    model.stall_after = config.stall_after > 0.0 ? config.stall_after : default_stall_after(set, analysis);
   model.provenance.seqsync_version = kVersion;
   model.provenance.input_hash = hex64(content_hash(set));
   model.provenance.demonstrations = static_cast<int>(set.demos.size());

@@ -175,6 +175,10 @@ const std::vector<Field<SkillModel>>& option_fields() {
        nullptr},
       {"quiet_tolerance", true, [](const SkillModel& m, json& o) { o["quiet_tolerance"] = m.quiet_tolerance; },
        [](const JsonField& f, SkillModel& m) { m.quiet_tolerance = f.number(0.0, 10.0); }, nullptr},
+      // Absent in model files written before the stalled status: never stalled.
+      {"stall_after", false, [](const SkillModel& m, json& o) { o["stall_after"] = m.stall_after; },
+       [](const JsonField& f, SkillModel& m) { m.stall_after = f.number(0.0, 3600.0); },
+       [](const JsonField&, SkillModel& m) { m.stall_after = 0.0; }},
   };
   return fields;
 }

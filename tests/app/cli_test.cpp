@@ -755,7 +755,7 @@ TEST_F(CliModelTest, ReplayJson) {
   const json j = json::parse(r.out);
   std::set<std::string> keys;
   for (const auto& item : j.items()) keys.insert(item.key());
-  EXPECT_EQ(keys, (std::set<std::string>{"flows", "sync_events"}));
+  EXPECT_EQ(keys, (std::set<std::string>{"flows", "sync_events", "stalled"}));
   ASSERT_TRUE(j.at("flows").is_object());
   EXPECT_EQ(j.at("flows").size(), 2u);
   // Replaying a training demonstration walks each flow through its MPs in order.
@@ -1201,6 +1201,21 @@ TEST_F(CliTest, OutputsReplaceOnlyRegularFilesAndSweepStaleTemporaries) {
   const Result l = run("learn " + quote(set.string()) + " -o " + quote((root_ / "out" / "m.json").string()));
   EXPECT_EQ(l.code, 0) << l.err;
   EXPECT_FALSE(fs::exists(stale));
+}
+
+// A fault that does not parse is refused before anything runs, naming the fault, the problem and
+// the forms (issue 15).
+TEST_F(CliModelTest, ReproduceAndEvalRefuseABadFault) {
+#ifdef SEQSYNC_WITH_SIM
+  expect_error(run("reproduce " + quote(model_.string()) + " --scene box --fault block:nobody:1:2 -o " +
+                   quote((root_ / "run").string())),
+               "seqsync: error: --fault 'block:nobody:1:2': ", "unknown flow 'nobody' (flows: wam, schunk)");
+  EXPECT_FALSE(fs::exists(root_ / "run"));
+  expect_error(run("eval --scene box --trials 1 --fault shake:1"),
+               "seqsync: error: --fault 'shake:1': ", "unknown fault kind 'shake'");
+#else
+  GTEST_SKIP() << "built without the simulator";
+#endif
 }
 
 }  // namespace

@@ -159,5 +159,28 @@ TEST(Evaluate, ConfigIsChecked) {
             (std::vector<std::string>{"sync", "sync-noorder", "sync-nogate", "implicit", "local", "hierarchical"}));
 }
 
+// Faults through the evaluation (issue 15): every trial's reproductions get them; the summaries
+// count sync-group violations (none with the joint gate) and trials with a stalled flow, and
+// results.json says which faults ran. A blocked partner stalls the other flow in every trial.
+TEST(Evaluate, FaultsRunInEveryTrialAndAreCounted) {
+  EvalConfig config;
+  config.scene = "simple";
+  config.trials = 2;
+  config.demos = 4;
+  config.approaches = {"sync"};
+  config.faults = {"block:right:0:20"};
+  const EvalResult r = evaluate(config);
+  const ApproachSummary& sync = r.approaches.at("sync");
+  EXPECT_EQ(sync.sync_group_violations, 0);
+  EXPECT_EQ(sync.stalled_trials, config.trials);
+  const nlohmann::json j = eval_json(r);
+  EXPECT_EQ(j.at("faults"), nlohmann::json::array({"block:right:0:20"}));
+  EXPECT_EQ(j.at("approaches").at("sync").at("stalled_trials"), config.trials);
+  EXPECT_EQ(j.at("approaches").at("sync").at("sync_group_violations"), 0);
+
+  config.faults = {"block:nobody:0:20"};
+  EXPECT_THROW(evaluate(config), ConfigError);  // before the first trial
+}
+
 }  // namespace
 }  // namespace seqsync::eval

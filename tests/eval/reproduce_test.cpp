@@ -2,10 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "seqsync/data/error.hpp"
 #include "seqsync/learn/learner.hpp"
 #include "seqsync/segment/segmenter.hpp"
+#include "seqsync/sequence/sequence_graph.hpp"
 #include "seqsync/sim/teacher.hpp"
+#include "seqsync/sync/sync_points.hpp"
 
 namespace seqsync::eval {
 namespace {
@@ -143,6 +148,121 @@ TEST(Reproduce, ModelOfAnotherSceneIsRefused) {
   ReproduceConfig bad;
   bad.noise = -1.0;
   EXPECT_THROW(reproduce(sync_model("box"), simulation, bad), ConfigError);
+}
+
+// ---- Faults in closed loop (issue 15) ----
+
+// Every form of --fault, hand-checked, and the errors a user gets.
+TEST(Faults, ParseEveryForm) {
+  const Task& task = sync_model("simple").task;
+  const Fault block = parse_fault("block:right:1.5:8", task);
+  EXPECT_EQ(block.kind, Fault::Kind::block);
+  EXPECT_EQ(block.flow, task.flow_index("right"));
+  EXPECT_EQ(block.at, 1.5);
+  EXPECT_EQ(block.seconds, 8.0);
+  const Fault freeze = parse_fault("freeze:left.z:2:40", task);
+  EXPECT_EQ(freeze.kind, Fault::Kind::freeze);
+  EXPECT_EQ(freeze.feature, task.feature_index("left.z"));
+  EXPECT_EQ(freeze.ticks, 40);
+  EXPECT_EQ(parse_fault("drop:right.x:0:5", task).kind, Fault::Kind::drop);
+  const Fault nan = parse_fault("nan:3:20", task);
+  EXPECT_EQ(nan.kind, Fault::Kind::nan);
+  EXPECT_EQ(nan.at, 3.0);
+  EXPECT_EQ(nan.ticks, 20);
+  const Fault delay = parse_fault("delay:left:10", task);
+  EXPECT_EQ(delay.kind, Fault::Kind::delay);
+  EXPECT_EQ(delay.seconds, 10.0);
+  const Fault knock = parse_fault("knock:4:0,-1,2.5", task);
+  EXPECT_EQ(knock.kind, Fault::Kind::knock);
+  EXPECT_EQ(knock.velocity, Eigen::Vector3d(0.0, -1.0, 2.5));
+  EXPECT_EQ(parse_fault("knock:4", task).velocity, Fault{}.velocity);
+
+  const auto error = [&](const std::string& text) {
+    try {
+      parse_fault(text, task);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "accepted " << text;
+    return std::string();
+  };
+  EXPECT_NE(error("block:schunk:1:2").find("unknown flow 'schunk' (flows: left, right)"), std::string::npos);
+  EXPECT_NE(error("delay:left:10.5").find("SECONDS must be a number in [0, 10]"), std::string::npos);
+  EXPECT_NE(error("freeze:left.w:1:2").find("unknown feature 'left.w'"), std::string::npos);
+  EXPECT_NE(error("nan:1:0").find("TICKS"), std::string::npos);
+  EXPECT_NE(error("nan:x:3").find("AT must be a number"), std::string::npos);
+  EXPECT_NE(error("block:left:1").find("expected block:FLOW:AT:SECONDS"), std::string::npos);
+  EXPECT_NE(error("shake:1").find("unknown fault kind 'shake'"), std::string::npos);
+  EXPECT_NE(error("knock:1:1,2").find("VX,VY,VZ"), std::string::npos);
+  EXPECT_EQ(error("melt").rfind("--fault 'melt': ", 0), 0u);
+}
+
+// Under every kind of fault no sync group switches with a member missing: the run's own count is
+// 0 and the switch records agree (an independent check of the same property).
+TEST(Faults, NoSyncGroupSwitchesWithAMemberMissing) {
+  const SkillModel& model = sync_model("simple");
+  ASSERT_FALSE(model.sync_groups.empty());
+  for (const std::string fault : {"block:left:1:6", "block:right:3:4", "freeze:right.z:2:150", "drop:left.z:2:80",
+                                  "nan:2.5:40", "delay:right:4", "delay:left:10"}) {
+    ReproduceConfig config;
+    config.faults.push_back(parse_fault(fault, model.task));
+    const ReproduceRun r = run("simple", config);
+    EXPECT_EQ(r.sync_group_violations, 0) << fault;
+    expect_members_switch_together(model, r);
+  }
+}
+
+// A partner held still for good before the sync point: the flows stay in the MPs before the sync
+// group, and once a flow has been there for the model's stall_after its status is `stalled`
+// (within one tick); the group never switches without the partner.
+TEST(Faults, BlockedPartnerMakesTheWaitingFlowStalled) {
+  const SkillModel& model = sync_model("simple");
+  ASSERT_GE(model.stall_after, kMinStallAfter);
+  const int left = model.task.flow_index("left");
+  ReproduceConfig config;
+  config.faults.push_back(parse_fault("block:right:0:1000", model.task));
+  const ReproduceRun r = run("simple", config);
+  ASSERT_FALSE(std::isnan(r.stalled_at[left]))
+      << "the left arm never stalled (stall_after " << model.stall_after << " s, run " << r.duration << " s)";
+  const double waited = r.stalled_at[left] - r.stalled_since[left];
+  EXPECT_GT(waited, model.stall_after);
+  EXPECT_LE(waited, model.stall_after + 0.0101);  // the first tick after the limit (100 Hz)
+  EXPECT_FALSE(r.outcome.success());
+  EXPECT_EQ(r.sync_group_violations, 0);
+  expect_members_switch_together(model, r);
+
+  const ReproduceRun normal = run("simple", ReproduceConfig{});
+  EXPECT_TRUE(normal.outcome.success()) << normal.outcome.reason;
+  for (double s : normal.stalled_at) EXPECT_TRUE(std::isnan(s));
+}
+
+// The default limit: three times the longest time a member flow was in the MP before a joint
+// switch in the demonstrations, at least kMinStallAfter; computed here from the sequence graphs'
+// segments (the learner walks the labels).
+TEST(Faults, DefaultStallAfterFollowsTheDemonstrations) {
+  const DemoSet& set = teach_set("simple");
+  const auto graphs = build_sequence_graphs(set);
+  const SyncAnalysis analysis = find_sync_points(graphs, static_cast<int>(set.demos.size()), SyncConfig{});
+  ASSERT_FALSE(analysis.groups.empty());
+  double longest = 0.0;
+  for (const auto& group : analysis.joint_switches)
+    for (const JointSwitch& js : group)
+      for (const auto& [id, sample] : js.members) {
+        if (id.is_start()) continue;
+        int found = 0;
+        for (const SampleRange& r : graphs[id.flow].nodes[id.from].segments)
+          if (r.demo == js.demo && r.end == sample) {
+            longest = std::max(longest, set.demos[js.demo].t[sample] - set.demos[js.demo].t[r.begin]);
+            ++found;
+          }
+        EXPECT_EQ(found, 1) << "demo " << js.demo << " sample " << sample;
+      }
+  EXPECT_GT(longest, 0.0);
+  EXPECT_DOUBLE_EQ(default_stall_after(set, analysis), std::max(3.0 * longest, kMinStallAfter));
+  EXPECT_DOUBLE_EQ(sync_model("simple").stall_after, default_stall_after(set, analysis));
+  LearnerConfig given;
+  given.stall_after = 2.5;
+  EXPECT_EQ(learn(set, given).stall_after, 2.5);
 }
 
 }  // namespace

@@ -1,10 +1,15 @@
 #include "seqsync/execute/executor.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <thread>
+#include <vector>
 
 #include "../../bench/malloc_counter.hpp"
 #include "seqsync/learn/learner.hpp"
@@ -668,6 +673,90 @@ TEST(Executor, StepAllocatesNothing) {
   EXPECT_EQ(seqsync::test::g_allocations.load(), 0);
   EXPECT_EQ(s.flows[1].node, 1);
 #endif
+}
+
+// The soak test (issue 15): 10,000 steps per second, paced, for SEQSYNC_SOAK_SECONDS of wall time
+// (60 by default, 10 under the sanitizers), with random finite, NaN, infinite and out-of-range
+// inputs and now and then a time that does not increase or a reset. No step allocates (where
+// malloc can be counted), memory stays flat, and every step returns one of the documented results.
+TEST(Executor, SoakTenThousandStepsPerSecond) {
+#ifdef SEQSYNC_SANITIZED
+  double seconds = 10.0;
+#else
+  double seconds = 60.0;
+#endif
+  if (const char* env = std::getenv("SEQSYNC_SOAK_SECONDS"); env != nullptr && *env != '\0') seconds = std::atof(env);
+  const DemoSet set = box_set(6);
+  const SkillModel model = learn(set, LearnerConfig{});
+  ExecutorState state(model);
+  const std::vector<double> starts = {0.0, 0.5};  // made once: a braced list per reset would allocate
+  reset(model, state, starts);
+  const int d = static_cast<int>(model.task.features.size());
+  std::vector<double> x(static_cast<size_t>(d));
+  std::uint64_t rng = 0x9e3779b97f4a7c15ULL;
+  const auto next = [&rng]() {  // xorshift64*: no allocation, reproducible
+    rng ^= rng >> 12, rng ^= rng << 25, rng ^= rng >> 27;
+    return rng * 2685821657736338717ULL;
+  };
+  const auto uniform = [&]() { return static_cast<double>(next() >> 11) / 9007199254740992.0; };
+  const auto rss_kib = []() {
+    std::ifstream statm("/proc/self/statm");
+    long pages = 0, resident = 0;
+    statm >> pages >> resident;
+    return resident * (::sysconf(_SC_PAGESIZE) / 1024);
+  };
+  const Demonstration& demo = set.demos[0];
+  long counts[4] = {0, 0, 0, 0};
+  double t = 0.0;
+  long step_index = 0, rss_start = 0, unknown_status = 0;
+#if SEQSYNC_COUNT_MALLOC
+  seqsync::test::g_allocations = 0;
+#endif
+  const auto start = std::chrono::steady_clock::now();
+  for (int second = 0; second < static_cast<int>(std::ceil(seconds)); ++second) {
+    if (second == 1) rss_start = rss_kib();  // after the first second: every buffer touched
+#if SEQSYNC_COUNT_MALLOC
+    seqsync::test::g_counting = second >= 1;
+#endif
+    for (int k = 0; k < 10000; ++k, ++step_index) {
+      const int column = static_cast<int>(step_index % demo.num_samples());
+      for (int i = 0; i < d; ++i) x[static_cast<size_t>(i)] = demo.F(i, column) + 0.01 * (uniform() - 0.5);
+      const double u = uniform();
+      const int i = static_cast<int>(next() % static_cast<std::uint64_t>(d));
+      if (u < 0.05)
+        x[static_cast<size_t>(i)] = std::nan("");
+      else if (u < 0.08)
+        x[static_cast<size_t>(i)] = (next() & 1) != 0 ? INFINITY : -INFINITY;
+      else if (u < 0.15)
+        x[static_cast<size_t>(i)] = (uniform() - 0.5) * 2e6;  // far out of any range
+      double when = t + 0.02;
+      if (u > 0.99) when = t;  // time not increasing
+      if (column == 0 && u > 0.5) {
+        reset(model, state, starts);
+        t = 0.0, when = 0.02;
+      }
+      const StepResult r = step(model, state, when, x.data(), d);
+      ++counts[static_cast<int>(r)];
+      if (r != StepResult::time_not_increasing) t = when;
+      for (const FlowState& f : state.flows) unknown_status += f.status > FlowStatus::stalled ? 1 : 0;
+    }
+    // Paced: the next 10,000 steps start when this second of wall time is over.
+    std::this_thread::sleep_until(start + std::chrono::seconds(second + 1));
+  }
+#if SEQSYNC_COUNT_MALLOC
+  seqsync::test::g_counting = false;
+  EXPECT_EQ(seqsync::test::g_allocations.load(), 0);
+#endif
+  const long growth = rss_kib() - rss_start;
+  EXPECT_LT(growth, 1024) << "KiB of resident memory gained over " << seconds << " s";
+  EXPECT_EQ(counts[static_cast<int>(StepResult::wrong_size)], 0);
+  EXPECT_EQ(unknown_status, 0);
+  EXPECT_GT(counts[static_cast<int>(StepResult::ok)], 0);
+  EXPECT_GT(counts[static_cast<int>(StepResult::input_rejected)], 0);
+  EXPECT_GT(counts[static_cast<int>(StepResult::time_not_increasing)], 0);
+  EXPECT_EQ(step_index, 10000L * static_cast<long>(std::ceil(seconds)));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), std::ceil(seconds) + 5.0)
+      << "fewer than 10,000 steps per second";
 }
 
 }  // namespace

@@ -388,8 +388,8 @@ TEST(ModelFile, EveryWrittenFieldIsReadBack) {
       {"flows/0/nodes/0", "flows[0].nodes[0]: "},
       {"flows/0/transitions/0", "flows[0].transitions[0]: "},
       {"sync_groups/0/0", "sync_groups[0][0]: "}};
-  const std::set<std::string> optional = {"options/min_support", "options/thresholds", "order_constraints",
-                                          "flows/0/nodes/0/max_speed"};
+  const std::set<std::string> optional = {"options/min_support", "options/thresholds", "options/stall_after",
+                                          "order_constraints", "flows/0/nodes/0/max_speed"};
   // A transition is either a single one ("occurrence": 1) or a loop: one of the two must be there.
   const std::set<std::string> one_of = {"flows/0/transitions/0/occurrence", "sync_groups/0/0/occurrence"};
   int checked = 0;
@@ -418,6 +418,8 @@ TEST(ModelFile, EveryWrittenFieldIsReadBack) {
   j["options"]["min_support"] = 0.5;
   j["options"]["thresholds"] = "auto";
   EXPECT_EQ(parse_model_json(j.dump(), "m.json").sync.min_support, 0.5);
+  j["options"].erase("stall_after");  // written before the stalled status: never stalled
+  EXPECT_EQ(parse_model_json(j.dump(), "m.json").stall_after, 0.0);
   j["options"].erase("min_support");
   j["options"].erase("thresholds");
   const SkillModel defaults = parse_model_json(j.dump(), "m.json");

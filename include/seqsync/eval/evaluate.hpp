@@ -36,6 +36,8 @@ struct EvalConfig {
   double noise = 0.002;           // m: sensor noise on the executor's position features
   double max_start_offset = 2.0;  // s: one flow starts uniformly within [0, this] later
   ClassifierType classifier = ClassifierType::svm;
+  // Faults injected in every trial's reproductions (parse_fault's forms, reproduce.hpp).
+  std::vector<std::string> faults;
   // Called after every finished trial (from worker threads, serialised): done, total.
   std::function<void(int, int)> progress;
 };
@@ -55,6 +57,8 @@ struct TrialRun {
   double time = 0.0;
   ErrorCases error_cases;
   std::vector<std::optional<long>> sync_gaps;
+  int sync_group_violations = 0;  // ReproduceRun::sync_group_violations
+  bool stalled = false;           // a flow's status was `stalled` at some tick
 };
 
 struct ApproachSummary {
@@ -65,7 +69,9 @@ struct ApproachSummary {
   long sync_gap_max = 0;  // ticks, over every measured gap
   double sync_gap_mean = 0.0;
   int sync_gaps_measured = 0;
-  int sync_gaps_missing = 0;  // a member never switched
+  int sync_gaps_missing = 0;      // a member never switched
+  int sync_group_violations = 0;  // summed over the trials (0 whenever the joint gate is on)
+  int stalled_trials = 0;         // trials in which a flow was stalled
   double rate() const { return trials > 0 ? static_cast<double>(successes) / trials : 0.0; }
 };
 

@@ -15,6 +15,32 @@
 
 namespace seqsync::eval {
 
+// A fault injected in closed loop (`reproduce --fault`, `eval --fault`; docs/evaluation.md,
+// "Faults"). Times are simulated seconds from the run's start.
+struct Fault {
+  enum class Kind : std::uint8_t {
+    block,   // flow's arm held still for `seconds` from `at` (its MP switches still happen, unexecuted)
+    freeze,  // `feature` keeps the value it had at `at` for `ticks` ticks
+    drop,    // `feature` reads NaN for `ticks` ticks from `at`
+    nan,     // every feature reads NaN for `ticks` ticks from `at`
+    delay,   // flow starts `seconds` (at most kMaxFaultDelay) later
+    knock,   // the scene's first object gets `velocity` at `at`
+  };
+  Kind kind = Kind::block;
+  int flow = -1;
+  int feature = -1;
+  double at = 0.0;
+  double seconds = 0.0;
+  int ticks = 0;
+  Eigen::Vector3d velocity = Eigen::Vector3d(0.0, 1.5, 0.5);
+  std::string text;  // as given
+};
+inline constexpr double kMaxFaultDelay = 10.0;
+// Parses "block:FLOW:AT:SECONDS", "freeze:FEATURE:AT:TICKS", "drop:FEATURE:AT:TICKS",
+// "nan:AT:TICKS", "delay:FLOW:SECONDS" or "knock:AT[:VX,VY,VZ]" against `task`. Throws
+// ConfigError naming the fault and what is wrong.
+Fault parse_fault(const std::string& text, const Task& task);
+
 struct ReproduceConfig {
   std::vector<double> start_offsets;  // s, per flow (missing: 0); the hierarchical approach ignores them
   double noise = 0.0;                 // m: Gaussian noise on the position features the executor sees
@@ -29,6 +55,7 @@ struct ReproduceConfig {
   // description ("wam: Push -> Lift"), e.g. to take pictures.
   using SwitchCallback = std::function<void(const sim::Simulation&, const std::string&)>;
   SwitchCallback on_switch;
+  std::vector<Fault> faults;
 };
 
 std::string check(const ReproduceConfig& config, const SkillModel& model);
@@ -54,6 +81,13 @@ struct ReproduceRun {
   std::vector<std::string> error_notes;        // what each counted error case was
   std::vector<std::optional<long>> sync_gaps;  // per ground-truth SP
   int rejected_steps = 0;                      // ticks whose input the executor rejected (non-finite)
+  // Ticks on which a member of one of the model's sync groups switched along its member transition
+  // while another member flow did not switch along one of its own: a group that switched with a
+  // member missing. 0 whenever the joint gate is on.
+  int sync_group_violations = 0;
+  // Per flow: the first time its status was `stalled` (NaN: never), and since when it had been in
+  // its MP then.
+  std::vector<double> stalled_at, stalled_since;
 };
 
 // Runs `model` in `sim` (reset first) until the outcome is decided or the simulation's timeout.

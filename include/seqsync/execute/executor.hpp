@@ -18,6 +18,9 @@ enum class FlowStatus : std::uint8_t {
   waiting,      // its classifier chose a sync-group transition and waits for the partners, or a
                 // transition with an order constraint and waits for the other flow's earlier one
   rejected,     // this tick's input was rejected; the MP is held
+  stalled,      // at a sync group (in the MP before one of its transitions) for longer than the
+                // model's stall_after: the group is not coming (a partner blocked, lost). The flow
+                // goes on as before; the group still switches only whole
 };
 const char* to_string(FlowStatus s);
 

@@ -27,7 +27,16 @@ struct LearnerConfig {
   // produces the same state for stay and switch; labelling that wait "switch" says "switch once
   // here", which a closed loop can act on (0: off, the thesis's labelling).
   double quiet_tolerance = 0.05;
+  // s: how long a flow may be at a sync group (in the MP before one of its transitions) before its
+  // status is `stalled` (SkillModel::stall_after). 0: three times the longest a flow was in such an
+  // MP before a joint switch in the demonstrations, at least kMinStallAfter.
+  double stall_after = 0.0;
 };
+inline constexpr double kMinStallAfter = 1.0;
+// The default stall_after of a set: 3 x the longest time a member flow spent in the MP before a
+// joint switch of a sync group (from entering it to the switch), at least kMinStallAfter; 0 when
+// the analysis has no sync group.
+double default_stall_after(const DemoSet& set, const SyncAnalysis& analysis);
 
 std::string check(const LearnerConfig& config);
 

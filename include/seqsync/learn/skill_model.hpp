@@ -122,6 +122,9 @@ struct SkillModel {
   SyncConfig sync;
   bool joint_gate = true;        // members of a sync group switch together on one tick
   double quiet_tolerance = 0.0;  // the learner's (LearnerConfig::quiet_tolerance), for provenance
+  // s: a flow at a sync group (in the MP before one of the group's transitions) for longer than
+  // this has status `stalled` (0: never).
+  double stall_after = 0.0;
   std::uint64_t seed = 1;
   std::vector<ModelFlow> flows;                        // task order
   std::vector<std::vector<TransitionId>> sync_groups;  // empty unless uses_sync_points(approach)
