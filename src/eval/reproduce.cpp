@@ -203,18 +203,11 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   run.nodes.resize(model.flows.size());
   run.stalled_at.assign(model.flows.size(), std::nan(""));
   run.stalled_since.assign(model.flows.size(), std::nan(""));
-  // Faults: ticks done per fault, the frozen values, and which flows are held still.
+  // Faults: ticks done per fault, the frozen values, and which arms are held still.
   std::vector<int> fault_ticks(config.faults.size(), 0);
   std::vector<double> frozen(config.faults.size(), 0.0);
   std::vector<bool> blocked(model.flows.size(), false);
-  const auto hand_hold = [&](int c, const std::vector<double>& x) {
-    sim::MovementPrimitive hold;
-    hold.name = "(blocked)";
-    const std::vector<int>& controls = model.task.flows[static_cast<size_t>(c)].controls;
-    for (int a = 0; a < 3 && a < static_cast<int>(controls.size()); ++a) hold.goal[a] = x[controls[a]];
-    hold.grip = controls.size() > 3 && x[controls[3]] >= 0.5;
-    return hold;
-  };
+
   run.features.name = "features.csv";
   std::vector<double> truth_x(d), seen(d);
   std::vector<std::vector<double>> columns;
@@ -230,9 +223,7 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
       const Fault& f = config.faults[k];
       if (f.kind == Fault::Kind::block) {
         const bool on = t >= f.at && t < f.at + f.seconds;
-        if (on && !blocked[f.flow]) sim.set_primitive(f.flow, hand_hold(f.flow, truth_x));
-        if (!on && blocked[f.flow] && state.flows[f.flow].node >= 0)
-          sim.set_primitive(f.flow, primitive_of(model, f.flow, state.flows[f.flow].node));
+        if (on != blocked[f.flow]) sim.set_held(f.flow, on);
         blocked[f.flow] = on;
         continue;
       }
@@ -258,7 +249,7 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
       }
       if (f.switched) {
         run.switches.push_back({static_cast<int>(c), nodes[c], f.node, t, run.ticks});
-        if (!blocked[c]) sim.set_primitive(static_cast<int>(c), primitive_of(model, static_cast<int>(c), f.node));
+        sim.set_primitive(static_cast<int>(c), primitive_of(model, static_cast<int>(c), f.node));
       }
       if (f.status == FlowStatus::stalled && std::isnan(run.stalled_at[c])) {
         run.stalled_at[c] = t;

@@ -145,6 +145,7 @@ void Simulation::reset() {
     f.order_pos = -1;
     f.has_mp = false;
     f.joint_mode = false;
+    f.held = false;
     f.grip = false;
     if (idx.gripper >= 0) d->ctrl[idx.gripper] = scene_->spec().arms[a].grip_open;
     active_[a] = -1;
@@ -236,6 +237,15 @@ SimStatus Simulation::set_primitive(int flow, const MovementPrimitive& mp) {
   return SimStatus::ok;
 }
 
+SimStatus Simulation::set_held(int flow, bool held) {
+  if (stopped_) return SimStatus::stopped;
+  if (flow < 0 || flow >= num_flows()) return SimStatus::bad_flow;
+  Flow& f = flows_[flow];
+  if (held && !f.held) f.attractor.reset(f.attractor.x);  // stops where it is, at rest
+  f.held = held;
+  return SimStatus::ok;
+}
+
 SimStatus Simulation::command_joints(int flow, const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (stopped_) return SimStatus::stopped;
   if (flow < 0 || flow >= num_flows()) return SimStatus::bad_flow;
@@ -295,7 +305,7 @@ SimStatus Simulation::control_tick() {
   for (int a = 0; a < num_flows(); ++a) {
     Flow& f = flows_[a];
     if (!f.joint_mode) {
-      if (f.has_mp) {
+      if (f.has_mp && !f.held) {
         const double omega = f.mp.omega > 0.0 ? f.mp.omega : config_.attractor.omega;
         const double vmax = f.mp.max_speed > 0.0 ? f.mp.max_speed : config_.attractor.max_speed;
         f.attractor.advance(f.goal, dt, omega, vmax, config_.attractor.substep);

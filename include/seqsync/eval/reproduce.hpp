@@ -19,7 +19,7 @@ namespace seqsync::eval {
 // "Faults"). Times are simulated seconds from the run's start.
 struct Fault {
   enum class Kind : std::uint8_t {
-    block,   // flow's arm held still for `seconds` from `at` (its MP switches still happen, unexecuted)
+    block,   // flow's arm held still for `seconds` from `at` (Simulation::set_held; MPs still switch)
     freeze,  // `feature` keeps the value it had at `at` for `ticks` ticks
     drop,    // `feature` reads NaN for `ticks` ticks from `at`
     nan,     // every feature reads NaN for `ticks` ticks from `at`

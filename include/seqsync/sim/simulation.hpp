@@ -83,6 +83,10 @@ class Simulation {
   // Activates `mp` in `flow`: from the next tick the flow's reference is attracted to its goal
   // (resolved to the world frame now, relative to the frame object's current position).
   SimStatus set_primitive(int flow, const MovementPrimitive& mp);
+  // Holds the flow's arm still (its reference stops where it is) or releases it: a blocked arm
+  // (reproduce --fault block). MPs activated meanwhile count as usual (the MP order, `reached`
+  // against their goals); the arm follows the active MP once released. reset() releases it.
+  SimStatus set_held(int flow, bool held);
   // Bypasses the MP layer: holds these joint targets (num_joints values, rad) until the next
   // set_primitive; the reference follows the hand.
   SimStatus command_joints(int flow, const Eigen::Ref<const Eigen::VectorXd>& q);
@@ -140,6 +144,7 @@ class Simulation {
     int order_pos = -1;  // position in the teacher's MP order reached so far
     bool has_mp = false;
     bool joint_mode = false;
+    bool held = false;                               // set_held: the reference does not move
     bool grip = false;                               // the gripper is commanded closed (the active MP's grip)
     Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // world
   };
