@@ -1124,6 +1124,23 @@ TEST_F(CliTest, OfTwoConcurrentGeneratesExactlyOneWins) {
 // Issue 15, finding 10: SIGINT and SIGTERM left ".NAME.tmp-PID-N" siblings (up to 2.3 GB) that
 // nothing removed. An interrupted command removes its temporaries and exits 130 or 143.
 TEST_F(CliTest, InterruptedCommandsLeaveNoTemporary) {
+  // generate (and teach: the same writer) has a temporary while it writes its CSVs.
+  {
+    const fs::path out = root_ / "many";
+    const pid_t pid = spawn({"generate", out.string(), "--demos", "1000", "--rate", "50"}, root_ / "io");
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+    while (temporaries(root_).empty() && std::chrono::steady_clock::now() < end &&
+           ::waitpid(pid, nullptr, WNOHANG) == 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (!temporaries(root_).empty()) {
+      ::kill(pid, SIGTERM);
+      EXPECT_EQ(wait_exit(pid, 120.0), 143) << read(root_ / "io" / "spawn.err");
+      EXPECT_TRUE(temporaries(root_).empty());
+      EXPECT_FALSE(fs::exists(out));
+    } else {
+      ADD_FAILURE() << "generate wrote its output before it could be interrupted: " << read(root_ / "io" / "spawn.err");
+    }
+  }
 #ifdef SEQSYNC_WITH_SIM
   // demo fills its output folder's temporary sibling from the start.
   for (const int sig : {SIGINT, SIGTERM}) {
