@@ -29,4 +29,10 @@ if(SEQSYNC_BUILD_TESTS)
   add_test(NAME PythonInstall.ModuleImportsFromPrefix
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_install_test.sh ${CMAKE_BINARY_DIR} ${SEQSYNC_PYTHON_INSTALL_DIR})
   set_tests_properties(PythonInstall.ModuleImportsFromPrefix PROPERTIES TIMEOUT 120)
+  # The Python soak test (60 s, paced, nearly idle) runs here, beside the other tests, rather than
+  # in scripts/test.sh's pytest run (which deselects the `soak` mark), so it costs CI no wall time.
+  add_test(NAME Python.SoakTenThousandStepsPerSecond
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider -m soak ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_executor.py)
+  set_tests_properties(Python.SoakTenThousandStepsPerSecond PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;SEQSYNC_PYTHON_DIR=${CMAKE_BINARY_DIR}/python;SEQSYNC_CLI=$<TARGET_FILE:seqsync>")
 endif()

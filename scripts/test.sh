@@ -60,11 +60,12 @@ stage_fuzz() {
 stage_python() {
   # The Python module and the C++ examples are part of the release build in build/ (both options
   # are on by default; set here so a build configured without them gets them). The tests compare
-  # the module with build/seqsync and run every example pair (docs/python.md).
+  # the module with build/seqsync and run every example pair (docs/python.md). The soak test runs
+  # in the release stage's ctest (Python.SoakTenThousandStepsPerSecond).
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSEQSYNC_BUILD_PYTHON=ON -DSEQSYNC_BUILD_EXAMPLES=ON
   cmake --build build -j"$jobs"
   PYTHONDONTWRITEBYTECODE=1 SEQSYNC_PYTHON_DIR="$root/build/python" SEQSYNC_CLI="$root/build/seqsync" \
-    SEQSYNC_EXAMPLES_DIR="$root/build/examples" /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
+    SEQSYNC_EXAMPLES_DIR="$root/build/examples" /usr/bin/python3 -m pytest -q -p no:cacheprovider -m "not soak" python/tests
 }
 
 # Internal: run one stage in its own shell, so `set -e` applies inside it.

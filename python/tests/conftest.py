@@ -21,6 +21,10 @@ sys.path.insert(0, str(PYTHON_DIR))
 import seqsync  # noqa: E402
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "soak: the 60 s soak test (ctest Python.SoakTenThousandStepsPerSecond runs it)")
+
+
 class Cli:
     """Runs the seqsync CLI."""
 

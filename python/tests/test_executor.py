@@ -192,6 +192,7 @@ def test_steps_keep_no_memory(box_model_file, box_dir):
         gc.enable()
 
 
+@pytest.mark.soak
 def test_soak_ten_thousand_steps_per_second(box_model_file, box_dir):
     # Issue 15: 10,000 steps per second, paced, for SEQSYNC_SOAK_SECONDS (default 60) of wall time,
     # with random finite, NaN, infinite and out-of-range inputs, times that do not increase and
