@@ -154,7 +154,7 @@ TEST(Reproduce, ModelOfAnotherSceneIsRefused) {
 
 // Every form of --fault, hand-checked, and the errors a user gets.
 TEST(Faults, ParseEveryForm) {
-  const Task& task = sync_model("simple").task;
+  const Task task = sim::scene_task(sim::load_scene("simple")->spec(), 100.0);  // the scene's task
   const Fault block = parse_fault("block:right:1.5:8", task);
   EXPECT_EQ(block.kind, Fault::Kind::block);
   EXPECT_EQ(block.flow, task.flow_index("right"));
