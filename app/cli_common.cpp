@@ -68,27 +68,6 @@ void add_max_memory_option(CLI::App* sub, std::uint64_t& cap) {
       ->type_name("SIZE");
 }
 
-std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task) {
-  std::vector<double> offsets(task.flows.size(), 0.0);
-  std::vector<bool> given(task.flows.size(), false);
-  for (const std::string& e : entries) {
-    const size_t eq = e.find('=');
-    if (eq == std::string::npos) throw ConfigError("--start: '" + e + "' is not FLOW=SECONDS");
-    const std::string flow = e.substr(0, eq);
-    const int c = task.flow_index(flow);
-    if (c < 0) throw ConfigError("--start: unknown flow '" + flow + "'");
-    if (given[c]) throw ConfigError("--start: flow '" + flow + "' given twice");
-    const std::string value = e.substr(eq + 1);
-    char* end = nullptr;
-    const double s = std::strtod(value.c_str(), &end);
-    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(s) || s < 0.0)
-      throw ConfigError("--start: '" + value + "' is not a non-negative number of seconds");
-    offsets[c] = s;
-    given[c] = true;
-  }
-  return offsets;
-}
-
 nlohmann::json transition_json(const SkillModel& model, const TransitionId& id) {
   const ModelFlow& f = model.flows[id.flow];
   return seqsync::transition_json(f.name,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "seqsync/data/memory.hpp"
+#include "seqsync/data/option_text.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_points.hpp"
 
@@ -26,9 +27,6 @@ CLI::Validator thread_count();
 // --max-memory SIZE ("4G", "512M", bytes) of the commands whose memory follows their options
 // (generate, teach, eval, demo): the cap of their estimated memory, kDefaultMaxMemoryBytes unless given.
 void add_max_memory_option(CLI::App* sub, std::uint64_t& cap);
-
-// Parses FLOW=SECONDS entries into per-flow offsets (0 where not given). Throws ConfigError.
-std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task);
 
 // T of docs/formats.md for a transition of a model.
 nlohmann::json transition_json(const SkillModel& model, const TransitionId& id);

@@ -35,14 +35,6 @@ struct Options {
   std::uint64_t max_memory = 0;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 }  // namespace
 
 std::string eval_table(const eval::EvalResult& r) {
@@ -115,7 +107,7 @@ Runner add_eval(CLI::App& app) {
   add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
     opt->config.scene = opt->scene;
-    opt->config.approaches = split(opt->approaches);
+    opt->config.approaches = split_list(opt->approaches);
     parse_classifier_type(opt->classifier, opt->config.classifier);
     opt->config.segmented = opt->labels == "segmented";
     sim::parse_teacher_kind(opt->teacher, opt->config.teacher);

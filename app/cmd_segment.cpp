@@ -19,24 +19,6 @@ struct Options {
   bool force = false, json = false;
 };
 
-// FLOW=K entries of --num-mps.
-std::map<std::string, int> parse_num_mps(const std::vector<std::string>& entries, const Task& task) {
-  std::map<std::string, int> out;
-  for (const std::string& e : entries) {
-    const size_t eq = e.find('=');
-    if (eq == std::string::npos) throw ConfigError("--num-mps: '" + e + "' is not FLOW=K");
-    const std::string flow = e.substr(0, eq), value = e.substr(eq + 1);
-    if (task.flow_index(flow) < 0) throw ConfigError("--num-mps: unknown flow '" + flow + "'");
-    if (out.count(flow) != 0) throw ConfigError("--num-mps: flow '" + flow + "' given twice");
-    char* end = nullptr;
-    const long k = std::strtol(value.c_str(), &end, 10);
-    if (value.empty() || end != value.c_str() + value.size() || k < 1 || k > 100)
-      throw ConfigError("--num-mps: '" + value + "' is not a number of MPs in [1, 100]");
-    out[flow] = static_cast<int>(k);
-  }
-  return out;
-}
-
 }  // namespace
 
 Runner add_segment(CLI::App& app) {

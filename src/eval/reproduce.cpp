@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/option_text.hpp"
 #include "seqsync/data/text_fields.hpp"
 
 namespace seqsync::eval {
@@ -75,11 +76,7 @@ Fault parse_fault(const std::string& text, const Task& task) {
   };
   const auto flow = [&](const std::string& s) {
     const int c = task.flow_index(s);
-    if (c < 0) {
-      std::string names;
-      for (const auto& fl : task.flows) names += (names.empty() ? "" : ", ") + fl.name;
-      fail("unknown flow " + quoted_value(s) + " (flows: " + names + ")");
-    }
+    if (c < 0) fail("unknown flow " + quoted_value(s) + " (flows: " + flow_list(task) + ")");
     return c;
   };
   const auto feature_and_ticks = [&]() {

@@ -1,6 +1,6 @@
 # libFuzzer harnesses for seqsync's input parsers: demonstration CSV, task.json, model files,
 # goals.json and VMCI segmentations, Qualisys TSV exports, scene files, and whole demonstration-set
-# folders through the synchronisation analysis, and the executor replaying accepted models.
+# folders through the synchronisation analysis, the executor replaying accepted models, and the CLI's per-flow option values.
 #
 # A standalone project, separate from the main build: libFuzzer needs clang, and clang 14 cannot
 # compile libstdc++ 12's <ranges>, so everything here is built with clang 14 against libc++ 14.
@@ -84,7 +84,7 @@ target_link_libraries(seqsync_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nloh
 
 # One executable per harness: fuzz_NAME.cpp defines LLVMFuzzerTestOneInput; its seed corpus is
 # corpus/fuzz_NAME/ (scripts/run_fuzzers.sh runs them all).
-set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay)
+set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options)
 foreach(harness IN LISTS SEQSYNC_FUZZERS)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE seqsync_fuzz_core)

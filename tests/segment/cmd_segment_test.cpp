@@ -91,7 +91,7 @@ TEST_F(SegmentCli, SegmentOptionsAndErrors) {
   EXPECT_NE(r.out.find("right: 4 MPs (given)"), std::string::npos) << r.out;
   r = run("segment " + sh(truth) + " -o " + sh(root_ / "x") + " --num-mps nope=2");
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "seqsync: error: --num-mps: unknown flow 'nope'\n");
+  EXPECT_EQ(r.err, "seqsync: error: --num-mps: unknown flow 'nope' (flows: left, right)\n");
   r = run("segment " + sh(truth) + " -o " + sh(root_ / "x") + " --num-mps left=zero");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("'zero' is not a number of MPs"), std::string::npos) << r.err;
