@@ -299,6 +299,10 @@ std::vector<double> per_flow_values(py::handle obj, const Task& task, const std:
   std::vector<double> values(task.flows.size(), 0.0);
   if (obj.is_none()) return values;
   auto value_of = [&](py::handle v, const std::string& flow) {
+    // A number (int, float, numpy scalar); anything else is the caller's type error, named.
+    if (py::isinstance<py::str>(v) || py::isinstance<py::bytes>(v) || !PyNumber_Check(v.ptr()))
+      throw py::type_error(what + ": flow '" + flow + "': expected a number of seconds, got " +
+                           std::string(py::str(py::type::of(v).attr("__name__"))));
     const double x = py::cast<double>(v);
     if (!std::isfinite(x))
       throw InputError(what, 0, "flow '" + flow + "': " + number_text(x) + " is not a finite number");
@@ -306,6 +310,9 @@ std::vector<double> per_flow_values(py::handle obj, const Task& task, const std:
   };
   if (py::isinstance<py::dict>(obj)) {
     for (auto [key, v] : py::reinterpret_borrow<py::dict>(obj)) {
+      if (!py::isinstance<py::str>(key))
+        throw py::type_error(what + ": flow names must be str, got " +
+                             std::string(py::str(py::type::of(key).attr("__name__"))));
       const std::string flow = py::cast<std::string>(key);
       const int c = task.flow_index(flow);
       if (c < 0) throw InputError(what, 0, "unknown flow '" + flow + "'");
@@ -313,7 +320,10 @@ std::vector<double> per_flow_values(py::handle obj, const Task& task, const std:
     }
     return values;
   }
-  const py::sequence s = py::cast<py::sequence>(obj);
+  if (py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj) || !PySequence_Check(obj.ptr()))
+    throw py::type_error(what + ": expected a dict flow -> seconds or a sequence of seconds per flow, got " +
+                         std::string(py::str(py::type::of(obj).attr("__name__"))));
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(obj);
   if (s.size() > task.flows.size())
     throw InputError(
         what, 0,

@@ -195,3 +195,42 @@ def test_error_kinds_are_their_own_exceptions(cli, tmp_path):
     r = cli.run("generate", "/proc/seqsync-python-test", "--task", "simple", "--demos", 2, "--rate", 20, check=False)
     assert r.returncode == 1
     assert r.stderr.strip().splitlines()[-1] == "seqsync: machine error: " + str(e.value)
+
+
+def test_hostile_arrays_raise_only_documented_errors(tmp_path):
+    # Issue 15: DemoSet.from_arrays fed seeded random hostile input (shapes, dtypes, non-finite and
+    # huge values, unsorted times, odd labels and file names) raises only the documented errors;
+    # what it accepts saves and loads back the same.
+    rng = np.random.default_rng(15)
+    pool = ["A", "B", "Lift", "no way", "", "x" * 300, "é", None, 3]
+    names_pool = ["a.csv", "b.csv", ".hidden.csv", "a\\b.csv", "../x.csv", "c.txt", "d.csv"]
+    accepted = 0
+    for trial in range(400):
+        n = int(rng.integers(0, 6))
+        d = 2 if rng.random() < 0.8 else int(rng.integers(0, 4))
+        dtype = rng.choice(["float64"] * 6 + ["float32", "int64"])
+        t = np.sort(rng.uniform(0, 10, n)) if rng.random() < 0.8 else rng.uniform(0, 10, n)
+        F = rng.normal(0, 1, (n, d)).astype(dtype)
+        if F.size and rng.random() < 0.3:
+            bad = [np.nan, np.inf, -1e300, 1e101] if dtype == "float64" else [np.nan, np.inf] if dtype == "float32" else [0]
+            F.flat[int(rng.integers(0, F.size))] = bad[int(rng.integers(0, len(bad)))]
+        entry = [t, F]
+        if rng.random() < 0.6:
+            entry.append({"left": [pool[int(rng.integers(0, 4 if rng.random() < 0.8 else len(pool)))] for _ in range(n)],
+                          "right": [pool[int(rng.integers(0, 3))] for _ in range(n)]})
+        names = None if rng.random() < 0.7 else [names_pool[int(rng.integers(0, len(names_pool)))]]
+        try:
+            demos = seqsync.DemoSet.from_arrays(simple_task(), [tuple(entry)], names=names)
+        except (seqsync.InputError, seqsync.ConfigError, TypeError, ValueError):
+            continue
+        accepted += 1
+        out = tmp_path / f"set{trial}"
+        try:
+            demos.save(out)
+        except seqsync.InputError:
+            continue  # a name the folder writer refuses (it names it)
+        again = seqsync.DemoSet.load(out)
+        assert len(again) == len(demos)
+        for a, b in zip(demos, again):
+            assert a.name == b.name and np.array_equal(a.t, b.t) and np.array_equal(a.F, b.F) and a.labels == b.labels
+    assert accepted > 20  # the generator also makes good input

@@ -248,3 +248,49 @@ def test_soak_ten_thousand_steps_per_second(box_model_file, box_dir):
     assert counts["wrong_size"] == 0
     assert sum(counts.values()) == 10000 * int(np.ceil(seconds))
     assert time.monotonic() - start < np.ceil(seconds) + 5.0, "fewer than 10,000 steps per second"
+
+
+def test_hostile_steps_raise_only_documented_errors(box_model_file):
+    # Issue 15: the Executor fed seeded random hostile input (start times of every form, feature
+    # arrays of wrong shapes and dtypes, non-finite and huge values, times going back) raises only
+    # TypeError or ValueError, and every step it takes returns a documented result and statuses.
+    rng = np.random.default_rng(15)
+    model = seqsync.Model.load(box_model_file)
+    d = len(model.task.features)
+    starts_pool = [None, [0.0, 0.5], [0.0], [0.0, 0.5, 1.0], {"schunk": 1.0}, {"nobody": 1.0}, {"wam": -1.0},
+                   {"wam": float("nan")}, [float("inf"), 0.0], "0.5", [0.0, "x"]]
+    for trial in range(60):
+        try:
+            ex = seqsync.Executor(model, start_times=starts_pool[int(rng.integers(0, len(starts_pool)))])
+        except (seqsync.InputError, seqsync.ConfigError, TypeError, ValueError):
+            continue
+        t = 0.0
+        for k in range(200):
+            shapes = [(d + 1,), (d, 1), (0,)]
+            shape = (d,) if rng.random() < 0.9 else shapes[int(rng.integers(0, 3))]
+            dtype = "float64" if rng.random() < 0.9 else ["float32", "int64"][int(rng.integers(0, 2))]
+            x = rng.normal(0.3, 0.3, shape).astype(dtype)
+            if dtype == "float64" and x.size and rng.random() < 0.2:
+                x.flat[int(rng.integers(0, x.size))] = rng.choice([np.nan, np.inf, -np.inf, 1e300])
+            t += float(rng.choice([0.02, 0.02, 0.02, 0.0, -0.05, np.nan]))
+            try:
+                mps, statuses = ex.step(t, x)
+            except (TypeError, ValueError):
+                continue
+            assert ex.result in seqsync.STEP_RESULTS
+            assert set(statuses.values()) <= set(seqsync.FLOW_STATUSES)
+            for f, mp in mps.items():
+                assert mp is None or mp in model.mps[f]
+
+
+def test_start_times_of_the_wrong_type_are_type_errors(box_model_file):
+    # Found by the hostile-steps test: a string was read as a sequence of characters ("more values
+    # (3) than flows"), a non-number entry ended in pybind11's "Unable to cast" RuntimeError.
+    model = seqsync.Model.load(box_model_file)
+    for bad, message in [("0.5", "expected a dict flow -> seconds or a sequence of seconds per flow, got str"),
+                         ([0.0, "x"], "flow 'schunk': expected a number of seconds, got str"),
+                         ({"wam": None}, "flow 'wam': expected a number of seconds, got NoneType"),
+                         ({1: 0.5}, "flow names must be str, got int")]:
+        with pytest.raises(TypeError) as e:
+            seqsync.Executor(model, start_times=bad)
+        assert str(e.value) == "start_times: " + message
