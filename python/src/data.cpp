@@ -7,6 +7,7 @@
 
 #include "common.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/option_text.hpp"
 #include "seqsync/data/text_fields.hpp"
 #include "seqsync/teach/kinematic_teacher.hpp"
 
@@ -315,7 +316,7 @@ std::vector<double> per_flow_values(py::handle obj, const Task& task, const std:
                              std::string(py::str(py::type::of(key).attr("__name__"))));
       const std::string flow = py::cast<std::string>(key);
       const int c = task.flow_index(flow);
-      if (c < 0) throw InputError(what, 0, "unknown flow '" + flow + "'");
+      if (c < 0) throw InputError(what, 0, "unknown flow " + quoted_value(flow) + " (flows: " + flow_list(task) + ")");
       values[c] = value_of(v, flow);
     }
     return values;

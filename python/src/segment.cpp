@@ -1,6 +1,7 @@
 // Bindings of the Segmenter: segment() labels an unlabelled set with MPs and their learned goals.
 #include "common.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/option_text.hpp"
 #include "seqsync/segment/segmenter.hpp"
 
 namespace seqsync::python {
@@ -14,7 +15,7 @@ std::map<std::string, int> num_mps_of(const py::handle obj, const Task& task) {
   if (!py::isinstance<py::dict>(obj)) throw py::type_error("num_mps must be a dict flow -> number of MPs");
   for (auto [key, value] : py::reinterpret_borrow<py::dict>(obj)) {
     const std::string flow = py::cast<std::string>(key);
-    if (task.flow_index(flow) < 0) throw ConfigError("num_mps: unknown flow '" + flow + "'");
+    flow_named(task, flow, "num_mps");  // the CLI's message
     const int k = py::cast<int>(value);
     if (k < 1 || k > 100) throw ConfigError("num_mps: '" + std::to_string(k) + "' is not a number of MPs in [1, 100]");
     out[flow] = k;

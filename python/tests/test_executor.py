@@ -135,7 +135,7 @@ def test_bad_step_indices_output_and_start_times(box_model_file):
         ex.step_indices(0.0, np.zeros(11), frozen)
     with pytest.raises(seqsync.InputError) as e:
         ex.reset({"nobody": 1.0})
-    assert str(e.value) == "start_times: unknown flow 'nobody'"
+    assert str(e.value) == "start_times: unknown flow 'nobody' (flows: wam, schunk)"
     with pytest.raises(seqsync.InputError, match="not a finite number"):
         ex.reset([0.0, float("nan")])
     with pytest.raises(seqsync.InputError, match="more values"):
