@@ -69,6 +69,8 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_ROOT}/src/learn/classifier_registry.cpp
   ${SEQSYNC_CLASSIFIER_SOURCES}
   ${SEQSYNC_ROOT}/src/learn/decision.cpp
+  ${SEQSYNC_ROOT}/src/learn/learner.cpp
+  ${SEQSYNC_ROOT}/src/learn/hierarchy.cpp
   ${SEQSYNC_ROOT}/src/execute/executor.cpp
   ${SEQSYNC_ROOT}/src/sync/sync_points.cpp
   ${SEQSYNC_ROOT}/src/sync/order_constraints.cpp

@@ -6,7 +6,8 @@
 //
 // load_demo_set must throw seqsync::InputError or return a set whose demonstrations all have
 // valid file names; a labelled set of two or more demonstrations then goes through the sequence
-// graphs and the synchronisation analysis (InputError allowed: the documented limits), and the set
+// graphs, the synchronisation analysis (InputError allowed: the documented limits) and the learner
+// (the progress classifier, fast: a model whose every node is in its flow's graph), and the set
 // written with save_demo_set reads back with the same content hash. Anything else is a bug.
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -22,6 +23,7 @@
 
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/learn/learner.hpp"
 #include "seqsync/sequence/sequence_graph.hpp"
 #include "seqsync/sync/sync_points.hpp"
 
@@ -104,6 +106,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (const auto& [a, b] : analysis.sync_points)
         if (graphs[a.flow].find(a) == nullptr || graphs[b.flow].find(b) == nullptr)
           fail("a synchronisation point names a transition that is not in the graphs");
+      seqsync::LearnerConfig config;
+      config.classifier.type = seqsync::ClassifierType::progress;
+      config.threads = 1;
+      const seqsync::SkillModel model = seqsync::learn(set, graphs, analysis, config);
+      if (model.flows.size() != set.task.flows.size()) fail("a model with the wrong number of flows");
+      for (size_t c = 0; c < model.flows.size(); ++c)
+        if (model.flows[c].nodes.size() != graphs[c].nodes.size()) fail("a model node per graph node: not so");
     } catch (const seqsync::InputError&) {
       // a documented limit
     }
