@@ -50,15 +50,10 @@ Runner add_demo(CLI::App& app) {
   add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
     sim::parse_teacher_kind(opt->teacher, opt->config.teacher);
-    for (const std::string& scene : opt->config.scenes) {
-      eval::EvalConfig ec;
-      ec.scene = scene;
-      ec.trials = opt->config.trials;
-      ec.demos = opt->config.demos;
-      ec.threads = opt->config.threads;
-      check_memory(eval::eval_bytes(ec), opt->max_memory, "demo (" + scene + " scene)",
-                   "--demos per trial x the trials running at once (--threads)", "lower --demos or --threads");
-    }
+    for (const std::string& scene : opt->config.scenes)
+      check_memory(eval::eval_bytes(eval::scene_eval_config(opt->config, scene)), opt->max_memory,
+                   "demo (" + scene + " scene)", "--demos per trial x the trials running at once (--threads)",
+                   "lower --demos or --threads");
     opt->config.log = [](const std::string& line) { log(line); };
     const eval::DemoResult result = eval::run_demo(opt->config, opt->output, opt->force);
     for (const auto& s : result.scenes) {

@@ -160,8 +160,7 @@ void write_folder_atomically(const fs::path& given, bool force, const std::funct
   const auto refuse_existing = [&]() {
     throw InputError(dir.string(), 0, "output folder exists and is not empty; use --force to replace it");
   };
-  const auto check_existing = [&]() { check_folder_output(dir, force); };
-  check_existing();
+  check_folder_output(dir, force);
   const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
   // Like mkdir -p for the parents; the output folder itself appears only complete.
   fs::create_directories(parent, ec);
@@ -178,7 +177,7 @@ void write_folder_atomically(const fs::path& given, bool force, const std::funct
     marker << "written by seqsync " << kVersion << "\n";
     if (!marker) throw MachineError(dir.string() + ": cannot write output folder");
   }
-  check_existing();  // again: the folder may have appeared while `fill` ran
+  check_folder_output(dir, force);  // again: the folder may have appeared while `fill` ran
   // An existing empty folder is replaced like a missing one; of two writers exactly one wins.
   if (!force && fs::is_directory(dir, ec)) ::rmdir(dir.c_str());
   if (!force || !fs::exists(fs::symlink_status(dir, ec))) {

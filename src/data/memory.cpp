@@ -10,11 +10,14 @@
 
 namespace seqsync {
 
-std::uint64_t recording_bytes(double demos, double rate_hz, double seconds, double columns) {
-  const double bytes = demos * std::ceil(rate_hz * seconds + 1.0) * columns * kBytesPerRecordedValue;
+std::uint64_t saturated_bytes(double bytes) {
   const double top = static_cast<double>(std::numeric_limits<std::uint64_t>::max());
   if (!(bytes >= 0.0)) return 0;
   return bytes >= top ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(bytes);
+}
+
+std::uint64_t recording_bytes(double demos, double rate_hz, double seconds, double columns) {
+  return saturated_bytes(demos * std::ceil(rate_hz * seconds + 1.0) * columns * kBytesPerRecordedValue);
 }
 
 bool parse_memory_size(const std::string& text, std::uint64_t& bytes) {
@@ -24,9 +27,7 @@ bool parse_memory_size(const std::string& text, std::uint64_t& bytes) {
   std::string unit(end);
   for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   double scale = 1.0;
-  if (unit.empty() || unit == "B") {
-    scale = 1.0;
-  } else {
+  if (!unit.empty() && unit != "B") {
     const std::string prefixes = "KMGT";
     const size_t p = prefixes.find(unit[0]);
     const std::string rest = unit.substr(1);

@@ -118,14 +118,7 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
   }
   log("learned and reproduced " + std::to_string(report.approaches.size()) + " approaches");
 
-  EvalConfig ec;
-  ec.scene = scene_name;
-  ec.trials = config.trials;
-  ec.demos = config.demos;
-  ec.seed = config.seed;
-  ec.threads = config.threads;
-  ec.teacher = config.teacher;
-  ec.approaches = report.approaches;
+  const EvalConfig ec = scene_eval_config(config, scene_name);
   report.eval = evaluate(ec);
   log("evaluated " + std::to_string(config.trials) + " trials");
   // The failures teach most: one failed trial of each approach, run again, as it ended.
@@ -147,6 +140,18 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
 }
 
 }  // namespace
+
+EvalConfig scene_eval_config(const DemoConfig& config, const std::string& scene) {
+  EvalConfig ec;
+  ec.scene = scene;
+  ec.trials = config.trials;
+  ec.demos = config.demos;
+  ec.seed = config.seed;
+  ec.threads = config.threads;
+  ec.teacher = config.teacher;
+  ec.approaches = config.approaches;
+  return ec;
+}
 
 DemoResult run_demo(const DemoConfig& config, const std::filesystem::path& output, bool force) {
   if (const std::string s = check(config); !s.empty()) throw ConfigError(s);

@@ -10,6 +10,7 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
+#include "seqsync/data/memory.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/random.hpp"
 #include "seqsync/segment/score.hpp"
@@ -72,8 +73,7 @@ std::uint64_t eval_bytes(const EvalConfig& config) {
   tc.demonstrations = config.demos;
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int parallel = std::min(config.trials, config.threads > 0 ? config.threads : cores);
-  const double bytes = 2.0 * static_cast<double>(sim::teaching_bytes(tc)) * parallel;
-  return bytes >= 1.8e19 ? UINT64_MAX : static_cast<std::uint64_t>(bytes);
+  return saturated_bytes(2.0 * static_cast<double>(sim::teaching_bytes(tc)) * parallel);
 }
 
 std::uint64_t trial_seed(std::uint64_t seed, int trial) {
@@ -190,20 +190,28 @@ ReproduceRun run_approach(const EvalConfig& config, const TrialData& d, const st
   rc.noise = config.noise;
   rc.seed = d.seed;
   if (lc.approach != Approach::combination) rc.start_offsets = d.offsets;  // it starts all flows together
-  rc.faults.clear();
-  for (const std::string& f : config.faults) rc.faults.push_back(parse_fault(f, model.task));
   return reproduce(model, simulation, rc);
+}
+
+// The faults of every reproduction, parsed once against the scene's task (a bad one is refused
+// before the first trial).
+std::vector<Fault> parse_faults(const EvalConfig& config, const sim::SceneModel& scene) {
+  const Task task = sim::scene_task(scene.spec(), sim::SimConfig{}.control_rate_hz);
+  std::vector<Fault> faults;
+  for (const std::string& f : config.faults) faults.push_back(parse_fault(f, task));
+  return faults;
 }
 
 // One trial: teach, (segment,) learn every approach, reproduce each.
 std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
-                                const std::shared_ptr<const sim::SceneModel>& scene) {
+                                const std::shared_ptr<const sim::SceneModel>& scene, const std::vector<Fault>& faults) {
   const TrialData d = trial_data(config, trial, scene);
   std::vector<TrialRun> runs;
   sim::Simulation simulation(scene);
   for (const std::string& name : config.approaches) {
     if (interrupt_requested()) return {};  // an unfinished trial is not counted
     ReproduceConfig rc;
+    rc.faults = faults;
     const ReproduceRun r = run_approach(config, d, name, simulation, rc);
     TrialRun out;
     out.trial = trial;
@@ -226,9 +234,7 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
 EvalResult evaluate(const EvalConfig& config) {
   if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   const auto scene = sim::SceneModel::load(config.scene);
-  // A bad fault is refused before the first trial, not in each.
-  const Task scene_task = sim::scene_task(scene->spec(), sim::SimConfig{}.control_rate_hz);
-  for (const std::string& f : config.faults) parse_fault(f, scene_task);
+  const std::vector<Fault> faults = parse_faults(config, *scene);
   std::vector<std::vector<TrialRun>> per_trial(config.trials);
   int done = 0;
   std::mutex progress_mutex;
@@ -236,7 +242,7 @@ EvalResult evaluate(const EvalConfig& config) {
     if (interrupt_requested()) return;
     std::exception_ptr failure;
     try {
-      per_trial[t] = run_trial(config, t, scene);
+      per_trial[t] = run_trial(config, t, scene, faults);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -291,6 +297,7 @@ ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string&
   const TrialData d = trial_data(config, trial, simulation.scene_ptr());
   ReproduceConfig rc;
   rc.on_switch = on_switch;
+  rc.faults = parse_faults(config, simulation.scene());
   return run_approach(config, d, approach, simulation, rc);
 }
 

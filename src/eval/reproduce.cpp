@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <random>
-#include <sstream>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/option_text.hpp"
@@ -40,17 +39,6 @@ sim::MovementPrimitive primitive_of(const SkillModel& model, int flow, int node)
   return mp;
 }
 
-namespace {
-
-// A strict decimal number of a fault's field.
-bool fault_number(const std::string& s, double& v) {
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
-}
-
-}  // namespace
-
 Fault parse_fault(const std::string& text, const Task& task) {
   const auto fail = [&](const std::string& what) -> void {
     throw ConfigError("--fault " + quoted_value(text) + ": " + what +
@@ -69,7 +57,7 @@ Fault parse_fault(const std::string& text, const Task& task) {
   const std::string& kind = parts[0];
   const auto number = [&](const std::string& s, const char* what, double lo, double hi) {
     double v = 0.0;
-    if (!fault_number(s, v) || v < lo || v > hi)
+    if (!parse_decimal(s, v) || v < lo || v > hi)
       fail(std::string(what) + " must be a number in [" + number_text(lo) + ", " + number_text(hi) + "], got " +
            quoted_value(s));
     return v;
@@ -112,9 +100,7 @@ Fault parse_fault(const std::string& text, const Task& task) {
     f.kind = Fault::Kind::knock;
     f.at = number(parts[1], "AT", 0.0, 3600.0);
     if (parts.size() == 3) {
-      std::vector<std::string> v;
-      std::stringstream ss(parts[2]);
-      for (std::string item; std::getline(ss, item, ',');) v.push_back(item);
+      const std::vector<std::string> v = split_list(parts[2]);
       if (v.size() != 3) fail("expected a velocity VX,VY,VZ in m/s");
       for (int a = 0; a < 3; ++a) f.velocity[a] = number(v[static_cast<size_t>(a)], "a velocity", -100.0, 100.0);
     }
@@ -125,28 +111,6 @@ Fault parse_fault(const std::string& text, const Task& task) {
 }
 
 namespace {
-
-// Whether a sync group switched on this tick with a member missing: some member flow took its
-// member transition while another member flow took none of its own. 1 if any group did, else 0.
-int sync_group_violations(const SkillModel& model, const ExecutorState& state) {
-  for (const auto& group : model.sync_groups) {
-    bool any = false, all = true;
-    for (size_t c = 0; c < model.flows.size(); ++c) {
-      bool member = false, took = false;
-      for (const TransitionId& id : group) {
-        if (id.is_start() || id.flow != static_cast<int>(c)) continue;
-        member = true;
-        const FlowState& f = state.flows[c];
-        took = took || (f.switched && f.previous == id.from && f.node == id.to);
-      }
-      if (!member) continue;
-      any = any || took;
-      all = all && took;
-    }
-    if (any && !all) return 1;
-  }
-  return 0;
-}
 
 // Gives the scene's first object a sudden velocity (a knock), through MuJoCo's state.
 void knock_object(sim::Simulation& sim, const Eigen::Vector3d& velocity) {
@@ -256,7 +220,7 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
       run.nodes[c].push_back(f.node);
     }
     if (!switched.empty()) config.on_switch(sim, switched);
-    run.sync_group_violations += sync_group_violations(model, state);
+    run.sync_group_violations += group_switched_incomplete(model, state) ? 1 : 0;
     run.t.push_back(t);
     columns.push_back(truth_x);
     judge.observe(run.ticks, sim, nodes);

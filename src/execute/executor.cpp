@@ -60,6 +60,11 @@ ExecutorState::ExecutorState(const SkillModel& model) {
       for (const TransitionId& id : model.sync_groups[g])
         if (!id.is_start()) gates.push_back({id, static_cast<int>(g)});
   }
+  before_group.resize(model.flows.size());
+  for (size_t c = 0; c < model.flows.size(); ++c) before_group[c].assign(model.flows[c].nodes.size(), 0);
+  for (const auto& group : model.sync_groups)
+    for (const TransitionId& id : group)
+      if (!id.is_start()) before_group[static_cast<size_t>(id.flow)][static_cast<size_t>(id.from)] = 1;
   group_gated.assign(model.sync_groups.size(), 0);
   const size_t F = model.flows.size();
   group_flows.assign(model.sync_groups.size() * F, 0);
@@ -303,11 +308,8 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
   if (model.stall_after > 0.0) {
     for (int c = 0; c < num_flows; ++c) {
       FlowState& f = state.flows[c];
-      if (f.node < 0 || f.switched || t - f.entered_at <= model.stall_after) continue;
-      bool at_group = false;
-      for (const auto& group : model.sync_groups)
-        for (const TransitionId& id : group) at_group = at_group || (id.flow == c && id.from == f.node);
-      if (at_group) f.status = FlowStatus::stalled;
+      if (f.node >= 0 && !f.switched && t - f.entered_at > model.stall_after && state.before_group[c][f.node] != 0)
+        f.status = FlowStatus::stalled;
     }
   }
 
@@ -319,6 +321,26 @@ StepResult step(const SkillModel& model, ExecutorState& state, double t, const d
   for (FlowState& f : state.flows)
     if (f.node >= 0) f.time_in_node = t - f.entered_at;
   return StepResult::ok;
+}
+
+bool group_switched_incomplete(const SkillModel& model, const ExecutorState& state) {
+  for (const auto& group : model.sync_groups) {
+    bool any = false, all = true;
+    for (size_t c = 0; c < model.flows.size(); ++c) {
+      bool member = false, took = false;
+      for (const TransitionId& id : group) {
+        if (id.is_start() || id.flow != static_cast<int>(c)) continue;
+        member = true;
+        const FlowState& f = state.flows[c];
+        took = took || (f.switched && f.previous == id.from && f.node == id.to);
+      }
+      if (!member) continue;
+      any = any || took;
+      all = all && took;
+    }
+    if (any && !all) return true;
+  }
+  return false;
 }
 
 }  // namespace seqsync

@@ -33,26 +33,6 @@ struct Bytes {
   unsigned next() { return s.empty() ? 0u : static_cast<unsigned char>(s[pos++ % s.size()]); }
 };
 
-bool group_switched_alone(const seqsync::SkillModel& model, const seqsync::ExecutorState& state) {
-  for (const auto& group : model.sync_groups) {
-    bool any = false, all = true;
-    for (size_t c = 0; c < model.flows.size(); ++c) {
-      bool member = false, took = false;
-      for (const seqsync::TransitionId& id : group) {
-        if (id.is_start() || id.flow != static_cast<int>(c)) continue;
-        member = true;
-        const seqsync::FlowState& f = state.flows[c];
-        took = took || (f.switched && f.previous == id.from && f.node == id.to);
-      }
-      if (!member) continue;
-      any = any || took;
-      all = all && took;
-    }
-    if (any && !all) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -90,7 +70,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (f.node < -1 || f.node >= static_cast<int>(model.flows[c].nodes.size())) fail("a flow's node is out of range");
       if (static_cast<int>(f.status) > static_cast<int>(seqsync::FlowStatus::stalled)) fail("unknown FlowStatus");
     }
-    if (model.joint_gate && group_switched_alone(model, state)) fail("a sync group switched with a member missing");
+    if (model.joint_gate && seqsync::group_switched_incomplete(model, state))
+      fail("a sync group switched with a member missing");
   }
   return 0;
 }

@@ -14,6 +14,9 @@ inline constexpr std::uint64_t kDefaultMaxMemoryBytes = std::uint64_t{4} << 30;
 // Bytes held per recorded value: the parsed double and its text in a CSV being written.
 inline constexpr double kBytesPerRecordedValue = 32.0;
 
+// `bytes` as a byte count, saturated at the largest instead of wrapping (0 for NaN or negative).
+std::uint64_t saturated_bytes(double bytes);
+
 // The estimated bytes of `demos` recordings of at most `seconds` each, sampled at `rate_hz`, with
 // `columns` values per sample (t, the features and a label per flow). Saturates instead of wrapping.
 std::uint64_t recording_bytes(double demos, double rate_hz, double seconds, double columns);

@@ -31,6 +31,8 @@ struct DemoConfig {
 
 // Returns "" when valid, otherwise what is wrong.
 std::string check(const DemoConfig& config);
+// The evaluation the demo runs on `scene` (and whose memory `seqsync demo` estimates first).
+EvalConfig scene_eval_config(const DemoConfig& config, const std::string& scene);
 
 struct DemoResult {
   std::vector<SceneReport> scenes;

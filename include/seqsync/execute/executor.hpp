@@ -61,6 +61,9 @@ struct ExecutorState {
   std::vector<std::uint8_t> group_flows;  // [group * flows + flow]: 1 when the flow has gated members (fixed)
   std::vector<std::uint8_t> flow_ready;   // [group * flows + flow]: scratch for this tick
   std::vector<int> fired_groups;          // groups that fired in the last step (first num_fired)
+  // before_group[c][node]: 1 when the node is the `from` of a sync-group transition of flow c
+  // (fixed; where a flow can become `stalled`).
+  std::vector<std::vector<std::uint8_t>> before_group;
   // Per order constraint of the model: when its `before` transition first happened in this run,
   // NaN until then.
   std::vector<double> order_since;
@@ -91,5 +94,10 @@ void reset(const SkillModel& model, ExecutorState& state, const std::vector<doub
 // constraint waits until the `before` transition happened at least min_lag earlier. No heap
 // allocation, bounded time, never throws.
 StepResult step(const SkillModel& model, ExecutorState& state, double t, const double* features, int size);
+
+// Whether, in the last step, a sync group of the model switched with a member missing: some member
+// flow took its member transition while another member flow took none of its own. Never true when
+// the joint gate is on (reproduce counts it in every run; fuzz_replay checks it).
+bool group_switched_incomplete(const SkillModel& model, const ExecutorState& state);
 
 }  // namespace seqsync
