@@ -14,24 +14,6 @@ struct Options {
   bool force = false;
 };
 
-// NAME=MARKER[,MARKER]... (marker names may hold spaces, never commas).
-QualisysFlow parse_flow(const std::string& entry) {
-  const size_t eq = entry.find('=');
-  if (eq == std::string::npos || eq == 0) throw ConfigError("--flow: '" + entry + "' is not NAME=MARKER[,MARKER]...");
-  QualisysFlow flow;
-  flow.name = entry.substr(0, eq);
-  size_t begin = eq + 1;
-  while (true) {
-    const size_t comma = entry.find(',', begin);
-    const std::string marker = entry.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
-    if (marker.empty()) throw ConfigError("--flow: '" + entry + "': empty marker name");
-    flow.markers.push_back(marker);
-    if (comma == std::string::npos) break;
-    begin = comma + 1;
-  }
-  return flow;
-}
-
 }  // namespace
 
 Runner add_import(CLI::App& app) {
@@ -55,7 +37,7 @@ Runner add_import(CLI::App& app) {
   qualisys->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt, qualisys]() {
     if (!qualisys->parsed()) return;
-    for (const auto& f : opt->flows) opt->config.flows.push_back(parse_flow(f));
+    for (const auto& f : opt->flows) opt->config.flows.push_back(parse_qualisys_flow(f));
     if (std::string s = check(opt->config); !s.empty()) throw ConfigError("--flow: " + s);
     const std::vector<std::filesystem::path> files(opt->files.begin(), opt->files.end());
     const DemoSet set = import_qualisys(files, opt->config);

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/json_field.hpp"
@@ -43,6 +45,19 @@ bool parse_int(std::string_view field, int& value) {
 // Drops empty fields at the end of a row (exporters end the column row with a tab).
 void trim_trailing_empty(std::vector<std::string_view>& fields) {
   while (fields.size() > 1 && fields.back().empty()) fields.pop_back();
+}
+
+// The markers for a message: the first ten, then how many in all.
+std::string marker_list(const std::vector<std::string>& markers) {
+  constexpr size_t kShown = 10;
+  std::string list;
+  constexpr size_t kNameShown = 80;  // bytes of one name, as quoted_value
+  for (size_t j = 0; j < markers.size() && j < kShown; ++j) {
+    list += j == 0 ? "" : ", ";
+    list += markers[j].size() <= kNameShown ? markers[j] : markers[j].substr(0, kNameShown) + "...";
+  }
+  if (markers.size() > kShown) list += ", ... (" + std::to_string(markers.size()) + " in all)";
+  return list;
 }
 
 }  // namespace
@@ -98,6 +113,7 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
     throw InputError(
         file, column_line,
         "expected three columns (X, Y, Z) per marker after Frame and Time, found " + std::to_string(fields.size() - 2));
+  std::unordered_set<std::string> seen;  // duplicate markers found in linear time
   for (size_t c = 2; c < fields.size(); c += 3) {
     const std::string_view x = fields[c];
     if (x.size() < 3 || x.substr(x.size() - 2) != " X")
@@ -112,8 +128,7 @@ QualisysRecording parse_qualisys_tsv(const std::string& text, const std::string&
       throw InputError(
           file, column_line,
           "marker name " + quoted_value(name) + " cannot be a feature name (UTF-8, no comma, double quote or newline)");
-    if (std::find(rec.markers.begin(), rec.markers.end(), name) != rec.markers.end())
-      throw InputError(file, column_line, "duplicate marker " + quoted_value(name));
+    if (!seen.insert(name).second) throw InputError(file, column_line, "duplicate marker " + quoted_value(name));
     rec.markers.push_back(name);
   }
   const auto M = static_cast<int>(rec.markers.size());
@@ -283,11 +298,29 @@ std::string check(const QualisysImportConfig& config) {
   if (config.flows.empty()) return "at least one flow (--flow NAME=MARKER[,MARKER]...) is needed";
   std::set<std::string> names;
   for (const auto& f : config.flows) {
-    if (!valid_flow_name(f.name)) return "flow name '" + f.name + "' must match [A-Za-z0-9_]+";
-    if (!names.insert(f.name).second) return "flow '" + f.name + "' given twice";
-    if (f.markers.empty()) return "flow '" + f.name + "' has no markers";
+    if (!valid_flow_name(f.name)) return "flow name " + quoted_value(f.name) + " must match [A-Za-z0-9_]+";
+    if (!names.insert(f.name).second) return "flow " + quoted_value(f.name) + " given twice";
+    if (f.markers.empty()) return "flow " + quoted_value(f.name) + " has no markers";
   }
   return "";
+}
+
+QualisysFlow parse_qualisys_flow(const std::string& entry) {
+  const size_t eq = entry.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--flow: " + quoted_value(entry) + " is not NAME=MARKER[,MARKER]...");
+  QualisysFlow flow;
+  flow.name = entry.substr(0, eq);
+  size_t begin = eq + 1;
+  while (true) {
+    const size_t comma = entry.find(',', begin);
+    const size_t end = comma == std::string::npos ? entry.size() : comma;
+    if (end == begin) throw ConfigError("--flow: " + quoted_value(entry) + ": empty marker name");
+    flow.markers.push_back(entry.substr(begin, end - begin));
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  return flow;
 }
 
 DemoSet import_qualisys(const std::vector<std::filesystem::path>& files, const QualisysImportConfig& config) {
@@ -306,33 +339,36 @@ DemoSet import_qualisys(const std::vector<std::filesystem::path>& files, const Q
   Task& task = set.task;
   task.name = "qualisys";
   std::vector<std::string> markers;
+  // Marker names looked up through a hash map: linear in the number of markers.
+  std::unordered_map<std::string, int> marker_of_name;
   for (const auto& path : sorted) {
     const std::string file = path.string();
     const QualisysRecording rec = parse_qualisys_tsv(read_file(path), file, config.fill_gaps);
     if (markers.empty()) {
       // The task: every marker's x/y/z, then every flow's.
       markers = rec.markers;
+      for (size_t j = 0; j < markers.size(); ++j) marker_of_name.emplace(markers[j], static_cast<int>(j));
       task.rate_hz = rec.frequency;
       for (const auto& m : markers)
         for (const char* axis : {".x", ".y", ".z"}) task.features.push_back(m + axis);
+      std::unordered_map<std::string_view, int> feature_of_name;
+      for (size_t i = 0; i < task.features.size(); ++i) feature_of_name.emplace(task.features[i], static_cast<int>(i));
       for (const auto& f : config.flows) {
         FlowSpec spec;
         spec.name = f.name;
         for (const char* axis : {".x", ".y", ".z"}) {
-          if (task.feature_index(f.name + axis) >= 0)
-            throw InputError(
-                file, 0, "flow '" + f.name + "' would add feature '" + f.name + axis + "', which a marker already has");
+          if (feature_of_name.count(f.name + axis) != 0)
+            throw InputError(file, 0,
+                             "flow " + quoted_value(f.name) + " would add feature " + quoted_value(f.name + axis) +
+                                 ", which a marker already has");
           spec.controls.push_back(static_cast<int>(task.features.size()));
           task.features.push_back(f.name + axis);
         }
         for (const auto& m : f.markers)
-          if (std::find(markers.begin(), markers.end(), m) == markers.end())
-            throw InputError(
-                file, 0, "flow '" + f.name + "': no marker '" + m + "' (markers: " + [&] {
-                  std::string list;
-                  for (const auto& x : markers) list += (list.empty() ? "" : ", ") + x;
-                  return list;
-                }() + ")");
+          if (marker_of_name.count(m) == 0)
+            throw InputError(file, 0,
+                             "flow " + quoted_value(f.name) + ": no marker " + quoted_value(m) +
+                                 " (markers: " + marker_list(markers) + ")");
         task.flows.push_back(spec);
       }
       set.mp_names.resize(task.flows.size());
@@ -343,16 +379,18 @@ DemoSet import_qualisys(const std::vector<std::filesystem::path>& files, const Q
       throw InputError(file, 0, what + sorted.front().string());
     }
     // This file's rows of every marker, in the task's marker order.
-    std::vector<int> row_of(markers.size(), -1);
     if (rec.markers.size() != markers.size())
       throw InputError(file, 0,
                        std::to_string(rec.markers.size()) + " markers, but " + sorted.front().string() + " has " +
                            std::to_string(markers.size()));
-    for (size_t j = 0; j < markers.size(); ++j) {
-      const auto it = std::find(rec.markers.begin(), rec.markers.end(), markers[j]);
-      if (it == rec.markers.end())
-        throw InputError(file, 0, "no marker '" + markers[j] + "' (" + sorted.front().string() + " has it)");
-      row_of[j] = 3 * static_cast<int>(it - rec.markers.begin());
+    std::vector<int> row_of(markers.size(), -1);
+    for (size_t i = 0; i < rec.markers.size(); ++i) {
+      const auto it = marker_of_name.find(rec.markers[i]);
+      if (it == marker_of_name.end())
+        throw InputError(file, 0,
+                         "marker " + quoted_value(rec.markers[i]) + " is not in " + sorted.front().string() +
+                             " (markers: " + marker_list(markers) + ")");
+      row_of[static_cast<size_t>(it->second)] = 3 * static_cast<int>(i);
     }
     Demonstration demo;
     demo.name = path.stem().string() + ".csv";
@@ -363,8 +401,7 @@ DemoSet import_qualisys(const std::vector<std::filesystem::path>& files, const Q
       demo.F.middleRows(static_cast<Eigen::Index>(3 * j), 3) = rec.positions.middleRows(row_of[j], 3);
     for (size_t c = 0; c < config.flows.size(); ++c) {
       Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(3, n);
-      for (const auto& m : config.flows[c].markers)
-        mean += demo.F.middleRows(3 * (std::find(markers.begin(), markers.end(), m) - markers.begin()), 3);
+      for (const auto& m : config.flows[c].markers) mean += demo.F.middleRows(3 * marker_of_name.at(m), 3);
       demo.F.middleRows(task.flows[c].controls[0], 3) = mean / static_cast<double>(config.flows[c].markers.size());
     }
     if (config.segmentation) {

@@ -77,6 +77,13 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_ROOT}/src/sync/sync_json.cpp
   ${SEQSYNC_ROOT}/src/sequence/sequence_graph.cpp
   ${SEQSYNC_ROOT}/src/segment/qualisys.cpp
+  ${SEQSYNC_ROOT}/src/segment/cut_candidates.cpp
+  ${SEQSYNC_ROOT}/src/segment/hmm.cpp
+  ${SEQSYNC_ROOT}/src/segment/goal_hmm.cpp
+  ${SEQSYNC_ROOT}/src/segment/segmenter.cpp
+  ${SEQSYNC_ROOT}/src/segment/sync_pass.cpp
+  ${SEQSYNC_ROOT}/src/segment/matching.cpp
+  ${SEQSYNC_ROOT}/src/segment/score.cpp
   ${SEQSYNC_ROOT}/src/sim/scene_file.cpp)
 target_include_directories(seqsync_fuzz_core PUBLIC ${SEQSYNC_ROOT}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(seqsync_fuzz_core PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
@@ -86,7 +93,8 @@ target_link_libraries(seqsync_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nloh
 
 # One executable per harness: fuzz_NAME.cpp defines LLVMFuzzerTestOneInput; its seed corpus is
 # corpus/fuzz_NAME/ (scripts/run_fuzzers.sh runs them all).
-set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options)
+set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options
+  fuzz_import)
 foreach(harness IN LISTS SEQSYNC_FUZZERS)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE seqsync_fuzz_core)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -235,6 +236,88 @@ TEST_F(QualisysImport, InconsistentFilesAndFlowsAreRefused) {
   QualisysImportConfig segmented = config;
   segmented.segmentation = true;  // a_manually_segmented.json does not exist
   EXPECT_NE(error({a}, segmented).find("a_manually_segmented.json: cannot open"), std::string::npos);
+}
+
+// A file's markers are matched with the first file's by name through a hash map: an import of
+// 4x the markers takes about 4x the time (a quadratic lookup: 16x; before this test, 10.6x from
+// the reader's duplicate check and the import's matching).
+TEST_F(QualisysImport, ManyMarkersAreMatchedInLinearTime) {
+  const auto seconds_for = [&](int markers) {
+    std::string header = "FREQUENCY\t60\nFrame\tTime", row1 = "1\t0", row2 = "2\t0.1";
+    // The second file lists the markers in reverse order: every lookup is by name.
+    std::string header_reversed = header;
+    for (int j = 0; j < markers; ++j) {
+      for (const char* axis : {" X", " Y", " Z"}) header += "\tm" + std::to_string(j) + axis;
+      for (const char* axis : {" X", " Y", " Z"}) header_reversed += "\tm" + std::to_string(markers - 1 - j) + axis;
+      row1 += "\t1\t2\t3";
+      row2 += "\t4\t5\t6";
+    }
+    const fs::path a = write("a.tsv", header + "\n" + row1 + "\n" + row2 + "\n");
+    const fs::path b = write("b.tsv", header_reversed + "\n" + row1 + "\n" + row2 + "\n");
+    QualisysImportConfig config;
+    config.flows = {{"hand", {"m0", "m1"}}};
+    double best = 1e9;
+    for (int run = 0; run < 3; ++run) {
+      const auto start = std::chrono::steady_clock::now();
+      const DemoSet set = import_qualisys({a, b}, config);
+      EXPECT_EQ(set.task.features.size(), static_cast<size_t>(3 * markers + 3));
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return best;
+  };
+  const double small = seconds_for(5000), large = seconds_for(20000);
+  EXPECT_LT(large / small, 9.0) << "5,000 markers: " << small << " s, 20,000: " << large << " s";
+}
+
+// --flow entries: their forms, and errors that quote at most 80 bytes of a huge entry.
+TEST(QualisysFlowOption, ParsesNameAndMarkersAndQuotesShortly) {
+  const QualisysFlow flow = parse_qualisys_flow("hand=Hand top,Box");
+  EXPECT_EQ(flow.name, "hand");
+  EXPECT_EQ(flow.markers, (std::vector<std::string>{"Hand top", "Box"}));
+  const auto error = [](const std::string& entry) {
+    try {
+      parse_qualisys_flow(entry);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("hand"), "--flow: 'hand' is not NAME=MARKER[,MARKER]...");
+  EXPECT_EQ(error("=Box"), "--flow: '=Box' is not NAME=MARKER[,MARKER]...");
+  EXPECT_EQ(error("hand=Box,"), "--flow: 'hand=Box,': empty marker name");
+  EXPECT_EQ(error("hand=,Box"), "--flow: 'hand=,Box': empty marker name");
+  EXPECT_EQ(error("hand="), "--flow: 'hand=': empty marker name");
+  const std::string huge(1 << 20, 'x');
+  for (const std::string& entry : {huge, "h=" + huge + ",,"}) {
+    const std::string e = error(entry);
+    EXPECT_LT(e.size(), 200u) << e.substr(0, 200);
+    EXPECT_NE(e.find("(1048"), std::string::npos) << e.substr(0, 200);  // the entry's size in bytes
+  }
+  QualisysImportConfig config;
+  config.flows = {{huge, {"Box"}}};
+  EXPECT_LT(check(config).size(), 200u);
+}
+
+// A flow naming a marker no file has: the message lists at most ten markers, each cut at 80 bytes.
+TEST_F(QualisysImport, UnknownMarkerMessagesStayShort) {
+  std::string header = "FREQUENCY\t60\nFrame\tTime", row = "1\t0";
+  const std::string long_name(1000, 'L');
+  for (int j = 0; j < 50; ++j) {
+    for (const char* axis : {" X", " Y", " Z"}) header += "\t" + long_name + std::to_string(j) + axis;
+    row += "\t1\t2\t3";
+  }
+  const fs::path a = write("a.tsv", header + "\n" + row + "\n");
+  QualisysImportConfig config;
+  config.flows = {{"hand", {"Elbow"}}};
+  try {
+    import_qualisys({a}, config);
+    FAIL() << "an unknown marker was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 1200u) << what.substr(0, 1200);
+    EXPECT_NE(what.find("no marker 'Elbow'"), std::string::npos) << what.substr(0, 300);
+    EXPECT_NE(what.find("... (50 in all)"), std::string::npos) << what.substr(0, 1200);
+  }
 }
 
 }  // namespace

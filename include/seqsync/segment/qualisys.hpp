@@ -62,6 +62,10 @@ struct QualisysImportConfig {
 // Returns an empty string when valid, otherwise what is wrong.
 std::string check(const QualisysImportConfig& config);
 
+// One `--flow` entry, NAME=MARKER[,MARKER]... (marker names may hold spaces, never commas); throws
+// ConfigError "--flow: ..." quoting at most 80 bytes of the entry. The name is checked by check().
+QualisysFlow parse_qualisys_flow(const std::string& entry);
+
 // One demonstration `<stem>.csv` per TSV file (in byte-wise name order); features `<marker>.x/.y/.z`
 // of every marker (the first file's marker order; every file must hold the same markers), then
 // each flow's `<name>.x/.y/.z`; t is the Time column. Throws InputError naming the file at fault;
