@@ -4,6 +4,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <string_view>
+#include <unordered_map>
 
 #include "classifiers/cross_validation.hpp"
 #include "seqsync/data/error.hpp"
@@ -235,13 +237,35 @@ json classifier_json(const Task& task, const TransitionClassifier& c) {
   return j;
 }
 
+// Feature name -> index for the model parse_model_json is reading, built on first use: a classifier
+// may list every feature, and looking each up in the task would make a model of F features read
+// in O(F^2) per classifier.
+struct FeatureLookup {
+  const Task* task = nullptr;
+  std::unordered_map<std::string_view, int> index;
+};
+thread_local FeatureLookup* current_feature_lookup = nullptr;
+
+int feature_of_name(const Task& task, const std::string& name) {
+  FeatureLookup* lookup = current_feature_lookup;
+  if (lookup == nullptr) return task.feature_index(name);
+  if (lookup->task != &task || lookup->index.size() > task.features.size()) {
+    lookup->task = &task;
+    lookup->index.clear();
+    lookup->index.reserve(task.features.size());
+    for (size_t i = 0; i < task.features.size(); ++i) lookup->index.emplace(task.features[i], static_cast<int>(i));
+  }
+  const auto it = lookup->index.find(name);
+  return it == lookup->index.end() ? -1 : it->second;
+}
+
 std::vector<int> read_classifier_features(const JsonField& features, const Task& task) {
   if (!features.value().is_array()) features.fail("expected an array");
   std::vector<int> out;
   std::set<int> seen;
   for (const JsonField& item : features.items()) {
     const std::string name = read_string(item);
-    const int f = task.feature_index(name);
+    const int f = feature_of_name(task, name);
     if (f < 0) features.fail("unknown feature " + quoted_value(name));
     if (!seen.insert(f).second) features.fail("feature " + quoted_value(name) + " listed twice");
     out.push_back(f);
@@ -786,6 +810,11 @@ SkillModel parse_model_json(const std::string& text, const std::string& file) {
   if (!j.is_object()) doc.fail("expected a JSON object");
   doc.check_format("seqsync-model");
   SkillModel model;
+  FeatureLookup lookup;
+  current_feature_lookup = &lookup;
+  struct Reset {
+    ~Reset() { current_feature_lookup = nullptr; }
+  } reset;
   read_fields(doc, model_fields(), model);
   return model;
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -539,6 +541,53 @@ TEST(ModelFile, FeatureNamesAreChecked) {
   std::swap(swapped[0], swapped[1]);
   EXPECT_NE(check_feature_names(m, swapped).find("feature 0 is 'wam.y'"), std::string::npos);
   EXPECT_NE(check_feature_names(m, {"a"}), "");
+}
+
+}  // namespace
+}  // namespace seqsync
+
+namespace seqsync {
+namespace {
+
+// A classifier may list every feature of the task: its names are looked up through one hash map
+// per model read, so 4x the features read in about 4x the time (a lookup in the task per name:
+// 16x; measured before the lookup: 0.05 s for 5,000, 1.16 s for 20,000, 22x; after: 4.5x).
+TEST(ModelFile, ManyClassifierFeaturesAreReadInLinearTime) {
+  // The box model (sparse-lr), its task widened by `features` extra features, and its first
+  // classifier given all of them, listed backwards (no order to exploit).
+  const auto seconds_for = [](int features) {
+    nlohmann::json model = nlohmann::json::parse(model_to_json(box_model(ClassifierType::sparse_lr)));
+    nlohmann::json* classifier = nullptr;
+    for (auto& flow : model["flows"])
+      for (auto& node : flow["nodes"])
+        if (classifier == nullptr && node["classifier"]["kind"] == "sparse-lr") classifier = &node["classifier"];
+    EXPECT_NE(classifier, nullptr);
+    if (classifier == nullptr) return 0.0;
+    for (int i = features - 1; i >= 0; --i) {
+      const std::string name = "wide" + std::to_string(i);
+      model["task"]["features"].push_back(name);
+      (*classifier)["features"].push_back(name);
+      (*classifier)["mean"].push_back(0.0);
+      (*classifier)["scale"].push_back(1.0);
+      for (auto& row : (*classifier)["w"]) row.push_back(0.0);
+    }
+    const size_t listed = (*classifier)["features"].size();
+    const std::string text = model.dump();
+    double best = 1e9;
+    for (int run = 0; run < 3; ++run) {
+      const auto start = std::chrono::steady_clock::now();
+      const SkillModel m = parse_model_json(text, "wide.json");
+      EXPECT_EQ(m.task.features.size(), box_model(ClassifierType::sparse_lr).task.features.size() + features);
+      size_t longest = 0;
+      for (const auto& flow : m.flows)
+        for (const auto& node : flow.nodes) longest = std::max(longest, node.classifier.features.size());
+      EXPECT_EQ(longest, listed);
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return best;
+  };
+  const double small = seconds_for(5000), large = seconds_for(20000);
+  EXPECT_LT(large / small, 9.0) << "5,000 features: " << small << " s, 20,000: " << large << " s";
 }
 
 }  // namespace
