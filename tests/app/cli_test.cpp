@@ -1142,6 +1142,17 @@ TEST_F(CliTest, InterruptedCommandsLeaveNoTemporary) {
     }
   }
 #ifdef SEQSYNC_WITH_SIM
+  // teach interrupted while it simulates its demonstrations: nothing written, nothing left.
+  {
+    const fs::path out = root_ / "taught";
+    const pid_t pid = spawn({"teach", "simple", "-o", out.string(), "--demos", "500"}, root_ / "io");
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    ::kill(pid, SIGINT);
+    EXPECT_EQ(wait_exit(pid, 120.0), 130) << read(root_ / "io" / "spawn.err");
+    EXPECT_NE(read(root_ / "io" / "spawn.err").find("seqsync: interrupted"), std::string::npos);
+    EXPECT_TRUE(temporaries(root_).empty());
+    EXPECT_FALSE(fs::exists(out));
+  }
   // demo fills its output folder's temporary sibling from the start.
   for (const int sig : {SIGINT, SIGTERM}) {
     const fs::path out = root_ / ("demo" + std::to_string(sig));
