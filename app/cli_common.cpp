@@ -30,6 +30,18 @@ CLI::Validator positive_number() {
       "POSITIVE");
 }
 
+CLI::Validator fraction() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || !(v >= 0.0 && v <= 1.0))
+          return "must be a number from 0 to 1, got " + quoted_value(s);
+        return "";
+      },
+      "RATE");
+}
+
 CLI::Validator non_negative_integer() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
@@ -146,6 +158,9 @@ int run_reporting_errors(const Runner& run) {
   } catch (const Interrupted& e) {
     std::cerr << "seqsync: " << e.what() << "\n";
     return 128 + e.signal();
+  } catch (const TaskFailed& e) {
+    std::cerr << "seqsync: task failed: " << e.what() << "\n";
+    return 3;
   } catch (const InputError& e) {
     std::cerr << "seqsync: error: " << e.what() << "\n";
     return 2;

@@ -4,11 +4,13 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "seqsync/data/memory.hpp"
 #include "seqsync/data/option_text.hpp"
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_points.hpp"
 
@@ -19,6 +21,7 @@ void log(const std::string& line);
 
 // Option validators with seqsync's wording (CLI11's own range messages print 1.8e308).
 CLI::Validator positive_number();
+CLI::Validator fraction();  // a number from 0 to 1
 CLI::Validator non_negative_integer();
 // --threads: a non-negative integer; above the machine's cores it is clamped to them, with a notice
 // (threads the machine cannot start, or their simulations' memory, would end the run).
@@ -73,9 +76,17 @@ Runner add_eval(CLI::App& app);
 Runner add_demo(CLI::App& app);
 Runner add_bench(CLI::App& app);
 
+// Thrown by a command that ran and wrote its outputs but whose task failed (reproduce's outcome,
+// eval --require-success): "seqsync: task failed: ..." on stderr, exit code 3.
+class TaskFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Runs a subcommand and turns its error into a message on stderr and an exit code (the CLI's one
 // mapping of the error kinds, data/error.hpp): InputError and ConfigError "seqsync: error: ..." 2,
-// MachineError "seqsync: machine error: ..." 1, anything else "seqsync: error: ..." 1; 0 on success.
+// MachineError "seqsync: machine error: ..." 1, TaskFailed "seqsync: task failed: ..." 3, anything
+// else "seqsync: error: ..." 1; 0 on success.
 int run_reporting_errors(const Runner& run);
 
 }  // namespace seqsync::cli

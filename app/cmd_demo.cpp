@@ -57,7 +57,9 @@ Runner add_demo(CLI::App& app) {
     opt->config.log = [](const std::string& line) { log(line); };
     const eval::DemoResult result = eval::run_demo(opt->config, opt->output, opt->force);
     for (const auto& s : result.scenes) {
-      std::cout << "\n" << s.scene << " scene, " << s.eval.config.trials << " trials:\n" << eval_table(s.eval);
+      std::cout << "\n"
+                << s.scene << " scene, " << counted(s.eval.config.trials, "trial") << ":\n"
+                << eval_table(s.eval);
     }
     std::cout << "\nreport: " << result.report.string() << "\n";
   };

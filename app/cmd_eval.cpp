@@ -16,6 +16,7 @@
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/results_json.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
+#include "seqsync/sim/scene.hpp"
 
 namespace seqsync::cli {
 
@@ -33,7 +34,26 @@ struct Options {
   eval::EvalConfig config;
   bool json = false, force = false;
   std::uint64_t max_memory = 0;
+  double require_success = -1.0;  // --require-success RATE; < 0: not given
 };
+
+// trials.csv: a row per trial and approach, the start offsets (one column start.<flow> per flow,
+// seconds) last, so the trial can be re-run and looked at (docs/formats.md).
+std::string trials_csv(const eval::EvalResult& result, const std::vector<std::string>& flows) {
+  std::ostringstream csv;
+  csv << "trial,approach,outcome,reason,time,early,late,wrong_successor,async_sync_point,stuck";
+  for (const auto& f : flows) csv << ",start." << f;
+  csv << "\n";
+  for (const auto& r : result.runs) {
+    csv << r.trial << "," << r.approach << "," << (r.success ? "success" : "failure") << "," << r.reason << ","
+        << number_text(r.time) << "," << r.error_cases.early << "," << r.error_cases.late << ","
+        << r.error_cases.wrong_successor << "," << r.error_cases.async_sync_point << "," << r.error_cases.stuck;
+    for (size_t c = 0; c < flows.size(); ++c)  // shortest text that reads back as the same offset
+      csv << "," << number_text(c < r.start_offsets.size() ? r.start_offsets[c] : 0.0);
+    csv << "\n";
+  }
+  return csv.str();
+}
 
 }  // namespace
 
@@ -56,6 +76,11 @@ std::string eval_table(const eval::EvalResult& r) {
                   s.error_cases.wrong_successor, s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
     out += buf;
   }
+  out +=
+      "error cases, summed over the trials (docs/evaluation.md): early/late = switched before the teacher's "
+      "condition held / over 1 s after it,\nwrong = to another MP than the demonstrated successor, async = a sync "
+      "point's members on different ticks, stuck = left waiting by\nanother flow's early switch (strict counts: a "
+      "success can have some)\n";
   if (!r.config.faults.empty()) {
     std::string faults;
     for (const auto& f : r.config.faults) faults += (faults.empty() ? "" : ", ") + f;
@@ -101,6 +126,10 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("--seed", opt->config.seed, "Seed of the whole evaluation")
       ->check(non_negative_integer())
       ->capture_default_str();
+  sub->add_option("--require-success", opt->require_success,
+                  "Exit with 3 when the first approach of --approaches succeeds in fewer than this fraction of the "
+                  "trials (0 to 1; the results are printed and written all the same)")
+      ->check(fraction());
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->add_option("-o,--output", opt->output, "Also write results.json and trials.csv to this folder");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
@@ -133,26 +162,32 @@ Runner add_eval(CLI::App& app) {
     const nlohmann::json j = eval::eval_json(result);
     if (!opt->output.empty()) {
       write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
-        std::ofstream(dir / "results.json") << j.dump(2) << "\n";
-        std::ofstream csv(dir / "trials.csv");
-        csv << "trial,approach,outcome,reason,time,early,late,wrong_successor,async_sync_point,stuck\n";
-        for (const auto& r : result.runs) {
-          csv << r.trial << "," << r.approach << "," << (r.success ? "success" : "failure") << "," << r.reason << ","
-              << r.time << "," << r.error_cases.early << "," << r.error_cases.late << ","
-              << r.error_cases.wrong_successor << "," << r.error_cases.async_sync_point << "," << r.error_cases.stuck
-              << "\n";
-        }
-        if (!csv) throw InputError((dir / "trials.csv").string(), 0, "cannot write");
+        write_text(dir / "results.json", j.dump(2) + "\n");
+        std::vector<std::string> flows;
+        const auto scene = sim::SceneModel::load(opt->scene);  // kept alive: the loop reads its spec
+        for (const auto& arm : scene->spec().arms) flows.push_back(arm.flow);
+        write_text(dir / "trials.csv", trials_csv(result, flows));
       });
     }
     if (opt->json)
       std::cout << j.dump(2) << "\n";
     else
       std::cout << eval_table(result);
+    std::cout << std::flush;
     if (result.interrupted) {
       throw Interrupted(interrupt_signal(), "interrupted: " + std::to_string(result.finished_trials) + " of " +
-                                                std::to_string(opt->config.trials) + " trials finished and reported" +
+                                                counted(opt->config.trials, "trial") + " finished and reported" +
                                                 (opt->output.empty() ? "" : " (written to " + opt->output + ")"));
+    }
+    if (opt->require_success >= 0.0) {
+      const std::string& first = opt->config.approaches.front();
+      const eval::ApproachSummary& s = result.approaches.at(first);
+      if (s.successes < opt->require_success * s.trials) {
+        char rate[64];
+        std::snprintf(rate, sizeof(rate), "%.3g, below --require-success %.3g", s.rate(), opt->require_success);
+        throw TaskFailed("eval: " + first + " succeeded in " + std::to_string(s.successes) + " of " +
+                         counted(s.trials, "trial") + " (" + rate + ")");
+      }
     }
   };
 }

@@ -61,7 +61,8 @@ Runner add_generate(CLI::App& app) {
         opt->max_memory, "generate", "--demos x --rate x up to 30 s per demonstration", "lower --demos or --rate");
     const DemoSet set = teach_kinematic(opt->config);
     save_demo_set(set, opt->dir, opt->force);
-    log("wrote " + std::to_string(set.demos.size()) + " demonstrations of the " + opt->task + " task to " + opt->dir);
+    log("wrote " + counted(static_cast<long long>(set.demos.size()), "demonstration") + " of the " + opt->task +
+        " task to " + opt->dir);
   };
 }
 

@@ -42,9 +42,9 @@ Runner add_import(CLI::App& app) {
     const std::vector<std::filesystem::path> files(opt->files.begin(), opt->files.end());
     const DemoSet set = import_qualisys(files, opt->config);
     save_demo_set(set, opt->dir, opt->force);
-    log("imported " + std::to_string(set.demos.size()) + " recordings (" + std::to_string(set.task.features.size()) +
-        " features, " + (set.labelled() ? "labelled from the manual segmentations" : "unlabelled") + ") to " +
-        opt->dir);
+    log("imported " + counted(static_cast<long long>(set.demos.size()), "recording") + " (" +
+        counted(static_cast<long long>(set.task.features.size()), "feature") + ", " +
+        (set.labelled() ? "labelled from the manual segmentations" : "unlabelled") + ") to " + opt->dir);
   };
 }
 

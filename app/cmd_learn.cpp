@@ -1,5 +1,5 @@
 // seqsync learn DEMO_DIR -o MODEL.json [--approach ...] [--classifier ...] [thresholds] [--no-joint-gate]
-//               [--no-order-constraints] [--labels seqsync|thesis] [--seed N]
+//               [--no-order-constraints] [--labels seqsync|thesis] [--seed N] [--strict]
 // [--force]
 #include <chrono>
 #include <cstdio>
@@ -23,7 +23,7 @@ struct Options {
   std::string dir, output, approach = "sync", classifier = "svm", labelling = "seqsync";
   SyncOptions sync;
   LearnerConfig config;
-  bool no_joint_gate = false, no_order_constraints = false, force = false;
+  bool no_joint_gate = false, no_order_constraints = false, force = false, strict = false;
 };
 }  // namespace
 
@@ -62,6 +62,9 @@ Runner add_learn(CLI::App& app) {
       ->transform(thread_count())
       ->capture_default_str();
   sub->add_flag("--force", opt->force, "Overwrite an existing model file");
+  sub->add_flag("--strict", opt->strict,
+                "Refuse probable label typos (an MP shorter than " + std::to_string(kMinMpSamples) +
+                    " samples in every run, or in one demonstration only) instead of warning");
   return [opt]() {
     parse_approach(opt->approach, opt->config.approach);
     parse_classifier_type(opt->classifier, opt->config.classifier.type);
@@ -76,6 +79,13 @@ Runner add_learn(CLI::App& app) {
       throw InputError(opt->output, 0, "output exists; use --force to overwrite it");
     const auto start = std::chrono::steady_clock::now();
     const DemoSet set = load_demo_set(opt->dir);
+    const std::vector<LabelWarning> warnings = suspicious_labels(set);
+    for (const LabelWarning& w : warnings) {
+      const std::string file = (std::filesystem::path(opt->dir) / w.file).string();
+      const std::string what = "flow " + w.flow + ": MP " + quoted_value(w.mp) + " " + w.problem + ": a label typo?";
+      if (opt->strict) throw InputError(file, w.line, what + " (--strict)");
+      log("warning: " + file + ":" + std::to_string(w.line) + ": " + what);
+    }
     const SkillModel model = learn(set, opt->config, opt->dir);
     write_file_atomically(opt->output, model_to_json(model), opt->force);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -89,13 +99,13 @@ Runner add_learn(CLI::App& app) {
       for (const auto& f : p.flows)
         for (const auto& m : f.mps) classifiers += trained(m.classifier);
     }
-    char buf[256];
-    std::snprintf(buf, sizeof(buf),
-                  "learned %d classifiers, %zu sync groups, %zu order constraints from %zu demonstrations (%s, %s) in "
-                  "%.2f s -> %s",
-                  classifiers, model.sync_groups.size(), model.order_constraints.size(), set.demos.size(),
-                  to_string(model.approach), to_string(model.classifier.type), seconds, opt->output.c_str());
-    log(buf);
+    char time[32];
+    std::snprintf(time, sizeof(time), "%.2f s", seconds);
+    log("learned " + counted(classifiers, "classifier") + ", " +
+        counted(static_cast<long long>(model.sync_groups.size()), "sync group") + ", " +
+        counted(static_cast<long long>(model.order_constraints.size()), "order constraint") + " from " +
+        counted(static_cast<long long>(set.demos.size()), "demonstration") + " (" + to_string(model.approach) + ", " +
+        to_string(model.classifier.type) + ") in " + time + " -> " + opt->output);
   };
 }
 

@@ -1,7 +1,8 @@
-// seqsync replay MODEL.json DEMO.csv [--start FLOW=SECONDS]... [--json] [--timing]
+// seqsync replay MODEL.json DEMO.csv [--start FLOW=SECONDS]... [--json] [--timing] [--allow-task-mismatch]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -14,7 +15,7 @@ namespace {
 struct Options {
   std::string model, csv;
   std::vector<std::string> starts;
-  bool json = false, timing = false;
+  bool json = false, timing = false, allow_task_mismatch = false;
 };
 }  // namespace
 
@@ -26,8 +27,16 @@ Runner add_replay(CLI::App& app) {
   sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS after the CSV's first t");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->add_flag("--timing", opt->timing, "Also time every executor step (p50, p99, mean in microseconds)");
+  sub->add_flag("--allow-task-mismatch", opt->allow_task_mismatch,
+                "Replay even when the CSV's task.json names another task than the model's");
   return [opt]() {
     const SkillModel model = load_model(opt->model);
+    // The CSV's set names its task in task.json beside it: a model of another task is refused.
+    const std::filesystem::path task_json = std::filesystem::path(opt->csv).parent_path() / "task.json";
+    if (!opt->allow_task_mismatch && std::filesystem::is_regular_file(task_json)) {
+      const Task task = parse_task_json(read_file(task_json), task_json.string());
+      if (const std::string s = check_task_name(model, task.name); !s.empty()) throw InputError(opt->csv, 0, s);
+    }
     DemoSet set;
     set.task = model.task;
     const Demonstration demo = parse_demo_csv(read_file(opt->csv), opt->csv, set);
@@ -45,8 +54,14 @@ Runner add_replay(CLI::App& app) {
     nlohmann::json stalled = nlohmann::json::object();  // flow -> first tick stalled, in its MP since
     std::vector<double> step_us;
     if (opt->timing) step_us.reserve(demo.num_samples());
+    bool warned = false;  // about a sample outside the model's training range: once
     for (int i = 0; i < demo.num_samples(); ++i) {
       const double t = demo.t[i];
+      if (const int f = warned ? -1 : out_of_training_range(model, demo.F.col(i)); f >= 0) {
+        log("warning: " + opt->csv + ":" + std::to_string(i + 2) + ": " +
+            training_range_message(model, f, demo.F(f, i)));
+        warned = true;
+      }
       const auto t0 = std::chrono::steady_clock::now();
       const StepResult r = step(model, state, t, demo.F.col(i).data(), static_cast<int>(demo.F.rows()));
       if (opt->timing)

@@ -98,7 +98,7 @@ Runner add_segment(CLI::App& app) {
 
     if (opt->json) {
       std::fputs(segmentation_report_json(labelled, seg, opt->config).c_str(), stdout);
-      log("segmented " + std::to_string(set.demos.size()) + " demonstrations; wrote " + opt->output);
+      log("segmented " + counted(static_cast<long long>(set.demos.size()), "demonstration") + "; wrote " + opt->output);
       return;
     }
     for (const FlowSegmentation& f : seg.flows) {
@@ -135,7 +135,7 @@ Runner add_segment(CLI::App& app) {
       std::printf(" best coincident switch pair (within %.3g s) in %d of %zu demonstrations\n", consistency.window_s,
                   consistency.best_pair_demos, set.demos.size());
     }
-    log("segmented " + std::to_string(set.demos.size()) + " demonstrations; wrote " + opt->output);
+    log("segmented " + counted(static_cast<long long>(set.demos.size()), "demonstration") + "; wrote " + opt->output);
   };
 }
 

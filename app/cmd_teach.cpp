@@ -65,9 +65,9 @@ Runner add_teach(CLI::App& app) {
     save_demo_set(run.set, opt->dir, opt->force);
     char mean[32];
     std::snprintf(mean, sizeof(mean), "%.1f", seconds / static_cast<double>(run.outcomes.size()));
-    log("wrote " + std::to_string(run.set.demos.size()) + " demonstrations of the " + opt->config.scene->name() +
-        " scene (" + sim::to_string(opt->config.kind) + " teacher) to " + opt->dir + " (all succeeded, " + mean +
-        " s each on average)");
+    log("wrote " + counted(static_cast<long long>(run.set.demos.size()), "demonstration") + " of the " +
+        opt->config.scene->name() + " scene (" + sim::to_string(opt->config.kind) + " teacher) to " + opt->dir +
+        " (all succeeded, " + mean + " s of simulated time each on average)");
   };
 }
 

@@ -60,6 +60,10 @@ std::string quoted_value(std::string_view s) {
   return "'" + std::string(s.substr(0, kShown)) + "...' (" + std::to_string(s.size()) + " bytes)";
 }
 
+std::string counted(long long n, std::string_view noun) {
+  return std::to_string(n) + " " + std::string(noun) + (n == 1 ? "" : "s");
+}
+
 bool valid_utf8(std::string_view s) {
   size_t i = 0;
   while (i < s.size()) {

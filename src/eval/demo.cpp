@@ -7,6 +7,7 @@
 
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/segment/segmenter.hpp"
 #include "seqsync/sim/render.hpp"
@@ -58,7 +59,7 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
   const DemoSet truth = sim::teach(tc).set;
   report.demonstrations = static_cast<int>(truth.demos.size());
   save_demo_set(truth, dir / name / "demos", false);
-  log("taught " + std::to_string(truth.demos.size()) + " demonstrations");
+  log("taught " + counted(static_cast<long long>(truth.demos.size()), "demonstration"));
 
   SegmenterConfig sc;
   sc.hmm.seed = config.seed;
@@ -120,7 +121,7 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
 
   const EvalConfig ec = scene_eval_config(config, scene_name);
   report.eval = evaluate(ec);
-  log("evaluated " + std::to_string(config.trials) + " trials");
+  log("evaluated " + counted(config.trials, "trial"));
   // The failures teach most: one failed trial of each approach, run again, as it ended.
   if (renderer) {
     for (const std::string& approach : report.approaches) {

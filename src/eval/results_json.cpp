@@ -1,6 +1,16 @@
 #include "seqsync/eval/results_json.hpp"
 
+#include <cmath>
+
 namespace seqsync::eval {
+
+namespace {
+
+// A time of the run in seconds, rounded to the microsecond: the sample times print as 3.01, not
+// 3.00999999999989 (a microsecond is far below any control period).
+double rounded_time(double s) { return std::isfinite(s) ? std::round(s * 1e6) / 1e6 : s; }
+
+}  // namespace
 
 nlohmann::json error_cases_json(const ErrorCases& e) {
   return {{"early", e.early},
@@ -15,12 +25,14 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
   for (const auto& s : run.switches) {
     if (s.from < 0) continue;  // starts are not switches
     const ModelFlow& f = model.flows[s.flow];
-    switches.push_back({{"flow", f.name}, {"from", f.nodes[s.from].mp}, {"to", f.nodes[s.to].mp}, {"time", s.time}});
+    switches.push_back(
+        {{"flow", f.name}, {"from", f.nodes[s.from].mp}, {"to", f.nodes[s.to].mp}, {"time", rounded_time(s.time)}});
   }
   nlohmann::json stalled = nlohmann::json::object();
   for (size_t c = 0; c < run.stalled_at.size() && c < model.flows.size(); ++c)
     if (!std::isnan(run.stalled_at[c]))
-      stalled[model.flows[c].name] = {{"at", run.stalled_at[c]}, {"since", run.stalled_since[c]}};
+      stalled[model.flows[c].name] = {{"at", rounded_time(run.stalled_at[c])},
+                                      {"since", rounded_time(run.stalled_since[c])}};
   nlohmann::json gaps = nlohmann::json::array();
   for (size_t g = 0; g < run.sync_gaps.size(); ++g)
     gaps.push_back(
@@ -28,7 +40,7 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
   return {{"outcome", run.outcome.success() ? "success" : "failure"},
           {"reason", run.outcome.success() ? nlohmann::json(nullptr) : nlohmann::json(failure_reason(run))},
           {"detail", run.outcome.detail},
-          {"time", run.outcome.time},
+          {"time", rounded_time(run.outcome.time)},
           {"switches", switches},
           {"sync_gaps", gaps},
           {"error_cases", error_cases_json(run.error_cases)},

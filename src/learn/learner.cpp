@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/goals.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/random.hpp"
 #include "seqsync/data/speed.hpp"
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/learn/hierarchy.hpp"
 #include "seqsync/version.hpp"
 
@@ -164,6 +166,49 @@ NodeTrainingData node_training_data(const SequenceGraph& g, int node, const std:
     out.ranges.push_back(after);
     out.classes.push_back(k);
     out.quiet_head.push_back(loop ? 1 : 0);
+  }
+  return out;
+}
+
+std::vector<LabelWarning> suspicious_labels(const DemoSet& set) {
+  std::vector<LabelWarning> out;
+  if (!set.labelled()) return out;
+  const int num_demos = static_cast<int>(set.demos.size());
+  for (size_t c = 0; c < set.task.flows.size() && c < set.mp_names.size(); ++c) {
+    const size_t num_mps = set.mp_names[c].size();
+    std::vector<int> longest(num_mps, 0), demos_with(num_mps, 0);
+    std::vector<int> first_demo(num_mps, -1), first_sample(num_mps, -1);
+    for (int d = 0; d < num_demos; ++d) {
+      const std::vector<int>& labels = set.demos[static_cast<size_t>(d)].labels[c];
+      std::vector<bool> seen(num_mps, false);
+      for (size_t i = 0; i < labels.size();) {
+        size_t end = i;
+        while (end < labels.size() && labels[end] == labels[i]) ++end;
+        const auto mp = static_cast<size_t>(labels[i]);
+        if (mp < num_mps) {
+          longest[mp] = std::max(longest[mp], static_cast<int>(end - i));
+          if (!seen[mp]) ++demos_with[mp];
+          seen[mp] = true;
+          if (first_demo[mp] < 0) {
+            first_demo[mp] = d;
+            first_sample[mp] = static_cast<int>(i);
+          }
+        }
+        i = end;
+      }
+    }
+    for (size_t mp = 0; mp < num_mps; ++mp) {
+      if (first_demo[mp] < 0) continue;
+      std::string problem;
+      if (longest[mp] < kMinMpSamples)
+        problem = "lasts at most " + counted(longest[mp], "sample") + " (a real MP lasts at least " +
+                  std::to_string(kMinMpSamples) + ")";
+      else if (demos_with[mp] == 1 && num_demos >= kMinDemosForRareMp)
+        problem = "occurs in 1 of " + std::to_string(num_demos) + " demonstrations";
+      if (problem.empty()) continue;
+      out.push_back({set.demos[static_cast<size_t>(first_demo[mp])].name, first_sample[mp] + 2, set.task.flows[c].name,
+                     set.mp_names[c][mp], problem});
+    }
   }
   return out;
 }
@@ -359,6 +404,24 @@ std::string hex64(std::uint64_t v) {
   return buf;
 }
 
+// Per feature the smallest and largest finite value over every sample of the set (0, 0 for a
+// feature without any).
+void training_range(const DemoSet& set, std::vector<double>& lo, std::vector<double>& hi) {
+  const size_t d = set.task.features.size();
+  lo.assign(d, std::numeric_limits<double>::infinity());
+  hi.assign(d, -std::numeric_limits<double>::infinity());
+  for (const auto& demo : set.demos)
+    for (Eigen::Index i = 0; i < demo.F.cols(); ++i)
+      for (size_t f = 0; f < d; ++f) {
+        const double v = demo.F(static_cast<Eigen::Index>(f), i);
+        if (!std::isfinite(v)) continue;
+        lo[f] = std::min(lo[f], v);
+        hi[f] = std::max(hi[f], v);
+      }
+  for (size_t f = 0; f < d; ++f)
+    if (lo[f] > hi[f]) lo[f] = hi[f] = 0.0;
+}
+
 }  // namespace
 
 // ---- goal estimation ----
@@ -485,6 +548,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   model.provenance.seqsync_version = kVersion;
   model.provenance.input_hash = hex64(content_hash(set));
   model.provenance.demonstrations = static_cast<int>(set.demos.size());
+  training_range(set, model.feature_min, model.feature_max);
   const bool with_sync = uses_sync_points(config.approach);
   if (with_sync) model.sync_groups = analysis.groups;
   if (with_sync && config.order_constraints) model.order_constraints = analysis.order_constraints;

@@ -751,6 +751,21 @@ void read_hierarchy(const JsonField& h, SkillModel& model) {
   model.phase_initial = read_int(h["initial"], 0, static_cast<int>(model.phases.size()) - 1);
 }
 
+// ---- training range ----
+
+void read_training_range(const JsonField& r, SkillModel& model) {
+  if (!r.value().is_object()) r.fail("expected an object with \"min\" and \"max\"");
+  check_keys(r, {"min", "max"});
+  const size_t d = model.task.features.size();
+  model.feature_min = read_doubles(r["min"]);
+  model.feature_max = read_doubles(r["max"]);
+  if (model.feature_min.size() != d) r["min"].fail("expected one value per feature (" + std::to_string(d) + ")");
+  if (model.feature_max.size() != d) r["max"].fail("expected one value per feature (" + std::to_string(d) + ")");
+  for (size_t i = 0; i < d; ++i)
+    if (!(model.feature_min[i] <= model.feature_max[i]))
+      r["min"].items()[i].fail("is above max of feature " + quoted_value(model.task.features[i]));
+}
+
 // ---- the document ----
 
 // The model file's parts, in reading order: a part is read after those it refers to (flows name
@@ -787,6 +802,16 @@ const std::vector<Field<SkillModel>>& model_fields() {
       {"order_constraints", false,
        [](const SkillModel& m, json& o) { o["order_constraints"] = order_constraints_json(m); }, read_order_constraints,
        [](const JsonField&, SkillModel&) {}},
+      // Absent in model files written before seqsync 0.2: no ranges, no out-of-range warnings.
+      {"training_range", false,
+       [](const SkillModel& m, json& o) {
+         if (!m.feature_min.empty())
+           o["training_range"] = {{"min", vector_json(Eigen::Map<const Eigen::VectorXd>(
+                                              m.feature_min.data(), static_cast<Eigen::Index>(m.feature_min.size())))},
+                                  {"max", vector_json(Eigen::Map<const Eigen::VectorXd>(
+                                              m.feature_max.data(), static_cast<Eigen::Index>(m.feature_max.size())))}};
+       },
+       read_training_range, [](const JsonField&, SkillModel&) {}},
       {"hierarchy", false,
        [](const SkillModel& m, json& o) {
          if (has_higher_level(m.approach)) o["hierarchy"] = hierarchy_json(m);

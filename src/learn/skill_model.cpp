@@ -1,5 +1,10 @@
 #include "seqsync/learn/skill_model.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
 
 namespace seqsync {
@@ -93,6 +98,34 @@ std::string check_feature_names(const SkillModel& model, const std::vector<std::
     }
   }
   return "";
+}
+
+std::string check_task_name(const SkillModel& model, const std::string& task_name) {
+  if (task_name == model.task.name) return "";
+  return "the model was learned for the task " + quoted_value(model.task.name) + ", not " + quoted_value(task_name) +
+         " (--allow-task-mismatch runs it all the same)";
+}
+
+int out_of_training_range(const SkillModel& model, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  const size_t d = model.feature_min.size();
+  if (d == 0 || model.feature_max.size() != d || static_cast<size_t>(x.size()) != d) return -1;
+  for (size_t i = 0; i < d; ++i) {
+    const double lo = model.feature_min[i], hi = model.feature_max[i];
+    const double margin = std::max(kTrainingRangeMargin * (hi - lo), kTrainingRangeMinMargin);
+    const double v = x[static_cast<Eigen::Index>(i)];
+    if (std::isfinite(v) && (v < lo - margin || v > hi + margin)) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string training_range_message(const SkillModel& model, int feature, double value) {
+  char text[160];
+  std::snprintf(text, sizeof(text), " = %.4g is outside the training range [%.4g, %.4g] by more than %.4g", value,
+                model.feature_min[feature], model.feature_max[feature],
+                std::max(kTrainingRangeMargin * (model.feature_max[feature] - model.feature_min[feature]),
+                         kTrainingRangeMinMargin));
+  return "feature " + quoted_value(model.task.features[feature]) + text +
+         " (the model has not seen this situation; docs/formats.md, \"Training range\")";
 }
 
 std::vector<std::vector<std::string>> SkillModel::mp_names() const {

@@ -10,12 +10,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -570,7 +572,7 @@ TEST_F(CliTest, LearnStoresOrderConstraintsUnlessTurnedOff) {
   const fs::path with = root_ / "with.json", without = root_ / "without.json";
   r = run("learn " + quote(dir.string()) + " -o " + quote(with.string()));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("1 order constraints"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 order constraint from"), std::string::npos) << r.err;
   const json oc = json::parse(read(with)).at("order_constraints");
   ASSERT_EQ(oc.size(), 1u) << oc;
   EXPECT_EQ(oc[0].at("before"),
@@ -1245,5 +1247,153 @@ TEST_F(CliModelTest, ReproduceAndEvalRefuseABadFault) {
   GTEST_SKIP() << "built without the simulator";
 #endif
 }
+
+}  // namespace
+
+namespace {
+
+// Issue 16: one mistyped label on one sample ("Lfit" for "Lift") became an MP of its own without a
+// word. learn names the file, line and MP of every probable typo; --strict refuses the set.
+TEST_F(CliTest, LearnWarnsAboutProbableLabelTyposAndStrictRefusesThem) {
+  const std::string a =
+      std::string(kHeader) + "0,0,0,A,A\n0.1,0,0,A,A\n0.2,0,0,A,A\n0.3,1,1,B,B\n0.4,1,1,B,B\n0.5,1,1,B,B\n";
+  // c.csv line 4 (its third sample): flow l labelled X, once.
+  const std::string c = std::string(kHeader) +
+                        "0,0,0,A,A\n0.1,0,0,A,A\n0.2,0,0,X,A\n0.3,0,0,A,A\n0.4,1,1,B,B\n0.5,1,1,B,B\n0.6,1,1,B,B\n";
+  const fs::path set = make_set({{"task.json", kTask}, {"a.csv", a}, {"b.csv", a}, {"c.csv", c}});
+  const fs::path model = root_ / "out" / "typo.json";
+  Result r = run("learn " + quote(set.string()) + " -o " + quote(model.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string warning = "seqsync: warning: " + (set / "c.csv").string() +
+                              ":4: flow l: MP 'X' lasts at most 1 sample (a real MP lasts at least 3): a label typo?";
+  EXPECT_NE(r.err.find(warning + "\n"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(r.err).size(), 2u) << "one warning and the summary line: " << r.err;
+  fs::remove(model);
+  r = run("learn " + quote(set.string()) + " -o " + quote(model.string()) + " --strict");
+  expect_error(r, "seqsync: error: " + (set / "c.csv").string() + ":4: flow l: MP 'X' lasts at most 1 sample",
+               "a label typo? (--strict)");
+  EXPECT_FALSE(fs::exists(model));
+
+  // An MP of four samples, but in one demonstration of three.
+  const std::string rare = std::string(kHeader) + "0,0,0,A,A\n0.1,0,0,A,A\n0.2,0,0,A,A\n0.3,2,2,Z,B\n0.4,2,2,Z,B\n" +
+                           "0.5,2,2,Z,B\n0.6,2,2,Z,B\n0.7,1,1,B,B\n0.8,1,1,B,B\n0.9,1,1,B,B\n";
+  const fs::path set2 = make_set({{"task.json", kTask}, {"a.csv", a}, {"b.csv", a}, {"c.csv", rare}}, "rare");
+  r = run("learn " + quote(set2.string()) + " -o " + quote(model.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find((set2 / "c.csv").string() + ":5: flow l: MP 'Z' occurs in 1 of 3 demonstrations: a label typo?"),
+            std::string::npos)
+      << r.err;
+  // The set without typos learns without a warning.
+  const fs::path clean = make_set({{"task.json", kTask}, {"a.csv", a}, {"b.csv", a}}, "clean");
+  r = run("learn " + quote(clean.string()) + " -o " + quote((root_ / "out" / "clean.json").string()) + " --strict");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
+// Issue 16: replaying a model of another task with the same feature names ran and printed
+// decisions. The model's task name is checked against the CSV's task.json; its training range
+// is recorded, and leaving it is reported once.
+TEST_F(CliTest, ReplayRefusesAnotherTaskAndWarnsOnceOutsideTheTrainingRange) {
+  const fs::path set = make_set(kGoodSet);
+  const fs::path model = learn(set);
+  const json m = json::parse(read(model));
+  // Independent of the learner: the smallest and largest value of each column of kGoodSet.
+  EXPECT_EQ(m.at("training_range"), json::parse(R"({"min": [0.0, 0.0], "max": [1.0, 1.0]})"));
+
+  std::map<std::string, std::string> other = kGoodSet;
+  other["task.json"] = std::regex_replace(std::string(kTask), std::regex("\"tiny\""), "\"other\"");
+  const fs::path other_set = make_set(other, "other");
+  const std::string replay = "replay " + quote(model.string()) + " " + quote((other_set / "a.csv").string());
+  expect_error(run(replay), "seqsync: error: " + (other_set / "a.csv").string() + ": ",
+               "the model was learned for the task 'tiny', not 'other' (--allow-task-mismatch runs it all the same)");
+  EXPECT_EQ(run(replay + " --allow-task-mismatch").code, 0);
+
+  // Lines 3 and 4 leave [0, 1] by more than a quarter of its width: one warning, at line 3.
+  const fs::path far =
+      make_set({{"task.json", kTask},
+                {"far.csv", std::string(kHeader) + "0,0,0,A,A\n0.1,1.3,0,A,A\n0.2,2,0,B,B\n0.3,1,1,B,B\n"}},
+               "far");
+  Result r = run("replay " + quote(model.string()) + " " + quote((far / "far.csv").string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("seqsync: warning: " + (far / "far.csv").string() +
+                       ":3: feature 'l x' = 1.3 is outside the training range [0, 1] by more than 0.25"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+  // Within the margin: no warning.
+  const fs::path near = make_set(
+      {{"task.json", kTask}, {"near.csv", std::string(kHeader) + "0,0,0,A,A\n0.1,1.2,-0.2,A,A\n0.2,1,1,B,B\n"}},
+      "near");
+  r = run("replay " + quote(model.string()) + " " + quote((near / "near.csv").string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+#ifdef SEQSYNC_WITH_SIM
+// Issue 16: reproduce exited 0 whatever the outcome, and a model of the kinematic set ran in the
+// box scene to a timeout. The task names differ, so it is refused; allowed, the failed run is
+// written and the exit code is 3.
+TEST_F(CliModelTest, ReproduceOfAnotherTaskIsRefusedAndAFailedRunExitsThree) {
+  const fs::path run_dir = root_ / "run";
+  const std::string reproduce = "reproduce " + quote(model_.string()) + " --scene box -o " + quote(run_dir.string());
+  expect_error(run(reproduce), "seqsync: error: " + model_.string() + ": the box scene: ",
+               "learned for the task 'box_picking_kinematic', not 'box_picking'");
+  EXPECT_FALSE(fs::exists(run_dir));
+
+  Result r = run(reproduce + " --allow-task-mismatch");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(lines(r.err).back().rfind("seqsync: task failed: reproduce: ", 0), 0u) << r.err;
+  const json result = json::parse(read(run_dir / "result.json"));
+  EXPECT_EQ(result.at("outcome"), "failure");
+  EXPECT_EQ(r.out.rfind("outcome      failure (" + result.at("reason").get<std::string>() + ")", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("run folder   " + run_dir.string()), std::string::npos) << r.out;
+
+  // --json prints result.json's object, times rounded to the microsecond.
+  r = run(reproduce + " --allow-task-mismatch --force --json");
+  EXPECT_EQ(r.code, 3) << r.err;
+  const json printed = json::parse(r.out);
+  EXPECT_EQ(printed, json::parse(read(run_dir / "result.json")));
+  const double t = printed.at("time").get<double>();
+  EXPECT_EQ(t, std::round(t * 1e6) / 1e6);
+}
+
+// eval --require-success RATE: exit 3 exactly when the first approach's rate (results.json) is
+// below RATE; trials.csv has the start offsets of every flow.
+TEST_F(CliTest, EvalRequireSuccessAndTrialStartOffsets) {
+  const fs::path out = root_ / "eval";
+  // The left arm held still from 0.5 s for 60 s: the sync approach cannot finish in time.
+  const std::string eval = "eval --scene simple --trials 2 --demos 2 --approaches sync --threads 1 --seed 4 -o " +
+                           quote(out.string()) + " --fault block:left:0.5:60";
+  Result r = run(eval + " --require-success 0.5");
+  const json results = json::parse(read(out / "results.json"));
+  const int successes = results.at("approaches").at("sync").at("successes").get<int>();
+  EXPECT_EQ(r.code, successes < 1 ? 3 : 0) << r.err;
+  if (r.code == 3) {
+    EXPECT_NE(r.err.find("seqsync: task failed: eval: sync succeeded in " + std::to_string(successes) + " of 2 trials"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_NE(r.out.find("error cases, summed over the trials"), std::string::npos) << r.out;
+  EXPECT_EQ(lines(read(out / "trials.csv")).size(), 3u);
+  r = run(eval + " --require-success 0 --force");
+  EXPECT_EQ(r.code, 0) << r.err;
+
+  const auto rows = lines(read(out / "trials.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(
+      rows[0],
+      "trial,approach,outcome,reason,time,early,late,wrong_successor,async_sync_point,stuck,start.left,start.right");
+  for (size_t i = 1; i < rows.size(); ++i) {
+    std::vector<std::string> fields;
+    std::stringstream row(rows[i]);
+    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    ASSERT_EQ(fields.size(), 12u) << rows[i];
+    const double left = std::stod(fields[10]), right = std::stod(fields[11]);
+    EXPECT_TRUE(left >= 0.0 && right >= 0.0 && left * right == 0.0) << rows[i];  // one flow starts at 0
+  }
+  expect_error(run("eval --scene simple --trials 1 --require-success 1.5"), "seqsync: error: --require-success",
+               "must be a number from 0 to 1, got '1.5'");
+}
+#endif
 
 }  // namespace

@@ -37,7 +37,7 @@ done
 "$seqsync" learn "$tmp/demos" -o "$tmp/model.json" || fail "learn"
 [[ -s "$tmp/model.json" ]] || fail "learn wrote no model"
 
-"$seqsync" reproduce "$tmp/model.json" --scene "$scene" -o "$tmp/run" > "$tmp/run.json" || fail "reproduce"
+"$seqsync" reproduce "$tmp/model.json" --scene "$scene" -o "$tmp/run" --json > "$tmp/run.json" || fail "reproduce"
 grep -q '"outcome": "success"' "$tmp/run.json" || { cat "$tmp/run.json" >&2; fail "reproduce did not succeed"; }
 echo "reproduce: success"
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <tuple>
@@ -390,8 +391,8 @@ TEST(ModelFile, EveryWrittenFieldIsReadBack) {
       {"flows/0/nodes/0", "flows[0].nodes[0]: "},
       {"flows/0/transitions/0", "flows[0].transitions[0]: "},
       {"sync_groups/0/0", "sync_groups[0][0]: "}};
-  const std::set<std::string> optional = {"options/min_support", "options/thresholds", "options/stall_after",
-                                          "order_constraints", "flows/0/nodes/0/max_speed"};
+  const std::set<std::string> optional = {"options/min_support", "options/thresholds",        "options/stall_after",
+                                          "order_constraints",   "flows/0/nodes/0/max_speed", "training_range"};
   // A transition is either a single one ("occurrence": 1) or a loop: one of the two must be there.
   const std::set<std::string> one_of = {"flows/0/transitions/0/occurrence", "sync_groups/0/0/occurrence"};
   int checked = 0;
@@ -566,6 +567,8 @@ TEST(ModelFile, ManyClassifierFeaturesAreReadInLinearTime) {
     for (int i = features - 1; i >= 0; --i) {
       const std::string name = "wide" + std::to_string(i);
       model["task"]["features"].push_back(name);
+      model["training_range"]["min"].push_back(0.0);
+      model["training_range"]["max"].push_back(1.0);
       (*classifier)["features"].push_back(name);
       (*classifier)["mean"].push_back(0.0);
       (*classifier)["scale"].push_back(1.0);
@@ -588,6 +591,48 @@ TEST(ModelFile, ManyClassifierFeaturesAreReadInLinearTime) {
   };
   const double small = seconds_for(5000), large = seconds_for(20000);
   EXPECT_LT(large / small, 9.0) << "5,000 features: " << small << " s, 20,000: " << large << " s";
+}
+
+// The training range: per feature the smallest and largest value of the training set (checked
+// here against the set itself), and its defects refused with the field's path.
+TEST(ModelFile, TrainingRangeIsTheSetsAndItsDefectsAreRefused) {
+  const SkillModel& model = box_model(ClassifierType::sparse_lr);
+  KinematicTeacherConfig tc;
+  tc.demonstrations = 4;
+  tc.rate_hz = 25;
+  const DemoSet set = teach_kinematic(tc);
+  ASSERT_EQ(model.feature_min.size(), set.task.features.size());
+  for (size_t f = 0; f < set.task.features.size(); ++f) {
+    double lo = set.demos[0].F(static_cast<Eigen::Index>(f), 0), hi = lo;
+    for (const auto& d : set.demos) {
+      lo = std::min(lo, d.F.row(static_cast<Eigen::Index>(f)).minCoeff());
+      hi = std::max(hi, d.F.row(static_cast<Eigen::Index>(f)).maxCoeff());
+    }
+    EXPECT_EQ(model.feature_min[f], lo) << set.task.features[f];
+    EXPECT_EQ(model.feature_max[f], hi) << set.task.features[f];
+  }
+  const nlohmann::json good = nlohmann::json::parse(model_to_json(model));
+  nlohmann::json j = good;
+  j["training_range"]["min"].erase(0);
+  EXPECT_NE(message_of(j.dump()).find("training_range.min: expected one value per feature"), std::string::npos);
+  j = good;
+  j["training_range"]["min"][0] = 1e9;
+  EXPECT_NE(message_of(j.dump()).find("training_range.min[0]: is above max of feature"), std::string::npos);
+  j = good;
+  j["training_range"]["mean"] = 0;
+  EXPECT_NE(message_of(j.dump()), "");
+  // In range, at the margin and beyond it.
+  Eigen::VectorXd x =
+      Eigen::Map<const Eigen::VectorXd>(model.feature_min.data(), static_cast<Eigen::Index>(model.feature_min.size()));
+  EXPECT_EQ(out_of_training_range(model, x), -1);
+  const double width = model.feature_max[2] - model.feature_min[2];
+  const double margin = std::max(kTrainingRangeMargin * width, kTrainingRangeMinMargin);
+  x[2] = model.feature_max[2] + 0.99 * margin;
+  EXPECT_EQ(out_of_training_range(model, x), -1);
+  x[2] = model.feature_max[2] + 1.01 * margin;
+  EXPECT_EQ(out_of_training_range(model, x), 2);
+  x[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(out_of_training_range(model, x), -1);  // the executor rejects it; not a range question
 }
 
 }  // namespace

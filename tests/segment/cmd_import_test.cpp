@@ -24,7 +24,7 @@ TEST_F(SegmentCli, ImportQualisysWithSegmentation) {
   const CliResult r = run("import qualisys " + sh(root_ / "run1.tsv") + " -o " + sh(out) +
                           " --flow 'hand=Hand top,Box' --segmentation");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("imported 1 recordings (9 features, labelled"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("imported 1 recording (9 features, labelled"), std::string::npos) << r.err;
   EXPECT_EQ(read_text(out / "run1.csv"),
             "t,Hand top.x,Hand top.y,Hand top.z,Box.x,Box.y,Box.z,hand.x,hand.y,hand.z,label:hand\n"
             "0.16667,0.1,0.2,0.3,0.001,0.002,0.003,0.0505,0.101,0.1515,rest\n"

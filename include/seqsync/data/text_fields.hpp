@@ -33,6 +33,10 @@ std::string value_range_problem(double x);
 // ('aaaa...' (50000000 bytes)), so a bad field of a huge file does not become a huge message.
 std::string quoted_value(std::string_view s);
 
+// A count and its noun for a message, plural unless the count is 1: counted(1, "trial") is
+// "1 trial", counted(3, "sync group") "3 sync groups".
+std::string counted(long long n, std::string_view noun);
+
 // Whether `s` is well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF):
 // every name seqsync writes into JSON must be.
 bool valid_utf8(std::string_view s);

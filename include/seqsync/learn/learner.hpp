@@ -123,6 +123,21 @@ struct TrainingJob {
 std::vector<TrainingJob> training_plan(const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis,
                                        const LearnerConfig& config);
 
+// A probable label typo (a mistyped "Lfit" for "Lift" on one sample becomes an MP of its own): an
+// MP whose every run is shorter than kMinMpSamples samples, or one that occurs in a single
+// demonstration of a set of at least kMinDemosForRareMp. `line` is the CSV line of the MP's first
+// sample (the header is line 1).
+struct LabelWarning {
+  std::string file;  // the demonstration's file name
+  int line = 0;
+  std::string flow, mp;
+  std::string problem;  // "lasts 1 sample (every run shorter than 3)", "occurs in 1 of 8 demonstrations"
+};
+inline constexpr int kMinMpSamples = 3;
+inline constexpr int kMinDemosForRareMp = 3;
+// The warnings of a labelled set, by flow then MP id; empty for an unlabelled set.
+std::vector<LabelWarning> suspicious_labels(const DemoSet& set);
+
 // Learns a model from a labelled demonstration set (at least two demonstrations).
 // `where` names the input in error messages. Throws InputError on bad input.
 SkillModel learn(const DemoSet& set, const LearnerConfig& config, const std::string& where = "");

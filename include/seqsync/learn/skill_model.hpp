@@ -140,6 +140,9 @@ struct SkillModel {
   // higher level decides).
   std::vector<CombinationNode> combinations;
   int combination_initial = 0;
+  // Per feature (task order) the smallest and largest value in the training demonstrations
+  // (finite ones); empty in models written before seqsync 0.2, which have no such record.
+  std::vector<double> feature_min, feature_max;
   Provenance provenance;
 
   // "flow: from -> to".
@@ -161,5 +164,21 @@ SkillModel load_model(const std::filesystem::path& path);
 
 // Checks that a caller's feature names match the model's, in order. Returns "" when they do.
 std::string check_feature_names(const SkillModel& model, const std::vector<std::string>& names);
+
+// Checks that a caller's task (a demonstration set's task.json, a scene's task) is the task the
+// model was learned for, by name. Returns "" when it is, else a message naming both tasks.
+std::string check_task_name(const SkillModel& model, const std::string& task_name);
+
+// How far a value may leave a feature's training range before out_of_training_range() reports it:
+// this fraction of the range's width, at least kTrainingRangeMinMargin (metres, or the feature's unit).
+inline constexpr double kTrainingRangeMargin = 0.25;
+inline constexpr double kTrainingRangeMinMargin = 0.05;
+
+// The first feature of `x` (model feature order) outside the model's training range by more than
+// the margin above, or -1 (also when the model records no ranges). Non-finite values are not
+// reported here (the executor rejects them).
+int out_of_training_range(const SkillModel& model, const Eigen::Ref<const Eigen::VectorXd>& x);
+// "feature 'box.x' = 1.52 is outside the training range [0.2, 0.9] by more than the margin".
+std::string training_range_message(const SkillModel& model, int feature, double value);
 
 }  // namespace seqsync
