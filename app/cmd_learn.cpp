@@ -75,7 +75,7 @@ Runner add_learn(CLI::App& app) {
     if (std::filesystem::exists(opt->output) && !opt->force)
       throw InputError(opt->output, 0, "output exists; use --force to overwrite it");
     const auto start = std::chrono::steady_clock::now();
-    const DemoSet set = load_demo_set(opt->dir);
+    const DemoSet set = load_demo_set(opt->dir, opt->config.threads);
     const SkillModel model = learn(set, opt->config, opt->dir);
     write_file_atomically(opt->output, model_to_json(model), opt->force);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -14,6 +14,7 @@ endfunction()
 
 seqsync_test(demo_set_test data/demo_set_test.cpp seqsync::data)
 seqsync_test(csv_test data/csv_test.cpp seqsync::data)
+seqsync_test(text_fields_test data/text_fields_test.cpp seqsync::data)
 seqsync_test(task_json_test data/task_json_test.cpp seqsync::data)
 seqsync_test(json_field_test data/json_field_test.cpp seqsync::data)
 seqsync_test(atomic_output_test data/atomic_output_test.cpp seqsync::data)

@@ -7,12 +7,14 @@
 
 #include <algorithm>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <sstream>
 #include <system_error>
 
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/parallel.hpp"
 #include "seqsync/data/text_fields.hpp"
 
 namespace seqsync {
@@ -123,7 +125,7 @@ std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
   return text;
 }
 
-DemoSet load_demo_set(const fs::path& dir) {
+DemoSet load_demo_set(const fs::path& dir, int threads) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) throw InputError(dir.string(), 0, "no such demonstration-set folder");
   if (!fs::is_directory(dir, ec))
@@ -151,10 +153,25 @@ DemoSet load_demo_set(const fs::path& dir) {
   if (ec) throw InputError(dir.string(), 0, "cannot list folder: " + ec.message());
   std::sort(names.begin(), names.end());  // byte-wise order
   if (names.empty()) throw InputError(dir.string(), 0, "no demonstrations (*.csv files) in the folder");
-  for (const auto& name : names) {
-    const fs::path path = dir / name;
-    Demonstration demo = parse_demo_csv(read_file(path), path.string(), set);
-    demo.name = name;
+  // Read and parsed in parallel, each file with its own MP numbering, each job into its own slot;
+  // then, in file order, the first failure is thrown and the labels are numbered in the set, which
+  // gives the ids, the set and the error of reading the files one after the other.
+  std::vector<ParsedDemo> parsed(names.size());
+  std::vector<std::exception_ptr> failure(names.size());
+  run_parallel(static_cast<int>(names.size()), threads, [&](int i) {
+    const fs::path path = dir / names[static_cast<size_t>(i)];
+    try {
+      parsed[static_cast<size_t>(i)] = parse_demo_csv(read_file(path), path.string(), set.task);
+    } catch (...) {
+      failure[static_cast<size_t>(i)] = std::current_exception();
+    }
+  });
+  set.demos.reserve(names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (failure[i]) std::rethrow_exception(failure[i]);
+    const fs::path path = dir / names[i];
+    Demonstration demo = number_labels(std::move(parsed[i]), set);
+    demo.name = names[i];
     if (!set.demos.empty() && demo.labelled() != set.demos.front().labelled()) {
       throw InputError(path.string(), 1,
                        std::string("labels for some demonstrations but not others: this file ") +

@@ -28,7 +28,11 @@ bool split_fields(std::string_view line, char separator, std::vector<std::string
   }
 }
 
-bool parse_decimal(std::string_view field, double& value) {
+namespace {
+
+// The reference reader: strtod over a NUL-terminated copy of the whole field, refusing leading
+// space, hexadecimal floats and anything not finite. parse_decimal's language is this one.
+bool parse_decimal_strtod(std::string_view field, double& value) {
   if (field.empty()) return false;
   if (std::isspace(static_cast<unsigned char>(field[0])) != 0) return false;
   if (field.find_first_of("xX") != std::string_view::npos) return false;
@@ -47,6 +51,52 @@ bool parse_decimal(std::string_view field, double& value) {
   value = std::strtod(buf, &end);
   if (end != buf + field.size()) return false;
   return std::isfinite(value);
+}
+
+#if !(defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L)
+// The characters of a decimal number (read_decimal_prefix's fallback).
+bool decimal_char(char c) { return (c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-'; }
+#endif
+
+}  // namespace
+
+const char* read_decimal_prefix(const char* first, const char* last, double& value) {
+#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
+  // from_chars reads strtod's decimal language except a leading '+', which strtod takes before a
+  // digit or a point only ("+-1" and "+inf" are left to the fallback, which refuses them).
+  const char* p = first;
+  if (p != last && *p == '+' && p + 1 != last && ((p[1] >= '0' && p[1] <= '9') || p[1] == '.')) ++p;
+  double v = 0.0;
+  const auto r = std::from_chars(p, last, v, std::chars_format::general);
+  // Out of range (overflow, and underflow to zero where strtod gives 0 or a subnormal) goes to the
+  // fallback, as do inf and nan, which are refused there.
+  if (r.ec != std::errc() || !std::isfinite(v)) return nullptr;
+  value = v;
+  return r.ptr;
+#else
+  // No from_chars for doubles: strtod on a stack copy of the characters a decimal number can
+  // hold, so it sees neither "inf", "nan", hexadecimal nor leading space, and reads exactly what
+  // parse_decimal_strtod would of the field it ends.
+  char buf[64];
+  size_t n = 0;
+  while (first + n != last && n < sizeof(buf) - 1 && decimal_char(first[n])) {
+    buf[n] = first[n];
+    ++n;
+  }
+  if (n == 0 || n == sizeof(buf) - 1) return nullptr;  // nothing, or maybe longer than the copy
+  buf[n] = '\0';
+  char* end = nullptr;
+  const double v = std::strtod(buf, &end);
+  if (end == buf || !std::isfinite(v)) return nullptr;
+  value = v;
+  return first + (end - buf);
+#endif
+}
+
+bool parse_decimal(std::string_view field, double& value) {
+  const char* const end = field.data() + field.size();
+  if (!field.empty() && read_decimal_prefix(field.data(), end, value) == end) return true;
+  return parse_decimal_strtod(field, value);
 }
 
 std::string value_range_problem(double x) {

@@ -6,11 +6,13 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <random>
 #include <set>
 #include <string>
 
@@ -299,6 +301,112 @@ TEST_F(DemoSetTest, SaveRefusesNonEmptyFolderUnlessForced) {
   EXPECT_EQ(listing(out), (std::set<std::string>{"task.json", "a first.csv", "b second.csv"}));
   // No temporaries beside the output.
   EXPECT_EQ(listing(root_), (std::set<std::string>{"out", "set"}));
+}
+
+// Random labelled files: MP names from a pool in a different order in every file (so the set's ids
+// depend on the file order), values in the spellings seqsync and other tools write, a few that
+// the reader's fast path leaves to strtod ("+.5e1", 130 digits) and CRLF endings in some files.
+void write_random_set(const fs::path& dir, int files, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const std::vector<std::string> pool = {"Reach", "Grasp", "Lift", "Wait", "Hold", "move-left_2", "Z"};
+  write(dir / "task.json", kTask);
+  for (int f = 0; f < files; ++f) {
+    const std::string eol = f % 3 == 2 ? "\r\n" : "\n";
+    std::string csv = "t,r.x,l x,label:r,label:l" + eol;
+    const int n = 5 + static_cast<int>(rng() % 40);
+    for (int i = 0; i < n; ++i) {
+      csv += number_text(0.01 * i + f) + ",";
+      const double x = std::ldexp(static_cast<double>(rng() % 100000) - 50000.0, -static_cast<int>(rng() % 30));
+      switch (rng() % 5) {
+        case 0: {
+          char buf[40];
+          std::snprintf(buf, sizeof buf, "%.17g", x);
+          csv += buf;
+          break;
+        }
+        case 1:
+          csv += "+.5e1";
+          break;
+        case 2:
+          csv += "1." + std::string(130, '7');
+          break;
+        default:
+          csv += number_text(x);
+      }
+      csv += "," + number_text(-x) + "," + pool[rng() % pool.size()] + "," + pool[rng() % 3] + eol;
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "demo_%02d.csv", f);
+    write(dir / name, csv);
+  }
+}
+
+void expect_identical(const DemoSet& a, const DemoSet& b) {
+  EXPECT_EQ(a.mp_names, b.mp_names);
+  ASSERT_EQ(a.demos.size(), b.demos.size());
+  for (size_t i = 0; i < a.demos.size(); ++i) {
+    EXPECT_EQ(a.demos[i].name, b.demos[i].name);
+    EXPECT_EQ(a.demos[i].labels, b.demos[i].labels);
+    ASSERT_EQ(a.demos[i].t.size(), b.demos[i].t.size());
+    ASSERT_EQ(a.demos[i].F.size(), b.demos[i].F.size());
+    EXPECT_EQ(std::memcmp(a.demos[i].t.data(), b.demos[i].t.data(), sizeof(double) * a.demos[i].t.size()), 0);
+    EXPECT_EQ(std::memcmp(a.demos[i].F.data(), b.demos[i].F.data(), sizeof(double) * a.demos[i].F.size()), 0);
+  }
+  EXPECT_EQ(content_hash(a), content_hash(b));
+}
+
+// Issue 17: the files are parsed in parallel and numbered in file order. The set equals the one
+// a sequential read gives (each file through parse_demo_csv into the set, in name order), for any
+// thread count, MP ids included.
+TEST_F(DemoSetTest, ParallelLoadEqualsSequentialRead) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write_random_set(dir_, 23, seed);
+    DemoSet sequential;
+    sequential.task = parse_task_json(read_file(dir_ / "task.json"), "task.json");
+    for (int f = 0; f < 23; ++f) {
+      char name[32];
+      std::snprintf(name, sizeof name, "demo_%02d.csv", f);
+      Demonstration demo = parse_demo_csv(read_file(dir_ / name), name, sequential);
+      demo.name = name;
+      sequential.demos.push_back(std::move(demo));
+    }
+    for (int threads : {1, 2, 5, 0}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", " + std::to_string(threads) + " threads");
+      expect_identical(load_demo_set(dir_, threads), sequential);
+    }
+    // The order of first appearance over the files decides the ids, not the pool's order.
+    EXPECT_NE(sequential.mp_names[1],
+              (std::vector<std::string>{"Reach", "Grasp", "Lift", "Wait", "Hold", "move-left_2", "Z"}));
+  }
+}
+
+// The error of a defective set is the first bad file's in name order, however the files are
+// spread over the threads: a parse error, or a file without labels after labelled ones.
+TEST_F(DemoSetTest, ParallelLoadReportsTheFirstBadFile) {
+  write_random_set(dir_, 12, 4);
+  write(dir_ / "demo_09.csv", kHeader + std::string("0,1,2,A,B\n0,1,2,A,B\n"));
+  write(dir_ / "demo_04.csv", kHeader + std::string("0,1,2,A,B\n0.1,1,zz,A,B\n"));
+  for (int threads : {1, 2, 7}) {
+    try {
+      load_demo_set(dir_, threads);
+      ADD_FAILURE() << "loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                (dir_ / "demo_04.csv").string() + ":3: column 'r.x': 'zz' is not a finite number");
+    }
+  }
+  write(dir_ / "demo_04.csv", "t,l x,r.x\n0,1,2\n");
+  for (int threads : {1, 2, 7}) {
+    try {
+      load_demo_set(dir_, threads);
+      ADD_FAILURE() << "loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), (dir_ / "demo_04.csv").string());
+      EXPECT_NE(e.message().find("labels for some demonstrations but not others"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(DemoSetTest, ContentHash) {

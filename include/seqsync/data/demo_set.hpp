@@ -78,11 +78,27 @@ Task parse_task_json(const std::string& text, const std::string& file);
 // into `set.mp_names`. Throws InputError(file, line, ...) on any defect.
 Demonstration parse_demo_csv(const std::string& text, const std::string& file, DemoSet& set);
 
+// One demonstration CSV read on its own, with its own MP numbering: demo.labels[c] are ids into
+// mp_names[c], the file's MP names in order of first appearance. Files read this way can be read
+// in parallel (load_demo_set does); number_labels then gives them the set's ids in file order.
+struct ParsedDemo {
+  Demonstration demo;
+  std::vector<std::vector<std::string>> mp_names;  // one list per flow of the task
+};
+ParsedDemo parse_demo_csv(const std::string& text, const std::string& file, const Task& task);
+// Interns a parsed file's MP names into `set.mp_names` (new names appended in the file's order of
+// first appearance) and returns the demonstration with its labels renumbered to the set's ids.
+// parse_demo_csv(text, file, set) is parse_demo_csv(text, file, set.task) and then this, so files
+// numbered in file order get the ids a sequential read gives.
+Demonstration number_labels(ParsedDemo parsed, DemoSet& set);
+
 // Loads a demonstration-set folder: task.json, every *.csv in byte-wise name order (hidden files,
 // starting with '.', are skipped; other names must be valid_demo_file_name), and goals.json when
 // present.
-// All CSVs must agree on being labelled or not.
-DemoSet load_demo_set(const std::filesystem::path& dir);
+// All CSVs must agree on being labelled or not. The files are read and parsed on up to `threads`
+// threads (0: all cores), then numbered in file order: the set, its MP ids and the error reported
+// for a defective set (that of the first bad file in name order) do not depend on the thread count.
+DemoSet load_demo_set(const std::filesystem::path& dir, int threads = 0);
 
 // The largest input file seqsync reads (docs/formats.md, "Limits"): 1 GiB.
 inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{1} << 30;

@@ -19,8 +19,19 @@ bool split_fields(std::string_view line, char separator, std::vector<std::string
 size_t field_count(std::string_view line, char separator);
 
 // A finite decimal number filling the whole field: no leading space, no hexadecimal floats, no
-// inf or nan. (strtod based: libc++ 14, used by the fuzzers, lacks std::from_chars for doubles.)
+// inf or nan; the language and the value (correctly rounded) are strtod's in the C locale, which
+// is what this function was before it had a fast path, and still is for anything unusual.
 bool parse_decimal(std::string_view field, double& value);
+
+// The fast path of parse_decimal, for readers that scan a line once: reads a finite number at
+// `first` (at most up to `last`) and returns the end of its text, or nullptr when [first, last)
+// does not start with one this path reads (a value beyond +-1.8e308, nan, a spelling it leaves
+// to strtod): the caller then falls back to parse_decimal on the whole field. Whenever it returns
+// p, parse_decimal accepts the field [first, p) with the same value. std::from_chars where the
+// standard library has it for doubles (__cpp_lib_to_chars: libstdc++ 11 and later); otherwise
+// (libc++ 14, the fuzz build) strtod on a bounded stack copy of the run of characters
+// [0-9+-.eE] at `first`, no longer than 63 bytes.
+const char* read_decimal_prefix(const char* first, const char* last, double& value);
 
 // The largest magnitude of a time or feature value the demonstration readers accept (CSV and
 // Python arrays): beyond it the learner's statistics (sums of squares over all samples) would
