@@ -2,8 +2,9 @@
 # teachers) and its subcommand `teach`. MuJoCo is a private dependency: nothing outside this stage
 # includes its headers, so the learning core builds and runs without it.
 include(${CMAKE_CURRENT_LIST_DIR}/mujoco.cmake)
-# Off-screen pictures (render.cpp): software OpenGL (OSMesa) and libpng. Linked by full path, so the
-# installed package needs no find modules for them.
+# Off-screen pictures (render.cpp): software OpenGL (OSMesa) and libpng. libpng is linked by full
+# path, so the installed package needs no find module for it; libOSMesa is only compiled against
+# and opened at the first picture (dlopen: linked, it cost every seqsync process 35 ms at start).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED osmesa)
 find_package(PNG REQUIRED)
@@ -20,7 +21,7 @@ seqsync_add_stage(sim
     ${CMAKE_CURRENT_SOURCE_DIR}/teacher.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
   DEPS seqsync::execute
-  PRIVATE_DEPS mujoco::mujoco ${OSMESA_LINK_LIBRARIES} ${PNG_LIBRARIES})
+  PRIVATE_DEPS mujoco::mujoco ${CMAKE_DL_LIBS} ${PNG_LIBRARIES})
 target_include_directories(seqsync_sim PRIVATE ${OSMESA_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
 # Build-tree lookup of the scenes; installed ones are found relative to the executable.
 target_compile_definitions(seqsync_sim PRIVATE SEQSYNC_MODELS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/models")

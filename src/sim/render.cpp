@@ -1,8 +1,14 @@
 // Off-screen rendering: an OSMesa (software OpenGL) context, MuJoCo's renderer drawing into its
 // off-screen framebuffer, and libpng encoding the pixels read back.
+//
+// libOSMesa is loaded when the first Renderer is made (dlopen), not linked: it pulls in Mesa's
+// LLVM (about 130 MB of libraries), whose loading and relocation cost every seqsync process some
+// 35 ms at start (measured: `seqsync learn` of 20 demonstrations spends less than that learning).
+// It is opened RTLD_GLOBAL, so MuJoCo's own GL loader finds its functions as when it was linked.
 #include "seqsync/sim/render.hpp"
 
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 #include <mujoco/mujoco.h>
 #include <png.h>
 
@@ -18,6 +24,43 @@ namespace seqsync::sim {
 namespace {
 constexpr int kMaxSize = 4096;   // pixels per side: far beyond any report picture, and bounds the memory
 constexpr int kMaxGeoms = 1000;  // visual scene capacity: geoms, sites and decorations (the box scene has 30)
+
+// The OSMesa and GL functions render.cpp calls, from libOSMesa opened at first use.
+struct OsMesa {
+  decltype(&::OSMesaCreateContextExt) create_context = nullptr;
+  decltype(&::OSMesaMakeCurrent) make_current = nullptr;
+  decltype(&::OSMesaDestroyContext) destroy_context = nullptr;
+  decltype(&::glPixelStorei) pixel_store = nullptr;
+  std::string error;  // why it could not be loaded, "" when it was
+};
+
+template <class F>
+void find_symbol(void* library, const char* name, F& out, std::string& error) {
+  out = reinterpret_cast<F>(::dlsym(library, name));
+  if (out == nullptr && error.empty()) error = std::string("libOSMesa has no ") + name;
+}
+
+const OsMesa& osmesa() {
+  static const OsMesa loaded = [] {
+    OsMesa m;
+    void* library = nullptr;
+    // The soname of Debian's Mesa, then the development link (another Mesa build).
+    for (const char* name : {"libOSMesa.so.8", "libOSMesa.so"})
+      if ((library = ::dlopen(name, RTLD_NOW | RTLD_GLOBAL)) != nullptr) break;
+    if (library == nullptr) {
+      const char* why = ::dlerror();
+      m.error = std::string("cannot load libOSMesa (software OpenGL, Debian package libosmesa6): ") +
+                (why != nullptr ? why : "not found");
+      return m;
+    }
+    find_symbol(library, "OSMesaCreateContextExt", m.create_context, m.error);
+    find_symbol(library, "OSMesaMakeCurrent", m.make_current, m.error);
+    find_symbol(library, "OSMesaDestroyContext", m.destroy_context, m.error);
+    find_symbol(library, "glPixelStorei", m.pixel_store, m.error);
+    return m;  // never closed: MuJoCo keeps pointers to its GL functions
+  }();
+  return loaded;
+}
 }  // namespace
 
 std::string check(const RenderConfig& config) {
@@ -73,14 +116,14 @@ struct Renderer::Impl {
     if (gl) {
       make_current();  // deleting GL objects needs the context current
       if (context_made) mjr_freeContext(&context);
-      OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-      OSMesaDestroyContext(gl);
+      osmesa().make_current(nullptr, nullptr, 0, 0, 0);
+      osmesa().destroy_context(gl);
     }
     if (scene_made) mjv_freeScene(&scene);
     if (scratch) mj_deleteData(scratch);
   }
 
-  bool make_current() { return OSMesaMakeCurrent(gl, window, GL_UNSIGNED_BYTE, 4, 4) == GL_TRUE; }
+  bool make_current() { return osmesa().make_current(gl, window, GL_UNSIGNED_BYTE, 4, 4) == GL_TRUE; }
 
   // (Re)makes MuJoCo's rendering context with an off-screen framebuffer of at least width x height.
   // The framebuffer's size comes from the model (visual/global offwidth, offheight): MuJoCo 2.2
@@ -115,7 +158,8 @@ Renderer::Renderer(const SceneModel& scene) : scene_(&scene), impl_(std::make_un
   Impl& r = *impl_;
   r.model = scene.mujoco_model();
   // RGBA, 24-bit depth and 8-bit stencil (MuJoCo's shadows and reflections use the stencil).
-  r.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (!osmesa().error.empty()) throw MachineError(osmesa().error);
+  r.gl = osmesa().create_context(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (!r.gl) throw MachineError("cannot create an off-screen OpenGL context (OSMesaCreateContextExt failed)");
   if (!r.make_current()) throw MachineError("cannot make the off-screen OpenGL context current (OSMesa)");
   mjv_defaultScene(&r.scene);
@@ -155,7 +199,7 @@ Image Renderer::render(const Simulation& sim, const RenderConfig& config) {
   mjr_render(viewport, &r.scene, &r.context);
   const std::size_t row = 3 * static_cast<std::size_t>(config.width);
   r.pixels.resize(row * static_cast<std::size_t>(config.height));
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);  // rows of 3 * width bytes, unpadded, as `pixels` holds them
+  osmesa().pixel_store(GL_PACK_ALIGNMENT, 1);  // rows of 3 * width bytes, unpadded, as `pixels` holds them
   mjr_readPixels(r.pixels.data(), nullptr, viewport, &r.context);
   if (const int error = mjr_getError(); error != 0)
     throw MachineError("OpenGL error " + std::to_string(error) + " while rendering");
