@@ -4,6 +4,7 @@
 #include "seqsync/learn/classifier.hpp"
 
 #include <gtest/gtest.h>
+#include <libsvm/svm.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "seqsync/data/random.hpp"
 
 namespace seqsync {
 namespace {
@@ -234,6 +237,147 @@ TEST(TrainClassifierTest, TiesPreferSmallestCThenSmallestGamma) {
   const TransitionClassifier lr = train_classifier(s.X, s.y, {0, 1}, config, 2);
   EXPECT_EQ(lr.cv_accuracy, 1.0);
   EXPECT_EQ(lr.C, 1.0);
+}
+
+// ---- the SVM grid search against plain libsvm ----
+
+// The SVM row precomputes its kernels for the grid search (issue 17). Here the grid search is done
+// again the plain way: libsvm's own RBF kernel, svm_predict for the held-out folds, the folds
+// dealt as documented (train_classifier: per class, a seeded Fisher-Yates shuffle, dealt round
+// robin across classes), C ascending then gamma ascending, strictly better replaces. C, gamma,
+// the CV accuracy and the final model must be the row's bit for bit.
+struct PlainSvm {
+  double C = 0.0, gamma = 0.0, cv_accuracy = 0.0;
+  TransitionClassifier model;
+};
+
+PlainSvm plain_libsvm_grid_search(const Eigen::MatrixXd& X, const std::vector<int>& y, const std::vector<int>& features,
+                                  const ClassifierConfig& config, const Eigen::VectorXd& mean,
+                                  const Eigen::VectorXd& scale, std::uint64_t seed) {
+  const int n = static_cast<int>(y.size()), p = static_cast<int>(features.size());
+  std::vector<svm_node> nodes(static_cast<size_t>(n) * (p + 1));
+  std::vector<svm_node*> rows(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    svm_node* row = nodes.data() + static_cast<size_t>(i) * (p + 1);
+    for (int j = 0; j < p; ++j) row[j] = svm_node{j + 1, (X(features[j], i) - mean[j]) / scale[j]};
+    row[p] = svm_node{-1, 0.0};
+    rows[static_cast<size_t>(i)] = row;
+  }
+  std::vector<int> classes(y);
+  std::sort(classes.begin(), classes.end());
+  classes.erase(std::unique(classes.begin(), classes.end()), classes.end());
+  std::mt19937_64 rng(derive_seed(seed, 1));
+  std::vector<int> fold(static_cast<size_t>(n));
+  std::uint64_t dealt = 0;
+  for (int cls : classes) {
+    std::vector<int> members;
+    for (int i = 0; i < n; ++i)
+      if (y[static_cast<size_t>(i)] == cls) members.push_back(i);
+    for (size_t i = members.size(); i > 1; --i) std::swap(members[i - 1], members[rng() % i]);
+    for (int i : members) fold[static_cast<size_t>(i)] = static_cast<int>(dealt++ % config.folds);
+  }
+  auto fit = [&](const std::vector<int>& idx, double C, double gamma, std::vector<double>& labels,
+                 std::vector<svm_node*>& x) {
+    labels.clear();
+    x.clear();
+    for (int i : idx) {
+      x.push_back(rows[static_cast<size_t>(i)]);
+      labels.push_back(y[static_cast<size_t>(i)]);
+    }
+    svm_problem prob{static_cast<int>(idx.size()), labels.data(), x.data()};
+    svm_parameter param{};
+    param.svm_type = C_SVC;
+    param.kernel_type = RBF;
+    param.gamma = gamma;
+    param.cache_size = 100;
+    param.eps = config.eps;
+    param.C = C;
+    param.shrinking = 1;
+    return svm_train(&prob, &param);
+  };
+  std::vector<double> Cs = config.svm_C, scales = config.svm_gamma_scale;
+  std::sort(Cs.begin(), Cs.end());
+  std::sort(scales.begin(), scales.end());
+  PlainSvm out;
+  int best = -1;
+  std::vector<double> labels;
+  std::vector<svm_node*> x;
+  for (double C : Cs) {
+    for (double scale : scales) {
+      const double gamma = scale / p;
+      int correct = 0;
+      for (int f = 0; f < config.folds; ++f) {
+        std::vector<int> train, test;
+        for (int i = 0; i < n; ++i) (fold[static_cast<size_t>(i)] == f ? test : train).push_back(i);
+        bool one_class = true;
+        for (int i : train) one_class &= y[static_cast<size_t>(i)] == y[static_cast<size_t>(train.front())];
+        if (one_class) {
+          for (int i : test) correct += y[static_cast<size_t>(i)] == y[static_cast<size_t>(train.front())] ? 1 : 0;
+          continue;
+        }
+        svm_model* model = fit(train, C, gamma, labels, x);
+        for (int i : test)
+          correct += static_cast<int>(svm_predict(model, rows[static_cast<size_t>(i)])) == y[static_cast<size_t>(i)];
+        svm_free_and_destroy_model(&model);
+      }
+      if (correct > best) {
+        best = correct;
+        out.C = C;
+        out.gamma = gamma;
+      }
+    }
+  }
+  out.cv_accuracy = static_cast<double>(best) / n;
+  std::vector<int> all(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) all[static_cast<size_t>(i)] = i;
+  svm_model* model = fit(all, out.C, out.gamma, labels, x);
+  TransitionClassifier& c = out.model;
+  c.labels.assign(model->label, model->label + model->nr_class);
+  c.n_sv.assign(model->nSV, model->nSV + model->nr_class);
+  const int pairs = model->nr_class * (model->nr_class - 1) / 2;
+  c.rho = Eigen::Map<const Eigen::VectorXd>(model->rho, pairs);
+  c.sv = Eigen::MatrixXd::Zero(model->l, p);
+  c.sv_coef.resize(model->nr_class - 1, model->l);
+  for (int i = 0; i < model->l; ++i) {
+    for (const svm_node* node = model->SV[i]; node->index != -1; ++node) c.sv(i, node->index - 1) = node->value;
+    for (int r = 0; r < model->nr_class - 1; ++r) c.sv_coef(r, i) = model->sv_coef[r][i];
+  }
+  svm_free_and_destroy_model(&model);
+  return out;
+}
+
+TEST(TrainClassifierTest, SvmGridSearchIsPlainLibsvmBitForBit) {
+  svm_set_print_string_function([](const char*) {});
+  struct Case {
+    Samples samples;
+    std::vector<int> features;
+  };
+  // The last case keeps 1520 samples, more than the row precomputes kernels for: libsvm's own path.
+  const std::vector<Case> cases = {
+      {three_class(21, 50), kFeatures},
+      {three_class(22, 90), kFeatures},
+      {make_blobs(4, {0, 1, 2, 3}, {{0, 0, 0, 0}, {0.8, 0.3, 0, 0}}, {0, 3}, 70, 1.0, 23), {0, 1, 2, 3}},
+      {make_blobs(6, {1, 4}, {{0, 0}, {1, 1}, {1, -1}, {-1, 0}}, {0, 1, 2, 4}, 40, 0.8, 24), {1, 3, 4}},
+      {make_blobs(3, {0, 1}, {{0, 0}, {4, 0}}, {0, 1}, 760, 1.0, 25), {0, 1}}};
+  for (size_t k = 0; k < cases.size(); ++k) {
+    SCOPED_TRACE("case " + std::to_string(k));
+    const Samples& s = cases[k].samples;
+    ClassifierConfig config;
+    config.type = ClassifierType::svm;
+    config.max_samples_per_class = 1000;
+    const TransitionClassifier c = train_classifier(s.X, s.y, cases[k].features, config, 5 + k);
+    ASSERT_EQ(c.kind, ClassifierKind::svm);
+    const PlainSvm plain = plain_libsvm_grid_search(s.X, s.y, cases[k].features, config, c.mean, c.scale, 5 + k);
+    EXPECT_EQ(c.C, plain.C);
+    EXPECT_EQ(c.gamma, plain.gamma);
+    EXPECT_EQ(c.cv_accuracy, plain.cv_accuracy);
+    EXPECT_EQ(c.labels, plain.model.labels);
+    EXPECT_EQ(c.n_sv, plain.model.n_sv);
+    EXPECT_TRUE(c.sv.rows() == plain.model.sv.rows() && (c.sv.array() == plain.model.sv.array()).all());
+    EXPECT_TRUE(c.sv_coef.rows() == plain.model.sv_coef.rows() && c.sv_coef.cols() == plain.model.sv_coef.cols() &&
+                (c.sv_coef.array() == plain.model.sv_coef.array()).all());
+    EXPECT_TRUE((c.rho.array() == plain.model.rho.array()).all());
+  }
 }
 
 // ---- determinism ----
