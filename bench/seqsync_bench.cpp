@@ -9,14 +9,22 @@
 //     heap allocations per step (malloc interposed, bench/malloc_counter.hpp);
 //   learning (approach sync, hyper-parameter search included, reading the files included, all
 //     cores) on 20 demonstrations, median of the repeats;
+//   the whole `seqsync learn` command on those files (the seqsync next to this program run as a
+//     child process: process start, reading, learning, writing the model file), median of the
+//     repeats;
 //   segmentation of the 20 demonstrations (labels ignored), median of the repeats;
 //   closed-loop simulation of the box scene with the learned SVM model, control included, on one
 //     thread: simulated seconds per wall second.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -99,6 +107,39 @@ StepFigures time_steps(const SkillModel& model, const DemoSet& set, long steps) 
   return {summarise_times(std::move(us)), test::g_allocations.load()};
 }
 
+// `seqsync learn DIR -o MODEL --approach sync --classifier svm --force`, run with the seqsync next
+// to this program as a child process (output discarded): the seconds from its start to its exit,
+// or a MachineError when it cannot run or fails.
+double time_learn_command(const fs::path& dir, const fs::path& model) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw MachineError("cannot find the running executable (/proc/self/exe): " + ec.message());
+  std::string program = (exe.parent_path() / "seqsync").string();
+  std::vector<std::string> args = {program,      "learn", dir.string(),   "-o",  model.string(),
+                                   "--approach", "sync",  "--classifier", "svm", "--force"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t quiet;
+  posix_spawn_file_actions_init(&quiet);
+  posix_spawn_file_actions_addopen(&quiet, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&quiet, 2, "/dev/null", O_WRONLY, 0);
+  const auto start = Clock::now();
+  pid_t pid = 0;
+  const int spawned = ::posix_spawn(&pid, program.c_str(), &quiet, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&quiet);
+  if (spawned != 0) throw MachineError("cannot run " + program + ": " + std::strerror(spawned));
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw MachineError(std::string("waiting for seqsync learn: ") + std::strerror(errno));
+  }
+  const double seconds = seconds_since(start);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw MachineError(program + " learn failed on the generated demonstrations (exit status " +
+                       std::to_string(status) + ")");
+  return seconds;
+}
+
 std::string cpu_name() {
   std::ifstream in("/proc/cpuinfo");
   for (std::string line; std::getline(in, line);)
@@ -157,6 +198,11 @@ void run_bench(const BenchOptions* opt) {
   const double learn_svm = learn_from_files(ClassifierType::svm, &svm);
   const double learn_lr = learn_from_files(ClassifierType::sparse_lr, &lr);
 
+  log("bench: seqsync learn, the whole command");
+  std::vector<double> command_seconds;
+  for (int r = 0; r < opt->repeats; ++r) command_seconds.push_back(time_learn_command(dir, tmp.path / "model.json"));
+  const double learn_command = summarise_times(std::move(command_seconds)).p50;
+
   log("bench: executor steps");
   const StepFigures step_svm = time_steps(svm, set, opt->steps);
   const StepFigures step_lr = time_steps(lr, set, opt->steps);
@@ -200,6 +246,7 @@ void run_bench(const BenchOptions* opt) {
       {"executor_step_us", {{"sync_svm", timing_json(step_svm.us)}, {"sync_sparse_lr", timing_json(step_lr.us)}}},
       {"allocations_per_step", allocations},
       {"learn_seconds", {{"svm_20", learn_svm}, {"sparse_lr_20", learn_lr}}},
+      {"learn_from_files_seconds", {{"svm_20", learn_command}}},
       {"segment_seconds_20", segment_s},
       {"sim_realtime_factor", sim_factor},
       {"data", {{"description", data}, {"demonstrations", demos}, {"samples", samples}, {"seed", opt->seed}}},
@@ -236,6 +283,7 @@ void run_bench(const BenchOptions* opt) {
     row("allocations per step", allocations.get<double>(), "= ", 0, allocations.get<double>() == 0.0, "");
   row("learn 20 demos, svm (s)", learn_svm, "<= ", kTargetLearnSvmS, learn_svm <= kTargetLearnSvmS, "s");
   row("learn 20 demos, sparse-lr (s)", learn_lr, "<= ", kTargetLearnLrS, learn_lr <= kTargetLearnLrS, "s");
+  std::printf("%-36s %12.3f\n", "seqsync learn command, svm (s)", learn_command);
   row("segment 20 demos (s)", segment_s, "<= ", kTargetSegmentS, segment_s <= kTargetSegmentS, "s");
   if (sim_factor.is_null())
     std::printf("%-36s %12s\n", "closed-loop sim (sim s / wall s)", "n/a (built without the simulation stage)");
