@@ -33,7 +33,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 PEER = os.path.join(HERE, "peer.py")
 
-TARGET_LEARN = 3.0      # peer time / seqsync time, at least
+TARGET_LEARN = 20.0     # peer time / seqsync time, whole processes, at least (issue 17; was 3)
+TARGET_LEARN_AFTER_IMPORTS = 3.0  # the same after the peer's imports (informative)
 TARGET_TICK = 20.0      # peer per-tick / seqsync per-tick (p50), at least
 
 
@@ -216,8 +217,9 @@ def compare(seqsync, args, peer_args, work):
 
     targets = {
         "learn": {"target": f">= {TARGET_LEARN:g}x", "value": learn["ratio"], "pass": learn["ratio"] >= TARGET_LEARN},
-        "learn_after_imports": {"target": f">= {TARGET_LEARN:g}x (informative)", "value": learn["ratio_after_imports"],
-                                "pass": learn["ratio_after_imports"] >= TARGET_LEARN},
+        "learn_after_imports": {"target": f">= {TARGET_LEARN_AFTER_IMPORTS:g}x (informative)",
+                                "value": learn["ratio_after_imports"],
+                                "pass": learn["ratio_after_imports"] >= TARGET_LEARN_AFTER_IMPORTS},
         "tick_p50": {"target": f">= {TARGET_TICK:g}x", "value": tick.get("ratio_p50"),
                      "pass": tick.get("ratio_p50") is not None and tick["ratio_p50"] >= TARGET_TICK},
         "agreement": {"target": ">= peer", "value": agree["difference"], "pass": agree["difference"] >= 0.0},

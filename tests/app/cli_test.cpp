@@ -822,8 +822,9 @@ TEST_F(CliTest, BenchJsonContract) {
     return out;
   };
   EXPECT_EQ(keys(j), (std::vector<std::string>{"allocations_per_step", "closed_loop", "data", "executor_step_us",
-                                               "learn_seconds", "machine", "repeats", "segment_seconds_20",
-                                               "sim_realtime_factor", "targets"}));
+                                               "learn_from_files_seconds", "learn_seconds", "machine", "repeats",
+                                               "segment_seconds_20", "sim_realtime_factor", "targets"}));
+  EXPECT_EQ(keys(j.at("learn_from_files_seconds")), (std::vector<std::string>{"svm_20"}));
   EXPECT_EQ(keys(j.at("closed_loop")),
             (std::vector<std::string>{"runs", "simulated_seconds", "successes", "wall_seconds"}));
   EXPECT_EQ(keys(j.at("data")), (std::vector<std::string>{"demonstrations", "description", "samples", "seed"}));
@@ -846,6 +847,8 @@ TEST_F(CliTest, BenchJsonContract) {
 #endif
   EXPECT_GT(j.at("learn_seconds").at("svm_20").get<double>(), 0.0);
   EXPECT_GT(j.at("learn_seconds").at("sparse_lr_20").get<double>(), 0.0);
+  // The whole seqsync learn command, run as a child process.
+  EXPECT_GT(j.at("learn_from_files_seconds").at("svm_20").get<double>(), 0.0);
   EXPECT_GT(j.at("segment_seconds_20").get<double>(), 0.0);
   const json& sim = j.at("sim_realtime_factor");
   EXPECT_TRUE(sim.is_null() || sim.get<double>() > 0.0) << sim;

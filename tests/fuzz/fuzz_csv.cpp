@@ -1,11 +1,13 @@
 // libFuzzer harness: the demonstration CSV reader against a fixed small task.
 //
-// parse_demo_csv must either throw seqsync::InputError, leaving the set's MP names unchanged, or
+// parse_decimal and its fast path (read_decimal_prefix) must agree with strtod on the input's first
+// line. parse_demo_csv must either throw seqsync::InputError, leaving the set's MP names unchanged, or
 // return a demonstration that satisfies the reader's guarantees (shapes, finite and strictly
 // increasing times, label ids in range, known MP ids kept), and writing it back with demo_to_csv
 // and reading that again must give the same demonstration bit for bit. Anything else (another
 // exception, a sanitizer report, an abort) is a bug.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -16,6 +18,7 @@
 
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace {
 
@@ -77,10 +80,36 @@ void check_demo(const seqsync::DemoSet& set, const seqsync::Demonstration& demo)
   }
 }
 
+// The number reader's fast path against strtod (parse_decimal's language since before it had
+// one): the input's first line, and every prefix the fast path reads of it, must be accepted or
+// refused alike, with the same bits.
+void check_decimal(const std::string& text) {
+  const std::string field = text.substr(0, std::min(text.find('\n'), size_t{200}));
+  if (field.find('\0') != std::string::npos) return;
+  auto reference = [](const std::string& f, double& v) {
+    if (f.empty() || std::isspace(static_cast<unsigned char>(f[0])) != 0) return false;
+    if (f.find_first_of("xX") != std::string::npos) return false;
+    char* end = nullptr;
+    v = std::strtod(f.c_str(), &end);
+    return end == f.c_str() + f.size() && std::isfinite(v);
+  };
+  double expected = 0.0, got = 0.0;
+  const bool want = reference(field, expected);
+  if (seqsync::parse_decimal(field, got) != want) fail("parse_decimal and strtod disagree on acceptance");
+  if (want && !same_bits(got, expected)) fail("parse_decimal and strtod disagree on a value");
+  double prefix_value = 0.0;
+  if (const char* end = seqsync::read_decimal_prefix(field.data(), field.data() + field.size(), prefix_value)) {
+    double v = 0.0;
+    if (!reference(std::string(field.data(), end), v) || !same_bits(v, prefix_value))
+      fail("read_decimal_prefix read a prefix strtod does not read alike");
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  check_decimal(text);
   seqsync::DemoSet set = set_template();
   seqsync::Demonstration demo;
   try {
