@@ -267,12 +267,26 @@ LabelledSamples node_samples(const DemoSet& set, const NodeTrainingData& input, 
   std::vector<int> refs;
   const size_t stride = std::max<size_t>(1, quiet_switch.size() / 200);
   for (size_t k = 0; k < quiet_switch.size(); k += stride) refs.push_back(quiet_switch[k]);
+  // A stay sample is compared only with the references whose first feature is within that
+  // feature's tolerance of its own, which quiet_between requires: with the references sorted by
+  // it, they are one run, found by bisection (|x - r| rounded is monotone on each side of x). The
+  // same samples are dropped as by comparing with all, in a fraction of the time.
+  const int first = features.empty() ? -1 : features.front();
+  if (first >= 0) std::stable_sort(refs.begin(), refs.end(), [&](int a, int b) { return X(first, a) < X(first, b); });
   std::vector<int> keep;
   keep.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     bool drop = false;
     if (y[static_cast<size_t>(i)] == kStay) {
-      for (int j : refs) {
+      auto begin = refs.begin(), end = refs.end();
+      if (first >= 0) {
+        const double x = X(first, i), t = tol[static_cast<size_t>(first)];
+        const auto near = [&](int j) { return std::abs(x - X(first, j)) <= t; };
+        begin = std::partition_point(begin, end, [&](int j) { return X(first, j) < x && !near(j); });
+        end = std::partition_point(begin, end, [&](int j) { return X(first, j) <= x || near(j); });
+      }
+      for (auto it = begin; it != end; ++it) {
+        const int j = *it;
         if (owner[static_cast<size_t>(j)] == owner[static_cast<size_t>(i)]) continue;
         if (quiet_between(X, i, X, j)) {
           drop = true;
