@@ -127,21 +127,22 @@ struct PrecomputedKernel {
     }
   }
 
-  // The training kernel's rows for `gamma`: the lower triangle by rows, then the upper one copied
-  // from it tile by tile (a transpose that stays in the cache).
+  // The training kernel's rows for `gamma`: each value of the lower triangle computed once and
+  // written to both places, tile by tile, so the rows written across stay in the cache.
   void set_gamma(double gamma) {
-    for (int i = 0; i < m; ++i) {
-      svm_node* const row = rows[static_cast<std::size_t>(i)] + 1;
-      const double* const b = bracket.data() + at(i, 0);
-      for (int j = 0; j <= i; ++j) row[j].value = std::exp(-gamma * b[j]);
-    }
     constexpr int kTile = 32;
     for (int i0 = 0; i0 < m; i0 += kTile) {
-      for (int j0 = i0; j0 < m; j0 += kTile) {
-        for (int i = i0; i < std::min(i0 + kTile, m); ++i) {
+      const int i1 = std::min(i0 + kTile, m);
+      for (int j0 = 0; j0 <= i0; j0 += kTile) {
+        for (int i = i0; i < i1; ++i) {
+          const double* const b = bracket.data() + at(i, 0);
           svm_node* const row = rows[static_cast<std::size_t>(i)] + 1;
-          for (int j = std::max(j0, i + 1); j < std::min(j0 + kTile, m); ++j)
-            row[j].value = rows[static_cast<std::size_t>(j)][i + 1].value;
+          const int j1 = std::min(j0 + kTile, i + 1);
+          for (int j = j0; j < j1; ++j) {
+            const double k = std::exp(-gamma * b[j]);
+            row[j].value = k;
+            rows[static_cast<std::size_t>(j)][i + 1].value = k;
+          }
         }
       }
     }
