@@ -6,8 +6,9 @@
 // the kernel of every pair of kept samples is computed once, exactly as libsvm computes it, and
 // handed to libsvm as a precomputed kernel; the cross-validation predictions read the kernel as
 // svm_predict computes it, also precomputed. The solver sees the very same numbers, so the models
-// (and the model file) are bit for bit those of the RBF kernel (ClassifierTest.SvmGridSearch...
-// checks it against plain libsvm).
+// (and the model file) are bit for bit those of the RBF kernel
+// (TrainClassifierTest.SvmGridSearchIsPlainLibsvmBitForBit checks it against plain libsvm). That
+// holds as long as neither this file nor libsvm is built to fuse multiply-adds (no -mfma/-march).
 #include <libsvm/svm.h>
 
 #include <algorithm>
