@@ -78,7 +78,7 @@ Runner add_learn(CLI::App& app) {
     if (std::filesystem::exists(opt->output) && !opt->force)
       throw InputError(opt->output, 0, "output exists; use --force to overwrite it");
     const auto start = std::chrono::steady_clock::now();
-    const DemoSet set = load_demo_set(opt->dir);
+    const DemoSet set = load_demo_set(opt->dir, opt->config.threads);
     const std::vector<LabelWarning> warnings = suspicious_labels(set);
     for (const LabelWarning& w : warnings) {
       const std::string file = (std::filesystem::path(opt->dir) / w.file).string();
