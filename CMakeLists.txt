@@ -87,6 +87,12 @@ if(SEQSYNC_BUILD_CLI)
   add_executable(seqsync app/main.cpp app/cli_common.cpp app/cmd_sync_points.cpp app/cmd_learn.cpp
     app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp app/cmd_bench.cpp)
   target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
+  # Under the sanitizers the command-line layer (option parsing, printing) is compiled without
+  # optimisation, as the test programs are (tests/CMakeLists.txt): the libraries under test keep
+  # the build's -O1, and CI's longest stage compiles in less time.
+  if(SEQSYNC_SANITIZE)
+    target_compile_options(seqsync PRIVATE -O0)
+  endif()
   install(TARGETS seqsync RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -7,6 +7,12 @@ function(seqsync_test name source)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main seqsync_warnings)
   target_compile_definitions(${name} PRIVATE
     SEQSYNC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEQSYNC_CLI="$<TARGET_FILE:seqsync>")
+  # Under the sanitizers the test programs themselves are compiled without optimisation (the
+  # libraries under test keep the build's -O1): with ASan and UBSan instrumentation, g++ 12 takes
+  # a third of the time on a test file at -O0 (tests/app/cli_test.cpp: 35 s instead of 126 s).
+  if(SEQSYNC_SANITIZE)
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   # Mesa's OSMesa leaks a little inside itself (tests/sim/lsan.supp): matters under the sanitizers only.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "SEQSYNC_CLI=$<TARGET_FILE:seqsync>"
     ENVIRONMENT_MODIFICATION "LSAN_OPTIONS=set:suppressions=${PROJECT_SOURCE_DIR}/tests/sim/lsan.supp")
