@@ -106,9 +106,8 @@ Runner add_reproduce(CLI::App& app) {
     const eval::ReproduceRun run = eval::reproduce(model, simulation, config);
     for (Eigen::Index i = 0; i < run.features.F.cols(); ++i)
       if (const int f = out_of_training_range(model, run.features.F.col(i)); f >= 0) {
-        char at[32];
-        std::snprintf(at, sizeof(at), "%.2f s", run.features.t[i]);
-        log(std::string("warning: at ") + at + ": " + training_range_message(model, f, run.features.F(f, i)));
+        log("warning: at " + seconds_text(run.features.t[i]) + ": " +
+            training_range_message(model, f, run.features.F(f, i)));
         break;
       }
 
