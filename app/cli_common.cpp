@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -17,6 +18,12 @@
 namespace seqsync::cli {
 
 void log(const std::string& line) { std::cerr << "seqsync: " << line << "\n"; }
+
+std::string seconds_text(double s) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.2f s", s);
+  return text;
+}
 
 CLI::Validator positive_number() {
   return CLI::Validator(

@@ -18,6 +18,8 @@ namespace seqsync::cli {
 
 // A progress or log line on stderr ("seqsync: ...").
 void log(const std::string& line);
+// Seconds for a message, to the hundredth: "3.01 s".
+std::string seconds_text(double s);
 
 // Option validators with seqsync's wording (CLI11's own range messages print 1.8e308).
 CLI::Validator positive_number();

@@ -99,13 +99,11 @@ Runner add_learn(CLI::App& app) {
       for (const auto& f : p.flows)
         for (const auto& m : f.mps) classifiers += trained(m.classifier);
     }
-    char time[32];
-    std::snprintf(time, sizeof(time), "%.2f s", seconds);
     log("learned " + counted(classifiers, "classifier") + ", " +
         counted(static_cast<long long>(model.sync_groups.size()), "sync group") + ", " +
         counted(static_cast<long long>(model.order_constraints.size()), "order constraint") + " from " +
         counted(static_cast<long long>(set.demos.size()), "demonstration") + " (" + to_string(model.approach) + ", " +
-        to_string(model.classifier.type) + ") in " + time + " -> " + opt->output);
+        to_string(model.classifier.type) + ") in " + seconds_text(seconds) + " -> " + opt->output);
   };
 }
 

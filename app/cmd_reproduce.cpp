@@ -23,12 +23,6 @@ struct Options {
   bool force = false, json = false, allow_task_mismatch = false;
 };
 
-std::string seconds_text(double s) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.2f s", s);
-  return text;
-}
-
 // What reproduce prints without --json: the outcome and its counts, from result.json's fields.
 std::string summary_text(const nlohmann::json& result, const std::string& dir) {
   std::string out = "outcome      " + result["outcome"].get<std::string>();

@@ -106,12 +106,20 @@ std::string check_task_name(const SkillModel& model, const std::string& task_nam
          " (--allow-task-mismatch runs it all the same)";
 }
 
+namespace {
+
+double training_range_margin(const SkillModel& model, size_t feature) {
+  return std::max(kTrainingRangeMargin * (model.feature_max[feature] - model.feature_min[feature]),
+                  kTrainingRangeMinMargin);
+}
+
+}  // namespace
+
 int out_of_training_range(const SkillModel& model, const Eigen::Ref<const Eigen::VectorXd>& x) {
   const size_t d = model.feature_min.size();
   if (d == 0 || model.feature_max.size() != d || static_cast<size_t>(x.size()) != d) return -1;
   for (size_t i = 0; i < d; ++i) {
-    const double lo = model.feature_min[i], hi = model.feature_max[i];
-    const double margin = std::max(kTrainingRangeMargin * (hi - lo), kTrainingRangeMinMargin);
+    const double lo = model.feature_min[i], hi = model.feature_max[i], margin = training_range_margin(model, i);
     const double v = x[static_cast<Eigen::Index>(i)];
     if (std::isfinite(v) && (v < lo - margin || v > hi + margin)) return static_cast<int>(i);
   }
@@ -122,8 +130,7 @@ std::string training_range_message(const SkillModel& model, int feature, double 
   char text[160];
   std::snprintf(text, sizeof(text), " = %.4g is outside the training range [%.4g, %.4g] by more than %.4g", value,
                 model.feature_min[feature], model.feature_max[feature],
-                std::max(kTrainingRangeMargin * (model.feature_max[feature] - model.feature_min[feature]),
-                         kTrainingRangeMinMargin));
+                training_range_margin(model, static_cast<size_t>(feature)));
   return "feature " + quoted_value(model.task.features[feature]) + text +
          " (the model has not seen this situation; docs/formats.md, \"Training range\")";
 }
