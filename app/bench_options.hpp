@@ -24,10 +24,10 @@ struct BenchOptions {
 inline void add_bench_options(CLI::App* sub, BenchOptions& opt) {
   sub->add_flag("--json", opt.json, "Print one JSON object");
   sub->add_option("--repeats", opt.repeats, "Timed repeats of learning and segmentation (median reported)")
-      ->check(CLI::Range(1, 100))
+      ->check(in_range(1, 100, true))
       ->capture_default_str();
   sub->add_option("--steps", opt.steps, "Executor steps timed per classifier")
-      ->check(CLI::Range(1000L, 100000000L))
+      ->check(in_range(1000, 1e8, true))
       ->capture_default_str();
   sub->add_option("--seed", opt.seed, "Seed of the generated demonstrations")
       ->check(non_negative_integer())

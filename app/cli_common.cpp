@@ -1,16 +1,19 @@
 #include "cli_common.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <new>
+#include <set>
 #include <stdexcept>
 #include <system_error>
 #include <thread>
 
+#include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/sync/sync_json.hpp"
@@ -34,7 +37,7 @@ CLI::Validator positive_number() {
           return "must be a positive number, got '" + s + "'";
         return "";
       },
-      "POSITIVE");
+      "X>0");
 }
 
 CLI::Validator fraction() {
@@ -46,7 +49,7 @@ CLI::Validator fraction() {
           return "must be a number from 0 to 1, got " + quoted_value(s);
         return "";
       },
-      "RATE");
+      "0..1");
 }
 
 CLI::Validator non_negative_integer() {
@@ -56,7 +59,7 @@ CLI::Validator non_negative_integer() {
           return "must be a non-negative integer, got '" + s + "'";
         return "";
       },
-      "UINT");
+      "N");
 }
 
 CLI::Validator thread_count() {
@@ -71,7 +74,79 @@ CLI::Validator thread_count() {
         }
         return "";
       },
-      "UINT");
+      "N");
+}
+
+CLI::Validator in_range(double lo, double hi, bool integer) {
+  auto text = [integer](double v) { return integer ? std::to_string(static_cast<long long>(v)) : number_text(v); };
+  const std::string range = text(lo) + " to " + text(hi);
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || !(v >= lo && v <= hi) || (integer && v != std::floor(v)))
+          return std::string("must be ") + (integer ? "an integer" : "a number") + " from " + range + ", got " +
+                 quoted_value(s);
+        return "";
+      },
+      text(lo) + ".." + text(hi));
+}
+
+namespace {
+// CLI11's names of value types: what the help shows when no validator names the values.
+std::string plain_type(const std::string& type) {
+  if (type == "UINT" || type == "INT") return "N";
+  if (type == "FLOAT") return "X";
+  return type;
+}
+}  // namespace
+
+std::string HelpFormatter::make_option_opts(const CLI::Option* opt) const {
+  if (!opt->get_option_text().empty()) return " " + opt->get_option_text();
+  std::string out;
+  if (opt->get_type_size() != 0) {
+    // get_type_name() is "TYPE" or "TYPE:VALIDATOR:...": the last validator name says most.
+    const std::string type = opt->get_type_name();
+    const size_t colon = type.rfind(':');
+    std::string takes = colon == std::string::npos ? plain_type(type) : type.substr(colon + 1);
+    if (takes.size() > 1 && takes.front() == '{' && takes.back() == '}') {  // CLI::IsMember: the choices
+      takes = takes.substr(1, takes.size() - 2);
+      std::replace(takes.begin(), takes.end(), ',', '|');
+    }
+    if (takes == "TEXT" && !opt->get_lnames().empty()) {  // as argparse: --scene SCENE, --rest-label REST_LABEL
+      takes = opt->get_lnames().front();
+      for (char& ch : takes) ch = ch == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    }
+    // A positional is named by what it takes (MODEL, OUT_DIR): no type after its name.
+    if (opt->nonpositional() && !takes.empty()) out += " " + takes;
+    if (!opt->get_default_str().empty()) out += " [" + opt->get_default_str() + "]";
+    if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) out += " ...";
+    if (opt->get_required()) out += " REQUIRED";
+  }
+  auto names = [](const std::set<CLI::Option*>& options) {
+    std::string list;
+    for (const CLI::Option* o : options) list += (list.empty() ? "" : ", ") + o->get_name();
+    return list;
+  };
+  if (!opt->get_needs().empty()) out += " (with " + names(opt->get_needs()) + ")";
+  if (!opt->get_excludes().empty()) out += " (not with " + names(opt->get_excludes()) + ")";
+  return out;
+}
+
+std::string OutputFolder::resolve(const std::string& fallback) const {
+  if (!positional.empty() && !option.empty() && positional != option)
+    throw ConfigError("give the output folder once: " + quoted_value(positional) + " and -o " + quoted_value(option) +
+                      " differ");
+  if (!positional.empty()) return positional;
+  if (!option.empty()) return option;
+  if (fallback.empty()) throw ConfigError("no output folder: give it as the last argument or with -o DIR");
+  return fallback;
+}
+
+void add_output_folder(CLI::App* sub, OutputFolder& out, const std::string& name, const std::string& help,
+                       bool required) {
+  sub->add_option(name, out.positional, help + " (or -o " + name + (required ? "; one of them is needed)" : ")"));
+  sub->add_option("-o,--output", out.option, help + " (or as the last argument, " + name + ")")->type_name("DIR");
 }
 
 void add_max_memory_option(CLI::App* sub, std::uint64_t& cap) {
@@ -134,12 +209,7 @@ void apply_sync_options(SyncConfig& config, const SyncOptions& options) {
         "--thresholds: auto chooses the thresholds: do not give --mean-threshold or --var-threshold with it");
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw MachineError(path.string() + ": cannot write");
-}
+void write_text(const std::filesystem::path& path, const std::string& text) { write_text_file(path, text); }
 
 TimingSummary summarise_times(std::vector<double> times) {
   TimingSummary s;

@@ -21,13 +21,37 @@ void log(const std::string& line);
 // Seconds for a message, to the hundredth: "3.01 s".
 std::string seconds_text(double s);
 
-// Option validators with seqsync's wording (CLI11's own range messages print 1.8e308).
+// Option validators with seqsync's wording (CLI11's own range messages print 1.8e308). Their
+// names are what the help shows an option takes ("X>0", "0..1", "N").
 CLI::Validator positive_number();
 CLI::Validator fraction();  // a number from 0 to 1
 CLI::Validator non_negative_integer();
+// A number from lo to hi; integers only when `integer` ("must be an integer from 1 to 100").
+CLI::Validator in_range(double lo, double hi, bool integer = false);
 // --threads: a non-negative integer; above the machine's cores it is clamped to them, with a notice
 // (threads the machine cannot start, or their simulations' memory, would end the run).
 CLI::Validator thread_count();
+
+// The help of every command: what an option takes as its validator names it (box|simple|sawing,
+// 0..1, N, X>0) or as a plain N, X or TEXT, then its default in brackets, without CLI11's type
+// notation (UINT:UINT, TEXT:{box,simple}). Set on the app before the subcommands are added.
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_opts(const CLI::Option* opt) const override;
+};
+
+// The folder a command writes, given as its last positional OUT_DIR or as -o/--output DIR (either;
+// both only when they name the same folder). resolve() in the runner returns it, or `fallback`
+// when neither was given; throws ConfigError when neither was given and there is no fallback, or
+// when the two differ.
+struct OutputFolder {
+  std::string positional, option;
+  std::string resolve(const std::string& fallback = "") const;
+};
+// `name`: the positional's name in the help (OUT_DIR, RUN_DIR); `help`: what the folder holds;
+// `required`: false when the command has a default folder (resolve's fallback).
+void add_output_folder(CLI::App* sub, OutputFolder& out, const std::string& name, const std::string& help,
+                       bool required = true);
 
 // --max-memory SIZE ("4G", "512M", bytes) of the commands whose memory follows their options
 // (generate, teach, eval, demo): the cap of their estimated memory, kDefaultMaxMemoryBytes unless given.

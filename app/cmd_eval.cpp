@@ -1,12 +1,16 @@
 // seqsync eval --scene SCENE --trials N [--approaches LIST] [--labels truth|segmented]
 //              [--teacher scripted|human] [--labelling seqsync|thesis] [--demos K]
-//              [--classifier NAME] [--threads T] [--seed S] [--json] [-o DIR] [--force]
+//              [--classifier NAME] [--threads T] [--seed S] [--json] [-o DIR [--keep-runs]] [--force]
+// seqsync eval --rerun DIR --trial K [--approaches LIST] -o RUN_DIR [--force]: one trial of an
+//              evaluation written with -o, run again exactly (its model and run folder per approach)
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -15,6 +19,7 @@
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/results_json.hpp"
+#include "seqsync/eval/run_folder.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/sim/scene.hpp"
 
@@ -32,7 +37,9 @@ struct Options {
   std::string scene = "box", approaches = joined(eval::EvalConfig{}.approaches), labels = "truth", output;
   std::string classifier = "svm", teacher = "scripted", labelling = "seqsync";
   eval::EvalConfig config;
-  bool json = false, force = false;
+  bool json = false, force = false, keep_runs = false;
+  std::string rerun;  // --rerun DIR: the folder of an earlier eval -o
+  int trial = -1;     // --trial K
   std::uint64_t max_memory = 0;
   double require_success = -1.0;  // --require-success RATE; < 0: not given
 };
@@ -43,16 +50,94 @@ std::string trials_csv(const eval::EvalResult& result, const std::vector<std::st
   std::ostringstream csv;
   csv << "trial,approach,outcome,reason,time,early,late,wrong_successor,async_sync_point,stuck";
   for (const auto& f : flows) csv << ",start." << f;
-  csv << "\n";
+  csv << ",seed\n";
   for (const auto& r : result.runs) {
     csv << r.trial << "," << r.approach << "," << (r.success ? "success" : "failure") << "," << r.reason << ","
         << number_text(r.time) << "," << r.error_cases.early << "," << r.error_cases.late << ","
         << r.error_cases.wrong_successor << "," << r.error_cases.async_sync_point << "," << r.error_cases.stuck;
     for (size_t c = 0; c < flows.size(); ++c)  // shortest text that reads back as the same offset
       csv << "," << number_text(c < r.start_offsets.size() ? r.start_offsets[c] : 0.0);
-    csv << "\n";
+    csv << "," << eval::trial_seed(result.config.seed, r.trial) << "\n";
   }
   return csv.str();
+}
+
+// runs/trial_0007: zero-padded so the folders list in trial order.
+std::string trial_folder(int trial) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "trial_%04d", trial);
+  return name;
+}
+
+// The scene's flows, in task order (trials.csv's start.FLOW columns).
+std::vector<std::string> scene_flows(const std::string& scene_name) {
+  std::vector<std::string> flows;
+  const auto scene = sim::SceneModel::load(scene_name);  // kept alive: the loop reads its spec
+  for (const auto& arm : scene->spec().arms) flows.push_back(arm.flow);
+  return flows;
+}
+
+// eval --rerun DIR --trial K -o RUN_DIR: the trial's every (or every chosen) approach again, from
+// DIR/config.json, into RUN_DIR/APPROACH/ (model.json and the run files); each outcome is compared
+// with DIR/trials.csv's row, which a rerun must reproduce exactly.
+void rerun_trial(const Options& opt, bool approaches_given) {
+  const std::filesystem::path dir = opt.rerun;
+  if (opt.trial < 0) throw ConfigError("--rerun: needs --trial K (a trial of " + opt.rerun + "/trials.csv)");
+  if (opt.output.empty()) throw ConfigError("--rerun: needs -o RUN_DIR for the trial's models and runs");
+  const std::string config_file = (dir / "config.json").string();
+  eval::EvalConfig config = eval::eval_config_from_json(read_file(config_file), config_file);
+  std::vector<std::string> approaches = config.approaches;
+  if (approaches_given) {
+    approaches = split_list(opt.approaches);
+    for (const auto& a : approaches)
+      if (std::find(config.approaches.begin(), config.approaches.end(), a) == config.approaches.end())
+        throw ConfigError("--approaches: " + opt.rerun + " did not evaluate '" + a + "' (it has " +
+                          joined(config.approaches) + ")");
+  }
+  if (opt.trial >= config.trials)
+    throw ConfigError("--trial: " + opt.rerun + " has trials 0 to " + std::to_string(config.trials - 1) + ", not " +
+                      std::to_string(opt.trial));
+  // The recorded outcome of each approach in this trial: "outcome,reason,time".
+  std::map<std::string, std::string> recorded;
+  const std::string csv_file = (dir / "trials.csv").string();
+  std::istringstream csv(read_file(csv_file));
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (cells.size() >= 5 && cells[0] == std::to_string(opt.trial))
+      recorded[cells[1]] = cells[2] + "," + cells[3] + "," + cells[4];
+  }
+  nlohmann::json runs = nlohmann::json::object();  // --json: per approach its result.json and the check
+  write_folder_atomically(opt.output, opt.force, [&](const std::filesystem::path& out) {
+    sim::Simulation simulation(sim::SceneModel::load(config.scene));
+    for (const std::string& approach : approaches) {
+      SkillModel model;
+      const eval::ReproduceRun run = eval::rerun_trial(config, opt.trial, approach, simulation, {}, &model);
+      const std::filesystem::path run_dir = out / approach;
+      std::filesystem::create_directories(run_dir);
+      write_text(run_dir / "model.json", model_to_json(model));
+      eval::write_run_files(run_dir, model, run, simulation.scene().name());
+      const std::string now = std::string(run.outcome.success() ? "success" : "failure") + "," +
+                              eval::failure_reason(run) + "," + number_text(run.outcome.time);
+      const auto it = recorded.find(approach);
+      const std::string check = it == recorded.end() ? " (not in " + csv_file + ")"
+                                : it->second == now  ? " (as recorded)"
+                                                     : " (DIFFERS from the recorded " + it->second + ")";
+      if (opt.json)
+        runs[approach] = {{"result", eval::run_json(model, run)},
+                          {"as_recorded", it != recorded.end() && it->second == now}};
+      else
+        std::printf("trial %d %-14s %s%s\n", opt.trial, approach.c_str(), now.c_str(), check.c_str());
+      if (it != recorded.end() && it->second != now)
+        log("warning: trial " + std::to_string(opt.trial) + " " + approach + " did not reproduce: " + now + " now, " +
+            it->second + " in " + csv_file);
+    }
+  });
+  if (opt.json) std::cout << nlohmann::json{{"trial", opt.trial}, {"runs", runs}}.dump(2) << "\n";
+  log("wrote trial " + std::to_string(opt.trial) + "'s models and runs to " + opt.output);
 }
 
 }  // namespace
@@ -100,8 +185,10 @@ Runner add_eval(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("eval", "Compare the approaches over many closed-loop trials in a scene");
   sub->add_option("--scene", opt->scene, scene_option_help())->capture_default_str();
-  sub->add_option("--trials", opt->config.trials, "Number of trials")->required();
+  CLI::Option* trials = sub->add_option("--trials", opt->config.trials, "Number of trials (required unless --rerun)")
+                            ->check(in_range(1, 100000, true));
   sub->add_option("--approaches", opt->approaches, "Comma-separated: " + joined(eval::approach_names()))
+      ->check(CLI::Validator([](std::string& s) { return eval::check_approach_names(split_list(s)); }, "LIST"))
       ->capture_default_str();
   sub->add_option("--labels", opt->labels, "Learn from the teacher's labels (truth) or the Segmenter's (segmented)")
       ->check(CLI::IsMember({"truth", "segmented"}))
@@ -131,10 +218,29 @@ Runner add_eval(CLI::App& app) {
                   "trials (0 to 1; the results are printed and written all the same)")
       ->check(fraction());
   sub->add_flag("--json", opt->json, "Print one JSON object");
-  sub->add_option("-o,--output", opt->output, "Also write results.json and trials.csv to this folder");
+  sub->add_option("-o,--output", opt->output,
+                  "Also write config.json, results.json and trials.csv to this folder (with --rerun: the rerun's "
+                  "folder)")
+      ->type_name("DIR");
+  CLI::Option* keep = sub->add_flag(
+      "--keep-runs", opt->keep_runs,
+      "With -o: keep every trial's model and run folder, runs/trial_K/APPROACH/ (model.json, result.json, "
+      "activations.csv, features.csv, activations.svg)");
+  CLI::Option* rerun = sub->add_option("--rerun", opt->rerun,
+                                       "Run one trial of an earlier `eval -o DIR` again, exactly: DIR (with --trial "
+                                       "and -o; --approaches picks some of its approaches)")
+                           ->type_name("DIR")
+                           ->excludes(trials)
+                           ->excludes(keep);
+  sub->add_option("--trial", opt->trial, "With --rerun: the trial (as in trials.csv)")
+      ->check(in_range(0, 99999, true))
+      ->needs(rerun);
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   add_max_memory_option(sub, opt->max_memory);
-  return [opt]() {
+  return [opt, sub]() {
+    if (!opt->rerun.empty()) return rerun_trial(*opt, sub->get_option("--approaches")->count() > 0);
+    if (sub->get_option("--trials")->count() == 0) throw ConfigError("--trials is required (or --rerun DIR)");
+    if (opt->keep_runs && opt->output.empty()) throw ConfigError("--keep-runs: needs -o DIR to keep the runs in");
     opt->config.scene = opt->scene;
     opt->config.approaches = split_list(opt->approaches);
     parse_classifier_type(opt->classifier, opt->config.classifier);
@@ -158,17 +264,34 @@ Runner add_eval(CLI::App& app) {
     };
     // Interrupted, eval keeps the trials it finished: printed, and written with -o.
     const CooperativeInterrupt cooperative;
-    const eval::EvalResult result = eval::evaluate(opt->config);
-    const nlohmann::json j = eval::eval_json(result);
-    if (!opt->output.empty()) {
+    eval::EvalResult result;
+    if (opt->output.empty()) {
+      result = eval::evaluate(opt->config);
+    } else {
+      // The folder is filled while the trials run (--keep-runs writes each run as it ends) and
+      // appears, whole, when the evaluation is done.
       write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
-        write_text(dir / "results.json", j.dump(2) + "\n");
-        std::vector<std::string> flows;
-        const auto scene = sim::SceneModel::load(opt->scene);  // kept alive: the loop reads its spec
-        for (const auto& arm : scene->spec().arms) flows.push_back(arm.flow);
-        write_text(dir / "trials.csv", trials_csv(result, flows));
+        std::mutex runs_mutex;
+        const std::string scene_name = sim::SceneModel::load(opt->scene)->name();
+        if (opt->keep_runs) {
+          opt->config.on_run = [&](int trial, const std::string& approach, const SkillModel& model,
+                                   const eval::ReproduceRun& run) {
+            const std::filesystem::path run_dir = dir / "runs" / trial_folder(trial) / approach;
+            {
+              std::lock_guard<std::mutex> lock(runs_mutex);  // create_directories of shared parents
+              std::filesystem::create_directories(run_dir);
+            }
+            write_text(run_dir / "model.json", model_to_json(model));
+            eval::write_run_files(run_dir, model, run, scene_name);
+          };
+        }
+        result = eval::evaluate(opt->config);
+        write_text(dir / "config.json", eval::eval_config_json(opt->config).dump(2) + "\n");
+        write_text(dir / "results.json", eval::eval_json(result).dump(2) + "\n");
+        write_text(dir / "trials.csv", trials_csv(result, scene_flows(opt->scene)));
       });
     }
+    const nlohmann::json j = eval::eval_json(result);
     if (opt->json)
       std::cout << j.dump(2) << "\n";
     else

@@ -1,4 +1,4 @@
-// seqsync generate OUT_DIR [--task box|simple|sawing] [--demos N] [--rate HZ] [--noise M] [--seed N]
+// seqsync generate OUT_DIR|-o OUT_DIR [--task box|simple|sawing] [--demos N] [--rate HZ] [--noise M] [--seed N]
 //                          [--variants [--regrasp-probability P] [--cut-short-probability P]] [--force]
 #include "cli_common.hpp"
 #include "seqsync/data/error.hpp"
@@ -8,7 +8,8 @@ namespace seqsync::cli {
 
 namespace {
 struct Options {
-  std::string dir, task = "box";
+  OutputFolder out;
+  std::string task = "box";
   KinematicTeacherConfig config;
   bool force = false;
   std::uint64_t max_memory = 0;
@@ -22,7 +23,7 @@ Runner add_generate(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "generate", "Generate a labelled demonstration set of a thesis task with a kinematic scripted teacher");
-  sub->add_option("-o,--output,OUT_DIR", opt->dir, "Folder to write (task.json + CSVs)")->required();
+  add_output_folder(sub, opt->out, "OUT_DIR", "Folder to write (task.json + demo_01.csv, ...)");
   // Choices and help from the library's task table.
   std::vector<std::string> names;
   std::string help;
@@ -51,6 +52,7 @@ Runner add_generate(CLI::App& app) {
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
+    const std::string dir = opt->out.resolve();
     opt->config.task = find_kinematic_task(opt->task)->task;  // a member: checked by the parser
     // Named by its option, as a validator's message would be (check() says the same without it).
     if (opt->config.variants && opt->config.task != KinematicTask::box)
@@ -60,9 +62,9 @@ Runner add_generate(CLI::App& app) {
         recording_bytes(opt->config.demonstrations, opt->config.rate_hz, kKinematicDemoSeconds, kKinematicColumns),
         opt->max_memory, "generate", "--demos x --rate x up to 30 s per demonstration", "lower --demos or --rate");
     const DemoSet set = teach_kinematic(opt->config);
-    save_demo_set(set, opt->dir, opt->force);
+    save_demo_set(set, dir, opt->force);
     log("wrote " + counted(static_cast<long long>(set.demos.size()), "demonstration") + " of the " + opt->task +
-        " task to " + opt->dir);
+        " task to " + dir);
   };
 }
 

@@ -21,8 +21,7 @@ Runner add_graph(CLI::App& app) {
   sub->add_option("--flow", opt->flow, "Only this flow");
   return [opt]() {
     const SkillModel model = load_model(opt->model);
-    if (!opt->flow.empty() && model.task.flow_index(opt->flow) < 0)
-      throw ConfigError("--flow: unknown flow '" + opt->flow + "'");
+    if (!opt->flow.empty()) flow_named(model.task, opt->flow, "--flow");  // throws, naming the flows
     std::cout << graph_dot(model, opt->flow);
   };
 }

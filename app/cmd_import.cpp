@@ -28,6 +28,7 @@ Runner add_import(CLI::App& app) {
       ->add_option(
           "--flow", opt->flows,
           "NAME=MARKER[,MARKER]...: a flow whose controls NAME.x/.y/.z are the mean of the markers (repeatable)")
+      ->type_name("NAME=MARKERS")
       ->required();
   qualisys->add_flag("--segmentation", opt->config.segmentation,
                      "Label every flow from <stem>_manually_segmented.json beside each TSV (vMCI style; frames outside "

@@ -50,7 +50,7 @@ Runner add_learn(CLI::App& app) {
   sub->add_option("--stall-after", opt->config.stall_after,
                   "Seconds a flow may wait at a sync group before its status is 'stalled' (0: three times the "
                   "longest wait in the demonstrations, at least 1 s)")
-      ->check(CLI::Range(0.0, 3600.0))
+      ->check(in_range(0.0, 3600.0))
       ->capture_default_str();
   sub->add_option("--labels", opt->labelling, labelling_option_help())
       ->check(CLI::IsMember({"seqsync", "thesis"}))

@@ -24,7 +24,8 @@ Runner add_replay(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("replay", "Feed a recorded demonstration through the executor, open loop");
   sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
   sub->add_option("DEMO_CSV", opt->csv, "Demonstration CSV (the model's features; labels ignored)")->required();
-  sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS after the CSV's first t");
+  sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS after the CSV's first t")
+      ->type_name("FLOW=SECONDS");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->add_flag("--timing", opt->timing, "Also time every executor step (p50, p99, mean in microseconds)");
   sub->add_flag("--allow-task-mismatch", opt->allow_task_mismatch,
@@ -40,7 +41,8 @@ Runner add_replay(CLI::App& app) {
     DemoSet set;
     set.task = model.task;
     const Demonstration demo = parse_demo_csv(read_file(opt->csv), opt->csv, set);
-    const std::vector<double> offsets = parse_start_offsets(opt->starts, model.task);
+    const std::vector<double> offsets = parse_start_offsets(
+        opt->starts, model.task, demo.t[demo.num_samples() - 1] - demo.t[0], "the end of " + opt->csv);
     const auto names = model.mp_names();
 
     ExecutorState state(model);

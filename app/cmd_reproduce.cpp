@@ -1,5 +1,5 @@
 // seqsync reproduce MODEL.json --scene SCENE [--start FLOW=SECONDS]... [--seed N] [--noise SIGMA] [--fault F]...
-//   -o RUN_DIR [--json]: exit 3 when the task failed (outputs written all the same).
+//   RUN_DIR|-o RUN_DIR [--json]: exit 3 when the task failed (outputs written all the same).
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -11,12 +11,14 @@
 #include "seqsync/eval/activation_chart.hpp"
 #include "seqsync/eval/reproduce.hpp"
 #include "seqsync/eval/results_json.hpp"
+#include "seqsync/eval/run_folder.hpp"
 
 namespace seqsync::cli {
 
 namespace {
 struct Options {
   std::string model, scene, output;
+  OutputFolder out;
   std::vector<std::string> starts, faults;
   std::uint64_t seed = 1;
   double noise = 0.0;
@@ -52,24 +54,12 @@ std::string summary_text(const nlohmann::json& result, const std::string& dir) {
 
 }  // namespace
 
-std::vector<eval::ActivationRow> activation_rows(const SkillModel& model, const eval::ReproduceRun& run) {
-  std::vector<eval::ActivationRow> rows;
-  for (size_t c = 0; c < model.flows.size(); ++c) {
-    eval::ActivationRow row;
-    row.flow = model.flows[c].name;
-    for (const auto& n : model.flows[c].nodes) row.mps.push_back(n.mp);
-    row.nodes = run.nodes[c];
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
 Runner add_reproduce(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "Run a model in closed loop with a simulated scene");
   sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
   sub->add_option("--scene", opt->scene, scene_option_help())->required();
-  sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS");
+  sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS")->type_name("FLOW=SECONDS");
   sub->add_option("--seed", opt->seed, "Seed of the sensor noise")
       ->check(non_negative_integer())
       ->capture_default_str();
@@ -79,20 +69,22 @@ Runner add_reproduce(CLI::App& app) {
                   "Inject a fault (repeatable): block:FLOW:AT:SECONDS (the arm held still), freeze:FEATURE:AT:TICKS, "
                   "drop:FEATURE:AT:TICKS (NaN), nan:AT:TICKS (every feature), delay:FLOW:SECONDS (at most 10), "
                   "knock:AT[:VX,VY,VZ] (docs/evaluation.md)");
-  sub->add_option("-o,--output", opt->output, "Run folder to write")->required();
+  add_output_folder(sub, opt->out, "RUN_DIR", "Run folder to write");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty run folder");
   sub->add_flag("--json", opt->json, "Print result.json instead of the summary");
   sub->add_flag("--allow-task-mismatch", opt->allow_task_mismatch,
                 "Run even when the scene's task is not the one the model was learned for");
   return [opt]() {
+    opt->output = opt->out.resolve();
     if (!(opt->noise >= 0.0)) throw InputError("--noise", 0, "must be a non-negative number of metres");
     const SkillModel model = load_model(opt->model);
     eval::ReproduceConfig config;
-    config.start_offsets = parse_start_offsets(opt->starts, model.task);
+    sim::Simulation simulation(sim::SceneModel::load(opt->scene));
+    config.start_offsets = parse_start_offsets(opt->starts, model.task, simulation.scene().spec().time_limit,
+                                               "the " + simulation.scene().name() + " scene's time limit");
     config.seed = opt->seed;
     config.noise = opt->noise;
     for (const std::string& f : opt->faults) config.faults.push_back(eval::parse_fault(f, model.task));
-    sim::Simulation simulation(sim::SceneModel::load(opt->scene));
     if (const std::string s = check_feature_names(model, simulation.task().features); !s.empty())
       throw InputError(opt->model, 0, "the model does not fit the " + simulation.scene().name() + " scene: " + s);
     if (const std::string s = check_task_name(model, simulation.task().name); !s.empty() && !opt->allow_task_mismatch)
@@ -107,26 +99,7 @@ Runner add_reproduce(CLI::App& app) {
 
     const nlohmann::json result = eval::run_json(model, run);
     write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
-      std::string csv = "t";
-      for (const auto& f : model.flows) csv += "," + f.name;
-      csv += "\n";
-      for (size_t i = 0; i < run.t.size(); ++i) {
-        csv += std::to_string(run.t[i]);
-        for (size_t c = 0; c < model.flows.size(); ++c) {
-          csv += ",";
-          if (run.nodes[c][i] >= 0) csv += model.flows[c].nodes[run.nodes[c][i]].mp;
-        }
-        csv += "\n";
-      }
-      write_text(dir / "activations.csv", csv);
-      DemoSet recorded;
-      recorded.task = model.task;
-      recorded.mp_names = model.mp_names();
-      write_text(dir / "features.csv", demo_to_csv(recorded, run.features));
-      write_text(dir / "activations.svg",
-                 eval::activation_svg(run.t, activation_rows(model, run),
-                                      std::string(to_string(model.approach)) + " on " + simulation.scene().name()));
-      write_text(dir / "result.json", result.dump(2) + "\n");
+      eval::write_run_files(dir, model, run, simulation.scene().name());
     });
     log(std::string("reproduced ") + (run.outcome.success() ? "successfully" : "with failure") + " in " +
         seconds_text(run.outcome.time) + " -> " + opt->output);

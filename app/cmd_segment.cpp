@@ -1,4 +1,4 @@
-// seqsync segment DEMO_DIR -o OUT_DIR [--seed N] [--num-mps FLOW=K]... [cut, HMM and second-pass options]
+// seqsync segment DEMO_DIR OUT_DIR|-o OUT_DIR [--seed N] [--num-mps FLOW=K]... [cut, HMM and second-pass options]
 //                [--json] [--force]
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +14,7 @@ namespace {
 
 struct Options {
   std::string dir, output;
+  OutputFolder out;
   std::vector<std::string> num_mps;
   SegmenterConfig config;
   bool force = false, json = false;
@@ -28,62 +29,63 @@ Runner add_segment(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "segment", "Label a demonstration set with MPs: cut candidates, HMM assignment, learned goals (goals.json)");
   sub->add_option("DEMO_DIR", opt->dir, "Demonstration-set folder (labels, if any, are ignored)")->required();
-  sub->add_option("-o,--output", opt->output, "Folder to write: the same set with label:<flow> columns and goals.json")
-      ->required();
+  add_output_folder(sub, opt->out, "OUT_DIR", "Folder to write: the same set with label:<flow> columns and goals.json");
   sub->add_option("--seed", hmm.seed, "Seed of the HMM's initialisations")
       ->check(non_negative_integer())
       ->capture_default_str();
-  sub->add_option("--num-mps", opt->num_mps, "FLOW=K: fit K MPs for FLOW instead of choosing by BIC (repeatable)");
+  sub->add_option("--num-mps", opt->num_mps, "FLOW=K: fit K MPs for FLOW instead of choosing by BIC (repeatable)")
+      ->type_name("FLOW=K");
   sub->add_option("--min-mps", hmm.min_mps, "Smallest number of MPs BIC considers")
-      ->check(CLI::Range(1, 100))
+      ->check(in_range(1, 100, true))
       ->capture_default_str();
   sub->add_option("--max-mps", hmm.max_mps, "Largest number of MPs BIC considers")
-      ->check(CLI::Range(1, 100))
+      ->check(in_range(1, 100, true))
       ->capture_default_str();
   sub->add_option("--restarts", hmm.restarts, "Seeded HMM initialisations per number of MPs")
-      ->check(CLI::Range(1, 1000))
+      ->check(in_range(1, 1000, true))
       ->capture_default_str();
   sub->add_option("--smoothing", cuts.smoothing_s, "Half-width of the velocity estimate's window (s)")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(in_range(0.0, 10.0))
       ->capture_default_str();
   sub->add_option("--rest-fraction", cuts.rest_fraction, "Rest: speed below this fraction of the flow's speed scale")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(in_range(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--peak-fraction", cuts.peak_fraction, "A movement's speed peaks above this fraction of the scale")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(in_range(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--dip-fraction", cuts.dip_fraction, "Speed minima below this fraction of the scale cut movements")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(in_range(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--min-segment", cuts.min_segment_s, "Shortest segment between two cuts (s)")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(in_range(0.0, 100.0))
       ->capture_default_str();
   sub->add_option("--covariance-floor", hmm.covariance_floor,
                   "SD added to the MPs' goal covariances, as a fraction of the end points' RMS spread")
-      ->check(CLI::Range(1e-6, 1.0))
+      ->check(in_range(1e-6, 1.0))
       ->capture_default_str();
   sub->add_option("--orientation-scale", opt->config.orientation_scale,
                   "Goals include orientation (flows with <prefix>.q0..q3 features): metres per radian (0: off)")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(in_range(0.0, 100.0))
       ->capture_default_str();
   SyncPassConfig& sync = opt->config.sync;
   sub->add_flag("--sync-pass,!--no-sync-pass", sync.enabled,
                 "Second pass over all flows: one pair of MP names per coincident switch of two flows (default on)");
   sub->add_flag("--snap", sync.snap, "In the second pass, move recurring coincident switches to one common sample");
   sub->add_option("--sync-window", sync.window_s, "Label changes of two flows at most this far apart coincide (s)")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(in_range(0.0, 10.0))
       ->capture_default_str();
   sub->add_option("--snap-window", sync.snap_window_s,
                   "Recurring coincident switches at most this far apart move to one sample (s)")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(in_range(0.0, 10.0))
       ->capture_default_str();
   sub->add_option("--goal-tolerance", sync.goal_tolerance,
                   "Same moment: end points within this fraction of the flow's RMS end-point spread")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(in_range(0.0, 10.0))
       ->capture_default_str();
   sub->add_flag("--json", opt->json, "Print the report as JSON, with the consistency of the MP names");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
+    opt->output = opt->out.resolve();
     if (std::string s = check(opt->config); !s.empty()) throw ConfigError(s);
     const DemoSet set = load_demo_set(opt->dir);
     // task.json is copied byte for byte (annotations and formatting kept); read it before the

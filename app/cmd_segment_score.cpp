@@ -1,4 +1,5 @@
-// seqsync segment-score OUT_DIR REFERENCE_DIR [--tolerance S] [--json]
+// seqsync segment-score OUT_DIR REFERENCE_DIR [--tolerance S] [--rest-label NAME] [--json]
+//                       [-o NAMED_DIR [--force]]: NAMED_DIR is OUT_DIR with its MPs named after the reference's
 #include <cstdio>
 #include <iostream>
 
@@ -10,9 +11,9 @@ namespace seqsync::cli {
 
 namespace {
 struct Options {
-  std::string dir, reference;
+  std::string dir, reference, output;
   ScoreConfig config;
-  bool json = false;
+  bool json = false, force = false;
 };
 }  // namespace
 
@@ -26,25 +27,42 @@ Runner add_segment_score(CLI::App& app) {
                   "Reference labelling of the same demonstrations (paired by file name)")
       ->required();
   sub->add_option("--tolerance", opt->config.tolerance, "Boundaries this close match (s)")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(in_range(0.0, 1e6))
       ->capture_default_str();
   sub->add_option("--rest-label", opt->config.rest_label,
                   "Score against the reference with this label's samples joined to the MP before them (the core "
                   "label rule), e.g. 'rest' of an imported human segmentation");
   sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->add_option("-o,--output", opt->output,
+                  "Also write OUT_DIR's set with every matched MP renamed after its reference MP (goals too)");
+  sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   return [opt]() {
     if (std::string s = check(opt->config); !s.empty()) throw ConfigError("--tolerance: " + s);
     const DemoSet found = load_demo_set(opt->dir);
     const DemoSet reference = load_demo_set(opt->reference);
     const SegmentationScore score = score_segmentation(found, reference, opt->config, opt->dir, opt->reference);
+    if (!opt->output.empty()) {
+      save_demo_set(named_after(found, reference, score), opt->output, opt->force);
+      log("wrote " + opt->dir + "'s set with its MPs named after " + opt->reference + "'s to " + opt->output);
+    }
     if (opt->json) {
       nlohmann::json flows = nlohmann::json::object();
-      for (const FlowScore& f : score.flows) {
-        flows[f.flow] = {{"accuracy", f.accuracy},
-                         {"timing", {{"mean", f.timing.mean}, {"median", f.timing.median}, {"max", f.timing.max}}},
-                         {"precision", f.precision},
-                         {"recall", f.recall},
-                         {"f1", f.f1}};
+      for (size_t c = 0; c < score.flows.size(); ++c) {
+        const FlowScore& f = score.flows[c];
+        nlohmann::json matching = nlohmann::json::object();  // found MP -> reference MP, null when unmatched
+        for (size_t k = 0; k < f.match.size(); ++k) {
+          const std::string name = matched_name(reference, f, static_cast<int>(k));
+          matching[found.mp_names[c][k]] = name.empty() ? nlohmann::json() : nlohmann::json(name);
+        }
+        flows[f.flow] = {
+            {"accuracy", f.accuracy},
+            {"timing", {{"mean", f.timing.mean}, {"median", f.timing.median}, {"max", f.timing.max}}},
+            {"precision", f.precision},
+            {"recall", f.recall},
+            {"f1", f.f1},
+            {"boundaries",
+             {{"found", f.found_boundaries}, {"reference", f.reference_boundaries}, {"matched", f.matched_boundaries}}},
+            {"matching", matching}};
       }
       std::cout << nlohmann::json{{"tolerance", score.tolerance}, {"flows", flows}}.dump(2) << "\n";
       return;

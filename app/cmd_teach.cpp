@@ -1,4 +1,4 @@
-// seqsync teach SCENE -o DIR [--teacher scripted|human] [--demos N] [--seed S] [--rate HZ] [--force]
+// seqsync teach SCENE OUT_DIR|-o OUT_DIR [--teacher scripted|human] [--demos N] [--seed S] [--rate HZ] [--force]
 // Records labelled demonstrations with a scene's scripted teacher (thesis 4.2.1, 5.1, 5.2). SCENE is
 // a built-in scene's name (box, simple, ...) or a scene file's path.
 #include <cstdio>
@@ -27,6 +27,7 @@ std::string teacher_option_help() {
 namespace {
 struct Options {
   std::string scene, dir, teacher = "scripted";
+  OutputFolder out;
   sim::TeacherConfig config;
   bool force = false;
   std::uint64_t max_memory = 0;
@@ -37,7 +38,7 @@ Runner add_teach(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("teach", "Record labelled demonstrations in MuJoCo with a scene's teacher");
   sub->add_option("SCENE", opt->scene, scene_option_help())->required();
-  sub->add_option("-o,--output", opt->dir, "Folder to write (task.json + demo_000.csv, ...)")->required();
+  add_output_folder(sub, opt->out, "OUT_DIR", "Folder to write (task.json + demo_01.csv, ...)");
   sub->add_option("--teacher", opt->teacher, teacher_option_help())
       ->check(CLI::IsMember({"scripted", "human"}))
       ->capture_default_str();
@@ -47,6 +48,7 @@ Runner add_teach(CLI::App& app) {
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
+    opt->dir = opt->out.resolve();
     opt->config.scene = sim::load_scene(opt->scene);
     sim::parse_teacher_kind(opt->teacher, opt->config.kind);
     if (const std::string s = sim::check(opt->config); !s.empty()) throw ConfigError(s);

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{"seqsync: learn sequential bimanual skills from demonstrations, with synchronisation points"};
   app.set_version_flag("--version", std::string("seqsync ") + kVersion);
   app.require_subcommand(1);
+  app.formatter(std::make_shared<cli::HelpFormatter>());  // before the subcommands, which take it
   std::vector<std::pair<CLI::App*, cli::Runner>> commands;
   auto add = [&](cli::Runner (*register_fn)(CLI::App&)) {
     const size_t before = app.get_subcommands({}).size();

@@ -67,9 +67,10 @@ py::array readonly_view(const T* data, std::vector<py::ssize_t> shape, std::vect
 
 // "(3, 4)": a numpy shape as Python prints it.
 std::string shape_text(const py::array& a);
-// Checks that `obj` is a numpy float64 array of `ndim` dimensions; throws TypeError otherwise.
-// `what` names the argument in the message.
-py::array require_float64(py::handle obj, int ndim, const std::string& what);
+// `obj` as a float64 array of `ndim` dimensions: a float64 array as it is, a float32 or float16
+// one (ROS and torch data) widened, exactly, in a copy. TypeError for another dtype or not an
+// array, ValueError for another number of dimensions; `what` names the argument in the message.
+py::array require_float_array(py::handle obj, int ndim, const std::string& what);
 
 // Task from a Task object or a dict in task.json's layout (checked by the task.json reader).
 Task task_from_object(py::handle obj);

@@ -97,22 +97,24 @@ std::vector<std::vector<int>> labels_from_object(py::handle obj, int n, DemoSet&
   return labels;
 }
 
-// One demonstration from (t, F[, labels]): t (n,) and F (n, d) float64, any strides.
-Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string& name) {
+// One demonstration from (t, F[, labels]): t (n,) and F (n, d) of floats (float16/32/64, read as
+// float64), any strides. `name` is its file name in the set; `where` names it in messages
+// ("demos[2] (demo_03.csv)": an in-memory demonstration has no file to name).
+Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string& name, const std::string& where) {
   if (!py::isinstance<py::sequence>(entry) || py::isinstance<py::str>(entry))
-    throw py::type_error(name + ": expected a tuple (t, F) or (t, F, labels)");
+    throw py::type_error(where + ": expected a tuple (t, F) or (t, F, labels)");
   const py::sequence e = py::reinterpret_borrow<py::sequence>(entry);
   if (e.size() != 2 && e.size() != 3)
-    throw py::type_error(name + ": expected a tuple (t, F) or (t, F, labels), got " + std::to_string(e.size()) +
+    throw py::type_error(where + ": expected a tuple (t, F) or (t, F, labels), got " + std::to_string(e.size()) +
                          " items");
-  const py::array t_obj = require_float64(e[0], 1, name + ": t");
-  const py::array f_obj = require_float64(e[1], 2, name + ": F");
+  const py::array t_obj = require_float_array(e[0], 1, where + ": t");
+  const py::array f_obj = require_float_array(e[1], 2, where + ": F");
   const int d = static_cast<int>(set.task.features.size());
   const auto n = t_obj.shape(0);
   if (f_obj.shape(0) != n || f_obj.shape(1) != d)
-    throw py::value_error(name + ": F must have shape (n, d) = (" + std::to_string(n) + ", " + std::to_string(d) +
+    throw py::value_error(where + ": F must have shape (n, d) = (" + std::to_string(n) + ", " + std::to_string(d) +
                           ") (one row per sample of t, one column per task feature), got " + shape_text(f_obj));
-  if (n == 0) throw InputError(name, 0, "no samples");
+  if (n == 0) throw InputError(where, 0, "no samples");
   Demonstration demo;
   demo.name = name;
   demo.t.resize(n);
@@ -121,12 +123,12 @@ Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string
   for (py::ssize_t i = 0; i < n; ++i) {
     demo.t[i] = t(i);
     if (!std::isfinite(demo.t[i]))
-      throw InputError(name, 0,
+      throw InputError(where, 0,
                        "sample " + std::to_string(i) + ": t: " + number_text(demo.t[i]) + " is not a finite number");
     if (const std::string p = value_range_problem(demo.t[i]); !p.empty())
-      throw InputError(name, 0, "sample " + std::to_string(i) + ": t: " + number_text(demo.t[i]) + " " + p);
+      throw InputError(where, 0, "sample " + std::to_string(i) + ": t: " + number_text(demo.t[i]) + " " + p);
     if (i > 0 && !(demo.t[i] > demo.t[i - 1]))
-      throw InputError(name, 0,
+      throw InputError(where, 0,
                        "sample " + std::to_string(i) + ": t is not strictly increasing (" + number_text(demo.t[i]) +
                            " after " + number_text(demo.t[i - 1]) + ")");
   }
@@ -141,14 +143,14 @@ Demonstration demo_from_arrays(py::handle entry, DemoSet& set, const std::string
   for (py::ssize_t i = 0; i < n; ++i)
     for (int j = 0; j < d; ++j)
       if (!std::isfinite(demo.F(j, i)))
-        throw InputError(name, 0,
+        throw InputError(where, 0,
                          "sample " + std::to_string(i) + ": column '" + set.task.features[j] +
                              "': " + number_text(demo.F(j, i)) + " is not a finite number");
       else if (const std::string p = value_range_problem(demo.F(j, i)); !p.empty())
-        throw InputError(name, 0,
+        throw InputError(where, 0,
                          "sample " + std::to_string(i) + ": column '" + set.task.features[j] +
                              "': " + number_text(demo.F(j, i)) + " " + p);
-  demo.labels = labels_from_object(e.size() == 3 ? py::object(e[2]) : py::none(), static_cast<int>(n), set, name);
+  demo.labels = labels_from_object(e.size() == 3 ? py::object(e[2]) : py::none(), static_cast<int>(n), set, where);
   return demo;
 }
 
@@ -162,15 +164,14 @@ DemoSetPtr from_arrays(py::handle task_obj, const py::sequence& demos,
     throw py::value_error("from_arrays: names must have one entry per demonstration (" + std::to_string(demos.size()) +
                           "), got " + std::to_string(names->size()));
   for (size_t m = 0; m < demos.size(); ++m) {
-    char fallback[32];
-    std::snprintf(fallback, sizeof(fallback), "demo_%02zu.csv", m + 1);
-    const std::string name = names ? (*names)[m] : std::string(fallback);
+    const std::string name = names ? (*names)[m] : demo_file_name(static_cast<int>(m), static_cast<int>(demos.size()));
     DemoSet trial;  // labels are interned into a copy, so a failed entry leaves the set as it was
     trial.task = set.task;
     trial.mp_names = set.mp_names;
-    Demonstration demo = demo_from_arrays(demos[m], trial, name);
+    const std::string where = "demos[" + std::to_string(m) + "] (" + name + ")";
+    Demonstration demo = demo_from_arrays(demos[m], trial, name, where);
     if (!set.demos.empty() && demo.labelled() != set.demos.front().labelled())
-      throw InputError(name, 0,
+      throw InputError(where, 0,
                        std::string("labels for some demonstrations but not others: this one ") +
                            (demo.labelled() ? "has" : "has no") + " labels, " + set.demos.front().name +
                            (demo.labelled() ? " has none" : " has them"));
@@ -253,15 +254,17 @@ std::string shape_text(const py::array& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-py::array require_float64(py::handle obj, int ndim, const std::string& what) {
+py::array require_float_array(py::handle obj, int ndim, const std::string& what) {
   if (!py::isinstance<py::array>(obj))
-    throw py::type_error(what + " must be a numpy float64 array, got " +
+    throw py::type_error(what + " must be a numpy float array, got " +
                          py::str(py::type::of(obj).attr("__name__")).cast<std::string>());
   py::array a = py::reinterpret_borrow<py::array>(obj);
-  if (!py::array_t<double>::check_(a))
-    throw py::type_error(what + " must be a numpy float64 array, got dtype " + py::str(a.dtype()).cast<std::string>());
+  if (a.dtype().kind() != 'f' || a.dtype().itemsize() > 8)  // float16/32 widen to float64 exactly
+    throw py::type_error(what + " must be a numpy float array (float64, float32 or float16), got dtype " +
+                         py::str(a.dtype()).cast<std::string>() + " (convert with .astype(numpy.float64))");
   if (a.ndim() != ndim)
     throw py::value_error(what + " must be " + std::to_string(ndim) + "-dimensional, got shape " + shape_text(a));
+  if (!py::array_t<double>::check_(a)) a = a.attr("astype")("float64");
   return a;
 }
 
@@ -325,10 +328,11 @@ std::vector<double> per_flow_values(py::handle obj, const Task& task, const std:
     throw py::type_error(what + ": expected a dict flow -> seconds or a sequence of seconds per flow, got " +
                          std::string(py::str(py::type::of(obj).attr("__name__"))));
   const py::sequence s = py::reinterpret_borrow<py::sequence>(obj);
-  if (s.size() > task.flows.size())
-    throw InputError(
-        what, 0,
-        "more values (" + std::to_string(s.size()) + ") than flows (" + std::to_string(task.flows.size()) + ")");
+  if (s.size() != task.flows.size())  // a short list would leave a flow at 0 without a word
+    throw InputError(what, 0,
+                     counted(static_cast<long long>(s.size()), "value") + " for " +
+                         counted(static_cast<long long>(task.flows.size()), "flow") + " (" + flow_list(task) +
+                         "): give one per flow, or a dict flow -> seconds");
   for (size_t c = 0; c < s.size(); ++c) values[c] = value_of(s[c], task.flows[c].name);
   return values;
 }
@@ -422,7 +426,8 @@ void bind_data(py::module_& m) {
           },
           py::arg("path"), "Loads a demonstration-set folder (task.json + CSVs [+ goals.json]).")
       .def_static("from_arrays", &from_arrays, py::arg("task"), py::arg("demos"), py::arg("names") = py::none(),
-                  "demos: [(t, F) or (t, F, labels)], t (n,) and F (n, d) float64 arrays, labels None, a dict "
+                  "demos: [(t, F) or (t, F, labels)], t (n,) and F (n, d) float arrays (float64, float32 or float16), "
+                  "labels None, a dict "
                   "flow -> n MP names or a list of them per flow. names: file names (default demo_01.csv, ...).")
       .def(
           "save",

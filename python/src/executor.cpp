@@ -5,9 +5,11 @@
 #include "seqsync/execute/executor.hpp"
 
 #include <array>
+#include <limits>
 
 #include "common.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/option_text.hpp"
 
 namespace seqsync::python {
 
@@ -38,6 +40,7 @@ class PyExecutor {
 
   void reset(py::handle start_times) {
     starts_ = per_flow_values(start_times, model_->model.task, "start_times");
+    check_start_offsets(starts_, model_->model.task, std::numeric_limits<double>::infinity(), "", "start_times");
     seqsync::reset(model_->model, state_, starts_);
     last_ = StepResult::ok;
   }
@@ -80,18 +83,22 @@ class PyExecutor {
   // rejected with a status) and steps. A strided array is copied into the preallocated buffer.
   void step_raw(double t, py::handle features) {
     if (!py::isinstance<py::array>(features))
-      throw py::type_error("features must be a numpy float64 array of shape (" + std::to_string(size_) + ",), got " +
-                           py::str(py::type::of(features).attr("__name__")).cast<std::string>());
+      throw py::type_error("features must be a numpy float64 or float32 array of shape (" + std::to_string(size_) +
+                           ",), got " + py::str(py::type::of(features).attr("__name__")).cast<std::string>());
     const py::array a = py::reinterpret_borrow<py::array>(features);
-    if (!py::array_t<double>::check_(a))
-      throw py::type_error("features must be a numpy float64 array, got dtype " +
-                           py::str(a.dtype()).cast<std::string>());
+    const bool f64 = py::array_t<double>::check_(a), f32 = py::array_t<float>::check_(a);
+    if (!f64 && !f32)
+      throw py::type_error("features must be a numpy float64 or float32 array, got dtype " +
+                           py::str(a.dtype()).cast<std::string>() + " (convert with .astype(numpy.float64))");
     if (a.ndim() != 1 || a.shape(0) != size_)
       throw py::value_error("features must have shape (" + std::to_string(size_) + ",) (the model's features), got " +
                             shape_text(a));
     const double* x = static_cast<const double*>(a.data());
-    if (a.strides(0) != static_cast<py::ssize_t>(sizeof(double))) {
-      const auto* bytes = static_cast<const char*>(a.data());
+    const auto* bytes = static_cast<const char*>(a.data());
+    if (f32) {  // widened exactly into the preallocated buffer (ROS and torch data are float32)
+      for (int i = 0; i < size_; ++i) scratch_[i] = *reinterpret_cast<const float*>(bytes + i * a.strides(0));
+      x = scratch_.data();
+    } else if (a.strides(0) != static_cast<py::ssize_t>(sizeof(double))) {
       for (int i = 0; i < size_; ++i) scratch_[i] = *reinterpret_cast<const double*>(bytes + i * a.strides(0));
       x = scratch_.data();
     }
@@ -129,7 +136,8 @@ void bind_executor(py::module_& m) {
            "Restarts execution; flow c starts at start_times (absolute time, the step's clock): None (all at 0), a "
            "list in flow order or a dict flow -> seconds.")
       .def("step", &PyExecutor::step, py::arg("t"), py::arg("features"),
-           "One tick at time t (s) with features, a (d,) float64 array in model.features order. Returns (dict "
+           "One tick at time t (s) with features, a (d,) float64 or float32 array in model.features order. Returns "
+           "(dict "
            "flow -> active MP or None before its start, dict flow -> status). A non-finite value is rejected "
            "(status 'rejected', every MP held); a wrong shape or dtype raises.")
       .def("step_indices", &PyExecutor::step_indices, py::arg("t"), py::arg("features"), py::arg("nodes"),

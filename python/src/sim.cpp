@@ -5,6 +5,7 @@
 
 #include "common.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/option_text.hpp"
 #include "seqsync/data/text_fields.hpp"
 #include "seqsync/eval/demo.hpp"
 #include "seqsync/eval/evaluate.hpp"
@@ -137,30 +138,34 @@ void bind_sim(py::module_& m) {
 
   m.def(
       "reproduce",
-      [](const ModelPtr& model, py::handle scene, py::handle start, double noise, std::uint64_t seed) {
+      [](const ModelPtr& model, py::handle scene, py::handle start, double noise, std::uint64_t seed,
+         bool allow_task_mismatch) {
         // As `seqsync reproduce`, check for check.
         if (!(noise >= 0.0)) throw InputError("--noise", 0, "must be a non-negative number of metres");
         eval::ReproduceConfig config;
-        config.start_offsets = per_flow_values(start, model->model.task, "--start");
-        for (size_t c = 0; c < config.start_offsets.size(); ++c)
-          if (config.start_offsets[c] < 0.0)
-            throw InputError("--start", 0,
-                             "'" + number_text(config.start_offsets[c]) + "' is not a non-negative number of seconds");
+        const auto scene_model = scene_of(scene);
+        config.start_offsets = per_flow_values(start, model->model.task, "--start");  // named as the CLI's
+        check_start_offsets(config.start_offsets, model->model.task, scene_model->spec().time_limit,
+                            "the " + scene_model->name() + " scene's time limit", "--start");
         config.seed = seed;
         config.noise = noise;
-        const auto scene_model = scene_of(scene);
         eval::ReproduceRun run;
         {
           py::gil_scoped_release release;
           sim::Simulation simulation(scene_model);
           if (const std::string s = check_feature_names(model->model, simulation.task().features); !s.empty())
             throw InputError(model->source, 0, "the model does not fit the " + scene_model->name() + " scene: " + s);
+          if (const std::string s = check_task_name(model->model, simulation.task().name);
+              !s.empty() && !allow_task_mismatch)
+            throw InputError(model->source, 0, "the " + scene_model->name() + " scene: " + s);
           run = eval::reproduce(model->model, simulation, config);
         }
         return run_dict(model->model, run);
       },
       py::arg("model"), py::arg("scene"), py::arg("start") = py::none(), py::arg("noise") = 0.0, py::arg("seed") = 1,
-      "Runs the model in closed loop in the scene (as `seqsync reproduce`). start: dict flow -> delay (s). Returns "
+      py::arg("allow_task_mismatch") = false,
+      "Runs the model in closed loop in the scene (as `seqsync reproduce`; a model of another task raises InputError "
+      "unless allow_task_mismatch). start: dict flow -> delay (s). Returns "
       "result.json's keys plus 't', 'nodes', 'activations' (flow -> MP per tick, None before the start), "
       "'features' (ticks x d) and 'feature_names'.");
 

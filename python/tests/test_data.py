@@ -88,25 +88,26 @@ def test_from_arrays_unlabelled_and_names(tmp_path):
     "entry, error, message",
     [
         ((np.array([0.0, 0.1]), np.array([[0.0, 1.0], [np.nan, 1.0]])), seqsync.InputError,
-         "demo_01.csv: sample 1: column 'l.x': nan is not a finite number"),
+         "demos[0] (demo_01.csv): sample 1: column 'l.x': nan is not a finite number"),
         ((np.array([0.0, 0.1]), np.array([[0.0, np.inf], [0.0, 1.0]])), seqsync.InputError,
-         "demo_01.csv: sample 0: column 'r.x': inf is not a finite number"),
+         "demos[0] (demo_01.csv): sample 0: column 'r.x': inf is not a finite number"),
         ((np.array([0.0, 0.1]), np.array([[0.0, 1.0], [0.0, -1e308]])), seqsync.InputError,
-         "demo_01.csv: sample 1: column 'r.x': -1e+308 is out of range: values must be within +-1e100 "
+         "demos[0] (demo_01.csv): sample 1: column 'r.x': -1e+308 is out of range: values must be within +-1e100 "
          "(the learner's statistics would overflow)"),
         ((np.array([0.0, 0.0]), np.zeros((2, 2))), seqsync.InputError,
-         "demo_01.csv: sample 1: t is not strictly increasing (0 after 0)"),
-        ((np.array([0.0, np.nan]), np.zeros((2, 2))), seqsync.InputError, "demo_01.csv: sample 1: t: nan is not a finite number"),
-        ((np.zeros(0), np.zeros((0, 2))), seqsync.InputError, "demo_01.csv: no samples"),
+         "demos[0] (demo_01.csv): sample 1: t is not strictly increasing (0 after 0)"),
+        ((np.array([0.0, np.nan]), np.zeros((2, 2))), seqsync.InputError, "demos[0] (demo_01.csv): sample 1: t: nan is not a finite number"),
+        ((np.zeros(0), np.zeros((0, 2))), seqsync.InputError, "demos[0] (demo_01.csv): no samples"),
         ((np.array([0.0, 0.1]), np.zeros((2, 2)), {"left": ["A", "A"]}), seqsync.InputError,
-         "demo_01.csv: labels for some flows but not others: missing flow 'right'"),
+         "demos[0] (demo_01.csv): labels for some flows but not others: missing flow 'right'"),
         ((np.array([0.0, 0.1]), np.zeros((2, 2)), {"left": ["A", "A"], "right": ["B", "no way"]}), seqsync.InputError,
-         "demo_01.csv: sample 1: label 'no way' for flow 'right' is not a valid MP name ([A-Za-z0-9_-]+)"),
+         "demos[0] (demo_01.csv): sample 1: label 'no way' for flow 'right' is not a valid MP name ([A-Za-z0-9_-]+)"),
         ((np.array([0.0, 0.1]), np.zeros((2, 3))), ValueError, "F must have shape (n, d) = (2, 2)"),
         ((np.array([0.0, 0.1]), np.zeros((2, 2, 1))), ValueError, "F must be 2-dimensional, got shape (2, 2, 1)"),
-        ((np.array([0.0, 0.1]), np.zeros((2, 2), dtype=np.float32)), TypeError, "F must be a numpy float64 array, got dtype float32"),
-        ((np.array([0, 1]), np.zeros((2, 2))), TypeError, "t must be a numpy float64 array, got dtype int64"),
-        (([0.0, 0.1], np.zeros((2, 2))), TypeError, "t must be a numpy float64 array, got list"),
+        ((np.array([0, 1]), np.zeros((2, 2))), TypeError,
+         "t must be a numpy float array (float64, float32 or float16), got dtype int64 (convert with .astype(numpy.float64))"),
+        ((np.array([0.0, 0.1]), np.zeros((2, 2), dtype=complex)), TypeError, "F must be a numpy float array"),
+        (([0.0, 0.1], np.zeros((2, 2))), TypeError, "t must be a numpy float array, got list"),
         ((np.array([0.0, 0.1]), np.zeros((2, 2)), {"left": ["A", 3], "right": ["B", "B"]}), TypeError, "must be str, got int"),
         ((np.array([0.0, 0.1]), np.zeros((2, 2)), [["A", "A"]]), ValueError, "one entry per flow (2), got 1"),
     ],
@@ -117,6 +118,30 @@ def test_from_arrays_rejects_bad_input(entry, error, message):
     assert message in str(e.value)
     if error is seqsync.InputError:
         assert str(e.value) == message
+
+
+def test_float32_arrays_give_the_set_of_their_float64_values(tmp_path):
+    # Issue 16: float32 arrays (ROS and torch data) raised TypeError; widening is exact.
+    t = np.array([0.0, 0.1, 0.2], dtype=np.float32)
+    F = np.array([[0.1, 1.5], [0.2, 2.5], [0.3, 3.25]], dtype=np.float32)
+    a = seqsync.DemoSet.from_arrays(simple_task(), [(t, F)])
+    b = seqsync.DemoSet.from_arrays(simple_task(), [(t.astype(np.float64), F.astype(np.float64))])
+    assert np.array_equal(a.demos[0].F, F.astype(np.float64)) and np.array_equal(a.demos[0].t, t.astype(np.float64))
+    a.save(tmp_path / "a")
+    b.save(tmp_path / "b")
+    assert (tmp_path / "a" / "demo_01.csv").read_bytes() == (tmp_path / "b" / "demo_01.csv").read_bytes()
+
+
+def test_errors_of_an_in_memory_set_name_the_demonstration_not_a_file():
+    # Issue 16: "demo_02.csv: ..." named a file that does not exist.
+    t, F = np.array([0.0, 0.1]), np.zeros((2, 2))
+    bad = np.array([[0.0, 0.0], [np.nan, 0.0]])
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.DemoSet.from_arrays(simple_task(), [(t, F), (t, bad)])
+    assert str(e.value) == "demos[1] (demo_02.csv): sample 1: column 'l.x': nan is not a finite number"
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.DemoSet.from_arrays(simple_task(), [(t, bad)], names=["left.csv"])
+    assert str(e.value).startswith("demos[0] (left.csv): ")
 
 
 def test_mixed_labelling_is_refused():

@@ -138,8 +138,54 @@ def test_bad_step_indices_output_and_start_times(box_model_file):
     assert str(e.value) == "start_times: unknown flow 'nobody' (flows: wam, schunk)"
     with pytest.raises(seqsync.InputError, match="not a finite number"):
         ex.reset([0.0, float("nan")])
-    with pytest.raises(seqsync.InputError, match="more values"):
+    with pytest.raises(seqsync.InputError) as e:
         ex.reset([0.0, 1.0, 2.0])
+    assert str(e.value) == ("start_times: 3 values for 2 flows (wam, schunk): give one per flow, "
+                            "or a dict flow -> seconds")
+
+
+def test_start_times_are_one_non_negative_time_per_flow(box_model_file):
+    # Issue 16: [0.0] for two flows was padded with a silent 0 (three values raised), and
+    # {"schunk": -1.0} was accepted where the CLI's --start refuses it.
+    model = seqsync.Model.load(box_model_file)
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.Executor(model, start_times=[0.0])
+    assert str(e.value) == ("start_times: 1 value for 2 flows (wam, schunk): give one per flow, "
+                            "or a dict flow -> seconds")
+    with pytest.raises(seqsync.ConfigError) as e:
+        seqsync.Executor(model, start_times={"schunk": -1.0})
+    assert str(e.value) == "start_times: flow 'schunk': '-1' is not a non-negative number of seconds"
+    ex = seqsync.Executor(model, start_times={"schunk": 0.5})  # a dict names only the flows it delays
+    _, statuses = ex.step(0.0, np.zeros(len(model.task.features)))
+    assert statuses == {"wam": "running", "schunk": "not_started"}
+
+
+def test_a_mistyped_keyword_argument_is_named(box_model_file):
+    # Issue 16: a mistyped keyword dumped pybind11's whole list of signatures.
+    model = seqsync.Model.load(box_model_file)
+    with pytest.raises(TypeError) as e:
+        seqsync.Executor(model, start_time=[0.0, 0.5])
+    assert str(e.value) == ("Executor(): no keyword argument 'start_time' (did you mean 'start_times'?); "
+                            "its arguments: model, start_times")
+    with pytest.raises(TypeError) as e:
+        seqsync.Model.load(box_model_file, pth="x")
+    assert "no keyword argument 'pth'" in str(e.value) and "incompatible" not in str(e.value)
+    with pytest.raises(TypeError, match="incompatible function arguments"):  # a wrong type: pybind11's own
+        seqsync.Executor("not a model")
+
+
+def test_float32_features_step_as_their_float64_values(box_model_file, box_dir):
+    # Issue 16: float32 arrays (ROS, torch) raised TypeError. Widening is exact, so a float32 run
+    # decides exactly as the float64 run of the same (float32-representable) values.
+    model = seqsync.Model.load(box_model_file)
+    demo = seqsync.DemoSet.load(box_dir).demos[0]
+    F32 = np.asarray(demo.F, dtype=np.float32)
+    a, b = seqsync.Executor(model), seqsync.Executor(model)
+    for i, t in enumerate(demo.t):
+        assert a.step(float(t), F32[i]) == b.step(float(t), F32[i].astype(np.float64))
+        assert a.result == b.result
+    with pytest.raises(TypeError, match="astype"):
+        a.step(1e6, np.zeros(len(model.task.features), dtype=np.int64))
 
 
 def test_reset_delays_a_flow(box_model_file, box_dir):
@@ -257,7 +303,7 @@ def test_hostile_steps_raise_only_documented_errors(box_model_file):
     rng = np.random.default_rng(15)
     model = seqsync.Model.load(box_model_file)
     d = len(model.task.features)
-    starts_pool = [None, [0.0, 0.5], [0.0], [0.0, 0.5, 1.0], {"schunk": 1.0}, {"nobody": 1.0}, {"wam": -1.0},
+    starts_pool = [None, [0.0, 0.5], [0.0], [0.0, 0.5, 1.0], {"schunk": 1.0}, {"schunk": -1.0}, {"nobody": 1.0}, {"wam": -1.0},
                    {"wam": float("nan")}, [float("inf"), 0.0], "0.5", [0.0, "x"]]
     for trial in range(60):
         try:

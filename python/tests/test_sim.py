@@ -78,12 +78,31 @@ def test_reproduce_errors_have_the_cli_message(cli, taught, simple_dir, tmp_path
     with pytest.raises(seqsync.InputError) as e:
         seqsync.reproduce(model, "simple")
     assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "simple", "-o", tmp_path / "x")
-    with pytest.raises(seqsync.InputError) as e:
+    with pytest.raises(seqsync.ConfigError) as e:
         seqsync.reproduce(model, "box", start={"schunk": -0.25})
     assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "box", "--start=schunk=-0.25", "-o", tmp_path / "x")
     with pytest.raises(seqsync.InputError) as e:
         seqsync.reproduce(model, "box", start={"nobody": 1})
     assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "box", "--start", "nobody=1", "-o", tmp_path / "x")
+
+
+def test_reproduce_refuses_a_model_of_another_task(cli, box_model_file, tmp_path):
+    # Issue 16: a model of the kinematic box task ran in the box scene to a timeout; the library
+    # refuses it as the CLI does, unless allow_task_mismatch.
+    model = seqsync.Model.load(box_model_file)
+    with pytest.raises(seqsync.InputError) as e:
+        seqsync.reproduce(model, "box")
+    assert str(e.value) == cli.error("reproduce", box_model_file, "--scene", "box", "-o", tmp_path / "x")
+    assert "task" in str(e.value)
+    r = seqsync.reproduce(model, "box", allow_task_mismatch=True)
+    assert r["outcome"] in ("success", "failure")
+
+
+def test_start_after_the_time_limit_is_refused_as_by_the_cli(cli, taught, tmp_path):
+    model = seqsync.Model.load(taught[1])
+    with pytest.raises(seqsync.ConfigError) as e:
+        seqsync.reproduce(model, "box", start={"schunk": 1e9})
+    assert str(e.value) == cli.error("reproduce", taught[1], "--scene", "box", "--start=schunk=1e9", "-o", tmp_path / "x")
 
 
 def test_evaluate_matches_the_cli(cli):
@@ -128,7 +147,7 @@ def test_demo_writes_what_the_cli_writes(cli, tmp_path):
     assert "human-like teacher" in (tmp_path / "py" / "report.html").read_text()
     seqsync.demo(tmp_path / "scripted", scenes=["simple"], trials=1, demos=4, seed=3, threads=1, teacher="scripted")
     assert "scripted teacher" in (tmp_path / "scripted" / "report.html").read_text()
-    demo_file = pathlib.Path("simple") / "demos" / "demo_000.csv"
+    demo_file = pathlib.Path("simple") / "demos" / "demo_01.csv"
     assert (tmp_path / "scripted" / demo_file).read_bytes() != (tmp_path / "py" / demo_file).read_bytes()
     with pytest.raises(seqsync.ConfigError, match="teacher"):
         seqsync.demo(tmp_path / "bad", scenes=["simple"], trials=1, demos=4, teacher="robot")

@@ -202,4 +202,11 @@ void write_folder_atomically(const fs::path& given, bool force, const std::funct
   }
 }
 
+void write_text_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw MachineError(path.string() + ": cannot write");
+}
+
 }  // namespace seqsync

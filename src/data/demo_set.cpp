@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <fstream>
@@ -69,6 +70,14 @@ bool valid_demo_file_name(const std::string& s) {
          std::none_of(s.begin(), s.end(),
                       [](unsigned char c) { return c == '/' || c == '\\' || c < 0x20 || c == 0x7f; }) &&
          valid_utf8(s);
+}
+
+std::string demo_file_name(int index, int count) {
+  int width = 2;
+  for (int n = count; n >= 100; n /= 10) ++width;
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "demo_%0*d.csv", width, index + 1);
+  return buf;
 }
 
 bool valid_feature_name(const std::string& s) {

@@ -36,17 +36,36 @@ int flow_named(const Task& task, const std::string& name, const std::string& opt
   throw ConfigError(option + ": unknown flow " + quoted_value(name) + " (flows: " + flow_list(task) + ")");
 }
 
-std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task) {
+void check_start_offsets(const std::vector<double>& offsets, const Task& task, double limit,
+                         const std::string& limit_what, const std::string& option) {
+  if (offsets.size() != task.flows.size())
+    throw ConfigError(option + ": " + counted(static_cast<long long>(offsets.size()), "start offset") + " for " +
+                      counted(static_cast<long long>(task.flows.size()), "flow") + " (" + flow_list(task) + ")");
+  for (size_t c = 0; c < offsets.size(); ++c) {
+    const std::string flow = "flow " + quoted_value(task.flows[c].name);
+    if (!std::isfinite(offsets[c]) || offsets[c] < 0.0)
+      throw ConfigError(option + ": " + flow + ": " + quoted_value(number_text(offsets[c])) +
+                        " is not a non-negative number of seconds");
+    if (offsets[c] > limit)
+      throw ConfigError(option + ": " + flow + " would start at " + number_text(offsets[c]) + " s, after " +
+                        limit_what + " (" + number_text(limit) + " s): it would never run");
+  }
+}
+
+std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task, double limit,
+                                        const std::string& limit_what) {
   std::vector<double> offsets(task.flows.size(), 0.0);
   std::vector<bool> given(task.flows.size(), false);
   for (const std::string& e : entries) {
     const auto [c, value] = flow_value(e, task, given, "--start", "FLOW=SECONDS");
     char* end = nullptr;
     const double s = std::strtod(value.c_str(), &end);
-    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(s) || s < 0.0)
-      throw ConfigError("--start: " + quoted_value(value) + " is not a non-negative number of seconds");
-    offsets[static_cast<size_t>(c)] = s;
+    if (value.empty() || end != value.c_str() + value.size())
+      throw ConfigError("--start: flow " + quoted_value(task.flows[static_cast<size_t>(c)].name) + ": " +
+                        quoted_value(value) + " is not a non-negative number of seconds");
+    offsets[static_cast<size_t>(c)] = s;  // a negative or non-finite one: check_start_offsets says so
   }
+  check_start_offsets(offsets, task, limit, limit_what, "--start");
   return offsets;
 }
 

@@ -19,21 +19,10 @@ std::string check(const DemoConfig& config) {
   if (config.trials < 1 || config.trials > 10000) return "trials must be in [1, 10000]";
   if (config.demos < 2 || config.demos > 1000) return "demos must be in [2, 1000]";
   if (config.threads < 0) return "threads must be >= 0";
-  for (const auto& a : config.approaches) {
-    LearnerConfig lc;
-    if (!approach_config(a, lc)) return "unknown approach '" + a + "'";
-  }
-  return "";
+  return check_approach_names(config.approaches);
 }
 
 namespace {
-
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw MachineError("cannot write " + path.string());
-}
 
 // One scene of the demo; writes its sets and models under dir/<scene>.
 SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, const std::filesystem::path& dir) {
@@ -107,7 +96,7 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
     approach_config(approach, lc);
     lc.seed = config.seed;
     const SkillModel model = learn(truth, report.graphs, report.analysis, lc);
-    write_text(dir / name / "models" / (approach + ".json"), model_to_json(model));
+    write_text_file(dir / name / "models" / (approach + ".json"), model_to_json(model));
     ReproduceConfig rc;
     rc.noise = 0.002;
     rc.seed = config.seed;
@@ -119,7 +108,13 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
   }
   log("learned and reproduced " + std::to_string(report.approaches.size()) + " approaches");
 
-  const EvalConfig ec = scene_eval_config(config, scene_name);
+  EvalConfig ec = scene_eval_config(config, scene_name);
+  // A line about every tenth of the trials, so a long evaluation shows it is going on.
+  const int every = std::max(1, (config.trials + 9) / 10);
+  ec.progress = [&](int done, int total) {
+    if (done % every == 0 || done == total)
+      log("evaluating: " + std::to_string(done) + " of " + counted(total, "trial") + " done");
+  };
   report.eval = evaluate(ec);
   log("evaluated " + counted(config.trials, "trial"));
   // The failures teach most: one failed trial of each approach, run again, as it ended.
@@ -159,7 +154,8 @@ DemoResult run_demo(const DemoConfig& config, const std::filesystem::path& outpu
   DemoResult result;
   write_folder_atomically(output, force, [&](const std::filesystem::path& dir) {
     for (const std::string& name : config.scenes) result.scenes.push_back(demo_scene(name, config, dir));
-    write_text(dir / "report.html", report_html(result.scenes, "seqsync: synchronisation points for bimanual skills"));
+    write_text_file(dir / "report.html",
+                    report_html(result.scenes, "seqsync: synchronisation points for bimanual skills"));
   });
   result.report = std::filesystem::absolute(output) / "report.html";
   return result;

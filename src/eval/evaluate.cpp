@@ -13,6 +13,7 @@
 #include "seqsync/data/memory.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/random.hpp"
+#include "seqsync/data/text_fields.hpp"
 #include "seqsync/segment/score.hpp"
 #include "seqsync/segment/segmenter.hpp"
 
@@ -52,15 +53,23 @@ bool approach_config(const std::string& name, LearnerConfig& out) {
   return parse_approach(name, out.approach);
 }
 
+std::string check_approach_names(const std::vector<std::string>& names) {
+  if (names.empty()) return "no approaches to evaluate";
+  for (const auto& a : names) {
+    LearnerConfig lc;
+    if (approach_config(a, lc)) continue;
+    std::string valid;
+    for (const auto& n : approach_names()) valid += (valid.empty() ? "" : ", ") + n;
+    return "unknown approach " + quoted_value(a) + " (approaches: " + valid + ")";
+  }
+  return "";
+}
+
 std::string check(const EvalConfig& config) {
   if (config.trials < 1 || config.trials > 100000) return "trials must be in [1, 100000]";
   if (config.demos < 2 || config.demos > 1000) return "demos must be in [2, 1000]";
   if (config.threads < 0) return "threads must be >= 0";
-  if (config.approaches.empty()) return "no approaches to evaluate";
-  for (const auto& a : config.approaches) {
-    LearnerConfig lc;
-    if (!approach_config(a, lc)) return "unknown approach '" + a + "'";
-  }
+  if (std::string s = check_approach_names(config.approaches); !s.empty()) return s;
   if (!(config.noise >= 0.0) || !std::isfinite(config.noise)) return "noise must be a non-negative number";
   if (!(config.max_start_offset >= 0.0) || !std::isfinite(config.max_start_offset))
     return "the start offset bound must be non-negative";
@@ -118,30 +127,6 @@ std::map<std::string, double> versus_sync(const EvalResult& result) {
   return out;
 }
 
-DemoSet named_after(const DemoSet& segmented, const DemoSet& truth) {
-  DemoSet out = segmented;
-  const SegmentationScore score = score_segmentation(segmented, truth, ScoreConfig{});
-  for (size_t c = 0; c < out.mp_names.size(); ++c) {
-    std::vector<std::string>& names = out.mp_names[c];
-    std::vector<std::string> renamed = names;
-    for (size_t k = 0; k < names.size(); ++k) {
-      const std::string name = matched_name(truth, score.flows[c], static_cast<int>(k));
-      if (!name.empty()) renamed[k] = name;
-    }
-    // A matched name that is also a found MP's own name would make two MPs one: keep the flow as it was.
-    if (std::set<std::string>(renamed.begin(), renamed.end()).size() != renamed.size()) continue;
-    if (out.goals) {
-      auto& goals = out.goals->flows[out.task.flows[c].name];
-      std::map<std::string, MpGoal> renamed_goals;
-      for (size_t k = 0; k < names.size(); ++k)
-        if (const auto g = goals.find(names[k]); g != goals.end()) renamed_goals[renamed[k]] = g->second;
-      goals = std::move(renamed_goals);
-    }
-    names = std::move(renamed);
-  }
-  return out;
-}
-
 namespace {
 
 // A trial's demonstrations and start offsets, from its seed alone.
@@ -164,7 +149,8 @@ TrialData trial_data(const EvalConfig& config, int trial, const std::shared_ptr<
   if (config.segmented) {
     SegmenterConfig sc;
     sc.hmm.seed = d.seed;
-    d.set = named_after(apply_segmentation(d.set, segment(d.set, sc)), d.set);
+    const DemoSet found = apply_segmentation(d.set, segment(d.set, sc));
+    d.set = named_after(found, d.set, score_segmentation(found, d.set, ScoreConfig{}));
   }
   // The start offset: one flow (in turn, so each start order gets its share of the trials) starts
   // up to max_start_offset later.
@@ -176,9 +162,9 @@ TrialData trial_data(const EvalConfig& config, int trial, const std::shared_ptr<
   return d;
 }
 
-// Learns approach `name` from the trial's data and reproduces it in `simulation`.
+// Learns approach `name` from the trial's data (into `model`) and reproduces it in `simulation`.
 ReproduceRun run_approach(const EvalConfig& config, const TrialData& d, const std::string& name,
-                          sim::Simulation& simulation, ReproduceConfig& rc) {
+                          sim::Simulation& simulation, ReproduceConfig& rc, SkillModel& model) {
   LearnerConfig lc;
   approach_config(name, lc);
   lc.classifier.type = config.classifier;
@@ -186,7 +172,7 @@ ReproduceRun run_approach(const EvalConfig& config, const TrialData& d, const st
   lc.threads = 1;  // trials are the parallel unit
   if (config.thesis_labelling) lc.quiet_tolerance = 0.0;
   const SyncAnalysis analysis = find_sync_points(d.graphs, static_cast<int>(d.set.demos.size()), lc.sync);
-  const SkillModel model = learn(d.set, d.graphs, analysis, lc);
+  model = learn(d.set, d.graphs, analysis, lc);
   rc.noise = config.noise;
   rc.seed = d.seed;
   if (lc.approach != Approach::combination) rc.start_offsets = d.offsets;  // it starts all flows together
@@ -212,7 +198,9 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
     if (interrupt_requested()) return {};  // an unfinished trial is not counted
     ReproduceConfig rc;
     rc.faults = faults;
-    const ReproduceRun r = run_approach(config, d, name, simulation, rc);
+    SkillModel model;
+    const ReproduceRun r = run_approach(config, d, name, simulation, rc, model);
+    if (config.on_run) config.on_run(trial, name, model, r);
     TrialRun out;
     out.trial = trial;
     out.approach = name;
@@ -289,7 +277,7 @@ EvalResult evaluate(const EvalConfig& config) {
 }
 
 ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string& approach, sim::Simulation& simulation,
-                         const ReproduceConfig::SwitchCallback& on_switch) {
+                         const ReproduceConfig::SwitchCallback& on_switch, SkillModel* model) {
   if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
   if (std::find(config.approaches.begin(), config.approaches.end(), approach) == config.approaches.end())
     throw ConfigError("approach '" + approach + "' is not one of the evaluated ones");
@@ -298,7 +286,10 @@ ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string&
   ReproduceConfig rc;
   rc.on_switch = on_switch;
   rc.faults = parse_faults(config, simulation.scene());
-  return run_approach(config, d, approach, simulation, rc);
+  SkillModel learned;
+  ReproduceRun run = run_approach(config, d, approach, simulation, rc, learned);
+  if (model != nullptr) *model = std::move(learned);
+  return run;
 }
 
 }  // namespace seqsync::eval

@@ -1,6 +1,11 @@
 #include "seqsync/eval/results_json.hpp"
 
 #include <cmath>
+#include <filesystem>
+
+#include "seqsync/data/json_field.hpp"
+#include "seqsync/data/json_util.hpp"
+#include "seqsync/learn/skill_model.hpp"
 
 namespace seqsync::eval {
 
@@ -82,6 +87,54 @@ nlohmann::json eval_json(const EvalResult& result) {
     j["finished_trials"] = result.finished_trials;
   }
   return j;
+}
+
+nlohmann::json eval_config_json(const EvalConfig& config) {
+  std::error_code ec;
+  const bool file = std::filesystem::is_regular_file(config.scene, ec);
+  return {{"format", "seqsync-eval-config"},
+          {"version", 1},
+          {"scene", file ? std::filesystem::absolute(config.scene).string() : config.scene},
+          {"trials", config.trials},
+          {"approaches", config.approaches},
+          {"labels", config.segmented ? "segmented" : "truth"},
+          {"teacher", sim::to_string(config.teacher)},
+          {"labelling", config.thesis_labelling ? "thesis" : "seqsync"},
+          {"demos", config.demos},
+          {"seed", config.seed},
+          {"noise", config.noise},
+          {"max_start_offset", config.max_start_offset},
+          {"classifier", to_string(config.classifier)},
+          {"faults", config.faults}};
+}
+
+EvalConfig eval_config_from_json(const std::string& text, const std::string& file) {
+  const nlohmann::json doc = parse_json_text(text, file);
+  const JsonField root(doc, file);
+  root.check_format("seqsync-eval-config");
+  root.allow_only({"format", "version", "scene", "trials", "approaches", "labels", "teacher", "labelling", "demos",
+                   "seed", "noise", "max_start_offset", "classifier", "faults"});
+  EvalConfig c;
+  c.scene = root["scene"].name();
+  c.trials = static_cast<int>(root["trials"].integer(1, 100000));
+  c.approaches = root["approaches"].names();
+  const std::string labels = root["labels"].string();
+  if (labels != "truth" && labels != "segmented") root["labels"].fail("expected \"truth\" or \"segmented\"");
+  c.segmented = labels == "segmented";
+  if (!sim::parse_teacher_kind(root["teacher"].string(), c.teacher)) root["teacher"].fail("unknown teacher");
+  const std::string labelling = root["labelling"].string();
+  if (labelling != "seqsync" && labelling != "thesis") root["labelling"].fail("expected \"seqsync\" or \"thesis\"");
+  c.thesis_labelling = labelling == "thesis";
+  c.demos = static_cast<int>(root["demos"].integer(2, 1000));
+  const JsonField seed = root["seed"];
+  if (!seed.value().is_number_unsigned()) seed.fail("expected a non-negative integer");
+  c.seed = seed.value().get<std::uint64_t>();
+  c.noise = root["noise"].non_negative();
+  c.max_start_offset = root["max_start_offset"].non_negative();
+  if (!parse_classifier_type(root["classifier"].string(), c.classifier)) root["classifier"].fail("unknown classifier");
+  for (const JsonField& f : root["faults"].items()) c.faults.push_back(f.string());
+  if (const std::string s = check(c); !s.empty()) root.fail(s);
+  return c;
 }
 
 }  // namespace seqsync::eval

@@ -7,6 +7,24 @@ namespace seqsync {
 namespace {
 std::string node_id(const ModelFlow& f, int node) { return "\"" + f.name + "." + f.nodes[node].mp + "\""; }
 
+// What decides when node `node` of flow `c` switches. A flow's own classifier for sync, implicit,
+// local and mixed; for hierarchical the node's classifiers within the phases it runs in (its own
+// is terminal there: the phases decide); for combination the higher level.
+std::string node_decider(const SkillModel& model, size_t c, size_t node) {
+  if (model.approach == Approach::combination) return "combinations decide";
+  if (model.approach != Approach::hierarchical) return to_string(model.flows[c].nodes[node].classifier.kind);
+  std::string kinds, phases;
+  for (size_t h = 0; h < model.phases.size(); ++h) {
+    const PhaseMp* mp = model.phases[h].flows[c].find(static_cast<int>(node));
+    if (mp == nullptr || mp->classifier.kind == ClassifierKind::terminal) continue;
+    const std::string kind = to_string(mp->classifier.kind);
+    if (kinds.find(kind) == std::string::npos) kinds += (kinds.empty() ? "" : "/") + kind;
+    phases += (phases.empty() ? "" : ", ") + std::to_string(h);
+  }
+  return phases.empty() ? "phases decide"
+                        : kinds + " in phase" + (phases.find(',') == std::string::npos ? " " : "s ") + phases;
+}
+
 // The higher-level graph (approaches hierarchical and combination) as one more cluster: a node
 // per phase (its contacts and every flow's entry MP) or per combination (every flow's MP).
 std::string higher_level_dot(const SkillModel& model) {
@@ -25,6 +43,8 @@ std::string higher_level_dot(const SkillModel& model) {
       const int mp = phases ? model.phases[h].flows[c].entry : model.combinations[h].mps[c];
       label += "\\n" + model.flows[c].name + (phases ? " enters " : ": ") + model.flows[c].nodes[mp].mp;
     }
+    const TransitionClassifier& decider = phases ? model.phases[h].classifier : model.combinations[h].classifier;
+    label += "\\n(" + std::string(to_string(decider.kind)) + ")";
     out += "    \"" + name + "." + std::to_string(h) + "\" [label=\"" + label + "\"];\n";
   }
   const int initial = phases ? model.phase_initial : model.combination_initial;
@@ -38,13 +58,14 @@ std::string higher_level_dot(const SkillModel& model) {
 
 std::string graph_dot(const SkillModel& model, const std::string& flow) {
   std::string out = "digraph seqsync {\n  rankdir=LR;\n  node [shape=box, style=rounded];\n";
-  for (const ModelFlow& f : model.flows) {
+  for (size_t c = 0; c < model.flows.size(); ++c) {
+    const ModelFlow& f = model.flows[c];
     if (!flow.empty() && f.name != flow) continue;
     out += "  subgraph \"cluster_" + f.name + "\" {\n    label=\"" + f.name + "\";\n";
     out += "    \"" + f.name + ".start\" [shape=point];\n";
     for (size_t n = 0; n < f.nodes.size(); ++n) {
       out += "    " + node_id(f, static_cast<int>(n)) + " [label=\"" + f.nodes[n].mp + "\\n(" +
-             to_string(f.nodes[n].classifier.kind) + ")\"];\n";
+             node_decider(model, c, n) + ")\"];\n";
     }
     out += "    \"" + f.name + ".start\" -> " + node_id(f, f.initial_node) + ";\n";
     for (size_t n = 0; n < f.nodes.size(); ++n)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "seqsync/data/error.hpp"
@@ -167,6 +168,29 @@ std::string matched_name(const DemoSet& reference, const FlowScore& score, int k
   if (rc < 0 || k < 0 || k >= static_cast<int>(score.match.size()) || score.match[static_cast<size_t>(k)] < 0)
     return "";
   return reference.mp_names[static_cast<size_t>(rc)][static_cast<size_t>(score.match[static_cast<size_t>(k)])];
+}
+
+DemoSet named_after(const DemoSet& found, const DemoSet& reference, const SegmentationScore& score) {
+  DemoSet out = found;
+  for (size_t c = 0; c < out.mp_names.size(); ++c) {
+    std::vector<std::string>& names = out.mp_names[c];
+    std::vector<std::string> renamed = names;
+    for (size_t k = 0; k < names.size(); ++k) {
+      const std::string name = matched_name(reference, score.flows[c], static_cast<int>(k));
+      if (!name.empty()) renamed[k] = name;
+    }
+    // A matched name that is also a found MP's own name would make two MPs one: keep the flow as it was.
+    if (std::set<std::string>(renamed.begin(), renamed.end()).size() != renamed.size()) continue;
+    if (out.goals) {
+      auto& goals = out.goals->flows[out.task.flows[c].name];
+      std::map<std::string, MpGoal> renamed_goals;
+      for (size_t k = 0; k < names.size(); ++k)
+        if (const auto g = goals.find(names[k]); g != goals.end()) renamed_goals[renamed[k]] = g->second;
+      goals = std::move(renamed_goals);
+    }
+    names = std::move(renamed);
+  }
+  return out;
 }
 
 }  // namespace seqsync

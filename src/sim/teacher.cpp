@@ -191,14 +191,6 @@ void run_script(const SceneSpec& spec, Simulation& sim, Recorder& rec, SeededRan
   }
 }
 
-std::string demo_name(int m, int count) {
-  int width = 3;
-  for (int n = count - 1; n >= 1000; n /= 10) ++width;
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "demo_%0*d.csv", width, m);
-  return buf;
-}
-
 struct Trial {
   Demonstration demo;
   Outcome outcome;
@@ -217,7 +209,7 @@ Trial run_demonstration(const TeacherConfig& config, int m, int count, DemoSet& 
     sc.object_offsets.push_back(offset);
   }
   Simulation sim(config.scene, sc);
-  Recorder rec(sim, set, demo_name(m, count));
+  Recorder rec(sim, set, demo_file_name(m, count));
   const TeacherVariant& variant = spec.teacher.variants[static_cast<size_t>(m) % spec.teacher.variants.size()];
   run_script(spec, sim, rec, rng, variant, reaction_times(config, variant, m), perturbation, max_duration);
   Outcome outcome = sim.outcome();

@@ -303,9 +303,7 @@ DemoSet teach_kinematic(const KinematicTeacherConfig& config) {
                                    : simple_script(rng, m % 2 == 0);
     const int n = static_cast<int>(std::floor(script.duration / dt)) + 1;
     Demonstration demo;
-    char name[32];
-    std::snprintf(name, sizeof(name), "demo_%02d.csv", m + 1);
-    demo.name = name;
+    demo.name = demo_file_name(m, config.demonstrations);
     demo.t.resize(n);
     demo.F.setZero(static_cast<Eigen::Index>(task.features.size()), n);
     demo.labels.assign(flows.size(), std::vector<int>(n));

@@ -1385,18 +1385,128 @@ TEST_F(CliTest, EvalRequireSuccessAndTrialStartOffsets) {
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(
       rows[0],
-      "trial,approach,outcome,reason,time,early,late,wrong_successor,async_sync_point,stuck,start.left,start.right");
+      "trial,approach,outcome,reason,time,early,late,wrong_successor,async_sync_point,stuck,start.left,start.right,"
+      "seed");
   for (size_t i = 1; i < rows.size(); ++i) {
     std::vector<std::string> fields;
     std::stringstream row(rows[i]);
     for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
-    ASSERT_EQ(fields.size(), 12u) << rows[i];
+    ASSERT_EQ(fields.size(), 13u) << rows[i];
     const double left = std::stod(fields[10]), right = std::stod(fields[11]);
     EXPECT_TRUE(left >= 0.0 && right >= 0.0 && left * right == 0.0) << rows[i];  // one flow starts at 0
   }
   expect_error(run("eval --scene simple --trials 1 --require-success 1.5"), "seqsync: error: --require-success",
                "must be a number from 0 to 1, got '1.5'");
 }
+
+// Issue 16: no trial could be re-run or looked at. --keep-runs keeps every trial's model and run
+// folder; --rerun runs one trial again from config.json and gives exactly the kept run.
+TEST_F(CliTest, EvalKeepsRunsAndRerunsATrialExactly) {
+  const fs::path out = root_ / "eval";
+  Result r = run("eval --scene simple --trials 2 --demos 2 --approaches sync,local --threads 2 --seed 5 -o " +
+                 quote(out.string()) + " --keep-runs");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json config = json::parse(read(out / "config.json"));
+  EXPECT_EQ(config.at("format"), "seqsync-eval-config");
+  EXPECT_EQ(config.at("seed"), 5);
+  EXPECT_EQ(config.at("demos"), 2);
+  for (const char* trial : {"trial_0000", "trial_0001"})
+    for (const char* approach : {"sync", "local"})
+      for (const char* file : {"model.json", "result.json", "activations.csv", "features.csv", "activations.svg"})
+        EXPECT_TRUE(fs::is_regular_file(out / "runs" / trial / approach / file))
+            << trial << "/" << approach << "/" << file;
+  const fs::path again = root_ / "again";
+  r = run("eval --rerun " + quote(out.string()) + " --trial 1 -o " + quote(again.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* approach : {"sync", "local"}) {
+    EXPECT_NE(r.out.find(std::string(" ") + approach), std::string::npos) << r.out;
+    // The same demonstrations, model and noise: the very same files.
+    for (const char* file : {"model.json", "result.json", "activations.csv"})
+      EXPECT_EQ(read(again / approach / file), read(out / "runs" / "trial_0001" / approach / file)) << approach << file;
+  }
+  EXPECT_EQ(lines(r.out).size(), 2u) << r.out;
+  for (const std::string& line : lines(r.out)) EXPECT_NE(line.find("(as recorded)"), std::string::npos) << line;
+  r = run("eval --rerun " + quote(out.string()) + " --trial 0 --approaches local -o " +
+          quote((root_ / "one").string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(root_ / "one" / "sync"));
+  EXPECT_EQ(read(root_ / "one" / "local" / "result.json"), read(out / "runs" / "trial_0000" / "local" / "result.json"));
+  expect_error(run("eval --rerun " + quote(out.string()) + " --trial 2 -o " + quote((root_ / "x").string())),
+               "seqsync: error: --trial", "has trials 0 to 1, not 2");
+  expect_error(run("eval --rerun " + quote(out.string()) + " --trial 0 --approaches implicit -o " +
+                   quote((root_ / "x").string())),
+               "seqsync: error: --approaches", "did not evaluate 'implicit'");
+  expect_error(run("eval --rerun " + quote(root_.string()) + " --trial 0 -o " + quote((root_ / "x").string())),
+               "seqsync: error: ", "config.json");
+  expect_error(run("eval --scene simple --trials 1 --keep-runs"), "seqsync: error: --keep-runs", "needs -o DIR");
+  EXPECT_FALSE(fs::exists(root_ / "x"));
+}
 #endif
+
+// Issue 16: `generate D -o D` failed with CLI11's "--output: At Most 1 required but received 2";
+// the output folder is the last argument or -o, either.
+TEST_F(CliTest, OutputFolderIsTheLastArgumentOrDashO) {
+  const fs::path a = root_ / "a", b = root_ / "b", c = root_ / "c";
+  EXPECT_EQ(run("generate " + quote(a.string()) + " --demos 2 --rate 20").code, 0);
+  EXPECT_EQ(run("generate -o " + quote(b.string()) + " --demos 2 --rate 20").code, 0);
+  Result r = run("generate " + quote(c.string()) + " -o " + quote(c.string()) + " --demos 2 --rate 20");
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const fs::path& d : {a, b, c}) EXPECT_EQ(read(d / "demo_01.csv"), read(a / "demo_01.csv"));
+  expect_error(run("generate " + quote((root_ / "d").string()) + " -o " + quote((root_ / "e").string())),
+               "seqsync: error: give the output folder once", "differ");
+  expect_error(run("generate --demos 2"), "seqsync: error: no output folder", "-o DIR");
+  EXPECT_FALSE(fs::exists(root_ / "d"));
+  EXPECT_FALSE(fs::exists(root_ / "e"));
+  // segment takes it the same way.
+  r = run("segment " + quote(a.string()) + " " + quote((root_ / "seg").string()));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(root_ / "seg" / "goals.json"));
+}
+
+// Issue 16: help showed CLI11's type notation (UINT:UINT, TEXT:{box,simple}) and marked both
+// OUT_DIR and -o required. Every command's help is free of it and lists its choices.
+TEST_F(CliTest, HelpShowsWhatOptionsTakeWithoutTypeNoise) {
+  const Result top = run("--help");
+  ASSERT_EQ(top.code, 0);
+  std::vector<std::string> commands;
+  bool in_list = false;
+  for (const std::string& line : lines(top.out)) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      in_list = true;
+      continue;
+    }
+    if (in_list && line.size() > 2 && line[0] == ' ') commands.push_back(line.substr(2, line.find(' ', 2) - 2));
+  }
+  ASSERT_GE(commands.size(), 10u) << top.out;
+  for (const std::string& command : commands) {
+    const Result r = run(command + " --help");
+    EXPECT_EQ(r.code, 0) << command;
+    for (const char* noise : {"UINT", "INT:", "FLOAT", "TEXT:", ":{", "POSITIVE", "Needs:", "Excludes:"})
+      EXPECT_EQ(r.out.find(noise), std::string::npos) << command << " --help shows " << noise << ":\n" << r.out;
+  }
+  const Result generate = run("generate --help");
+  EXPECT_NE(generate.out.find("--task box|simple|sawing [box]"), std::string::npos) << generate.out;
+  EXPECT_NE(generate.out.find("--demos N [8]"), std::string::npos) << generate.out;
+  EXPECT_EQ(generate.out.find("REQUIRED"), std::string::npos) << generate.out;  // OUT_DIR or -o: neither alone
+  const Result learn = run("learn --help");
+  EXPECT_NE(learn.out.find("--classifier svm|sparse-lr|progress"), std::string::npos) << learn.out;
+}
+
+// Issue 16: unknown names list the valid ones and name the option; a start after the run's end
+// was accepted.
+TEST_F(CliModelTest, UnknownNamesListTheValidOnesAndStartsAreBounded) {
+  expect_error(run("graph " + quote(model_.string()) + " --flow schuk"), "seqsync: error: --flow",
+               "unknown flow 'schuk' (flows: wam, schunk)");
+  expect_error(
+      run("replay " + quote(model_.string()) + " " + quote((set_ / "demo_01.csv").string()) + " --start schunk=1e9"),
+      "seqsync: error: --start", "flow 'schunk' would start at 1e+09 s, after the end of");
+#ifdef SEQSYNC_WITH_SIM
+  expect_error(run("eval --scene box --trials 1 --approaches sync,implicitt"), "seqsync: error: --approaches",
+               "unknown approach 'implicitt' (approaches: sync, ");
+  expect_error(run("reproduce " + quote(model_.string()) + " --scene box -o " + quote((root_ / "r").string()) +
+                   " --start schunk=61"),
+               "seqsync: error: --start", "after the box scene's time limit (60 s)");
+#endif
+}
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -440,6 +441,24 @@ TEST_F(DemoSetTest, ContentHash) {
   const DemoSet a = load_demo_set(out);
   const DemoSet b = load_demo_set(out);
   EXPECT_EQ(content_hash(a), content_hash(b));
+}
+
+// The one naming of written demonstrations: numbered from 1, and byte-wise order (the order a set
+// is read in) is recording order at any count; valid file names.
+TEST(DemoFileName, NumberedFromOneInRecordingOrder) {
+  EXPECT_EQ(demo_file_name(0, 8), "demo_01.csv");
+  EXPECT_EQ(demo_file_name(7, 8), "demo_08.csv");
+  EXPECT_EQ(demo_file_name(98, 99), "demo_99.csv");
+  EXPECT_EQ(demo_file_name(0, 100), "demo_001.csv");
+  EXPECT_EQ(demo_file_name(99, 100), "demo_100.csv");
+  EXPECT_EQ(demo_file_name(1000, 1001), "demo_1001.csv");
+  for (int count : {1, 9, 10, 11, 99, 100, 101, 999, 1000, 1001, 12345}) {
+    std::vector<std::string> names;
+    for (int m = 0; m < count; ++m) names.push_back(demo_file_name(m, count));
+    EXPECT_TRUE(std::is_sorted(names.begin(), names.end())) << count;
+    EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size()) << count;
+    for (const auto& n : names) ASSERT_TRUE(valid_demo_file_name(n)) << n;
+  }
 }
 
 }  // namespace

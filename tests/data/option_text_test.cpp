@@ -29,10 +29,24 @@ std::string error_of(const std::function<void()>& f) {
   return "";
 }
 
+std::vector<double> parse_start_offsets(const std::vector<std::string>& entries, const Task& task) {
+  return seqsync::parse_start_offsets(entries, task, 60.0, "the time limit");
+}
+
 TEST(OptionText, StartOffsets) {
   const Task task = two_flows();
   EXPECT_EQ(parse_start_offsets({"schunk=1.5"}, task), (std::vector<double>{0.0, 1.5}));
   EXPECT_EQ(parse_start_offsets({}, task), (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(parse_start_offsets({"schunk=60"}, task), (std::vector<double>{0.0, 60.0}));
+  // A flow that would start after the run ends never runs (issue: --start schunk=1e9 was accepted).
+  EXPECT_EQ(error_of([&] { parse_start_offsets({"schunk=1e9"}, task); }),
+            "--start: flow 'schunk' would start at 1e+09 s, after the time limit (60 s): it would never run");
+  EXPECT_EQ(error_of([&] {
+              check_start_offsets({0.0, -1.0}, task, 1e300, "", "start_times");
+            }),
+            "start_times: flow 'schunk': '-1' is not a non-negative number of seconds");
+  EXPECT_EQ(error_of([&] { check_start_offsets({0.0}, task, 60.0, "", "start_times"); }),
+            "start_times: 1 start offset for 2 flows (wam, schunk)");
   EXPECT_EQ(error_of([&] { parse_start_offsets({"schuk=0.5"}, task); }),
             "--start: unknown flow 'schuk' (flows: wam, schunk)");
   EXPECT_EQ(error_of([&] { parse_start_offsets({"wam=1", "wam=2"}, task); }), "--start: flow 'wam' given twice");

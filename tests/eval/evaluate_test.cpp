@@ -19,23 +19,6 @@ constexpr int kTrials = 10;
 
 // The thesis's claim on the box scene: sync reproduces the task; over 10 trials the 95% Wilson
 // interval must reach 95% (9 or more successes), and no SP ever switches on two ticks.
-// The Segmenter's MPs take the names of the teacher's MPs they match (the scene's outcome rules
-// name MPs), goals with them; an MP that matches nothing keeps its name.
-TEST(Evaluate, SegmentedMpsAreNamedAfterTheTeachersTheyMatch) {
-  const DemoSet truth = test::labelled_set({"a"}, {{"XXXXYYYY"}, {"XXXYYYYY"}});
-  DemoSet found = test::labelled_set({"a"}, {{"PPPPQQQR"}, {"PPPQQQQQ"}});
-  GoalSet goals;
-  goals.flows["a"]["Q"] = MpGoal{"world", Eigen::VectorXd::Constant(1, 0.5)};
-  found.goals = goals;
-  const DemoSet named = named_after(found, truth);
-  EXPECT_EQ(named.mp_names[0], (std::vector<std::string>{"X", "Y", "R"}));
-  ASSERT_TRUE(named.goals.has_value());
-  ASSERT_EQ(named.goals->flows.at("a").count("Y"), 1u);
-  EXPECT_EQ(named.goals->flows.at("a").at("Y").goal[0], 0.5);
-  EXPECT_EQ(named.goals->flows.at("a").count("Q"), 0u);
-  EXPECT_EQ(named.demos[0].labels, found.demos[0].labels);  // ids unchanged, only their names
-}
-
 TEST(Evaluate, SyncSucceedsOnTheBoxSceneAndKeepsItsSyncPoints) {
   EvalConfig config;
   config.trials = kTrials;

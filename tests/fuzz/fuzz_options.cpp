@@ -42,10 +42,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (std::string line; std::getline(lines, line);) entries.push_back(line);
   try {
     if (which == 's') {
-      const std::vector<double> offsets = seqsync::parse_start_offsets(entries, task);
+      const double limit = 60.0;
+      const std::vector<double> offsets = seqsync::parse_start_offsets(entries, task, limit, "the time limit");
       if (offsets.size() != task.flows.size()) fail("--start: not one offset per flow");
       for (double s : offsets)
-        if (!std::isfinite(s) || s < 0.0) fail("--start: an offset that is not a non-negative number");
+        if (!std::isfinite(s) || s < 0.0 || s > limit) fail("--start: an offset outside [0, limit] accepted");
     } else if (which == 'n') {
       for (const auto& [flow, k] : seqsync::parse_num_mps(entries, task)) {
         if (task.flow_index(flow) < 0) fail("--num-mps: an unknown flow accepted");

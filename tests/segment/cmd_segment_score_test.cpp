@@ -21,18 +21,48 @@ TEST_F(SegmentCli, ScoreAgainstGroundTruth) {
   ASSERT_EQ(j["flows"].size(), 2u);
   for (const char* flow : {"wam", "schunk"}) {
     const nlohmann::json& f = j["flows"][flow];
-    EXPECT_EQ(f.size(), 5u) << f.dump();
+    EXPECT_EQ(f.size(), 7u) << f.dump();
+    EXPECT_EQ(f["boundaries"].size(), 3u);
+    EXPECT_LE(f["boundaries"]["matched"].get<int>(), f["boundaries"]["found"].get<int>());
     EXPECT_GE(f["accuracy"].get<double>(), 0.98);
     EXPECT_EQ(f["timing"].size(), 3u);
     EXPECT_LE(f["timing"]["median"].get<double>(), 0.04);
     EXPECT_LE(f["timing"]["mean"].get<double>(), f["timing"]["max"].get<double>());
     for (const char* k : {"precision", "recall", "f1"}) EXPECT_GE(f[k].get<double>(), 0.9) << k;
   }
+  const nlohmann::json scored = j;
   r = run("segment-score " + sh(out) + " " + sh(truth));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("wam: accuracy"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("wam_mp1 -> Push"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("boundary tolerance 0.25 s"), std::string::npos) << r.out;
+  // --json has the matching the text shows, line for line.
+  for (const char* flow : {"wam", "schunk"}) {
+    ASSERT_FALSE(scored["flows"][flow]["matching"].empty());
+    for (const auto& [found, name] : scored["flows"][flow]["matching"].items())
+      EXPECT_NE(r.out.find("  " + found + " -> " + (name.is_null() ? "(unmatched)" : name.get<std::string>()) + "\n"),
+                std::string::npos)
+          << found;
+  }
+  // -o applies it: scored again, the renamed set matches every MP to its own name, as accurately.
+  const fs::path named = root_ / "named";
+  r = run("segment-score " + sh(out) + " " + sh(truth) + " --json -o " + sh(named));
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("segment-score " + sh(named) + " " + sh(truth) + " --tolerance 0.1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json renamed = nlohmann::json::parse(r.out);
+  for (const char* flow : {"wam", "schunk"}) {
+    EXPECT_DOUBLE_EQ(renamed["flows"][flow]["accuracy"].get<double>(), scored["flows"][flow]["accuracy"].get<double>());
+    int matched = 0;
+    for (const auto& [mp, name] : renamed["flows"][flow]["matching"].items()) {
+      if (name.is_null()) continue;
+      EXPECT_EQ(name.get<std::string>(), mp);
+      ++matched;
+    }
+    EXPECT_GE(matched, 4) << flow;
+  }
+  EXPECT_NE(read_text(named / "demo_01.csv").find("Push"), std::string::npos);
+  EXPECT_EQ(run("segment-score " + sh(out) + " " + sh(truth) + " -o " + sh(named)).code, 2);  // not empty: --force
 }
 
 TEST_F(SegmentCli, ScoreRefusesOtherDemonstrations) {

@@ -107,5 +107,22 @@ TEST(Score, MismatchedSetsAreRefused) {
   EXPECT_NE(check(bad), "");
 }
 
+// The Segmenter's MPs take the names of the teacher's MPs they match (the scene's outcome rules
+// name MPs), goals with them; an MP that matches nothing keeps its name.
+TEST(NamedAfter, FoundMpsTakeTheNamesOfTheReferenceMpsTheyMatch) {
+  const DemoSet truth = test::labelled_set({"a"}, {{"XXXXYYYY"}, {"XXXYYYYY"}});
+  DemoSet found = test::labelled_set({"a"}, {{"PPPPQQQR"}, {"PPPQQQQQ"}});
+  GoalSet goals;
+  goals.flows["a"]["Q"] = MpGoal{"world", Eigen::VectorXd::Constant(1, 0.5)};
+  found.goals = goals;
+  const DemoSet named = named_after(found, truth, score_segmentation(found, truth, ScoreConfig{}));
+  EXPECT_EQ(named.mp_names[0], (std::vector<std::string>{"X", "Y", "R"}));
+  ASSERT_TRUE(named.goals.has_value());
+  ASSERT_EQ(named.goals->flows.at("a").count("Y"), 1u);
+  EXPECT_EQ(named.goals->flows.at("a").at("Y").goal[0], 0.5);
+  EXPECT_EQ(named.goals->flows.at("a").count("Q"), 0u);
+  EXPECT_EQ(named.demos[0].labels, found.demos[0].labels);  // ids unchanged, only their names
+}
+
 }  // namespace
 }  // namespace seqsync

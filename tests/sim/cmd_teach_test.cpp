@@ -48,12 +48,12 @@ TEST(TeachCommand, WritesTheDemonstrationSetDeterministically) {
   EXPECT_NE(r.err.find("wrote 2 demonstrations of the box scene"), std::string::npos) << r.err;
   r = run(dir.path(), "teach box --demos 2 --seed 4 -o '" + b.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"task.json", "demo_000.csv", "demo_001.csv"}) {
+  for (const char* f : {"task.json", "demo_01.csv", "demo_02.csv"}) {
     ASSERT_TRUE(fs::is_regular_file(a / f)) << f;
     EXPECT_EQ(read(a / f), read(b / f)) << f;  // byte for byte
   }
-  EXPECT_FALSE(fs::exists(a / "demo_002.csv"));
-  const std::string csv = read(a / "demo_000.csv");
+  EXPECT_FALSE(fs::exists(a / "demo_03.csv"));
+  const std::string csv = read(a / "demo_01.csv");
   EXPECT_EQ(csv.rfind("t,wam.x,wam.y,wam.z,schunk.x,schunk.y,schunk.z,box.x,box.y,box.z,wam.contact,schunk.contact,"
                       "label:wam,label:schunk\n",
                       0),
@@ -64,7 +64,7 @@ TEST(TeachCommand, WritesTheDemonstrationSetDeterministically) {
   EXPECT_EQ(r.code, 2) << r.err;
   r = run(dir.path(), "teach box --demos 1 --seed 4 -o '" + a.string() + "' --force");
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_FALSE(fs::exists(a / "demo_001.csv"));
+  EXPECT_FALSE(fs::exists(a / "demo_02.csv"));
   // No MuJoCo log file in the working directory.
   EXPECT_FALSE(fs::exists(dir.path() / "MUJOCO_LOG.TXT"));
 }

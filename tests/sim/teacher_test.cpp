@@ -117,8 +117,8 @@ TEST(BoxTeacher, DemonstrationsFollowTheThesisScript) {
   const TeacherRun run = teach(config("box", 3, 7));
   const DemoSet& set = run.set;
   ASSERT_EQ(set.demos.size(), 3u);
-  EXPECT_EQ(set.demos[0].name, "demo_000.csv");
-  EXPECT_EQ(set.demos[2].name, "demo_002.csv");
+  EXPECT_EQ(set.demos[0].name, "demo_01.csv");
+  EXPECT_EQ(set.demos[2].name, "demo_03.csv");
   EXPECT_EQ(set.task.rate_hz, 100.0);
   for (const auto& d : set.demos) {
     EXPECT_EQ(mp_order(set, d, 0), (std::vector<std::string>{"Init", "Push", "Lift", "MoveLeft", "LetGo"}));

@@ -33,4 +33,8 @@ void check_folder_output(const std::filesystem::path& dir, bool force);
 void write_folder_atomically(const std::filesystem::path& dir, bool force,
                              const std::function<void(const std::filesystem::path&)>& fill);
 
+// Writes `text` to `path` as it is (for the files inside a folder being filled by
+// write_folder_atomically, which makes the whole folder atomic); throws MachineError naming `path`.
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+
 }  // namespace seqsync

@@ -132,6 +132,10 @@ bool valid_feature_name(const std::string& s);
 // ending in .csv, not hidden, without '/', '\\' or control characters, UTF-8. (A set's loader skips
 // hidden *.csv files and refuses other invalid names.)
 bool valid_demo_file_name(const std::string& s);
+// The file name of demonstration `index` (0-based) of `count` that seqsync writes (generate, teach,
+// the Python module): demo_01.csv, demo_02.csv, ..., numbered from 1, zero-padded to the digits of
+// `count` (at least two), so byte-wise order is recording order (demo_001.csv ... demo_100.csv).
+std::string demo_file_name(int index, int count);
 extern const char* const kDemoFileNameRule;  // that rule in words, for messages
 
 }  // namespace seqsync

@@ -22,6 +22,10 @@ namespace seqsync::eval {
 const std::vector<std::string>& approach_names();
 // The learner config of an approach name; false when unknown.
 bool approach_config(const std::string& name, LearnerConfig& out);
+// "" when every name is an approach, else a message for the first that is not, with the valid
+// names: "unknown approach 'implicitt' (approaches: sync, sync-nogate, ...)"; "no approaches" when
+// `names` is empty.
+std::string check_approach_names(const std::vector<std::string>& names);
 
 struct EvalConfig {
   std::string scene = "box";  // a built-in scene's name or a scene file's path
@@ -40,6 +44,9 @@ struct EvalConfig {
   std::vector<std::string> faults;
   // Called after every finished trial (from worker threads, serialised): done, total.
   std::function<void(int, int)> progress;
+  // Called after every reproduction with the model it ran (from worker threads, concurrently: the
+  // callee serialises what it shares): trial, approach, model, run. eval --keep-runs writes them.
+  std::function<void(int, const std::string&, const SkillModel&, const ReproduceRun&)> on_run;
 };
 
 std::string check(const EvalConfig& config);
@@ -96,8 +103,9 @@ EvalResult evaluate(const EvalConfig& config);
 // scene), calling `on_switch` at its switches: the same demonstrations, model, offsets and noise,
 // so the same run as in evaluate(config) (for pictures of a failed trial). Throws ConfigError on
 // a bad config, trial or approach.
+// `model`, when given, receives the model the run learned.
 ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string& approach, sim::Simulation& simulation,
-                         const ReproduceConfig::SwitchCallback& on_switch = {});
+                         const ReproduceConfig::SwitchCallback& on_switch = {}, SkillModel* model = nullptr);
 
 // The 95% Wilson score interval of k successes in n trials.
 std::pair<double, double> wilson95(int k, int n);
@@ -112,11 +120,5 @@ std::map<std::string, double> versus_sync(const EvalResult& result);
 
 // The seed of trial `trial` (its teacher, segmenter, learner folds and noise).
 std::uint64_t trial_seed(std::uint64_t seed, int trial);
-
-// A segmented set whose MPs carry the names of the reference MPs they match (score_segmentation's
-// matching; goals renamed with them), so the scene's outcome rules, which name its MPs ("reached
-// left.Retreat"), judge a model learned from the Segmenter's labels as one learned from the
-// teacher's. A flow whose renaming would merge two MPs keeps its found names.
-DemoSet named_after(const DemoSet& segmented, const DemoSet& truth);
 
 }  // namespace seqsync::eval

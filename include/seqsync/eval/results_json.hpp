@@ -19,4 +19,10 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run);
 // `seqsync eval --json`: {"scene", "trials", "labels", "seed", "approaches"}.
 nlohmann::json eval_json(const EvalResult& result);
 
+// config.json of `eval -o DIR`: everything evaluate() needs to run the same trials again
+// (docs/formats.md), scene files by absolute path. Progress and on_run callbacks are not part of it.
+nlohmann::json eval_config_json(const EvalConfig& config);
+// Reads it back; throws InputError naming `file` and the field.
+EvalConfig eval_config_from_json(const std::string& text, const std::string& file);
+
 }  // namespace seqsync::eval

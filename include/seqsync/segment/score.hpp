@@ -58,4 +58,11 @@ DemoSet merge_rest(const DemoSet& set, const std::string& rest_label);
 // The matched name of found MP k of a flow in the reference ("" when unmatched).
 std::string matched_name(const DemoSet& reference, const FlowScore& score, int k);
 
+// `found` with its MPs renamed to the reference MPs they match (`score`, from score_segmentation of
+// the two; goals renamed with them; label ids unchanged). Used by eval --labels segmented, so the
+// scene's outcome rules, which name MPs ("reached left.Retreat"), judge a model learned from the
+// Segmenter's labels as one learned from the teacher's, and by segment-score -o. An MP that matches
+// nothing keeps its name; a flow whose renaming would merge two MPs keeps all its found names.
+DemoSet named_after(const DemoSet& found, const DemoSet& reference, const SegmentationScore& score);
+
 }  // namespace seqsync

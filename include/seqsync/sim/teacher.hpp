@@ -52,7 +52,7 @@ struct Perturbation {
 };
 
 struct TeacherRun {
-  DemoSet set;                    // demonstrations demo_000.csv, demo_001.csv, ...
+  DemoSet set;                    // demonstrations demo_01.csv, demo_02.csv, ... (demo_file_name)
   std::vector<Outcome> outcomes;  // per demonstration
 };
 

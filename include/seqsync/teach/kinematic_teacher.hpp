@@ -66,7 +66,7 @@ std::string check(const KinematicTeacherConfig& config);
 // over the stroke; the strokes stop once the depth reaches the 30 mm target, which happens in
 // stroke 2 to 5 (clamped). After the last Pull each hand waits its own U(0.3, 2.5) s (at least
 // 0.2 s apart) and starts Release (up and away, contact 0).
-// Demonstrations are named demo_01.csv, ...; labelled at the MP onsets.
+// Demonstrations are named demo_01.csv, ... (demo_file_name); labelled at the MP onsets.
 DemoSet teach_kinematic(const KinematicTeacherConfig& config);
 
 }  // namespace seqsync

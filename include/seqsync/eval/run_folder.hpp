@@ -1,0 +1,25 @@
+// A run folder: what `seqsync reproduce` writes for one closed-loop run, and `eval --keep-runs`
+// for every trial and approach (docs/formats.md, "seqsync reproduce").
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "seqsync/eval/activation_chart.hpp"
+#include "seqsync/eval/reproduce.hpp"
+#include "seqsync/learn/skill_model.hpp"
+
+namespace seqsync::eval {
+
+// One activation row per flow of `model`: its MP names and per tick of `run` its active node.
+std::vector<ActivationRow> activation_rows(const SkillModel& model, const ReproduceRun& run);
+
+// Writes into the existing folder `dir`: activations.csv (t, then one column per flow with its
+// active MP, empty before its start), features.csv (the demonstration-set CSV layout, labelled with
+// the active MPs), activations.svg (titled "<approach> on <scene_name>") and result.json
+// (run_json). Throws MachineError naming the file that cannot be written.
+void write_run_files(const std::filesystem::path& dir, const SkillModel& model, const ReproduceRun& run,
+                     const std::string& scene_name);
+
+}  // namespace seqsync::eval
