@@ -66,7 +66,7 @@ seqsync_add_stage(sequence SOURCES src/sequence/sequence_graph.cpp DEPS seqsync:
 seqsync_add_stage(sync SOURCES src/sync/sync_points.cpp src/sync/order_constraints.cpp src/sync/sync_json.cpp
   DEPS seqsync::sequence)
 file(GLOB SEQSYNC_CLASSIFIER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/learn/classifiers/*.cpp)  # one file per classifier row
-seqsync_add_stage(learn SOURCES src/learn/classifier.cpp src/learn/classifier_registry.cpp ${SEQSYNC_CLASSIFIER_SOURCES} src/learn/decision.cpp src/learn/learner.cpp src/learn/hierarchy.cpp src/learn/skill_model.cpp src/learn/graph_dot.cpp src/learn/model_io.cpp
+seqsync_add_stage(learn SOURCES src/learn/classifier.cpp src/learn/classifier_registry.cpp ${SEQSYNC_CLASSIFIER_SOURCES} src/learn/decision.cpp src/learn/switch_score.cpp src/learn/learner.cpp src/learn/hierarchy.cpp src/learn/skill_model.cpp src/learn/graph_dot.cpp src/learn/model_io.cpp
   DEPS seqsync::sync PRIVATE_DEPS nlohmann_json::nlohmann_json ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY} Threads::Threads)
 target_include_directories(seqsync_learn PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
 seqsync_add_stage(execute SOURCES src/execute/executor.cpp DEPS seqsync::learn)

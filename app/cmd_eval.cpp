@@ -14,6 +14,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/eval/evaluate.hpp"
+#include "seqsync/eval/result_columns.hpp"
 #include "seqsync/eval/results_json.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/sim/scene.hpp"
@@ -76,11 +77,7 @@ std::string eval_table(const eval::EvalResult& r) {
                   s.error_cases.wrong_successor, s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
     out += buf;
   }
-  out +=
-      "error cases, summed over the trials (docs/evaluation.md): early/late = switched before the teacher's "
-      "condition held / over 1 s after it,\nwrong = to another MP than the demonstrated successor, async = a sync "
-      "point's members on different ticks, stuck = left waiting by\nanother flow's early switch (strict counts: a "
-      "success can have some)\n";
+  out += "columns (error cases, summed over the trials; docs/evaluation.md):\n" + eval::result_columns_text();
   if (!r.config.faults.empty()) {
     std::string faults;
     for (const auto& f : r.config.faults) faults += (faults.empty() ? "" : ", ") + f;
@@ -134,6 +131,8 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("-o,--output", opt->output, "Also write results.json and trials.csv to this folder");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   add_max_memory_option(sub, opt->max_memory);
+  sub->footer("The table's columns (also in results.json and trials.csv, named as in docs/formats.md):\n" +
+              eval::result_columns_text());
   return [opt]() {
     opt->config.scene = opt->scene;
     opt->config.approaches = split_list(opt->approaches);

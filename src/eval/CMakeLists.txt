@@ -4,7 +4,7 @@
 include(${PROJECT_SOURCE_DIR}/src/sim/mujoco.cmake)
 
 seqsync_add_stage(eval
-  SOURCES ground_truth.cpp reproduce.cpp evaluate.cpp activation_chart.cpp report.cpp results_json.cpp demo.cpp
+  SOURCES ground_truth.cpp reproduce.cpp evaluate.cpp activation_chart.cpp trajectory_chart.cpp sync_histogram.cpp switch_score_chart.cpp result_columns.cpp report.cpp results_json.cpp demo.cpp
   DEPS seqsync::sim seqsync::segment nlohmann_json::nlohmann_json
   PRIVATE_DEPS mujoco::mujoco)
 

@@ -17,23 +17,31 @@ std::string fmt(double v) {
   return buf;
 }
 
-// A colour-blind-friendly palette (Okabe-Ito), then greys.
-const char* colour(int k) {
+// A time attribute that reads back as the same double (tests compare it with run data).
+std::string exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+const char* mp_colour(int k) {
   static const char* palette[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7",
                                   "#56B4E9", "#D55E00", "#F0E442", "#999999"};
   return palette[k % 8];
 }
 
-}  // namespace
-
 std::string activation_svg(const std::vector<double>& t, const std::vector<ActivationRow>& rows,
-                           const std::string& title) {
+                           const std::string& title, const ActivationOptions& options) {
   const double left = 90, right = 20, top = title.empty() ? 10 : 34, row_h = 34, axis_h = 40, legend_h = 28;
   const double width = 760;
   const double plot_w = width - left - right;
-  const double height = top + row_h * rows.size() + axis_h + legend_h;
+  const double events_h = options.events.empty() ? 0 : 18;
+  const double height = top + row_h * rows.size() + axis_h + legend_h + events_h;
   const double t0 = t.empty() ? 0.0 : t.front();
-  const double t1 = t.empty() ? 1.0 : std::max(t.back(), t0 + 1e-9);
+  double t1 = t.empty() ? 1.0 : std::max(t.back(), t0 + 1e-9);
+  if (options.t_end > t1) t1 = options.t_end;
   auto x_of = [&](double time) { return left + plot_w * (time - t0) / (t1 - t0); };
 
   std::map<std::string, int> colours;
@@ -43,7 +51,8 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
 
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(width) + "\" height=\"" + fmt(height) +
                     "\" viewBox=\"0 0 " + fmt(width) + " " + fmt(height) +
-                    "\" font-family=\"sans-serif\" font-size=\"12\" class=\"activation-chart\">\n";
+                    "\" font-family=\"sans-serif\" font-size=\"12\" class=\"activation-chart\" data-t0=\"" + exact(t0) +
+                    "\" data-t1=\"" + exact(t1) + "\">\n";
   if (!title.empty())
     svg += "<text x=\"" + fmt(left) + "\" y=\"20\" font-weight=\"bold\">" + escape(title) + "</text>\n";
   for (size_t r = 0; r < rows.size(); ++r) {
@@ -61,7 +70,7 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
         const double xb = j < t.size() ? x_of(t[j]) : x_of(t1);
         const std::string& mp = row.mps[node];
         svg += "<rect x=\"" + fmt(xa) + "\" y=\"" + fmt(y + 4) + "\" width=\"" + fmt(std::max(0.5, xb - xa)) +
-               "\" height=\"" + fmt(row_h - 8) + "\" fill=\"" + colour(colours[mp]) + "\"><title>" + escape(row.flow) +
+               "\" height=\"" + fmt(row_h - 8) + "\" fill=\"" + mp_colour(colours[mp]) + "\"><title>" + escape(row.flow) +
                ": " + escape(mp) + " from " + fmt(t[i]) + " s</title></rect>\n";
         if (xb - xa > 7.0 * static_cast<double>(mp.size()))
           svg += "<text x=\"" + fmt(xa + 4) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" fill=\"white\">" + escape(mp) +
@@ -69,6 +78,19 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
       }
       i = j;
     }
+  }
+  // Sync events: a dashed line across the row at the switch (solid where the whole group switched
+  // on that tick), with the group's number above.
+  for (const SyncEvent& e : options.events) {
+    if (e.row < 0 || e.row >= static_cast<int>(rows.size())) continue;
+    const double x = x_of(e.time), y = top + row_h * e.row;
+    svg += "<g class=\"sync-event\" data-time=\"" + exact(e.time) + "\" data-row=\"" + std::to_string(e.row) +
+           "\" data-group=\"" + std::to_string(e.group) + "\"><title>" + escape(e.label) + " at " + fmt(e.time) +
+           " s (sync group " + std::to_string(e.group + 1) + (e.joint ? ", all members on this tick" : ", not joint") +
+           ")</title><line x1=\"" + fmt(x) + "\" y1=\"" + fmt(y + 1) + "\" x2=\"" + fmt(x) + "\" y2=\"" +
+           fmt(y + row_h - 1) + "\" stroke=\"black\" stroke-width=\"2\"" +
+           (e.joint ? "" : " stroke-dasharray=\"3,2\"") + "/><text x=\"" + fmt(x + 2) + "\" y=\"" + fmt(y + 10) +
+           "\" font-size=\"9\">SP" + std::to_string(e.group + 1) + "</text></g>\n";
   }
   // Time axis.
   const double ay = top + row_h * rows.size() + 6;
@@ -87,12 +109,58 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   double lx = left;
   const double ly = ay + 40;
   for (const auto& [mp, k] : colours) {
-    svg += "<rect x=\"" + fmt(lx) + "\" y=\"" + fmt(ly) + "\" width=\"12\" height=\"12\" fill=\"" + colour(k) + "\"/>";
+    svg += "<rect x=\"" + fmt(lx) + "\" y=\"" + fmt(ly) + "\" width=\"12\" height=\"12\" fill=\"" + mp_colour(k) + "\"/>";
     svg += "<text x=\"" + fmt(lx + 16) + "\" y=\"" + fmt(ly + 11) + "\">" + escape(mp) + "</text>\n";
     lx += 30 + 7.0 * static_cast<double>(mp.size());
   }
+  if (!options.events.empty()) {
+    const double ey = ly + 22;
+    svg += "<line x1=\"" + fmt(left + 5) + "\" y1=\"" + fmt(ey) + "\" x2=\"" + fmt(left + 5) + "\" y2=\"" +
+           fmt(ey + 12) + "\" stroke=\"black\" stroke-width=\"2\"/><text x=\"" + fmt(left + 14) + "\" y=\"" +
+           fmt(ey + 11) +
+           "\">SPk: a switch along a member of sync group k (solid: every member flow switched on that tick; "
+           "dashed: not)</text>\n";
+  }
   svg += "</svg>\n";
   return svg;
+}
+
+std::vector<SyncEvent> sync_events(const SkillModel& model, const ReproduceRun& run,
+                                   const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis) {
+  // The MP name of a graph's MP id or a model's node (kNoMp / -1: a start, "").
+  auto graph_mp = [&](int flow, int mp) { return mp < 0 ? std::string() : graphs[flow].mp_names[mp]; };
+  auto node_mp = [&](int flow, int node) { return node < 0 ? std::string() : model.flows[flow].nodes[node].mp; };
+  std::vector<SyncEvent> events;
+  for (size_t g = 0; g < analysis.groups.size(); ++g) {
+    std::map<int, bool> member_flows;  // flow -> switched along a member on the current tick
+    for (const TransitionId& m : analysis.groups[g]) member_flows[m.flow] = false;
+    const size_t first = events.size();
+    for (const SwitchRecord& s : run.switches) {
+      if (s.flow >= static_cast<int>(graphs.size()) || s.flow >= static_cast<int>(model.flows.size())) continue;
+      for (const TransitionId& m : analysis.groups[g]) {
+        if (m.flow != s.flow || graph_mp(m.flow, m.from) != node_mp(s.flow, s.from) ||
+            graph_mp(m.flow, m.to) != node_mp(s.flow, s.to))
+          continue;
+        SyncEvent e;
+        e.row = s.flow;
+        e.time = s.time;
+        e.group = static_cast<int>(g);
+        e.label = model.flows[s.flow].name + ": " + (s.from < 0 ? std::string("start") : node_mp(s.flow, s.from)) +
+                  " -> " + node_mp(s.flow, s.to);
+        events.push_back(std::move(e));
+        break;
+      }
+    }
+    // Joint: every member flow has an event of this group on that tick.
+    for (size_t i = first; i < events.size(); ++i) {
+      std::map<int, bool> seen = member_flows;
+      for (size_t j = first; j < events.size(); ++j)
+        if (events[j].time == events[i].time) seen[events[j].row] = true;
+      events[i].joint = std::all_of(seen.begin(), seen.end(), [](const auto& f) { return f.second; });
+    }
+  }
+  std::stable_sort(events.begin(), events.end(), [](const SyncEvent& a, const SyncEvent& b) { return a.time < b.time; });
+  return events;
 }
 
 }  // namespace seqsync::eval

@@ -66,6 +66,11 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
   const DemoSet segmented = apply_segmentation(truth, segment(truth, sc));
   save_demo_set(segmented, dir / name / "segmented", false);
   report.segmentation = score_segmentation(segmented, truth, ScoreConfig{});
+  for (size_t c = 0; c < segmented.mp_names.size(); ++c) {
+    report.segmented_matched.emplace_back();
+    for (size_t k = 0; k < segmented.mp_names[c].size(); ++k)
+      report.segmented_matched.back().push_back(matched_name(truth, report.segmentation.flows[c], static_cast<int>(k)));
+  }
   log("segmented");
 
   report.graphs = build_sequence_graphs(truth);
@@ -112,12 +117,16 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
     rc.noise = 0.002;
     rc.seed = config.seed;
     if (lc.approach != Approach::combination) rc.start_offsets = report.run_offsets;  // it starts all flows together
-    if (approach == "sync") rc.on_switch = picture;
+    if (approach == "sync") {
+      rc.on_switch = picture;
+      rc.record_switch_scores = true;  // the report's classifier confidence
+    }
     report.runs.emplace(approach, reproduce(model, simulation, rc));
     if (approach == "sync") picture(simulation, report.runs.at(approach).outcome.detail);
     report.models.emplace(approach, model);
   }
   log("learned and reproduced " + std::to_string(report.approaches.size()) + " approaches");
+  report.demos = truth;
 
   const EvalConfig ec = scene_eval_config(config, scene_name);
   report.eval = evaluate(ec);
@@ -159,7 +168,8 @@ DemoResult run_demo(const DemoConfig& config, const std::filesystem::path& outpu
   DemoResult result;
   write_folder_atomically(output, force, [&](const std::filesystem::path& dir) {
     for (const std::string& name : config.scenes) result.scenes.push_back(demo_scene(name, config, dir));
-    write_text(dir / "report.html", report_html(result.scenes, "seqsync: synchronisation points for bimanual skills"));
+    write_text(dir / "report.html", report_html(result.scenes, "seqsync: synchronisation points for bimanual skills",
+                                                        current_provenance(config.seed)));
   });
   result.report = std::filesystem::absolute(output) / "report.html";
   return result;

@@ -223,6 +223,8 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
     out.error_cases = r.error_cases;
     out.sync_gaps = r.sync_gaps;
     out.sync_group_violations = r.sync_group_violations;
+    out.switches = static_cast<int>(
+        std::count_if(r.switches.begin(), r.switches.end(), [](const SwitchRecord& s) { return s.from >= 0; }));
     out.stalled = std::any_of(r.stalled_at.begin(), r.stalled_at.end(), [](double s) { return !std::isnan(s); });
     runs.push_back(std::move(out));
   }

@@ -8,6 +8,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/option_text.hpp"
 #include "seqsync/data/text_fields.hpp"
+#include "seqsync/learn/switch_score.hpp"
 
 namespace seqsync::eval {
 
@@ -120,6 +121,19 @@ void knock_object(sim::Simulation& sim, const Eigen::Vector3d& velocity) {
   for (int a = 0; a < 3; ++a) d->qvel[dof + a] = velocity[a];
 }
 
+// Appends every flow's switch score at this tick: the classifier of the node it runs before the
+// step decides, on the features the executor is about to see (NaN before the start or without a
+// classifier of the node's own).
+void record_switch_scores(const SkillModel& model, const ExecutorState& state, const double* seen,
+                          DecisionScratch& scratch, ReproduceRun& run) {
+  for (size_t c = 0; c < model.flows.size(); ++c) {
+    const int node = state.flows[c].node;
+    const TransitionClassifier* classifier = node >= 0 ? &model.flows[c].nodes[node].classifier : nullptr;
+    const bool scored = classifier != nullptr && classifier->kind != ClassifierKind::terminal;
+    run.switch_scores[c].push_back(scored ? switch_score(*classifier, seen, scratch) : std::nan(""));
+  }
+}
+
 }  // namespace
 
 ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const ReproduceConfig& config) {
@@ -173,6 +187,12 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   std::vector<double> truth_x(d), seen(d);
   std::vector<std::vector<double>> columns;
   std::vector<int> nodes(model.flows.size(), -1);
+  DecisionScratch score_scratch;
+  if (config.record_switch_scores) {
+    run.switch_scores.resize(model.flows.size());
+    for (const ModelFlow& f : model.flows)
+      for (const ModelNode& n : f.nodes) score_scratch.reserve(n.classifier);
+  }
   const double timeout = sim.timeout();
   while (!sim.outcome().decided() && sim.time() < timeout + 1e-9) {
     const double t = sim.time();
@@ -199,6 +219,7 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
       if (f.kind == Fault::Kind::drop) seen[f.feature] = std::nan("");
       if (f.kind == Fault::Kind::nan) std::fill(seen.begin(), seen.end(), std::nan(""));
     }
+    if (config.record_switch_scores) record_switch_scores(model, state, seen.data(), score_scratch, run);
     const StepResult r = step(model, state, t, seen.data(), d);
     if (r == StepResult::input_rejected) ++run.rejected_steps;
     std::string switched;

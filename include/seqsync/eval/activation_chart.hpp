@@ -2,10 +2,13 @@
 // time, as a self-contained SVG.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "seqsync/data/text_fields.hpp"
+#include "seqsync/eval/reproduce.hpp"
+#include "seqsync/sync/sync_points.hpp"
 
 namespace seqsync::eval {
 
@@ -17,9 +20,38 @@ struct ActivationRow {
 
 using seqsync::xml_escape;  // data/text_fields.hpp
 
+// The colour of the k-th MP name of a chart (Okabe-Ito, colour-blind friendly, then greys): every
+// chart of the report colours MPs through it.
+const char* mp_colour(int k);
+
+// A synchronisation event: row `row` switched along a member of sync group `group` at `time`.
+// `joint`: every member flow of the group switched on that tick.
+struct SyncEvent {
+  int row = 0;
+  double time = 0.0;  // s
+  int group = 0;
+  bool joint = false;
+  std::string label;  // "left: FrontOfChest -> AboveHead"
+};
+
+struct ActivationOptions {
+  // The time axis's end (s): the charts of one scene share the longest run's, so widths compare.
+  // NaN (or before the last tick): the chart's own last tick.
+  double t_end = std::numeric_limits<double>::quiet_NaN();
+  std::vector<SyncEvent> events;  // marked on their rows (class "sync-event")
+};
+
 // t: tick times (s), one per entry of every row's nodes. title: a heading ("" for none).
-// MPs with the same name get the same colour in every row.
+// MPs with the same name get the same colour in every row. The <svg> carries the axis's extent
+// (data-t0, data-t1, in s).
 std::string activation_svg(const std::vector<double>& t, const std::vector<ActivationRow>& rows,
-                           const std::string& title = "");
+                           const std::string& title = "", const ActivationOptions& options = {});
+
+// The switches of `run` (of `model`) along the members of the sync groups of `analysis`, whose
+// transitions are named by `graphs`' MP names: model nodes match by MP name, so every approach
+// learned from those labels is marked alike (a baseline's switches at the demonstrated SPs too).
+// One event per switch, row = the switch's flow, in time order.
+std::vector<SyncEvent> sync_events(const SkillModel& model, const ReproduceRun& run,
+                                   const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis);
 
 }  // namespace seqsync::eval

@@ -59,6 +59,7 @@ struct TrialRun {
   std::vector<std::optional<long>> sync_gaps;
   int sync_group_violations = 0;  // ReproduceRun::sync_group_violations
   bool stalled = false;           // a flow's status was `stalled` at some tick
+  int switches = 0;               // MP switches of all flows (starts not counted)
 };
 
 struct ApproachSummary {

@@ -3,6 +3,7 @@
 // charts of every approach, success rates with intervals, error-case counts and scene pictures.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -34,11 +35,27 @@ struct SceneReport {
   std::vector<ScenePicture> pictures;
   // Per approach with a failed evaluation trial: its first one, re-run, at the end of the run.
   std::vector<ScenePicture> failure_pictures;
+  DemoSet demos;  // the teacher's demonstrations (their trajectories); may be empty
+  // Per flow, per MP id of the Segmenter's labels: the teacher's MP it matches (segment-score's
+  // matching, matched_name), "" when none.
+  std::vector<std::vector<std::string>> segmented_matched;
 };
+
+// Where and how a report was made: shown at its top.
+struct ReportProvenance {
+  std::string version;  // seqsync's (version.hpp)
+  std::string command;  // the command line that made it
+  std::string date;     // UTC, ISO 8601
+  std::string machine;  // hostname, cores, CPU model
+  std::uint64_t seed = 0;
+};
+// This process's provenance: the version, its command line (/proc/self/cmdline), now, this machine.
+ReportProvenance current_provenance(std::uint64_t seed);
 
 // The HTML report. Sequence graphs are drawn with Graphviz `dot` when it is installed (else
 // their DOT source is shown).
-std::string report_html(const std::vector<SceneReport>& scenes, const std::string& title);
+std::string report_html(const std::vector<SceneReport>& scenes, const std::string& title,
+                        const ReportProvenance& provenance = {});
 
 // A synchronisation table (means or variances) as an HTML table; SP cells are highlighted.
 std::string sync_table_html(const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis, int fa, int fb,

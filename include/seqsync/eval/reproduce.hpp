@@ -56,6 +56,9 @@ struct ReproduceConfig {
   using SwitchCallback = std::function<void(const sim::Simulation&, const std::string&)>;
   SwitchCallback on_switch;
   std::vector<Fault> faults;
+  // Record every tick's switch score of each flow's active classifier (ReproduceRun::switch_scores),
+  // computed beside the executor's step, not in it.
+  bool record_switch_scores = false;
 };
 
 std::string check(const ReproduceConfig& config, const SkillModel& model);
@@ -88,6 +91,11 @@ struct ReproduceRun {
   // Per flow: the first time its status was `stalled` (NaN: never), and since when it had been in
   // its MP then.
   std::vector<double> stalled_at, stalled_since;
+  // With ReproduceConfig::record_switch_scores: switch_scores[c][tick], learn/switch_score.hpp's
+  // score of the classifier of the node flow c ran at the tick's start, on the features the
+  // executor saw (NaN before the flow's start, or when the node has no classifier of its own:
+  // terminal, as every flow node of the hierarchical and combination approaches). Else empty.
+  std::vector<std::vector<double>> switch_scores;
 };
 
 // Runs `model` in `sim` (reset first) until the outcome is decided or the simulation's timeout.

@@ -47,6 +47,9 @@ struct ClassifierRow {
   Eigen::Index (*work_size)(const TransitionClassifier& c) noexcept;
   void (*values)(const TransitionClassifier& c, DecisionScratch& scratch) noexcept;
   int (*choose)(const TransitionClassifier& c, DecisionScratch& scratch) noexcept;
+  // How strongly the decision values in scratch.dec favour switching: the margin of the best
+  // switch over staying, > 0 where choose() switches (for two classes exactly; learn/switch_score.hpp).
+  double (*switch_margin)(const TransitionClassifier& c, const DecisionScratch& scratch) noexcept;
 
   // Model file: the type's own fields (beside kind, features, mean, scale, labels, C and
   // cv_accuracy, which every trained classifier has), written and read. read() gets the

@@ -14,6 +14,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "cross_validation.hpp"
@@ -231,6 +232,14 @@ int choose(const TransitionClassifier& c, DecisionScratch& s) noexcept {
   return pick(s.dec, c.threshold, c.threshold.size(), c.labels);
 }
 
+// The predicted progress beyond its threshold of the successor closest to switching (>= 0 where
+// choose() switches).
+double switch_margin(const TransitionClassifier& c, const DecisionScratch& s) noexcept {
+  double best = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index r = 0; r < c.threshold.size(); ++r) best = std::max(best, s.dec[r] - c.threshold[r]);
+  return best;
+}
+
 // ---- model file ----
 
 void write(const TransitionClassifier& c, nlohmann::json& j) {
@@ -269,6 +278,7 @@ const ClassifierRow& classifier_row_progress() {
                                  &work_size,
                                  &values,
                                  &choose,
+                                 &switch_margin,
                                  {"gamma", "sv", "alpha", "bias", "threshold"},
                                  &write,
                                  &read};

@@ -6,7 +6,9 @@
 // under one global mutex right after srand(derive_seed(seed, kLinearStream, grid point, fold)).
 #include <linear.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -178,6 +180,22 @@ int choose(const TransitionClassifier& c, DecisionScratch& s) noexcept {
   return c.labels[static_cast<std::size_t>(first_argmax(s.dec, nr_class))];
 }
 
+// The logit of switching: with two classes liblinear's value is the log-odds of labels[0], so
+// the margin's logistic is liblinear's probability of switching (predict_probability); with more,
+// the best successor's value over the stay class's (one-vs-rest rows).
+double switch_margin(const TransitionClassifier& c, const DecisionScratch& s) noexcept {
+  const int nr_class = c.num_classes();
+  if (nr_class == 2) return c.labels[0] == kStay ? -s.dec[0] : s.dec[0];
+  int stay = -1;
+  for (int r = 0; r < nr_class; ++r)
+    if (c.labels[static_cast<std::size_t>(r)] == kStay) stay = r;
+  if (stay < 0) return std::numeric_limits<double>::infinity();
+  double best = -std::numeric_limits<double>::infinity();
+  for (int r = 0; r < nr_class; ++r)
+    if (r != stay) best = std::max(best, s.dec[r] - s.dec[stay]);
+  return best;
+}
+
 // ---- model file ----
 
 void write(const TransitionClassifier& c, nlohmann::json& j) {
@@ -203,6 +221,7 @@ const ClassifierRow& classifier_row_sparse_lr() {
                                  &work_size,
                                  &values,
                                  &choose,
+                                 &switch_margin,
                                  {"w", "bias"},
                                  &write,
                                  &read};

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -373,6 +374,27 @@ int choose(const TransitionClassifier& c, DecisionScratch& s) noexcept {
   return c.labels[static_cast<std::size_t>(vote(c.num_classes(), s.dec.data(), s.votes))];
 }
 
+// The one-vs-one values between staying and each successor class, oriented towards the
+// successor (libsvm's pair (i < j) votes for class i when its value is > 0): the largest. With two
+// classes the sign is the vote (a value of exactly 0 votes for the second class). Without a stay
+// class the classifier always switches: +infinity.
+double switch_margin(const TransitionClassifier& c, const DecisionScratch& s) noexcept {
+  const int nr_class = c.num_classes();
+  int stay = -1;
+  for (int i = 0; i < nr_class; ++i)
+    if (c.labels[static_cast<std::size_t>(i)] == kStay) stay = i;
+  if (stay < 0) return std::numeric_limits<double>::infinity();
+  double best = -std::numeric_limits<double>::infinity();
+  int pair = 0;
+  for (int i = 0; i < nr_class; ++i) {
+    for (int j = i + 1; j < nr_class; ++j, ++pair) {
+      if (i == stay) best = std::max(best, -s.dec[pair]);
+      if (j == stay) best = std::max(best, s.dec[pair]);
+    }
+  }
+  return best;
+}
+
 // ---- model file ----
 
 void write(const TransitionClassifier& c, nlohmann::json& j) {
@@ -410,6 +432,7 @@ const ClassifierRow& classifier_row_svm() {
                                  &work_size,
                                  &values,
                                  &choose,
+                                 &switch_margin,
                                  {"gamma", "n_sv", "rho", "sv", "sv_coef"},
                                  &write,
                                  &read};
