@@ -196,7 +196,7 @@ std::string switch_scores_html(const SceneReport& s, double t_end) {
   }
   return "<h4>The sync run's classifiers</h4>\n<p>Per flow, the switch score of the active MP's classifier at "
          "every tick (the logistic of its margin for switching over staying: above 0.5 it chooses to switch; a "
-         "synchronised switch also waits for its partners).</p>\n" +
+         "switch at a sync group or an order constraint may then wait for the other flow).</p>\n" +
          switch_score_svg(run->second.t, rows, "sync: switch score", t_end);
 }
 

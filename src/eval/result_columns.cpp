@@ -42,7 +42,9 @@ std::string result_columns_text() {
   std::string out;
   for (const ResultColumn& c : result_columns()) {
     if (*c.table == '\0') continue;
-    out += "  " + std::string(c.table) + std::string(width - std::strlen(c.table) + 2, ' ') + c.description + "\n";
+    const bool renamed = std::strcmp(c.id, c.table) != 0;  // JSON and trials.csv use the id
+    out += "  " + std::string(c.table) + std::string(width - std::strlen(c.table) + 2, ' ') + c.description +
+           (renamed ? std::string(" (JSON: ") + c.id + ")" : std::string()) + "\n";
   }
   return out;
 }

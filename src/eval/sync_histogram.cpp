@@ -27,7 +27,7 @@ std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<Seq
   // The axis: symmetric about 0, covering the data, the threshold lines and the band.
   double r = std::max(1.5 * thr, std::abs(pair.mean) + band);
   for (double d : diffs) r = std::max(r, std::abs(d) * 1.05);
-  const double bin = thr / 4;
+  const double bin = thr / 8;
   const int bins = static_cast<int>(std::ceil(2 * r / bin));
   r = bins * bin / 2;
   std::vector<int> counts(static_cast<size_t>(bins), 0);
@@ -84,7 +84,12 @@ std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<Seq
 
 std::vector<const TransitionPair*> histogram_pairs(const SyncAnalysis& analysis, int others) {
   std::vector<const TransitionPair*> sps, rest;
-  for (const TransitionPair& p : analysis.pairs) (p.sync ? sps : rest).push_back(&p);
+  for (const TransitionPair& p : analysis.pairs) {
+    if (p.sync)
+      sps.push_back(&p);
+    else if (!p.a.is_start() && !p.b.is_start())  // flow starts are never SPs: no near miss
+      rest.push_back(&p);
+  }
   std::stable_sort(rest.begin(), rest.end(),
                    [](const TransitionPair* a, const TransitionPair* b) { return std::abs(a->mean) < std::abs(b->mean); });
   if (static_cast<int>(rest.size()) > others) rest.resize(static_cast<size_t>(std::max(0, others)));

@@ -7,11 +7,14 @@
 #include <libsvm/svm.h>
 #include <linear.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
 
 #include "seqsync/learn/classifier.hpp"
+#include "seqsync/learn/switch_score.hpp"
 
 namespace seqsync {
 namespace {
@@ -428,6 +431,116 @@ TEST(DecisionTest, TieBreakingFollowsTheLibraries) {
   lr.bias_w = vec({0.5, 0.7, 0.7});  // first maximum wins
   scratch.reserve(lr);
   EXPECT_EQ(decide(lr, x, scratch), 1);
+}
+
+// The switch margin (learn/switch_score.hpp) of a two-class classifier against its decision: its
+// sign is the choice of decide() (libsvm's and liblinear's, checked above), and the score is its
+// logistic. Returns how many points switch and stay, so callers can check both occur.
+std::pair<int, int> expect_margin_agrees(const TransitionClassifier& c, const Eigen::MatrixXd& Q) {
+  DecisionScratch scratch;
+  scratch.reserve(c);
+  int switching = 0, staying = 0;
+  for (Eigen::Index q = 0; q < Q.cols(); ++q) {
+    const double* x = Q.col(q).data();
+    const double margin = switch_margin(c, x, scratch);
+    const bool switches = decide(c, x, scratch) != kStay;
+    EXPECT_EQ(margin > 0, switches) << "query " << q << " margin " << margin;
+    const double score = switch_score(c, x, scratch);
+    EXPECT_NEAR(score, 1.0 / (1.0 + std::exp(-margin)), 1e-15);
+    (switches ? switching : staying)++;
+  }
+  return {switching, staying};
+}
+
+TEST(SwitchScoreTest, SvmTwoClassMarginSignIsTheDecision) {
+  for (const std::vector<int>& labels : {std::vector<int>{0, 1}, std::vector<int>{1, 0}}) {  // stay first, second
+    const Samples s = make_blobs(6, kFeatures3, kTwoCentres, labels, 120, 1.0, 61);
+    const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::svm), 5);
+    ASSERT_EQ(c.kind, ClassifierKind::svm);
+    const auto [switching, staying] = expect_margin_agrees(c, make_queries(6, kFeatures3, 3.0, 300, 62));
+    EXPECT_GT(switching, 20);
+    EXPECT_GT(staying, 20);
+  }
+}
+
+// For two classes the logistic of the margin is liblinear's own probability of switching.
+TEST(SwitchScoreTest, SparseLrTwoClassScoreIsLiblinearsProbability) {
+  for (const std::vector<int>& labels : {std::vector<int>{0, 1}, std::vector<int>{1, 0}}) {
+    const Samples s = make_blobs(6, kFeatures3, kTwoCentres, labels, 120, 1.0, 71);
+    const TransitionClassifier c =
+        train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::sparse_lr), 8);
+    ASSERT_EQ(c.kind, ClassifierKind::sparse_lr);
+    const Eigen::MatrixXd Q = make_queries(6, kFeatures3, 3.0, 300, 72);
+    const auto [switching, staying] = expect_margin_agrees(c, Q);
+    EXPECT_GT(switching, 20);
+    EXPECT_GT(staying, 20);
+    const LiblinearModel lib(c);
+    DecisionScratch scratch;
+    scratch.reserve(c);
+    const int stay_row = c.labels[0] == kStay ? 0 : 1;
+    for (Eigen::Index q = 0; q < Q.cols(); ++q) {
+      const std::vector<feature_node> node = linear_query(standardised(c, Q.col(q).data()));
+      double prob[2];
+      predict_probability(lib.get(), node.data(), prob);
+      EXPECT_NEAR(switch_score(c, Q.col(q).data(), scratch), 1.0 - prob[stay_row], 1e-12) << "query " << q;
+    }
+  }
+}
+
+// Three classes: the margin is negative exactly where staying wins every one of its pairs in
+// libsvm's vote (then decide() stays; a stay by the tie-break alone has a positive margin).
+TEST(SwitchScoreTest, SvmThreeClassNegativeMarginIsStayWinningEveryPair) {
+  const Samples s = make_blobs(6, kFeatures3, kThreeCentres, {2, 0, 1}, 100, 1.0, 81);
+  const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::svm), 6);
+  ASSERT_EQ(c.num_classes(), 3);
+  const int stay = static_cast<int>(std::find(c.labels.begin(), c.labels.end(), kStay) - c.labels.begin());
+  DecisionScratch scratch;
+  scratch.reserve(c);
+  const Eigen::MatrixXd Q = make_queries(6, kFeatures3, 3.0, 300, 82);
+  int won_all = 0;
+  for (Eigen::Index q = 0; q < Q.cols(); ++q) {
+    const double* x = Q.col(q).data();
+    const double margin = switch_margin(c, x, scratch);
+    const int label = decide(c, x, scratch);  // leaves libsvm's votes in scratch.votes
+    const bool stay_won_all = scratch.votes[stay] == c.num_classes() - 1;
+    if (margin != 0.0) EXPECT_EQ(margin < 0, stay_won_all) << "query " << q << " margin " << margin;
+    if (stay_won_all) EXPECT_EQ(label, kStay);
+    won_all += stay_won_all ? 1 : 0;
+  }
+  EXPECT_GT(won_all, 20);
+  EXPECT_LT(won_all, 280);
+}
+
+TEST(SwitchScoreTest, ProgressMarginSignIsTheDecision) {
+  const Samples s = make_blobs(6, kFeatures3, kTwoCentres, {0, 1}, 120, 1.0, 91);
+  const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::progress), 9);
+  ASSERT_EQ(c.kind, ClassifierKind::progress);
+  DecisionScratch scratch;
+  scratch.reserve(c);
+  const Eigen::MatrixXd Q = make_queries(6, kFeatures3, 3.0, 300, 92);
+  int switching = 0;
+  for (Eigen::Index q = 0; q < Q.cols(); ++q) {
+    const double* x = Q.col(q).data();
+    const double margin = switch_margin(c, x, scratch);
+    const bool switches = decide(c, x, scratch) != kStay;
+    EXPECT_EQ(margin >= 0, switches) << "query " << q;  // progress switches once it reaches its threshold
+    switching += switches ? 1 : 0;
+  }
+  EXPECT_GT(switching, 5);
+}
+
+TEST(SwitchScoreTest, TerminalAndConstantScores) {
+  TransitionClassifier terminal;
+  DecisionScratch scratch;
+  scratch.reserve(terminal);
+  const double x[1] = {0.5};
+  EXPECT_EQ(switch_score(terminal, x, scratch), 0.0);
+  TransitionClassifier constant;
+  constant.kind = ClassifierKind::constant;
+  constant.constant_class = 1;
+  EXPECT_EQ(switch_score(constant, x, scratch), 1.0);
+  constant.constant_class = kStay;
+  EXPECT_EQ(switch_score(constant, x, scratch), 0.0);
 }
 
 }  // namespace

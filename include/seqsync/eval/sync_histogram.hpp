@@ -11,7 +11,7 @@
 namespace seqsync::eval {
 
 // The histogram of pair.occurrences' differences t_a - t_b (s), one count per matched pair of
-// switches (bars: class "bar", data-count; bin width config.mean_threshold / 4), with the |mean|
+// switches (bars: class "bar", data-count; bin width config.mean_threshold / 8), with the |mean|
 // threshold as lines at -+config.mean_threshold (class "mean-threshold"), the variance threshold as
 // a band mean -+ sqrt(config.var_threshold) (class "variance-band"), the observed mean (class
 // "mean") and the pair's statistics as text. graphs name the transitions. The <svg> has class
@@ -19,8 +19,8 @@ namespace seqsync::eval {
 std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<SequenceGraph>& graphs,
                                const SyncConfig& config);
 
-// The pairs the report draws: every synchronisation point, then the `others` non-SP pairs with the
-// smallest |mean| (the nearest misses), in analysis order within each part.
+// The pairs the report draws: every synchronisation point, then the `others` non-SP pairs (flow
+// starts aside) with the smallest |mean| (the nearest misses), in analysis order within each part.
 std::vector<const TransitionPair*> histogram_pairs(const SyncAnalysis& analysis, int others = 3);
 
 }  // namespace seqsync::eval
