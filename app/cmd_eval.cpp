@@ -131,8 +131,7 @@ Runner add_eval(CLI::App& app) {
   sub->add_option("-o,--output", opt->output, "Also write results.json and trials.csv to this folder");
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   add_max_memory_option(sub, opt->max_memory);
-  sub->footer("The table's columns (results.json and trials.csv: docs/formats.md):\n" +
-              eval::result_columns_text());
+  sub->footer("The table's columns (results.json and trials.csv: docs/formats.md):\n" + eval::result_columns_text());
   return [opt]() {
     opt->config.scene = opt->scene;
     opt->config.approaches = split_list(opt->approaches);

@@ -67,11 +67,11 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
       const int node = row.nodes[i];
       if (node >= 0 && node < static_cast<int>(row.mps.size())) {
         const double xa = x_of(t[i]);
-        const double xb = j < t.size() ? x_of(t[j]) : x_of(t1);
+        const double xb = j < t.size() ? x_of(t[j]) : x_of(t.back());  // the run ends at its last tick
         const std::string& mp = row.mps[node];
         svg += "<rect x=\"" + fmt(xa) + "\" y=\"" + fmt(y + 4) + "\" width=\"" + fmt(std::max(0.5, xb - xa)) +
-               "\" height=\"" + fmt(row_h - 8) + "\" fill=\"" + mp_colour(colours[mp]) + "\"><title>" + escape(row.flow) +
-               ": " + escape(mp) + " from " + fmt(t[i]) + " s</title></rect>\n";
+               "\" height=\"" + fmt(row_h - 8) + "\" fill=\"" + mp_colour(colours[mp]) + "\"><title>" +
+               escape(row.flow) + ": " + escape(mp) + " from " + fmt(t[i]) + " s</title></rect>\n";
         if (xb - xa > 7.0 * static_cast<double>(mp.size()))
           svg += "<text x=\"" + fmt(xa + 4) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" fill=\"white\">" + escape(mp) +
                  "</text>\n";
@@ -109,7 +109,8 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   double lx = left;
   const double ly = ay + 40;
   for (const auto& [mp, k] : colours) {
-    svg += "<rect x=\"" + fmt(lx) + "\" y=\"" + fmt(ly) + "\" width=\"12\" height=\"12\" fill=\"" + mp_colour(k) + "\"/>";
+    svg +=
+        "<rect x=\"" + fmt(lx) + "\" y=\"" + fmt(ly) + "\" width=\"12\" height=\"12\" fill=\"" + mp_colour(k) + "\"/>";
     svg += "<text x=\"" + fmt(lx + 16) + "\" y=\"" + fmt(ly + 11) + "\">" + escape(mp) + "</text>\n";
     lx += 30 + 7.0 * static_cast<double>(mp.size());
   }
@@ -159,7 +160,8 @@ std::vector<SyncEvent> sync_events(const SkillModel& model, const ReproduceRun& 
       events[i].joint = std::all_of(seen.begin(), seen.end(), [](const auto& f) { return f.second; });
     }
   }
-  std::stable_sort(events.begin(), events.end(), [](const SyncEvent& a, const SyncEvent& b) { return a.time < b.time; });
+  std::stable_sort(events.begin(), events.end(),
+                   [](const SyncEvent& a, const SyncEvent& b) { return a.time < b.time; });
   return events;
 }
 

@@ -169,7 +169,7 @@ DemoResult run_demo(const DemoConfig& config, const std::filesystem::path& outpu
   write_folder_atomically(output, force, [&](const std::filesystem::path& dir) {
     for (const std::string& name : config.scenes) result.scenes.push_back(demo_scene(name, config, dir));
     write_text(dir / "report.html", report_html(result.scenes, "seqsync: synchronisation points for bimanual skills",
-                                                        current_provenance(config.seed)));
+                                                current_provenance(config.seed)));
   });
   result.report = std::filesystem::absolute(output) / "report.html";
   return result;

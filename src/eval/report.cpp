@@ -140,8 +140,8 @@ std::string trial_details(const EvalResult& r, const std::vector<std::string>& f
     int failed = 0;
     for (size_t k = i; k < j; ++k) failed += r.runs[k].success ? 0 : 1;
     h += "<details class=\"trial\" data-trial=\"" + std::to_string(trial) + "\"><summary>trial " +
-         std::to_string(trial) + " (seed " + std::to_string(trial_seed(r.config.seed, trial)) + "): " +
-         std::to_string(j - i - failed) + " of " + std::to_string(j - i) + " approaches succeeded";
+         std::to_string(trial) + " (seed " + std::to_string(trial_seed(r.config.seed, trial)) +
+         "): " + std::to_string(j - i - failed) + " of " + std::to_string(j - i) + " approaches succeeded";
     if (failed > 0) {
       h += "; failed:";
       for (size_t k = i; k < j; ++k)
@@ -221,8 +221,9 @@ ReportProvenance current_provenance(std::uint64_t seed) {
     std::ifstream in("/proc/self/cmdline", std::ios::binary);
     std::string arg;
     while (std::getline(in, arg, '\0')) {
-      const bool plain = !arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                               "0123456789_-+=.,/:@%") == std::string::npos;
+      const bool plain = !arg.empty() && arg.find_first_not_of(
+                                             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                             "0123456789_-+=.,/:@%") == std::string::npos;
       std::string quoted = "'";
       for (char ch : arg) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
       p.command += (p.command.empty() ? "" : " ") + (plain ? arg : quoted + "'");
@@ -247,8 +248,8 @@ ReportProvenance current_provenance(std::uint64_t seed) {
         break;
       }
   }
-  p.machine = std::string(host[0] ? host : "unknown host") + ", " + std::to_string(std::thread::hardware_concurrency()) +
-              " cores" + (cpu.empty() ? "" : ", " + cpu);
+  p.machine = std::string(host[0] ? host : "unknown host") + ", " +
+              std::to_string(std::thread::hardware_concurrency()) + " cores" + (cpu.empty() ? "" : ", " + cpu);
   return p;
 }
 
@@ -307,7 +308,8 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
       h += "<h3>Trajectories of the demonstrations</h3>\n<p>Every hand and object over the " +
            std::to_string(s.demos.demos.size()) +
            " demonstrations, in the plane of its two coordinates that move most, coloured by the MP its flow "
-           "ran.</p>\n" + trajectory_svg(s.demos);
+           "ran.</p>\n" +
+           trajectory_svg(s.demos);
     if (!s.segmented_graphs.empty()) {
       const std::vector<SequenceGraph> named = with_matched_names(s.segmented_graphs, s.segmented_matched);
       h += "<h3>Synchronisation points (Segmenter's labels)</h3>\n<p>The Segmenter's MPs with the teacher's MP "
@@ -329,8 +331,9 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
     const std::vector<std::string> flows = flow_names(s);
     h += "<h3>Closed-loop activations</h3>\n<p class=\"start-offsets\">Start offsets: " +
          offsets_text(s.run_offsets, flows) +
-         (std::count(s.approaches.begin(), s.approaches.end(), "combination") ? " (combination starts all flows together)"
-                                                                              : "") +
+         (std::count(s.approaches.begin(), s.approaches.end(), "combination")
+              ? " (combination starts all flows together)"
+              : "") +
          ". Every chart has the time axis of the longest run; SPk marks a switch along sync group k of the "
          "teacher's labels.</p>\n";
     // One time axis for the scene: the longest run's.

@@ -31,7 +31,8 @@ const std::vector<ResultColumn>& result_columns() {
       {"sync_gap_max", "", "max sync gap (ticks)",
        "the largest tick difference between the switches of a ground-truth synchronisation point's members over "
        "the trials (0: always together); \"missing\": times a member never switched"},
-      {"failures", "failures", "failures", "the failed trials by reason (dropped_on_floor, timeout, order_violated, ...)"},
+      {"failures", "failures", "failures",
+       "the failed trials by reason (dropped_on_floor, timeout, order_violated, ...)"},
   };
   return columns;
 }

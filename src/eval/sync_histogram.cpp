@@ -39,8 +39,8 @@ std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<Seq
   auto x_of = [&](double v) { return left + plot_w * (v + r) / (2 * r); };
   const double base = top + plot_h;
   const std::string name_a = graphs[pair.a.flow].describe(pair.a), name_b = graphs[pair.b.flow].describe(pair.b);
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(width) + "\" height=\"" +
-                    fmt(height) + "\" viewBox=\"0 0 " + fmt(width) + " " + fmt(height) +
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(width) + "\" height=\"" + fmt(height) +
+                    "\" viewBox=\"0 0 " + fmt(width) + " " + fmt(height) +
                     "\" font-family=\"sans-serif\" font-size=\"11\" class=\"sync-histogram\" data-sp=\"" +
                     (pair.sync ? "1" : "0") + "\">\n<title>" + xml_escape(name_a) + " minus " + xml_escape(name_b) +
                     "</title>\n";
@@ -49,7 +49,8 @@ std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<Seq
   // The variance threshold's band about the observed mean, the |mean| threshold's lines, the mean.
   const double b0 = std::max(-r, pair.mean - band), b1 = std::min(r, pair.mean + band);
   svg += "<rect class=\"variance-band\" x=\"" + fmt(x_of(b0)) + "\" y=\"" + fmt(top) + "\" width=\"" +
-         fmt(std::max(0.0, x_of(b1) - x_of(b0))) + "\" height=\"" + fmt(plot_h) + "\" fill=\"#9be09b\" opacity=\"0.35\"/>\n";
+         fmt(std::max(0.0, x_of(b1) - x_of(b0))) + "\" height=\"" + fmt(plot_h) +
+         "\" fill=\"#9be09b\" opacity=\"0.35\"/>\n";
   for (double t : {-thr, thr})
     svg += "<line class=\"mean-threshold\" data-value=\"" + fmt(t * 1000) + "\" x1=\"" + fmt(x_of(t)) + "\" y1=\"" +
            fmt(top) + "\" x2=\"" + fmt(x_of(t)) + "\" y2=\"" + fmt(base) +
@@ -75,8 +76,8 @@ std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<Seq
   }
   std::snprintf(text, sizeof(text), "start-time difference in s; %d matched pairs", static_cast<int>(diffs.size()));
   svg += "<text x=\"" + fmt(left) + "\" y=\"" + fmt(base + 27) + "\">" + text + "</text>\n";
-  std::snprintf(text, sizeof(text), "mean %.3f s (|mean| &lt; %.3g), variance %.4f s&#178; (&lt; %.3g)%s", pair.mean, thr,
-                pair.variance, config.var_threshold, pair.pooled ? ", pooled entries decide" : "");
+  std::snprintf(text, sizeof(text), "mean %.3f s (|mean| &lt; %.3g), variance %.4f s&#178; (&lt; %.3g)%s", pair.mean,
+                thr, pair.variance, config.var_threshold, pair.pooled ? ", pooled entries decide" : "");
   svg += "<text x=\"" + fmt(left) + "\" y=\"" + fmt(base + 41) + "\">" + text + "</text>\n";
   svg += "</svg>\n";
   return svg;
@@ -90,8 +91,9 @@ std::vector<const TransitionPair*> histogram_pairs(const SyncAnalysis& analysis,
     else if (!p.a.is_start() && !p.b.is_start())  // flow starts are never SPs: no near miss
       rest.push_back(&p);
   }
-  std::stable_sort(rest.begin(), rest.end(),
-                   [](const TransitionPair* a, const TransitionPair* b) { return std::abs(a->mean) < std::abs(b->mean); });
+  std::stable_sort(rest.begin(), rest.end(), [](const TransitionPair* a, const TransitionPair* b) {
+    return std::abs(a->mean) < std::abs(b->mean);
+  });
   if (static_cast<int>(rest.size()) > others) rest.resize(static_cast<size_t>(std::max(0, others)));
   // Back into analysis order.
   std::sort(rest.begin(), rest.end());

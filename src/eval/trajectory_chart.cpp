@@ -96,8 +96,8 @@ std::string trajectory_svg(const DemoSet& set, const std::string& title, int max
            "\" fill=\"none\" stroke=\"#bbb\"/>\n";
     char extent[160];
     std::snprintf(extent, sizeof(extent), "%s %.2f to %.2f m", axis_name[ax], cx - span / 2, cx + span / 2);
-    svg += "<text x=\"" + fmt(x0 + plot / 2) + "\" y=\"" + fmt(y0 + plot + 16) + "\" text-anchor=\"middle\">" +
-           extent + "</text>\n";
+    svg += "<text x=\"" + fmt(x0 + plot / 2) + "\" y=\"" + fmt(y0 + plot + 16) + "\" text-anchor=\"middle\">" + extent +
+           "</text>\n";
     std::snprintf(extent, sizeof(extent), "%s %.2f to %.2f m", axis_name[ay], cy - span / 2, cy + span / 2);
     svg += "<text transform=\"translate(" + fmt(x0 - 8) + "," + fmt(y0 + plot / 2) +
            ") rotate(-90)\" text-anchor=\"middle\">" + extent + "</text>\n";

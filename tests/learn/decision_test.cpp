@@ -467,8 +467,7 @@ TEST(SwitchScoreTest, SvmTwoClassMarginSignIsTheDecision) {
 TEST(SwitchScoreTest, SparseLrTwoClassScoreIsLiblinearsProbability) {
   for (const std::vector<int>& labels : {std::vector<int>{0, 1}, std::vector<int>{1, 0}}) {
     const Samples s = make_blobs(6, kFeatures3, kTwoCentres, labels, 120, 1.0, 71);
-    const TransitionClassifier c =
-        train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::sparse_lr), 8);
+    const TransitionClassifier c = train_classifier(s.X, s.y, kFeatures3, small_config(ClassifierType::sparse_lr), 8);
     ASSERT_EQ(c.kind, ClassifierKind::sparse_lr);
     const Eigen::MatrixXd Q = make_queries(6, kFeatures3, 3.0, 300, 72);
     const auto [switching, staying] = expect_margin_agrees(c, Q);
@@ -503,8 +502,12 @@ TEST(SwitchScoreTest, SvmThreeClassNegativeMarginIsStayWinningEveryPair) {
     const double margin = switch_margin(c, x, scratch);
     const int label = decide(c, x, scratch);  // leaves libsvm's votes in scratch.votes
     const bool stay_won_all = scratch.votes[stay] == c.num_classes() - 1;
-    if (margin != 0.0) EXPECT_EQ(margin < 0, stay_won_all) << "query " << q << " margin " << margin;
-    if (stay_won_all) EXPECT_EQ(label, kStay);
+    if (margin != 0.0) {
+      EXPECT_EQ(margin < 0, stay_won_all) << "query " << q << " margin " << margin;
+    }
+    if (stay_won_all) {
+      EXPECT_EQ(label, kStay);
+    }
     won_all += stay_won_all ? 1 : 0;
   }
   EXPECT_GT(won_all, 20);

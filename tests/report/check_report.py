@@ -6,9 +6,10 @@ Usage: check_report.py REPORT.html [--screenshot OUT.png]
 
 Fails (exit 1, one line per problem) when Chromium fails; when the page, once loaded and its
 scripts run, lacks an <svg class="activation-chart">, a <table> or an <img> whose source is a
-PNG data: URI (that decodes to a PNG); when it has script errors, console.error calls, resources
-that fail to load, broken images or anything fetched from outside the file (the report must be
-self-contained); or when the screenshot (1200 x 3000) is blank. Exits 77 (skipped) when Chromium
+PNG data: URI (that decodes to a PNG), or any of REPORT_PARTS (trajectories, SP histograms,
+switch scores, the column legend, per-trial details, provenance); when it has script errors,
+console.error calls, resources that fail to load, broken images or anything fetched from outside
+the file (the report must be self-contained); or when the screenshot (1200 x 3000) is blank. Exits 77 (skipped) when Chromium
 is not installed, unless CI=true. Standard library only.
 
 Chromium's own log (--enable-logging=stderr) prints page console messages all at INFO level
@@ -38,6 +39,15 @@ WINDOW = (1200, 3000)
 # Measured at 1200 x 3000: an empty page 3e-7, one letter 1.4e-5, a heading, an SVG chart and a
 # table 1e-3, the same with a 480 x 360 picture 8e-3.
 BLANK_FRACTION = 1e-4
+# The report's parts besides the activation charts, tables and pictures: (element, class).
+REPORT_PARTS = {
+    "trajectories": ("svg", "trajectory-chart"),
+    "SP histograms": ("svg", "sync-histogram"),
+    "classifier switch scores": ("svg", "switch-score-chart"),
+    "column legend": ("dl", "legend"),
+    "per-trial details": ("details", "trial"),
+    "provenance": ("table", "provenance"),
+}
 CHECKED_ATTR = "data-report-check-loaded"
 ERRORS_ATTR = "data-report-check-errors"
 
@@ -129,12 +139,17 @@ class ReportDom(html.parser.HTMLParser):
         super().__init__(convert_charrefs=True)
         self.charts = 0
         self.tables = 0
+        # Issue 16's parts of the report, by their element and class: how many the page has.
+        self.parts = {name: 0 for name in REPORT_PARTS}
         self.png_images = []  # the base64 payloads
         self.other_images = 0
         self.root_attrs = None
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
+        for name, (part_tag, part_class) in REPORT_PARTS.items():
+            if tag == part_tag and part_class in (a.get("class") or "").split():
+                self.parts[name] += 1
         if tag == "html" and self.root_attrs is None:
             self.root_attrs = a
         elif tag == "svg" and "activation-chart" in (a.get("class") or "").split():
@@ -206,6 +221,10 @@ def check_dom(dom: str, problems: list):
         problems.append('no <svg class="activation-chart"> in the page')
     if parsed.tables == 0:
         problems.append("no <table> in the page")
+    for name, count in parsed.parts.items():
+        if count == 0:
+            tag, cls = REPORT_PARTS[name]
+            problems.append('no %s in the page (<%s class="%s">)' % (name, tag, cls))
     if not parsed.png_images:
         problems.append('no <img> with a "data:image/png;base64," source in the page')
     for i, payload in enumerate(parsed.png_images):

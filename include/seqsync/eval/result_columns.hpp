@@ -9,10 +9,10 @@
 namespace seqsync::eval {
 
 struct ResultColumn {
-  const char* id;            // the JSON / trials.csv name ("wrong_successor"), or the column's own
-  const char* table;         // its heading in `seqsync eval`'s table ("wrong"); "" when not there
-  const char* report;        // its heading in the report's table ("wrong successor"); "" when not there
-  const char* description;   // one sentence: what it counts or measures
+  const char* id;           // the JSON / trials.csv name ("wrong_successor"), or the column's own
+  const char* table;        // its heading in `seqsync eval`'s table ("wrong"); "" when not there
+  const char* report;       // its heading in the report's table ("wrong successor"); "" when not there
+  const char* description;  // one sentence: what it counts or measures
 };
 
 // The columns, in the report's order (approach, successes, rate, wilson95, p_vs_sync, the five
