@@ -7,6 +7,7 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/learn/learner.hpp"
+#include "seqsync/learn/switch_score.hpp"
 #include "seqsync/segment/segmenter.hpp"
 #include "seqsync/sequence/sequence_graph.hpp"
 #include "seqsync/sim/teacher.hpp"
@@ -117,6 +118,49 @@ TEST(Reproduce, NanFeatureIsRejectedAndTheRunEnds) {
   EXPECT_GT(r.rejected_steps, 0);
   EXPECT_FALSE(r.outcome.success());  // the executor held its MPs: the wam never pushed
   EXPECT_EQ(failure_reason(r), "invalid_input");
+}
+
+// Recording the switch scores is beside the executor's step: the run is the same with and without,
+// and each flow's score is the switch score of its node's classifier on the features the executor
+// saw (noise-free here, so the recorded true features): computed again, tick by tick. A model of 4
+// demonstrations keeps the test cheap (its own process under ctest).
+TEST(Reproduce, SwitchScoresAreRecordedBesideTheRunWithoutChangingIt) {
+  sim::TeacherConfig tc;
+  tc.scene = sim::load_scene("simple");
+  tc.demonstrations = 4;
+  tc.seed = 7;
+  const SkillModel model = learn(sim::teach(tc).set, LearnerConfig{});
+  ReproduceConfig config;
+  config.start_offsets = {0.0, 0.7};
+  const ReproduceRun plain = run("simple", config, &model);
+  config.record_switch_scores = true;
+  const ReproduceRun scored = run("simple", config, &model);
+  EXPECT_TRUE(plain.switch_scores.empty());
+  ASSERT_EQ(scored.switches.size(), plain.switches.size());
+  for (size_t k = 0; k < plain.switches.size(); ++k) EXPECT_EQ(scored.switches[k].tick, plain.switches[k].tick);
+  EXPECT_EQ(scored.ticks, plain.ticks);
+  ASSERT_EQ(scored.switch_scores.size(), model.flows.size());
+  DecisionScratch scratch;
+  for (const ModelFlow& f : model.flows)
+    for (const ModelNode& n : f.nodes) scratch.reserve(n.classifier);
+  for (size_t c = 0; c < model.flows.size(); ++c) {
+    ASSERT_EQ(scored.switch_scores[c].size(), static_cast<size_t>(scored.ticks));
+    int scored_ticks = 0;
+    for (long i = 0; i < scored.ticks; ++i) {
+      // The node at the tick's start: the previous tick's (before the start: none, NaN).
+      const int node = i > 0 ? scored.nodes[c][i - 1] : -1;
+      const double s = scored.switch_scores[c][i];
+      if (node < 0 || model.flows[c].nodes[node].classifier.kind == ClassifierKind::terminal) {
+        EXPECT_TRUE(std::isnan(s)) << c << " " << i;
+        continue;
+      }
+      const double margin =
+          switch_margin(model.flows[c].nodes[node].classifier, scored.features.F.col(i).data(), scratch);
+      EXPECT_DOUBLE_EQ(s, 1.0 / (1.0 + std::exp(-margin))) << c << " " << i;
+      ++scored_ticks;
+    }
+    EXPECT_GT(scored_ticks, 100);
+  }
 }
 
 TEST(Reproduce, VeryLateFlowEndsWithAnOutcome) {
