@@ -11,20 +11,13 @@ namespace {
 
 std::string escape(const std::string& s) { return xml_escape(s); }
 
-std::string fmt(double v) {
+}  // namespace
+
+std::string svg_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.1f", v);
   return buf;
 }
-
-// A time attribute that reads back as the same double (tests compare it with run data).
-std::string exact(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
-
-}  // namespace
 
 const char* mp_colour(int k) {
   static const char* palette[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7",
@@ -49,16 +42,16 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
     for (const auto& mp : row.mps)
       if (!colours.count(mp)) colours.emplace(mp, static_cast<int>(colours.size()));
 
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(width) + "\" height=\"" + fmt(height) +
-                    "\" viewBox=\"0 0 " + fmt(width) + " " + fmt(height) +
-                    "\" font-family=\"sans-serif\" font-size=\"12\" class=\"activation-chart\" data-t0=\"" + exact(t0) +
-                    "\" data-t1=\"" + exact(t1) + "\">\n";
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + svg_number(width) + "\" height=\"" +
+                    svg_number(height) + "\" viewBox=\"0 0 " + svg_number(width) + " " + svg_number(height) +
+                    "\" font-family=\"sans-serif\" font-size=\"12\" class=\"activation-chart\" data-t0=\"" +
+                    number_text(t0) + "\" data-t1=\"" + number_text(t1) + "\">\n";
   if (!title.empty())
-    svg += "<text x=\"" + fmt(left) + "\" y=\"20\" font-weight=\"bold\">" + escape(title) + "</text>\n";
+    svg += "<text x=\"" + svg_number(left) + "\" y=\"20\" font-weight=\"bold\">" + escape(title) + "</text>\n";
   for (size_t r = 0; r < rows.size(); ++r) {
     const ActivationRow& row = rows[r];
     const double y = top + row_h * r;
-    svg += "<text x=\"" + fmt(left - 8) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" text-anchor=\"end\">" +
+    svg += "<text x=\"" + svg_number(left - 8) + "\" y=\"" + svg_number(y + row_h / 2 + 4) + "\" text-anchor=\"end\">" +
            escape(row.flow) + "</text>\n";
     size_t i = 0;
     while (i < row.nodes.size()) {
@@ -69,12 +62,13 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
         const double xa = x_of(t[i]);
         const double xb = j < t.size() ? x_of(t[j]) : x_of(t.back());  // the run ends at its last tick
         const std::string& mp = row.mps[node];
-        svg += "<rect x=\"" + fmt(xa) + "\" y=\"" + fmt(y + 4) + "\" width=\"" + fmt(std::max(0.5, xb - xa)) +
-               "\" height=\"" + fmt(row_h - 8) + "\" fill=\"" + mp_colour(colours[mp]) + "\"><title>" +
-               escape(row.flow) + ": " + escape(mp) + " from " + fmt(t[i]) + " s</title></rect>\n";
+        svg += "<rect x=\"" + svg_number(xa) + "\" y=\"" + svg_number(y + 4) + "\" width=\"" +
+               svg_number(std::max(0.5, xb - xa)) + "\" height=\"" + svg_number(row_h - 8) + "\" fill=\"" +
+               mp_colour(colours[mp]) + "\"><title>" + escape(row.flow) + ": " + escape(mp) + " from " +
+               svg_number(t[i]) + " s</title></rect>\n";
         if (xb - xa > 7.0 * static_cast<double>(mp.size()))
-          svg += "<text x=\"" + fmt(xa + 4) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" fill=\"white\">" + escape(mp) +
-                 "</text>\n";
+          svg += "<text x=\"" + svg_number(xa + 4) + "\" y=\"" + svg_number(y + row_h / 2 + 4) + "\" fill=\"white\">" +
+                 escape(mp) + "</text>\n";
       }
       i = j;
     }
@@ -84,41 +78,41 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   for (const SyncEvent& e : options.events) {
     if (e.row < 0 || e.row >= static_cast<int>(rows.size())) continue;
     const double x = x_of(e.time), y = top + row_h * e.row;
-    svg += "<g class=\"sync-event\" data-time=\"" + exact(e.time) + "\" data-row=\"" + std::to_string(e.row) +
-           "\" data-group=\"" + std::to_string(e.group) + "\"><title>" + escape(e.label) + " at " + fmt(e.time) +
+    svg += "<g class=\"sync-event\" data-time=\"" + number_text(e.time) + "\" data-row=\"" + std::to_string(e.row) +
+           "\" data-group=\"" + std::to_string(e.group) + "\"><title>" + escape(e.label) + " at " + svg_number(e.time) +
            " s (sync group " + std::to_string(e.group + 1) + (e.joint ? ", all members on this tick" : ", not joint") +
-           ")</title><line x1=\"" + fmt(x) + "\" y1=\"" + fmt(y + 1) + "\" x2=\"" + fmt(x) + "\" y2=\"" +
-           fmt(y + row_h - 1) + "\" stroke=\"black\" stroke-width=\"2\"" +
-           (e.joint ? "" : " stroke-dasharray=\"3,2\"") + "/><text x=\"" + fmt(x + 2) + "\" y=\"" + fmt(y + 10) +
-           "\" font-size=\"9\">SP" + std::to_string(e.group + 1) + "</text></g>\n";
+           ")</title><line x1=\"" + svg_number(x) + "\" y1=\"" + svg_number(y + 1) + "\" x2=\"" + svg_number(x) +
+           "\" y2=\"" + svg_number(y + row_h - 1) + "\" stroke=\"black\" stroke-width=\"2\"" +
+           (e.joint ? "" : " stroke-dasharray=\"3,2\"") + "/><text x=\"" + svg_number(x + 2) + "\" y=\"" +
+           svg_number(y + 10) + "\" font-size=\"9\">SP" + std::to_string(e.group + 1) + "</text></g>\n";
   }
   // Time axis.
   const double ay = top + row_h * rows.size() + 6;
-  svg += "<line x1=\"" + fmt(left) + "\" y1=\"" + fmt(ay) + "\" x2=\"" + fmt(left + plot_w) + "\" y2=\"" + fmt(ay) +
-         "\" stroke=\"black\"/>\n";
+  svg += "<line x1=\"" + svg_number(left) + "\" y1=\"" + svg_number(ay) + "\" x2=\"" + svg_number(left + plot_w) +
+         "\" y2=\"" + svg_number(ay) + "\" stroke=\"black\"/>\n";
   const double span = t1 - t0;
   const double step = span > 60 ? 10 : span > 20 ? 5 : span > 8 ? 2 : 1;
   for (double s = std::ceil(t0 / step) * step; s <= t1 + 1e-9; s += step) {
-    svg += "<line x1=\"" + fmt(x_of(s)) + "\" y1=\"" + fmt(ay) + "\" x2=\"" + fmt(x_of(s)) + "\" y2=\"" + fmt(ay + 5) +
-           "\" stroke=\"black\"/><text x=\"" + fmt(x_of(s)) + "\" y=\"" + fmt(ay + 18) + "\" text-anchor=\"middle\">" +
-           fmt(s) + "</text>\n";
+    svg += "<line x1=\"" + svg_number(x_of(s)) + "\" y1=\"" + svg_number(ay) + "\" x2=\"" + svg_number(x_of(s)) +
+           "\" y2=\"" + svg_number(ay + 5) + "\" stroke=\"black\"/><text x=\"" + svg_number(x_of(s)) + "\" y=\"" +
+           svg_number(ay + 18) + "\" text-anchor=\"middle\">" + svg_number(s) + "</text>\n";
   }
-  svg +=
-      "<text x=\"" + fmt(left + plot_w / 2) + "\" y=\"" + fmt(ay + 32) + "\" text-anchor=\"middle\">time in s</text>\n";
+  svg += "<text x=\"" + svg_number(left + plot_w / 2) + "\" y=\"" + svg_number(ay + 32) +
+         "\" text-anchor=\"middle\">time in s</text>\n";
   // Legend.
   double lx = left;
   const double ly = ay + 40;
   for (const auto& [mp, k] : colours) {
-    svg +=
-        "<rect x=\"" + fmt(lx) + "\" y=\"" + fmt(ly) + "\" width=\"12\" height=\"12\" fill=\"" + mp_colour(k) + "\"/>";
-    svg += "<text x=\"" + fmt(lx + 16) + "\" y=\"" + fmt(ly + 11) + "\">" + escape(mp) + "</text>\n";
+    svg += "<rect x=\"" + svg_number(lx) + "\" y=\"" + svg_number(ly) + "\" width=\"12\" height=\"12\" fill=\"" +
+           mp_colour(k) + "\"/>";
+    svg += "<text x=\"" + svg_number(lx + 16) + "\" y=\"" + svg_number(ly + 11) + "\">" + escape(mp) + "</text>\n";
     lx += 30 + 7.0 * static_cast<double>(mp.size());
   }
   if (!options.events.empty()) {
     const double ey = ly + 22;
-    svg += "<line x1=\"" + fmt(left + 5) + "\" y1=\"" + fmt(ey) + "\" x2=\"" + fmt(left + 5) + "\" y2=\"" +
-           fmt(ey + 12) + "\" stroke=\"black\" stroke-width=\"2\"/><text x=\"" + fmt(left + 14) + "\" y=\"" +
-           fmt(ey + 11) +
+    svg += "<line x1=\"" + svg_number(left + 5) + "\" y1=\"" + svg_number(ey) + "\" x2=\"" + svg_number(left + 5) +
+           "\" y2=\"" + svg_number(ey + 12) + "\" stroke=\"black\" stroke-width=\"2\"/><text x=\"" +
+           svg_number(left + 14) + "\" y=\"" + svg_number(ey + 11) +
            "\">SPk: a switch along a member of sync group k (solid: every member flow switched on that tick; "
            "dashed: not)</text>\n";
   }

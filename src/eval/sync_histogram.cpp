@@ -4,19 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "seqsync/data/text_fields.hpp"
+#include "seqsync/eval/activation_chart.hpp"
 
 namespace seqsync::eval {
-
-namespace {
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.1f", v);
-  return buf;
-}
-
-}  // namespace
 
 std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<SequenceGraph>& graphs,
                                const SyncConfig& config) {
@@ -39,8 +29,8 @@ std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<Seq
   auto x_of = [&](double v) { return left + plot_w * (v + r) / (2 * r); };
   const double base = top + plot_h;
   const std::string name_a = graphs[pair.a.flow].describe(pair.a), name_b = graphs[pair.b.flow].describe(pair.b);
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(width) + "\" height=\"" + fmt(height) +
-                    "\" viewBox=\"0 0 " + fmt(width) + " " + fmt(height) +
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + svg_number(width) + "\" height=\"" +
+                    svg_number(height) + "\" viewBox=\"0 0 " + svg_number(width) + " " + svg_number(height) +
                     "\" font-family=\"sans-serif\" font-size=\"11\" class=\"sync-histogram\" data-sp=\"" +
                     (pair.sync ? "1" : "0") + "\">\n<title>" + xml_escape(name_a) + " minus " + xml_escape(name_b) +
                     "</title>\n";
@@ -48,12 +38,12 @@ std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<Seq
   svg += "<text x=\"4\" y=\"27\">minus " + xml_escape(name_b) + (pair.sync ? "  (SP)" : "") + "</text>\n";
   // The variance threshold's band about the observed mean, the |mean| threshold's lines, the mean.
   const double b0 = std::max(-r, pair.mean - band), b1 = std::min(r, pair.mean + band);
-  svg += "<rect class=\"variance-band\" x=\"" + fmt(x_of(b0)) + "\" y=\"" + fmt(top) + "\" width=\"" +
-         fmt(std::max(0.0, x_of(b1) - x_of(b0))) + "\" height=\"" + fmt(plot_h) +
+  svg += "<rect class=\"variance-band\" x=\"" + svg_number(x_of(b0)) + "\" y=\"" + svg_number(top) + "\" width=\"" +
+         svg_number(std::max(0.0, x_of(b1) - x_of(b0))) + "\" height=\"" + svg_number(plot_h) +
          "\" fill=\"#9be09b\" opacity=\"0.35\"/>\n";
   for (double t : {-thr, thr})
-    svg += "<line class=\"mean-threshold\" data-value=\"" + fmt(t * 1000) + "\" x1=\"" + fmt(x_of(t)) + "\" y1=\"" +
-           fmt(top) + "\" x2=\"" + fmt(x_of(t)) + "\" y2=\"" + fmt(base) +
+    svg += "<line class=\"mean-threshold\" data-value=\"" + svg_number(t * 1000) + "\" x1=\"" + svg_number(x_of(t)) +
+           "\" y1=\"" + svg_number(top) + "\" x2=\"" + svg_number(x_of(t)) + "\" y2=\"" + svg_number(base) +
            "\" stroke=\"#D55E00\" stroke-width=\"1.5\" stroke-dasharray=\"4,2\"/>\n";
   for (int k = 0; k < bins; ++k) {
     if (counts[static_cast<size_t>(k)] == 0) continue;
@@ -61,24 +51,26 @@ std::string sync_histogram_svg(const TransitionPair& pair, const std::vector<Seq
     char lo[32];
     std::snprintf(lo, sizeof(lo), "%.3f", -r + k * bin);
     svg += "<rect class=\"bar\" data-count=\"" + std::to_string(counts[static_cast<size_t>(k)]) + "\" x=\"" +
-           fmt(x_of(-r + k * bin) + 0.5) + "\" y=\"" + fmt(base - h) + "\" width=\"" +
-           fmt(std::max(0.5, plot_w * bin / (2 * r) - 1)) + "\" height=\"" + fmt(h) + "\" fill=\"#0072B2\"><title>" +
-           std::to_string(counts[static_cast<size_t>(k)]) + " from " + lo + " s</title></rect>\n";
+           svg_number(x_of(-r + k * bin) + 0.5) + "\" y=\"" + svg_number(base - h) + "\" width=\"" +
+           svg_number(std::max(0.5, plot_w * bin / (2 * r) - 1)) + "\" height=\"" + svg_number(h) +
+           "\" fill=\"#0072B2\"><title>" + std::to_string(counts[static_cast<size_t>(k)]) + " from " + lo +
+           " s</title></rect>\n";
   }
-  svg += "<line class=\"mean\" x1=\"" + fmt(x_of(pair.mean)) + "\" y1=\"" + fmt(top) + "\" x2=\"" +
-         fmt(x_of(pair.mean)) + "\" y2=\"" + fmt(base) + "\" stroke=\"black\"/>\n";
-  svg += "<line x1=\"" + fmt(left) + "\" y1=\"" + fmt(base) + "\" x2=\"" + fmt(left + plot_w) + "\" y2=\"" + fmt(base) +
-         "\" stroke=\"black\"/>\n";
+  svg += "<line class=\"mean\" x1=\"" + svg_number(x_of(pair.mean)) + "\" y1=\"" + svg_number(top) + "\" x2=\"" +
+         svg_number(x_of(pair.mean)) + "\" y2=\"" + svg_number(base) + "\" stroke=\"black\"/>\n";
+  svg += "<line x1=\"" + svg_number(left) + "\" y1=\"" + svg_number(base) + "\" x2=\"" + svg_number(left + plot_w) +
+         "\" y2=\"" + svg_number(base) + "\" stroke=\"black\"/>\n";
   char text[200];
   for (double t : {-r, 0.0, r}) {
     std::snprintf(text, sizeof(text), "%.2f", t);
-    svg += "<text x=\"" + fmt(x_of(t)) + "\" y=\"" + fmt(base + 13) + "\" text-anchor=\"middle\">" + text + "</text>\n";
+    svg += "<text x=\"" + svg_number(x_of(t)) + "\" y=\"" + svg_number(base + 13) + "\" text-anchor=\"middle\">" +
+           text + "</text>\n";
   }
   std::snprintf(text, sizeof(text), "start-time difference in s; %d matched pairs", static_cast<int>(diffs.size()));
-  svg += "<text x=\"" + fmt(left) + "\" y=\"" + fmt(base + 27) + "\">" + text + "</text>\n";
+  svg += "<text x=\"" + svg_number(left) + "\" y=\"" + svg_number(base + 27) + "\">" + text + "</text>\n";
   std::snprintf(text, sizeof(text), "mean %.3f s (|mean| &lt; %.3g), variance %.4f s&#178; (&lt; %.3g)%s", pair.mean,
                 thr, pair.variance, config.var_threshold, pair.pooled ? ", pooled entries decide" : "");
-  svg += "<text x=\"" + fmt(left) + "\" y=\"" + fmt(base + 41) + "\">" + text + "</text>\n";
+  svg += "<text x=\"" + svg_number(left) + "\" y=\"" + svg_number(base + 41) + "\">" + text + "</text>\n";
   svg += "</svg>\n";
   return svg;
 }

@@ -12,12 +12,6 @@ namespace seqsync::eval {
 
 namespace {
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.1f", v);
-  return buf;
-}
-
 // A position of the task: its x, y, z feature rows and the flow whose MPs colour it.
 struct Position {
   std::string name;
@@ -63,8 +57,8 @@ std::string trajectory_svg(const DemoSet& set, const std::string& title, int max
   const double plot = 180;  // the square plot area of a panel
   const double width = std::max(400.0, panels.size() * (panel_w + gap) + gap);
   const double height = top + panel_h + legend_h;
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(width) + "\" height=\"" + fmt(height) +
-                    "\" viewBox=\"0 0 " + fmt(width) + " " + fmt(height) +
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + svg_number(width) + "\" height=\"" +
+                    svg_number(height) + "\" viewBox=\"0 0 " + svg_number(width) + " " + svg_number(height) +
                     "\" font-family=\"sans-serif\" font-size=\"12\" class=\"trajectory-chart\">\n";
   if (!title.empty()) svg += "<text x=\"20\" y=\"20\" font-weight=\"bold\">" + xml_escape(title) + "</text>\n";
   static const char* axis_name[] = {"x", "y", "z"};
@@ -90,16 +84,16 @@ std::string trajectory_svg(const DemoSet& set, const std::string& title, int max
     auto py = [&](double v) { return y0 + plot / 2 - (v - cy) * scale; };
     const std::string colour_of = pos.hand ? "" : " (colours: " + set.task.flows[pos.flow].name + "'s MP)";
     svg += "<g class=\"trajectory-panel\" data-position=\"" + xml_escape(pos.name) + "\" data-flow=\"" +
-           xml_escape(set.task.flows[pos.flow].name) + "\"><text x=\"" + fmt(x0) + "\" y=\"" + fmt(y0 - 6) + "\">" +
-           xml_escape(pos.name) + xml_escape(colour_of) + "</text>\n";
-    svg += "<rect x=\"" + fmt(x0) + "\" y=\"" + fmt(y0) + "\" width=\"" + fmt(plot) + "\" height=\"" + fmt(plot) +
-           "\" fill=\"none\" stroke=\"#bbb\"/>\n";
+           xml_escape(set.task.flows[pos.flow].name) + "\"><text x=\"" + svg_number(x0) + "\" y=\"" +
+           svg_number(y0 - 6) + "\">" + xml_escape(pos.name) + xml_escape(colour_of) + "</text>\n";
+    svg += "<rect x=\"" + svg_number(x0) + "\" y=\"" + svg_number(y0) + "\" width=\"" + svg_number(plot) +
+           "\" height=\"" + svg_number(plot) + "\" fill=\"none\" stroke=\"#bbb\"/>\n";
     char extent[160];
     std::snprintf(extent, sizeof(extent), "%s %.2f to %.2f m", axis_name[ax], cx - span / 2, cx + span / 2);
-    svg += "<text x=\"" + fmt(x0 + plot / 2) + "\" y=\"" + fmt(y0 + plot + 16) + "\" text-anchor=\"middle\">" + extent +
-           "</text>\n";
+    svg += "<text x=\"" + svg_number(x0 + plot / 2) + "\" y=\"" + svg_number(y0 + plot + 16) +
+           "\" text-anchor=\"middle\">" + extent + "</text>\n";
     std::snprintf(extent, sizeof(extent), "%s %.2f to %.2f m", axis_name[ay], cy - span / 2, cy + span / 2);
-    svg += "<text transform=\"translate(" + fmt(x0 - 8) + "," + fmt(y0 + plot / 2) +
+    svg += "<text transform=\"translate(" + svg_number(x0 - 8) + "," + svg_number(y0 + plot / 2) +
            ") rotate(-90)\" text-anchor=\"middle\">" + extent + "</text>\n";
     for (const Demonstration& d : set.demos) {
       const int n = d.num_samples();
@@ -116,7 +110,7 @@ std::string trajectory_svg(const DemoSet& set, const std::string& title, int max
         std::string points;
         for (int i = begin; i <= std::min(end, n - 1); ++i) {
           if (i != begin && i != end && i != end - 1 && (i - begin) % stride != 0) continue;
-          points += fmt(px(d.F(pos.rows[ax], i))) + "," + fmt(py(d.F(pos.rows[ay], i))) + " ";
+          points += svg_number(px(d.F(pos.rows[ax], i))) + "," + svg_number(py(d.F(pos.rows[ay], i))) + " ";
         }
         svg += "<polyline class=\"mp-segment\" data-mp=\"" + xml_escape(mp) + "\" data-flow=\"" +
                xml_escape(set.task.flows[pos.flow].name) + "\" fill=\"none\" stroke-width=\"1.5\" stroke=\"" +
@@ -129,9 +123,9 @@ std::string trajectory_svg(const DemoSet& set, const std::string& title, int max
   double lx = 20;
   const double ly = top + panel_h + 6;
   for (const std::string& mp : legend) {
-    svg += "<g class=\"legend-entry\" data-mp=\"" + xml_escape(mp) + "\"><rect x=\"" + fmt(lx) + "\" y=\"" + fmt(ly) +
-           "\" width=\"12\" height=\"12\" fill=\"" + mp_colour(colours[mp]) + "\"/><text x=\"" + fmt(lx + 16) +
-           "\" y=\"" + fmt(ly + 11) + "\">" + xml_escape(mp) + "</text></g>\n";
+    svg += "<g class=\"legend-entry\" data-mp=\"" + xml_escape(mp) + "\"><rect x=\"" + svg_number(lx) + "\" y=\"" +
+           svg_number(ly) + "\" width=\"12\" height=\"12\" fill=\"" + mp_colour(colours[mp]) + "\"/><text x=\"" +
+           svg_number(lx + 16) + "\" y=\"" + svg_number(ly + 11) + "\">" + xml_escape(mp) + "</text></g>\n";
     lx += 30 + 7.0 * static_cast<double>(mp.size());
   }
   svg += "</svg>\n";

@@ -20,6 +20,8 @@ struct ActivationRow {
 
 using seqsync::xml_escape;  // data/text_fields.hpp
 
+// A coordinate of the report's SVG charts, to a tenth of a pixel ("155.0").
+std::string svg_number(double v);
 // The colour of the k-th MP name of a chart (Okabe-Ito, colour-blind friendly, then greys): every
 // chart of the report colours MPs through it.
 const char* mp_colour(int k);
