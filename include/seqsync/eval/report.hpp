@@ -1,6 +1,9 @@
-// The main job's report: one self-contained HTML file (inline SVG and PNG, no network) with the
-// synchronisation tables in the layout of thesis tables 5.1/5.2, the sequence graphs, activation
-// charts of every approach, success rates with intervals, error-case counts and scene pictures.
+// The main job's report: one self-contained HTML file (inline SVG and PNG, no network) with its
+// provenance, the synchronisation tables in the layout of thesis tables 5.1/5.2 and the histograms
+// behind each SP, the demonstrations' trajectories, the sequence graphs, activation charts of every
+// approach on one time axis with the sync events marked, the sync run's switch scores, success
+// rates with intervals and a legend of every column, error-case counts, per-trial details and
+// scene pictures (docs/evaluation.md, "The report").
 #pragma once
 
 #include <cstdint>
