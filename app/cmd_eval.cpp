@@ -18,6 +18,7 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/eval/evaluate.hpp"
+#include "seqsync/eval/result_columns.hpp"
 #include "seqsync/eval/results_json.hpp"
 #include "seqsync/eval/run_folder.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
@@ -161,11 +162,7 @@ std::string eval_table(const eval::EvalResult& r) {
                   s.error_cases.wrong_successor, s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
     out += buf;
   }
-  out +=
-      "error cases, summed over the trials (docs/evaluation.md): early/late = switched before the teacher's "
-      "condition held / over 1 s after it,\nwrong = to another MP than the demonstrated successor, async = a sync "
-      "point's members on different ticks, stuck = left waiting by\nanother flow's early switch (strict counts: a "
-      "success can have some)\n";
+  out += "columns (error cases, summed over the trials; docs/evaluation.md):\n" + eval::result_columns_text();
   if (!r.config.faults.empty()) {
     std::string faults;
     for (const auto& f : r.config.faults) faults += (faults.empty() ? "" : ", ") + f;
@@ -237,6 +234,7 @@ Runner add_eval(CLI::App& app) {
       ->needs(rerun);
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
   add_max_memory_option(sub, opt->max_memory);
+  sub->footer("The table's columns (results.json and trials.csv: docs/formats.md):\n" + eval::result_columns_text());
   return [opt, sub]() {
     if (!opt->rerun.empty()) return rerun_trial(*opt, sub->get_option("--approaches")->count() > 0);
     if (sub->get_option("--trials")->count() == 0) throw ConfigError("--trials is required (or --rerun DIR)");
