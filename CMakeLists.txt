@@ -11,6 +11,11 @@ option(SEQSYNC_BUILD_SIM "Build the MuJoCo simulation stage (needs libmujoco-dev
 option(SEQSYNC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SEQSYNC_BUILD_PYTHON "Build the Python bindings (pybind11, /usr/bin/python3)" ON)
 option(SEQSYNC_BUILD_EXAMPLES "Build the C++ examples (examples/)" ON)
+# `mpirun -n N seqsync eval|sweep` spreads the trials over the processes (app/distributed.cpp; only
+# the command-line tool links MPI). On when an MPI library (Debian: libopenmpi-dev) is found.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only (the C++ bindings are deprecated)
+find_package(MPI QUIET COMPONENTS CXX)
+option(SEQSYNC_BUILD_MPI "Build the CLI's evaluation across MPI processes (needs an MPI library)" ${MPI_CXX_FOUND})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -85,8 +90,13 @@ install(FILES ${CMAKE_BINARY_DIR}/seqsyncConfig.cmake ${CMAKE_BINARY_DIR}/seqsyn
 if(SEQSYNC_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   add_executable(seqsync app/main.cpp app/cli_common.cpp app/cmd_sync_points.cpp app/cmd_learn.cpp
-    app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp app/cmd_bench.cpp)
+    app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp app/cmd_bench.cpp app/distributed.cpp)
   target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
+  if(SEQSYNC_BUILD_MPI)
+    find_package(MPI REQUIRED COMPONENTS CXX)
+    target_link_libraries(seqsync PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(seqsync PRIVATE SEQSYNC_WITH_MPI=1)
+  endif()
   # Under the sanitizers the command-line layer (option parsing, printing) is compiled without
   # optimisation, as the test programs are (tests/CMakeLists.txt): the libraries under test keep
   # the build's -O1, and CI's longest stage compiles in less time.

@@ -10,11 +10,13 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "distributed.hpp"
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/eval/evaluate.hpp"
 #include "seqsync/eval/results_json.hpp"
+#include "seqsync/eval/trial_runs.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/sim/scene.hpp"
 
@@ -53,6 +55,27 @@ std::string trials_csv(const eval::EvalResult& result, const std::vector<std::st
     csv << "\n";
   }
   return csv.str();
+}
+
+// evaluate(config) with the trials spread over the processes of an MPI job (distributed.hpp):
+// rank 0 gathers every trial's runs and summarises them as evaluate() does, so its result is the
+// one process's bit for bit. The other ranks return an empty result, to print nothing.
+eval::EvalResult evaluate_over_processes(const eval::EvalConfig& config) {
+  const eval::TrialRunner runner(config);
+  std::vector<std::vector<eval::TrialRun>> per_trial(static_cast<size_t>(config.trials));
+  int done = 0;
+  const bool reports = run_work_items(
+      config.trials, config.threads,
+      [&](int t) {
+        // An interrupted trial is sent as unfinished (no runs), as evaluate() leaves it.
+        return eval::serialise_trial_runs(interrupt_requested() ? std::vector<eval::TrialRun>{} : runner.run(t));
+      },
+      [&](int t, std::string bytes) {
+        per_trial[static_cast<size_t>(t)] = eval::parse_trial_runs(bytes);
+        if (config.progress) config.progress(++done, config.trials);
+      });
+  if (!reports) return {};
+  return eval::summarise_trials(config, runner.scene_name(), std::move(per_trial));
 }
 
 }  // namespace
@@ -158,7 +181,8 @@ Runner add_eval(CLI::App& app) {
     };
     // Interrupted, eval keeps the trials it finished: printed, and written with -o.
     const CooperativeInterrupt cooperative;
-    const eval::EvalResult result = eval::evaluate(opt->config);
+    const eval::EvalResult result = mpi_launched() ? evaluate_over_processes(opt->config) : eval::evaluate(opt->config);
+    if (!reporting_process()) return;  // rank 0 of an MPI job prints and writes
     const nlohmann::json j = eval::eval_json(result);
     if (!opt->output.empty()) {
       write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "distributed.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/learn/classifier.hpp"
@@ -14,6 +15,8 @@ int main(int argc, char** argv) {
   // First, before any thread starts: SIGINT and SIGTERM remove temporary outputs (exit 130, 143).
   install_interrupt_handling();
   seqsync::silence_libraries();
+  // Under mpirun or srun: ranks > 0 leave the command line's errors to rank 0 (distributed.hpp).
+  cli::prepare_distribution();
   CLI::App app{"seqsync: learn sequential bimanual skills from demonstrations, with synchronisation points"};
   app.set_version_flag("--version", std::string("seqsync ") + kVersion);
   app.require_subcommand(1);
@@ -34,6 +37,7 @@ int main(int argc, char** argv) {
   add(cli::add_reproduce);
   add(cli::add_eval);
   add(cli::add_demo);
+  add(cli::add_sweep);
 #endif
   add(cli::add_segment);
   add(cli::add_segment_score);
@@ -47,8 +51,9 @@ int main(int argc, char** argv) {
     std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
     return 2;
   }
-  return cli::run_reporting_errors([&]() {
+  const int code = cli::run_reporting_errors([&]() {
     for (auto& [sub, run] : commands)
       if (sub->parsed()) run();
   });
+  return cli::finish_distribution(code);
 }

@@ -23,6 +23,8 @@ packages=(
   python3-matplotlib
   # the demo report: off-screen pictures (OSMesa, libpng), graphs (graphviz), its browser test (chromium)
   libosmesa6-dev libpng-dev chromium graphviz pkg-config fonts-liberation
+  # evaluation across processes (mpirun seqsync eval|sweep, SEQSYNC_BUILD_MPI) and its test
+  openmpi-bin libopenmpi-dev
 )
 
 if [[ "${SEQSYNC_SKIP_DEPS:-0}" == 1 ]]; then

@@ -44,10 +44,12 @@ stage_asan() {
   # stage runs them): the sanitizer build skips them, which keeps CI's longest stage short. -O1 and
   # line tables only (-g1: stack traces keep function, file and line) as the ASan documentation
   # advises: half the compile time of -O2 -g on this code, and the tests' time goes to MuJoCo and
-  # libsvm, which are not rebuilt.
+  # libsvm, which are not rebuilt. Without MPI: Open MPI's own allocations are reported as leaks and
+  # four sanitized ranks would oversubscribe two cores; trial_runs_test covers the serialisation
+  # and gathering here, the release stage runs mpirun (tests/app/mpi_test.sh).
   cmake -S . -B build-asan -DSEQSYNC_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DSEQSYNC_BUILD_BENCH=OFF -DSEQSYNC_BUILD_EXAMPLES=OFF
+    -DSEQSYNC_BUILD_BENCH=OFF -DSEQSYNC_BUILD_EXAMPLES=OFF -DSEQSYNC_BUILD_MPI=OFF
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"

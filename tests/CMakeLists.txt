@@ -82,3 +82,18 @@ add_test(NAME InstallTest.ConsumerProjectBuildsAndRuns
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(InstallTest.ConsumerProjectBuildsAndRuns PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
+
+# Evaluation across processes (SEQSYNC_BUILD_MPI): mpirun -n 4 on this machine against one process,
+# byte for byte. Not in the sanitizer build (scripts/test.sh builds it without MPI: Open MPI's own
+# allocations are reported as leaks, and four sanitized ranks oversubscribe CI's two cores); the
+# serialisation and gathering it relies on are tested there by trial_runs_test.
+if(SEQSYNC_BUILD_MPI AND SEQSYNC_BUILD_SIM AND NOT SEQSYNC_SANITIZE)
+  foreach(what eval sweep errors)
+    add_test(NAME Mpi.${what} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/mpi_test.sh $<TARGET_FILE:seqsync>
+      ${MPIEXEC_EXECUTABLE} ${what})
+    set_tests_properties(Mpi.${what} PROPERTIES LABELS "sim;mpi" TIMEOUT 600 PROCESSORS 2)
+  endforeach()
+endif()
+if(SEQSYNC_BUILD_SIM)
+  seqsync_test(sweep_cli_test app/sweep_cli_test.cpp seqsync::data)  # seqsync sweep through the CLI
+endif()

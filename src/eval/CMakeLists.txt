@@ -4,11 +4,12 @@
 include(${PROJECT_SOURCE_DIR}/src/sim/mujoco.cmake)
 
 seqsync_add_stage(eval
-  SOURCES ground_truth.cpp reproduce.cpp evaluate.cpp activation_chart.cpp report.cpp results_json.cpp demo.cpp
+  SOURCES ground_truth.cpp reproduce.cpp evaluate.cpp activation_chart.cpp report.cpp results_json.cpp demo.cpp sweep.cpp
   DEPS seqsync::sim seqsync::segment nlohmann_json::nlohmann_json
   PRIVATE_DEPS mujoco::mujoco)
 
 if(TARGET seqsync)
-  target_sources(seqsync PRIVATE ${PROJECT_SOURCE_DIR}/app/cmd_reproduce.cpp ${PROJECT_SOURCE_DIR}/app/cmd_eval.cpp ${PROJECT_SOURCE_DIR}/app/cmd_demo.cpp)
+  target_sources(seqsync PRIVATE ${PROJECT_SOURCE_DIR}/app/cmd_reproduce.cpp ${PROJECT_SOURCE_DIR}/app/cmd_eval.cpp ${PROJECT_SOURCE_DIR}/app/cmd_demo.cpp
+    ${PROJECT_SOURCE_DIR}/app/cmd_sweep.cpp)
   target_link_libraries(seqsync PRIVATE seqsync::eval)
 endif()

@@ -1,5 +1,7 @@
 #include "seqsync/eval/evaluate.hpp"
 
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -13,6 +15,7 @@
 #include "seqsync/data/memory.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/random.hpp"
+#include "seqsync/eval/trial_runs.hpp"
 #include "seqsync/segment/score.hpp"
 #include "seqsync/segment/segmenter.hpp"
 
@@ -64,6 +67,9 @@ std::string check(const EvalConfig& config) {
   if (!(config.noise >= 0.0) || !std::isfinite(config.noise)) return "noise must be a non-negative number";
   if (!(config.max_start_offset >= 0.0) || !std::isfinite(config.max_start_offset))
     return "the start offset bound must be non-negative";
+  if (const std::string s = seqsync::check(config.sync); !s.empty()) return s;
+  for (double c : config.classifier_C)
+    if (!(c > 0.0) || !std::isfinite(c)) return "the classifier's C values must be positive numbers";
   return "";
 }
 
@@ -184,6 +190,8 @@ ReproduceRun run_approach(const EvalConfig& config, const TrialData& d, const st
   lc.classifier.type = config.classifier;
   lc.seed = d.seed;
   lc.threads = 1;  // trials are the parallel unit
+  lc.sync = config.sync;
+  if (!config.classifier_C.empty()) lc.classifier.svm_C = lc.classifier.lr_C = config.classifier_C;
   if (config.thesis_labelling) lc.quiet_tolerance = 0.0;
   const SyncAnalysis analysis = find_sync_points(d.graphs, static_cast<int>(d.set.demos.size()), lc.sync);
   const SkillModel model = learn(d.set, d.graphs, analysis, lc);
@@ -231,10 +239,32 @@ std::vector<TrialRun> run_trial(const EvalConfig& config, int trial,
 
 }  // namespace
 
-EvalResult evaluate(const EvalConfig& config) {
+struct TrialRunner::State {
+  EvalConfig config;
+  std::shared_ptr<const sim::SceneModel> scene;
+  std::vector<Fault> faults;
+};
+
+TrialRunner::TrialRunner(const EvalConfig& config) {
   if (const std::string s = check(config); !s.empty()) throw ConfigError(s);
-  const auto scene = sim::SceneModel::load(config.scene);
-  const std::vector<Fault> faults = parse_faults(config, *scene);
+  auto state = std::make_unique<State>();
+  state->config = config;
+  state->scene = sim::SceneModel::load(config.scene);
+  state->faults = parse_faults(config, *state->scene);
+  state_ = std::move(state);
+}
+
+TrialRunner::~TrialRunner() = default;
+
+std::vector<TrialRun> TrialRunner::run(int trial) const {
+  return run_trial(state_->config, trial, state_->scene, state_->faults);
+}
+
+const std::string& TrialRunner::scene_name() const { return state_->scene->name(); }
+const EvalConfig& TrialRunner::config() const { return state_->config; }
+
+EvalResult evaluate(const EvalConfig& config) {
+  const TrialRunner runner(config);
   std::vector<std::vector<TrialRun>> per_trial(config.trials);
   int done = 0;
   std::mutex progress_mutex;
@@ -242,7 +272,7 @@ EvalResult evaluate(const EvalConfig& config) {
     if (interrupt_requested()) return;
     std::exception_ptr failure;
     try {
-      per_trial[t] = run_trial(config, t, scene, faults);
+      per_trial[t] = runner.run(t);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -253,10 +283,14 @@ EvalResult evaluate(const EvalConfig& config) {
     }
     if (failure) std::rethrow_exception(failure);
   });
+  return summarise_trials(config, runner.scene_name(), std::move(per_trial));
+}
 
+EvalResult summarise_trials(const EvalConfig& config, const std::string& scene_name,
+                            std::vector<std::vector<TrialRun>> per_trial) {
   EvalResult result;
   result.config = config;
-  result.scene = scene->name();
+  result.scene = scene_name;
   for (const auto& name : config.approaches) result.approaches[name];
   for (auto& runs : per_trial) {
     result.finished_trials += runs.empty() ? 0 : 1;
@@ -286,6 +320,129 @@ EvalResult evaluate(const EvalConfig& config) {
     if (s.sync_gaps_measured > 0) s.sync_gap_mean /= s.sync_gaps_measured;
   result.interrupted = result.finished_trials < config.trials;
   return result;
+}
+
+namespace {
+
+// The wire form of a trial's runs: fixed-size integers and doubles as their bytes, strings and
+// vectors with a 64-bit length first.
+class ByteWriter {
+ public:
+  template <typename T>
+  void raw(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out_.append(b, sizeof(T));
+  }
+  void text(const std::string& s) {
+    raw<std::uint64_t>(s.size());
+    out_ += s;
+  }
+  std::string take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+class ByteReader {
+ public:
+  explicit ByteReader(std::string_view in) : in_(in) {}
+  template <typename T>
+  T raw() {
+    T v;
+    need(sizeof(T));
+    std::memcpy(&v, in_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  // A count of items of at least `item_bytes` each, checked against the bytes left.
+  size_t count(size_t item_bytes) {
+    const auto n = raw<std::uint64_t>();
+    if (n > (in_.size() - at_) / std::max<size_t>(item_bytes, 1)) fail();
+    return static_cast<size_t>(n);
+  }
+  std::string text() {
+    const size_t n = count(1);
+    std::string s(in_.substr(at_, n));
+    at_ += n;
+    return s;
+  }
+  bool done() const { return at_ == in_.size(); }
+  [[noreturn]] static void fail() { throw MachineError("a trial's results arrived damaged (truncated or malformed)"); }
+
+ private:
+  void need(size_t n) const {
+    if (in_.size() - at_ < n) fail();
+  }
+  std::string_view in_;
+  size_t at_ = 0;
+};
+
+constexpr std::uint32_t kTrialRunsMagic = 0x53515452;  // "SQTR"
+
+}  // namespace
+
+std::string serialise_trial_runs(const std::vector<TrialRun>& runs) {
+  ByteWriter w;
+  w.raw(kTrialRunsMagic);
+  w.raw<std::uint64_t>(runs.size());
+  for (const TrialRun& r : runs) {
+    w.raw<std::int64_t>(r.trial);
+    w.text(r.approach);
+    w.raw<std::uint64_t>(r.start_offsets.size());
+    for (double v : r.start_offsets) w.raw(v);
+    w.raw<std::uint8_t>(r.success ? 1 : 0);
+    w.text(r.reason);
+    w.raw(r.time);
+    const ErrorCases& e = r.error_cases;
+    for (int v : {e.early, e.late, e.wrong_successor, e.async_sync_point, e.stuck}) w.raw<std::int64_t>(v);
+    w.raw<std::uint64_t>(r.sync_gaps.size());
+    for (const auto& g : r.sync_gaps) {
+      w.raw<std::uint8_t>(g ? 1 : 0);
+      w.raw<std::int64_t>(g ? *g : 0);
+    }
+    w.raw<std::int64_t>(r.sync_group_violations);
+    w.raw<std::uint8_t>(r.stalled ? 1 : 0);
+  }
+  return w.take();
+}
+
+std::vector<TrialRun> parse_trial_runs(std::string_view bytes) {
+  ByteReader in(bytes);
+  if (in.raw<std::uint32_t>() != kTrialRunsMagic) ByteReader::fail();
+  auto integer = [&]() {
+    const auto v = in.raw<std::int64_t>();
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) ByteReader::fail();
+    return static_cast<int>(v);
+  };
+  auto flag = [&]() {
+    const auto v = in.raw<std::uint8_t>();
+    if (v > 1) ByteReader::fail();
+    return v == 1;
+  };
+  std::vector<TrialRun> runs(in.count(1));
+  for (TrialRun& r : runs) {
+    r.trial = integer();
+    r.approach = in.text();
+    r.start_offsets.resize(in.count(sizeof(double)));
+    for (double& v : r.start_offsets) v = in.raw<double>();
+    r.success = flag();
+    r.reason = in.text();
+    r.time = in.raw<double>();
+    ErrorCases& e = r.error_cases;
+    for (int* v : {&e.early, &e.late, &e.wrong_successor, &e.async_sync_point, &e.stuck}) *v = integer();
+    r.sync_gaps.resize(in.count(9));
+    for (auto& g : r.sync_gaps) {
+      const bool measured = flag();
+      const auto v = in.raw<std::int64_t>();
+      if (measured) g = static_cast<long>(v);
+    }
+    r.sync_group_violations = integer();
+    r.stalled = flag();
+  }
+  if (!in.done()) ByteReader::fail();
+  return runs;
 }
 
 ReproduceRun rerun_trial(const EvalConfig& config, int trial, const std::string& approach, sim::Simulation& simulation,

@@ -9,3 +9,5 @@ foreach(t reproduce_test evaluate_test)
     target_compile_definitions(${t} PRIVATE SEQSYNC_SANITIZED=1)
   endif()
 endforeach()
+# The work items of evaluation across processes (serialisation, gathering; the sweep's cells).
+seqsync_test(trial_runs_test trial_runs_test.cpp seqsync::eval)

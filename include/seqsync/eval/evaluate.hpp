@@ -36,6 +36,11 @@ struct EvalConfig {
   double noise = 0.002;           // m: sensor noise on the executor's position features
   double max_start_offset = 2.0;  // s: one flow starts uniformly within [0, this] later
   ClassifierType classifier = ClassifierType::svm;
+  // The learner's synchronisation-point settings for every approach (LearnerConfig::sync).
+  SyncConfig sync;
+  // The classifier's C: the values its cross-validation chooses from (ClassifierConfig::svm_C or
+  // lr_C); empty: the classifier's own grid.
+  std::vector<double> classifier_C;
   // Faults injected in every trial's reproductions (parse_fault's forms, reproduce.hpp).
   std::vector<std::string> faults;
   // Called after every finished trial (from worker threads, serialised): done, total.
