@@ -96,4 +96,7 @@ if(SEQSYNC_BUILD_MPI AND SEQSYNC_BUILD_SIM AND NOT SEQSYNC_SANITIZE)
 endif()
 if(SEQSYNC_BUILD_SIM)
   seqsync_test(sweep_cli_test app/sweep_cli_test.cpp seqsync::data)  # seqsync sweep through the CLI
+  if(SEQSYNC_SANITIZE)
+    target_compile_definitions(sweep_cli_test PRIVATE SEQSYNC_SANITIZED=1)
+  endif()
 endif()

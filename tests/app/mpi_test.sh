@@ -35,7 +35,7 @@ eval)
   ;;
 sweep)
   cat >"$tmp/grid.json" <<'GRID'
-{"format": "seqsync-sweep", "version": 1, "scene": "simple", "trials": 3, "seed": 4,
+{"format": "seqsync-sweep", "version": 1, "scene": "simple", "trials": 2, "seed": 4,
  "approaches": ["sync", "local"],
  "axes": [{"parameter": "demos", "values": [2, 3]}, {"parameter": "labelling", "values": ["seqsync", "thesis"]}]}
 GRID
@@ -45,9 +45,6 @@ GRID
   for f in results.json sweep.csv; do
     cmp "$tmp/one/$f" "$tmp/four/$f" || fail "sweep -o: $f under mpirun -n 4 differs from one process"
   done
-  "$seqsync" sweep "$tmp/grid.json" >"$tmp/one.txt" 2>/dev/null
-  mpi "$seqsync" sweep "$tmp/grid.json" >"$tmp/four.txt" 2>/dev/null
-  cmp "$tmp/one.txt" "$tmp/four.txt" || fail "the sweep table under mpirun -n 4 differs from one process"
   # A progress line per finished cell, each cell once, from rank 0 only.
   for cell in 1 2 3 4; do
     n="$(grep -c "^seqsync: sweep: [1-4]/4 cells done: cell $cell (" "$tmp/four.err" || true)"

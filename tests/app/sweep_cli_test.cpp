@@ -50,8 +50,15 @@ class SweepCliTest : public testing::Test {
   fs::path root_;
 };
 
-constexpr const char* kGrid = R"({"format": "seqsync-sweep", "version": 1, "scene": "simple", "trials": 2, "seed": 4,
-  "approaches": ["sync", "local"],
+// Under the sanitizers (several times slower) one trial per cell.
+#ifdef SEQSYNC_SANITIZED
+constexpr int kTrials = 1;
+#else
+constexpr int kTrials = 2;
+#endif
+
+const std::string kGrid = R"({"format": "seqsync-sweep", "version": 1, "scene": "simple", "seed": 4, "trials": )" +
+                          std::to_string(kTrials) + R"(, "approaches": ["sync", "local"],
   "axes": [{"parameter": "demos", "values": [2, 3]}, {"parameter": "labelling", "values": ["seqsync", "thesis"]}]})";
 
 TEST_F(SweepCliTest, EveryCellOfA2x2GridEqualsItsEval) {
@@ -71,7 +78,7 @@ TEST_F(SweepCliTest, EveryCellOfA2x2GridEqualsItsEval) {
   for (int c = 0; c < 4; ++c) {
     const json& cell = j["cells"][static_cast<size_t>(c)];
     EXPECT_EQ(cell["values"], json({{"demos", demos[c]}, {"labelling", labelling[c]}}));
-    const Result e = run("eval --scene simple --trials 2 --seed 4 --approaches sync,local --threads 1 --demos " +
+    const Result e = run("eval --scene simple --trials " + std::to_string(kTrials) + " --seed 4 --approaches sync,local --threads 1 --demos " +
                          std::to_string(demos[c]) + " --labelling " + labelling[c] + " --json");
     ASSERT_EQ(e.code, 0) << e.err;
     EXPECT_EQ(cell["result"].dump(), json::parse(e.out).dump()) << "cell " << c + 1;

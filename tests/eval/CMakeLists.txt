@@ -3,11 +3,11 @@ seqsync_test(ground_truth_test ground_truth_test.cpp seqsync::eval)
 seqsync_test(reproduce_test reproduce_test.cpp seqsync::eval)
 seqsync_test(evaluate_test evaluate_test.cpp seqsync::eval)
 seqsync_test(activation_chart_test activation_chart_test.cpp seqsync::eval)
+# The work items of evaluation across processes (serialisation, gathering; the sweep's cells).
+seqsync_test(trial_runs_test trial_runs_test.cpp seqsync::eval)
 # The statistical trial counts are for the plain build; under the sanitizers a few trials suffice.
-foreach(t reproduce_test evaluate_test)
+foreach(t reproduce_test evaluate_test trial_runs_test)
   if(SEQSYNC_SANITIZE)
     target_compile_definitions(${t} PRIVATE SEQSYNC_SANITIZED=1)
   endif()
 endforeach()
-# The work items of evaluation across processes (serialisation, gathering; the sweep's cells).
-seqsync_test(trial_runs_test trial_runs_test.cpp seqsync::eval)

@@ -20,6 +20,12 @@
 namespace seqsync::eval {
 namespace {
 
+#ifdef SEQSYNC_SANITIZED
+constexpr int kTrials = 1;  // several times slower: a trial per cell
+#else
+constexpr int kTrials = 2;
+#endif
+
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
 // Runs with every kind of field and awkward doubles: -0, infinities, NaNs with payloads, subnormals.
@@ -133,8 +139,8 @@ TEST(TrialRuns, TrialsGatheredInAnyOrderGiveEvaluatesResult) {
 
 // A sweep's cells are evaluations of their own: each equals evaluate() of the cell's config.
 TEST(Sweep, EveryCellEqualsItsOwnEvaluation) {
-  const std::string grid_text = R"({"format": "seqsync-sweep", "version": 1, "scene": "simple", "trials": 2,
-    "seed": 5, "approaches": ["sync", "local"], "settings": {"demos": 2},
+  const std::string grid_text = R"({"format": "seqsync-sweep", "version": 1, "scene": "simple", "trials": )" +
+                                std::to_string(kTrials) + R"(, "seed": 5, "approaches": ["sync", "local"], "settings": {"demos": 2},
     "axes": [{"parameter": "noise", "values": [0, 0.004]}, {"parameter": "mean_threshold", "values": [0.5, 0.05]}]})";
   const SweepGrid grid = read_sweep_grid(grid_text, "grid.json");
   const SweepResult r = sweep(grid, 2);
@@ -142,7 +148,7 @@ TEST(Sweep, EveryCellEqualsItsOwnEvaluation) {
   const double noise[] = {0, 0, 0.004, 0.004}, mean[] = {0.5, 0.05, 0.5, 0.05};  // the first axis slowest
   for (size_t c = 0; c < 4; ++c) {
     EvalConfig expected = small_config();
-    expected.trials = 2;
+    expected.trials = kTrials;
     expected.noise = noise[c];
     expected.sync.mean_threshold = mean[c];
     EXPECT_EQ(r.cells[c].config.noise, noise[c]);
