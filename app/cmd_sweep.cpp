@@ -46,7 +46,8 @@ std::string sweep_table(const eval::SweepResult& r) {
       const eval::ApproachSummary& s = e.approaches.at(name);
       const auto [lo, hi] = eval::wilson95(s.successes, s.trials);
       out += padded(std::to_string(c + 1), 5);
-      for (size_t a = 0; a < r.axes.size(); ++a) out += padded(eval::sweep_value_text(r.cells[c].values[a]), width[a] + 2);
+      for (size_t a = 0; a < r.axes.size(); ++a)
+        out += padded(eval::sweep_value_text(r.cells[c].values[a]), width[a] + 2);
       std::snprintf(buf, sizeof(buf), "%-14s %4d/%-4d [%5.1f%%, %5.1f%%]\n", name.c_str(), s.successes, s.trials,
                     100 * lo, 100 * hi);
       out += buf;

@@ -198,9 +198,7 @@ bool receive_result(const Distribution& d, int count, std::vector<char>& seen,
 
 }  // namespace
 
-bool mpi_launched() {
-  return first_env({"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"}) != nullptr;
-}
+bool mpi_launched() { return first_env({"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"}) != nullptr; }
 
 void prepare_distribution() {
   Distribution& d = distribution();
@@ -237,9 +235,11 @@ bool run_work_items(int count, int threads, const std::function<std::string(int)
   (void)run;
   (void)on_result;
   speak_again();
-  throw ConfigError("this seqsync was built without MPI (SEQSYNC_BUILD_MPI), so under mpirun or srun every one of the " +
-                    std::to_string(d.size) + " processes would run the whole command: run it as one process, or "
-                    "rebuild with libopenmpi-dev installed");
+  throw ConfigError(
+      "this seqsync was built without MPI (SEQSYNC_BUILD_MPI), so under mpirun or srun every one of the " +
+      std::to_string(d.size) +
+      " processes would run the whole command: run it as one process, or "
+      "rebuild with libopenmpi-dev installed");
 #else
   if (!d.started) start_mpi();
   std::vector<int> mine;

@@ -1,9 +1,8 @@
 #include "seqsync/eval/evaluate.hpp"
 
-#include <cstring>
-
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <mutex>

@@ -31,8 +31,7 @@ std::string joined(const std::vector<std::string>& names) {
 // A name-valued parameter's value: one of `names`.
 std::string one_of(const JsonField& v, const std::vector<std::string>& names) {
   const std::string s = v.name();
-  if (std::find(names.begin(), names.end(), s) == names.end())
-    v.fail("'" + s + "' is none of " + joined(names));
+  if (std::find(names.begin(), names.end(), s) == names.end()) v.fail("'" + s + "' is none of " + joined(names));
   return s;
 }
 
@@ -61,17 +60,25 @@ const ParameterRow kParameters[] = {
        if (!(c.sync.min_support > 0.0)) v.fail("must be in (0, 1]");
      }},
     {"thresholds", "fixed | auto: how the synchronisation-point thresholds are chosen (learn --thresholds)",
-     [](const JsonField& v, EvalConfig& c) { parse_threshold_method(one_of(v, {"fixed", "auto"}), c.sync.method); }},
+     [](const JsonField& v, EvalConfig& c) {
+       parse_threshold_method(one_of(v, {"fixed", "auto"}), c.sync.method);
+     }},
     {"classifier", "the classifier of every approach (eval --classifier)",
      [](const JsonField& v, EvalConfig& c) { parse_classifier_type(one_of(v, classifier_names()), c.classifier); }},
     {"C", "the classifier's C, fixed (its cross-validation chooses from this value only), > 0",
      [](const JsonField& v, EvalConfig& c) { c.classifier_C = {v.positive()}; }},
     {"labels", "truth | segmented: learn from the teacher's or the Segmenter's labels (eval --labels)",
-     [](const JsonField& v, EvalConfig& c) { c.segmented = one_of(v, {"truth", "segmented"}) == "segmented"; }},
+     [](const JsonField& v, EvalConfig& c) {
+       c.segmented = one_of(v, {"truth", "segmented"}) == "segmented";
+     }},
     {"labelling", "seqsync | thesis: how every approach labels its training data (eval --labelling)",
-     [](const JsonField& v, EvalConfig& c) { c.thesis_labelling = one_of(v, {"seqsync", "thesis"}) == "thesis"; }},
+     [](const JsonField& v, EvalConfig& c) {
+       c.thesis_labelling = one_of(v, {"seqsync", "thesis"}) == "thesis";
+     }},
     {"teacher", "scripted | human: the teacher of every trial's demonstrations (eval --teacher)",
-     [](const JsonField& v, EvalConfig& c) { sim::parse_teacher_kind(one_of(v, {"scripted", "human"}), c.teacher); }},
+     [](const JsonField& v, EvalConfig& c) {
+       sim::parse_teacher_kind(one_of(v, {"scripted", "human"}), c.teacher);
+     }},
 };
 
 const ParameterRow* find_parameter(const std::string& name) {

@@ -63,8 +63,8 @@ const std::string kGrid = R"({"format": "seqsync-sweep", "version": 1, "scene": 
 
 TEST_F(SweepCliTest, EveryCellOfA2x2GridEqualsItsEval) {
   write(root_ / "grid.json", kGrid);
-  const Result r = run("sweep '" + (root_ / "grid.json").string() + "' --json --threads 2 -o '" +
-                       (root_ / "out").string() + "'");
+  const Result r =
+      run("sweep '" + (root_ / "grid.json").string() + "' --json --threads 2 -o '" + (root_ / "out").string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(json::parse(read(root_ / "out" / "results.json")), j);
@@ -78,8 +78,9 @@ TEST_F(SweepCliTest, EveryCellOfA2x2GridEqualsItsEval) {
   for (int c = 0; c < 4; ++c) {
     const json& cell = j["cells"][static_cast<size_t>(c)];
     EXPECT_EQ(cell["values"], json({{"demos", demos[c]}, {"labelling", labelling[c]}}));
-    const Result e = run("eval --scene simple --trials " + std::to_string(kTrials) + " --seed 4 --approaches sync,local --threads 1 --demos " +
-                         std::to_string(demos[c]) + " --labelling " + labelling[c] + " --json");
+    const Result e = run("eval --scene simple --trials " + std::to_string(kTrials) +
+                         " --seed 4 --approaches sync,local --threads 1 --demos " + std::to_string(demos[c]) +
+                         " --labelling " + labelling[c] + " --json");
     ASSERT_EQ(e.code, 0) << e.err;
     EXPECT_EQ(cell["result"].dump(), json::parse(e.out).dump()) << "cell " << c + 1;
     // sweep.csv's rows from the eval's own JSON.

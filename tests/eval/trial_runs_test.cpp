@@ -50,8 +50,8 @@ std::vector<TrialRun> awkward_runs(std::uint64_t seed) {
     r.success = rng() % 2 == 0;
     r.reason = r.success ? "" : std::string("timeout\0x", 9);  // a NUL inside, too
     r.time = any_double();
-    r.error_cases = {static_cast<int>(rng() % 7), -3, std::numeric_limits<int>::max(),
-                     std::numeric_limits<int>::min(), 0};
+    r.error_cases = {static_cast<int>(rng() % 7), -3, std::numeric_limits<int>::max(), std::numeric_limits<int>::min(),
+                     0};
     r.sync_gaps.resize(rng() % 4);
     for (auto& g : r.sync_gaps)
       if (rng() % 3 != 0) g = static_cast<long>(rng() % 1000) - 500;
@@ -140,7 +140,8 @@ TEST(TrialRuns, TrialsGatheredInAnyOrderGiveEvaluatesResult) {
 // A sweep's cells are evaluations of their own: each equals evaluate() of the cell's config.
 TEST(Sweep, EveryCellEqualsItsOwnEvaluation) {
   const std::string grid_text = R"({"format": "seqsync-sweep", "version": 1, "scene": "simple", "trials": )" +
-                                std::to_string(kTrials) + R"(, "seed": 5, "approaches": ["sync", "local"], "settings": {"demos": 2},
+                                std::to_string(kTrials) +
+                                R"(, "seed": 5, "approaches": ["sync", "local"], "settings": {"demos": 2},
     "axes": [{"parameter": "noise", "values": [0, 0.004]}, {"parameter": "mean_threshold", "values": [0.5, 0.05]}]})";
   const SweepGrid grid = read_sweep_grid(grid_text, "grid.json");
   const SweepResult r = sweep(grid, 2);

@@ -79,8 +79,7 @@ class SweepRun {
 
 // Runs a sweep in this process on `threads` threads (0: all cores), the items of every cell in
 // parallel; on_cell(cell, result) after each finished cell (serialised).
-SweepResult sweep(const SweepGrid& grid, int threads,
-                  const std::function<void(int, const EvalResult&)>& on_cell = {});
+SweepResult sweep(const SweepGrid& grid, int threads, const std::function<void(int, const EvalResult&)>& on_cell = {});
 
 // A cell's values as text: a number's shortest round-trip form (number_text), a name as it is.
 std::string sweep_value_text(const nlohmann::json& value);
