@@ -25,10 +25,14 @@ mpi() { timeout --kill-after=10 300 "$mpiexec" -n 4 --oversubscribe "$@"; }
 
 case "$what" in
 eval)
-  # The contract of the issue, verbatim.
-  "$seqsync" eval --scene box --trials 20 --seed 3 --json >"$tmp/one.json"
-  mpi "$seqsync" eval --scene box --trials 20 --seed 3 --json >"$tmp/four.json" 2>"$tmp/four.err"
+  # The contract of the issue, plus -o: trials.csv has every trial's runs (times, start offsets), so
+  # a trial gathered into the wrong place shows there even when the sums agree.
+  "$seqsync" eval --scene box --trials 20 --seed 3 --json -o "$tmp/one" >"$tmp/one.json"
+  mpi "$seqsync" eval --scene box --trials 20 --seed 3 --json -o "$tmp/four" >"$tmp/four.json" 2>"$tmp/four.err"
   cmp "$tmp/one.json" "$tmp/four.json" || fail "eval under mpirun -n 4 differs from one process"
+  for f in results.json trials.csv; do
+    cmp "$tmp/one/$f" "$tmp/four/$f" || fail "eval -o: $f under mpirun -n 4 differs from one process"
+  done
   # One progress line per trial, from rank 0 only.
   n="$(grep -c '^seqsync: eval: trial [0-9]*/20 done$' "$tmp/four.err" || true)"
   [[ "$n" == 20 ]] || fail "expected 20 progress lines on stderr, got $n: $(cat "$tmp/four.err")"
