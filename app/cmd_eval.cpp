@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "distributed.hpp"
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
@@ -21,6 +22,7 @@
 #include "seqsync/eval/result_columns.hpp"
 #include "seqsync/eval/results_json.hpp"
 #include "seqsync/eval/run_folder.hpp"
+#include "seqsync/eval/trial_runs.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/sim/scene.hpp"
 
@@ -141,6 +143,27 @@ void rerun_trial(const Options& opt, bool approaches_given) {
   log("wrote trial " + std::to_string(opt.trial) + "'s models and runs to " + opt.output);
 }
 
+// evaluate(config) with the trials spread over the processes of an MPI job (distributed.hpp):
+// rank 0 gathers every trial's runs and summarises them as evaluate() does, so its result is the
+// one process's bit for bit. The other ranks return an empty result, to print nothing.
+eval::EvalResult evaluate_over_processes(const eval::EvalConfig& config) {
+  const eval::TrialRunner runner(config);
+  std::vector<std::vector<eval::TrialRun>> per_trial(static_cast<size_t>(config.trials));
+  int done = 0;
+  const bool reports = run_work_items(
+      config.trials, config.threads,
+      [&](int t) {
+        // An interrupted trial is sent as unfinished (no runs), as evaluate() leaves it.
+        return eval::serialise_trial_runs(interrupt_requested() ? std::vector<eval::TrialRun>{} : runner.run(t));
+      },
+      [&](int t, std::string bytes) {
+        per_trial[static_cast<size_t>(t)] = eval::parse_trial_runs(bytes);
+        if (config.progress) config.progress(++done, config.trials);
+      });
+  if (!reports) return {};
+  return eval::summarise_trials(config, runner.scene_name(), std::move(per_trial));
+}
+
 }  // namespace
 
 std::string eval_table(const eval::EvalResult& r) {
@@ -239,6 +262,9 @@ Runner add_eval(CLI::App& app) {
     if (!opt->rerun.empty()) return rerun_trial(*opt, sub->get_option("--approaches")->count() > 0);
     if (sub->get_option("--trials")->count() == 0) throw ConfigError("--trials is required (or --rerun DIR)");
     if (opt->keep_runs && opt->output.empty()) throw ConfigError("--keep-runs: needs -o DIR to keep the runs in");
+    // The runs are written where they ran: under MPI that is another process, without rank 0's folder.
+    if (opt->keep_runs && mpi_launched())
+      throw ConfigError("--keep-runs: not under MPI (run the trials to keep in one process, or --rerun them)");
     opt->config.scene = opt->scene;
     opt->config.approaches = split_list(opt->approaches);
     parse_classifier_type(opt->classifier, opt->config.classifier);
@@ -262,9 +288,11 @@ Runner add_eval(CLI::App& app) {
     };
     // Interrupted, eval keeps the trials it finished: printed, and written with -o.
     const CooperativeInterrupt cooperative;
+    auto run = [&]() { return mpi_launched() ? evaluate_over_processes(opt->config) : eval::evaluate(opt->config); };
     eval::EvalResult result;
-    if (opt->output.empty()) {
-      result = eval::evaluate(opt->config);
+    if (opt->output.empty() || !reporting_process()) {
+      result = run();
+      if (!reporting_process()) return;  // rank 0 of an MPI job prints and writes
     } else {
       // The folder is filled while the trials run (--keep-runs writes each run as it ends) and
       // appears, whole, when the evaluation is done.
@@ -283,7 +311,7 @@ Runner add_eval(CLI::App& app) {
             eval::write_run_files(run_dir, model, run, scene_name);
           };
         }
-        result = eval::evaluate(opt->config);
+        result = run();
         write_text(dir / "config.json", eval::eval_config_json(opt->config).dump(2) + "\n");
         write_text(dir / "results.json", eval::eval_json(result).dump(2) + "\n");
         write_text(dir / "trials.csv", trials_csv(result, scene_flows(opt->scene)));

@@ -30,16 +30,17 @@ std::string run(const std::string& command) {
   return out;
 }
 
-// The choices CLI11 prints for an option: "--classifier TEXT:{a,b,c}".
+// The choices the help prints for an option: "--classifier svm|sparse-lr|progress [svm]".
 std::vector<std::string> cli_choices(const std::string& subcommand) {
   const std::string help = run(std::string(SEQSYNC_CLI) + " " + subcommand + " --help");
-  const auto at = help.find("--classifier TEXT:{");
+  const std::string key = "--classifier ";
+  const auto at = help.find(key);
   if (at == std::string::npos) return {};
-  const auto open = help.find('{', at), close = help.find('}', at);
+  const auto begin = at + key.size(), end = help.find_first_of(" \n", begin);
   std::vector<std::string> out;
   std::string item;
-  for (char ch : help.substr(open + 1, close - open - 1)) {
-    if (ch == ',') {
+  for (char ch : help.substr(begin, end - begin)) {
+    if (ch == '|') {
       out.push_back(item);
       item.clear();
     } else {
