@@ -76,6 +76,7 @@ Runner add_import(CLI::App& app);
 Runner add_reproduce(CLI::App& app);
 Runner add_eval(CLI::App& app);
 Runner add_demo(CLI::App& app);
+Runner add_view(CLI::App& app);
 Runner add_bench(CLI::App& app);
 
 // Thrown by a command that ran and wrote its outputs but whose task failed (reproduce's outcome,

@@ -11,6 +11,7 @@
 #include "seqsync/eval/activation_chart.hpp"
 #include "seqsync/eval/reproduce.hpp"
 #include "seqsync/eval/results_json.hpp"
+#include "seqsync/eval/view.hpp"
 
 namespace seqsync::cli {
 
@@ -46,7 +47,8 @@ std::string summary_text(const nlohmann::json& result, const std::string& dir) {
   if (result["sync_group_violations"].get<long>() > 0)
     out += "\nviolations   " + result["sync_group_violations"].dump() +
            " ticks a sync group switched with a member missing";
-  out += "\nrun folder   " + dir + " (activations.csv, features.csv, activations.svg, result.json)\n";
+  out +=
+      "\nrun folder   " + dir + " (activations.csv, features.csv, activations.svg, result.json, qpos.csv, scene.txt)\n";
   return out;
 }
 
@@ -127,6 +129,12 @@ Runner add_reproduce(CLI::App& app) {
                  eval::activation_svg(run.t, activation_rows(model, run),
                                       std::string(to_string(model.approach)) + " on " + simulation.scene().name()));
       write_text(dir / "result.json", result.dump(2) + "\n");
+      // For seqsync view: the poses per tick and the scene (a built-in name, or the scene file's
+      // absolute path, so the folder can be viewed from anywhere).
+      write_text(dir / "qpos.csv", eval::qpos_csv(simulation.scene(), run.t, run.qpos));
+      const bool builtin = sim::resolve_scene(opt->scene) != std::filesystem::path(opt->scene);
+      write_text(dir / "scene.txt",
+                 (builtin ? opt->scene : std::filesystem::absolute(opt->scene).lexically_normal().string()) + "\n");
     });
     log(std::string("reproduced ") + (run.outcome.success() ? "successfully" : "with failure") + " in " +
         seconds_text(run.outcome.time) + " -> " + opt->output);

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   add(cli::add_reproduce);
   add(cli::add_eval);
   add(cli::add_demo);
+  add(cli::add_view);
 #endif
   add(cli::add_segment);
   add(cli::add_segment_score);

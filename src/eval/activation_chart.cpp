@@ -26,6 +26,16 @@ const char* colour(int k) {
 
 }  // namespace
 
+std::map<std::string, std::string> mp_colours(const std::vector<ActivationRow>& rows) {
+  std::map<std::string, int> order;
+  for (const auto& row : rows)
+    for (const auto& mp : row.mps)
+      if (!order.count(mp)) order.emplace(mp, static_cast<int>(order.size()));
+  std::map<std::string, std::string> colours;
+  for (const auto& [mp, k] : order) colours.emplace(mp, colour(k));
+  return colours;
+}
+
 std::string activation_svg(const std::vector<double>& t, const std::vector<ActivationRow>& rows,
                            const std::string& title) {
   const double left = 90, right = 20, top = title.empty() ? 10 : 34, row_h = 34, axis_h = 40, legend_h = 28;
@@ -36,10 +46,7 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   const double t1 = t.empty() ? 1.0 : std::max(t.back(), t0 + 1e-9);
   auto x_of = [&](double time) { return left + plot_w * (time - t0) / (t1 - t0); };
 
-  std::map<std::string, int> colours;
-  for (const auto& row : rows)
-    for (const auto& mp : row.mps)
-      if (!colours.count(mp)) colours.emplace(mp, static_cast<int>(colours.size()));
+  const std::map<std::string, std::string> colours = mp_colours(rows);
 
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt(width) + "\" height=\"" + fmt(height) +
                     "\" viewBox=\"0 0 " + fmt(width) + " " + fmt(height) +
@@ -61,7 +68,7 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
         const double xb = j < t.size() ? x_of(t[j]) : x_of(t1);
         const std::string& mp = row.mps[node];
         svg += "<rect x=\"" + fmt(xa) + "\" y=\"" + fmt(y + 4) + "\" width=\"" + fmt(std::max(0.5, xb - xa)) +
-               "\" height=\"" + fmt(row_h - 8) + "\" fill=\"" + colour(colours[mp]) + "\"><title>" + escape(row.flow) +
+               "\" height=\"" + fmt(row_h - 8) + "\" fill=\"" + colours.at(mp) + "\"><title>" + escape(row.flow) +
                ": " + escape(mp) + " from " + fmt(t[i]) + " s</title></rect>\n";
         if (xb - xa > 7.0 * static_cast<double>(mp.size()))
           svg += "<text x=\"" + fmt(xa + 4) + "\" y=\"" + fmt(y + row_h / 2 + 4) + "\" fill=\"white\">" + escape(mp) +
@@ -86,8 +93,8 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   // Legend.
   double lx = left;
   const double ly = ay + 40;
-  for (const auto& [mp, k] : colours) {
-    svg += "<rect x=\"" + fmt(lx) + "\" y=\"" + fmt(ly) + "\" width=\"12\" height=\"12\" fill=\"" + colour(k) + "\"/>";
+  for (const auto& [mp, fill] : colours) {
+    svg += "<rect x=\"" + fmt(lx) + "\" y=\"" + fmt(ly) + "\" width=\"12\" height=\"12\" fill=\"" + fill + "\"/>";
     svg += "<text x=\"" + fmt(lx + 16) + "\" y=\"" + fmt(ly + 11) + "\">" + escape(mp) + "</text>\n";
     lx += 30 + 7.0 * static_cast<double>(mp.size());
   }

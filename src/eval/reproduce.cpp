@@ -172,6 +172,8 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   run.features.name = "features.csv";
   std::vector<double> truth_x(d), seen(d);
   std::vector<std::vector<double>> columns;
+  std::vector<double> qpos;  // nq per tick
+  const int nq = sim.mujoco_model()->nq;
   std::vector<int> nodes(model.flows.size(), -1);
   const double timeout = sim.timeout();
   while (!sim.outcome().decided() && sim.time() < timeout + 1e-9) {
@@ -220,9 +222,11 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
       run.nodes[c].push_back(f.node);
     }
     if (!switched.empty()) config.on_switch(sim, switched);
+    for (int k = 0; k < state.num_fired; ++k) run.sync_events.push_back({state.fired_groups[k], run.ticks, t});
     run.sync_group_violations += group_switched_incomplete(model, state) ? 1 : 0;
     run.t.push_back(t);
     columns.push_back(truth_x);
+    qpos.insert(qpos.end(), sim.mujoco_data()->qpos, sim.mujoco_data()->qpos + nq);
     judge.observe(run.ticks, sim, nodes);
     if (config.knock_at >= 0.0 && t >= config.knock_at && t < config.knock_at + sim.control_period() / 2)
       knock_object(sim, config.knock_velocity);
@@ -247,6 +251,7 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   run.features.t = Eigen::Map<const Eigen::VectorXd>(run.t.data(), n);
   run.features.F.resize(d, n);
   for (int i = 0; i < n; ++i) run.features.F.col(i) = Eigen::Map<const Eigen::VectorXd>(columns[i].data(), d);
+  run.qpos = Eigen::Map<const Eigen::MatrixXd>(qpos.data(), nq, n);
   run.features.labels.resize(model.flows.size());
   for (size_t c = 0; c < model.flows.size(); ++c)
     for (int i = 0; i < n; ++i)

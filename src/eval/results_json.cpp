@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "seqsync/sync/sync_json.hpp"
+
 namespace seqsync::eval {
 
 namespace {
@@ -37,6 +39,18 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
   for (size_t g = 0; g < run.sync_gaps.size(); ++g)
     gaps.push_back(
         {{"group", g}, {"gap_ticks", run.sync_gaps[g] ? nlohmann::json(*run.sync_gaps[g]) : nlohmann::json(nullptr)}});
+  // The sync groups that fired, as `replay --json` prints them.
+  nlohmann::json events = nlohmann::json::array();
+  for (const SyncEvent& e : run.sync_events) {
+    nlohmann::json members = nlohmann::json::array();
+    for (const TransitionId& id : model.sync_groups[static_cast<size_t>(e.group)]) {
+      const ModelFlow& f = model.flows[id.flow];
+      members.push_back(transition_json(f.name,
+                                        id.is_start() ? std::nullopt : std::optional<std::string>(f.nodes[id.from].mp),
+                                        f.nodes[id.to].mp, model.repeats(id)));
+    }
+    events.push_back({{"group", e.group}, {"time", rounded_time(e.time)}, {"transitions", members}});
+  }
   return {{"outcome", run.outcome.success() ? "success" : "failure"},
           {"reason", run.outcome.success() ? nlohmann::json(nullptr) : nlohmann::json(failure_reason(run))},
           {"detail", run.outcome.detail},
@@ -47,7 +61,8 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
           {"error_notes", run.error_notes},
           {"rejected_steps", run.rejected_steps},
           {"sync_group_violations", run.sync_group_violations},
-          {"stalled", stalled}};
+          {"stalled", stalled},
+          {"sync_events", events}};
 }
 
 nlohmann::json eval_json(const EvalResult& result) {

@@ -2,6 +2,7 @@
 // time, as a self-contained SVG.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ struct ActivationRow {
 };
 
 using seqsync::xml_escape;  // data/text_fields.hpp
+
+// The colour of every MP name of `rows` ("#RRGGBB"): a colour-blind-friendly palette (Okabe-Ito, then
+// greys) in the order the names first appear; activation charts and 3D replays (eval/view.hpp) share it.
+std::map<std::string, std::string> mp_colours(const std::vector<ActivationRow>& rows);
 
 // t: tick times (s), one per entry of every row's nodes. title: a heading ("" for none).
 // MPs with the same name get the same colour in every row.

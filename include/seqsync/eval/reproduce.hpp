@@ -68,6 +68,14 @@ struct SwitchRecord {
   long tick = 0;
 };
 
+// A sync group of the model that fired (its member flows switched together): the executor's
+// fired_groups of one tick.
+struct SyncEvent {
+  int group = 0;  // index into the model's sync_groups
+  long tick = 0;
+  double time = 0.0;
+};
+
 struct ReproduceRun {
   sim::Outcome outcome;
   double duration = 0.0;  // s simulated
@@ -77,6 +85,9 @@ struct ReproduceRun {
   std::vector<double> t;
   std::vector<std::vector<int>> nodes;  // nodes[c][tick]
   Demonstration features;               // true features per tick, labelled with the active MPs
+  // MuJoCo's qpos per tick, at the times t (nq x ticks): the scene's poses for a replay (seqsync view).
+  Eigen::MatrixXd qpos;
+  std::vector<SyncEvent> sync_events;  // in tick order
   ErrorCases error_cases;
   std::vector<std::string> error_notes;        // what each counted error case was
   std::vector<std::optional<long>> sync_gaps;  // per ground-truth SP

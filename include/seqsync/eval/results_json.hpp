@@ -13,7 +13,7 @@ namespace seqsync::eval {
 nlohmann::json error_cases_json(const ErrorCases& e);
 
 // result.json: {"outcome", "reason", "detail", "time", "switches", "sync_gaps", "error_cases",
-// "error_notes", "rejected_steps"}.
+// "error_notes", "rejected_steps", "sync_group_violations", "stalled", "sync_events"}.
 nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run);
 
 // `seqsync eval --json`: {"scene", "trials", "labels", "seed", "approaches"}.
