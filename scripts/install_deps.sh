@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian bookworm packages seqsync needs to build, test and fuzz:
 # apt-get update, then apt-get install -y --no-install-recommends of the list below.
+# Then installs the JavaScript library the 3D replays inline (three.js, pinned in web/package.json
+# and web/package-lock.json) with `npm ci` into web/node_modules (ignored by git), unless it is
+# there already; the build embeds it into the seqsync binary (src/eval/CMakeLists.txt).
 # Runs apt through sudo when not root. When every package is already installed it does nothing
 # (set SEQSYNC_FORCE_APT=1 to run apt anyway); SEQSYNC_SKIP_DEPS=1 skips the step entirely.
 set -euo pipefail
@@ -23,6 +26,8 @@ packages=(
   python3-matplotlib
   # the demo report: off-screen pictures (OSMesa, libpng), graphs (graphviz), its browser test (chromium)
   libosmesa6-dev libpng-dev chromium graphviz pkg-config fonts-liberation
+  # seqsync view's three.js (npm ci, below)
+  npm
 )
 
 if [[ "${SEQSYNC_SKIP_DEPS:-0}" == 1 ]]; then
@@ -30,14 +35,27 @@ if [[ "${SEQSYNC_SKIP_DEPS:-0}" == 1 ]]; then
   exit 0
 fi
 
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# three.js into web/node_modules, exactly the locked version (npm ci).
+install_three() {
+  if [[ -f "$repo/web/node_modules/three/build/three.module.min.js" ]]; then return 0; fi
+  echo "install_deps: npm ci --prefix $repo/web (three.js)" >&2
+  npm ci --ignore-scripts --no-audit --no-fund --prefix "$repo/web"
+}
+
 missing=()
+wanted=()
 for p in "${packages[@]}"; do
+  # NodeSource's nodejs package provides (and conflicts with) Debian's npm: its npm counts.
+  if [[ "$p" == npm ]] && command -v npm >/dev/null 2>&1; then continue; fi
+  wanted+=("$p")
   if [[ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)" != "install ok installed" ]]; then
     missing+=("$p")
   fi
 done
 if [[ ${#missing[@]} -eq 0 && "${SEQSYNC_FORCE_APT:-0}" != 1 ]]; then
   echo "install_deps: all ${#packages[@]} packages are installed" >&2
+  install_three
   exit 0
 fi
 
@@ -53,4 +71,5 @@ fi
 echo "install_deps: installing ${missing[*]:-(forced)}" >&2
 export DEBIAN_FRONTEND=noninteractive
 "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
-"${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${packages[@]}"
+"${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${wanted[@]}"
+install_three

@@ -157,6 +157,7 @@ ViewScene export_scene(const sim::SceneModel& scene) {
       view.moving.push_back(m->body_weldid[body] != 0);
     }
     ViewGeom geom;
+    geom.geom = g;
     geom.body = it->second;
     geom.type = type;
     for (int k = 0; k < 3; ++k) geom.size[k] = m->geom_size[3 * g + k];

@@ -61,6 +61,7 @@
     const duration = frames.t[frames.t.length - 1];
     const t0 = frames.t[0];
     let time = t0, playing = false, speed = 1, last = null, dirty = true;
+    let pending = false;  // an animation frame is requested
 
     let renderer;
     try {
@@ -127,6 +128,7 @@
       camera.position.copy(lookat).addScaledVector(forward, -orbit.distance);
       camera.lookAt(lookat);
       dirty = true;
+      schedule();
     }
     placeCamera();
     let drag = null;
@@ -231,6 +233,7 @@
       play.textContent = playing ? "Pause" : "Play";
       root.dataset.time = time.toFixed(3);
       dirty = true;
+      schedule();
     }
     function draw() {
       if (!renderer) return;
@@ -254,7 +257,15 @@
     scrub.addEventListener("input", () => seek(parseFloat(scrub.value)));
     speedSelect.addEventListener("change", () => { speed = parseFloat(speedSelect.value); });
 
+    // Animation frames only while playing or after a change (an idle page costs nothing).
+    function schedule() {
+      if (!pending) {
+        pending = true;
+        requestAnimationFrame(tick);
+      }
+    }
     function tick(now) {
+      pending = false;
       if (playing) {
         if (last !== null) {
           time = Math.min(duration, time + speed * (now - last) / 1000);
@@ -262,15 +273,14 @@
           show();
         }
         last = now;
+        schedule();
       }
       if (dirty) draw();
-      requestAnimationFrame(tick);
     }
     const hash = /[#&]t=([0-9.]+)/.exec(window.location.hash);
     if (hash) time = Math.max(t0, Math.min(duration, parseFloat(hash[1])));
     show();
     draw();
-    requestAnimationFrame(tick);
 
     return {
       id, duration, start: t0,

@@ -9,3 +9,6 @@ foreach(t reproduce_test evaluate_test)
     target_compile_definitions(${t} PRIVATE SEQSYNC_SANITIZED=1)
   endif()
 endforeach()
+# The 3D replay's export against MuJoCo's own data (needs MuJoCo's headers for the cross-checks).
+include(${PROJECT_SOURCE_DIR}/src/sim/mujoco.cmake)
+seqsync_test(view_test view_test.cpp seqsync::eval mujoco::mujoco)

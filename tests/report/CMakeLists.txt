@@ -8,3 +8,8 @@ add_test(NAME ReportTest.RendersInChromium
 # matters under SEQSYNC_SANITIZE only.
 set_tests_properties(ReportTest.RendersInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS report
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sim/lsan.supp")
+# `seqsync view` of a box run, driven in headless Chromium (check_view.py): play, scrub, the 3D
+# canvas drawn and changing between two times, no script errors, nothing fetched.
+add_test(NAME ViewTest.ReplaysInChromium
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_view_test.sh $<TARGET_FILE:seqsync>)
+set_tests_properties(ViewTest.ReplaysInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS report)

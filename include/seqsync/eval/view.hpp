@@ -35,6 +35,7 @@ std::string qpos_csv(const sim::SceneModel& scene, const std::vector<double>& t,
 
 // One visible geom of a scene (MuJoCo geom groups 0-2, not fully transparent), in its body's frame.
 struct ViewGeom {
+  int geom = -1;                                       // MuJoCo geom id
   int body = 0;                                        // index into ViewScene::bodies
   std::string type;                                    // plane, sphere, capsule, ellipsoid, cylinder, box, mesh
   Eigen::Vector3d size = Eigen::Vector3d::Zero();      // MuJoCo's geom_size (half sizes, radii)
