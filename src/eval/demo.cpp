@@ -1,6 +1,7 @@
 #include "seqsync/eval/demo.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/text_fields.hpp"
+#include "seqsync/eval/view.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/segment/segmenter.hpp"
 #include "seqsync/sim/render.hpp"
@@ -114,7 +116,16 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
     if (lc.approach != Approach::combination) rc.start_offsets = report.run_offsets;  // it starts all flows together
     if (approach == "sync") rc.on_switch = picture;
     report.runs.emplace(approach, reproduce(model, simulation, rc));
-    if (approach == "sync") picture(simulation, report.runs.at(approach).outcome.detail);
+    if (approach == "sync") {
+      picture(simulation, report.runs.at(approach).outcome.detail);
+      // The sync run as a 3D replay, at 20 frames per second (a smaller report).
+      std::string id = "sync-" + name;
+      for (char& ch : id)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '-';
+      ViewConfig vc;
+      vc.frame_rate = 20;
+      report.replay = replay_html(*scene, replay_of(model, report.runs.at(approach), name + ": the sync run"), id, vc);
+    }
     report.models.emplace(approach, model);
   }
   log("learned and reproduced " + std::to_string(report.approaches.size()) + " approaches");

@@ -2,12 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "seqsync/eval/activation_chart.hpp"
+#include "seqsync/eval/view.hpp"
 #include "seqsync/learn/graph_dot.hpp"
 
 namespace seqsync::eval {
@@ -170,6 +172,7 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
              "\"><figcaption>" + escape(p.caption) + "</figcaption></figure>\n";
       h += "</div>\n";
     };
+    if (!s.replay.empty()) h += "<h3>3D replay of the sync run</h3>\n" + s.replay;
     pictures("The sync model at key moments", s.pictures);
     h += "<h3>Evaluation over " + std::to_string(s.eval.config.trials) +
          " trials</h3>\n<p>Each trial teaches a fresh set, learns every "
@@ -178,6 +181,8 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
          fmt("%.0f", 1000 * s.eval.config.noise) + " mm of sensor noise.</p>\n" + approach_table(s.eval);
     pictures("One failed trial per approach (the end of the run, as it failed)", s.failure_pictures);
   }
+  if (std::any_of(scenes.begin(), scenes.end(), [](const SceneReport& s) { return !s.replay.empty(); }))
+    h += replay_styles() + replay_scripts();  // three.js and the player, once
   return h + "</body></html>\n";
 }
 

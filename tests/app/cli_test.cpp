@@ -1360,6 +1360,57 @@ TEST_F(CliModelTest, ReproduceOfAnotherTaskIsRefusedAndAFailedRunExitsThree) {
   EXPECT_EQ(t, std::round(t * 1e6) / 1e6);
 }
 
+// Issue 16: seqsync view of a reproduction's run folder writes one self-contained page; a bad run
+// folder is refused (exit 2, naming the file at fault) and leaves no page behind.
+TEST_F(CliTest, ViewWritesAReplayAndRefusesBadRunFolders) {
+  const fs::path page = root_ / "out" / "view.html";
+  const fs::path missing = root_ / "no-such-run";
+  expect_error(run("view " + quote(missing.string()) + " -o " + quote(page.string())),
+               "seqsync: error: " + missing.string() + ": ", "not a folder");
+  EXPECT_FALSE(fs::exists(page));
+
+  const fs::path demos = root_ / "demos", model = root_ / "sync.json", run_dir = root_ / "run";
+  ASSERT_EQ(run("teach simple -o " + quote(demos.string()) + " --demos 2").code, 0);
+  ASSERT_EQ(run("learn " + quote(demos.string()) + " -o " + quote(model.string())).code, 0);
+  Result r = run("reproduce " + quote(model.string()) + " --scene simple -o " + quote(run_dir.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read(run_dir / "scene.txt"), "simple\n");
+  const std::string qpos = read(run_dir / "qpos.csv");
+  // One row per row of activations.csv, and result.json lists the sync events.
+  EXPECT_EQ(lines(qpos).size(), lines(read(run_dir / "activations.csv")).size());
+  EXPECT_TRUE(json::parse(read(run_dir / "result.json")).at("sync_events").is_array());
+
+  r = run("view " + quote(run_dir.string()) + " -o " + quote(page.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = read(page);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  for (const char* id : {"view-replay-canvas", "view-replay-play", "view-replay-scrub", "view-replay-speed"})
+    EXPECT_NE(html.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
+  EXPECT_NE(html.find("const THREE=Object.freeze({"), std::string::npos);  // three.js inlined
+  EXPECT_EQ(html.find("<script src"), std::string::npos);                  // nothing to fetch
+  // An existing page is kept without --force.
+  expect_error(run("view " + quote(run_dir.string()) + " -o " + quote(page.string())),
+               "seqsync: error: " + page.string() + ": ", "--force");
+  EXPECT_EQ(read(page), html);
+  expect_error(run("view " + quote(run_dir.string()) + " -o " + quote(page.string()) + " --force --fps 0"),
+               "seqsync: error: ", "frame rate");
+
+  // A qpos.csv of another scene, then none at all.
+  const fs::path other = root_ / "out" / "other.html";
+  write(run_dir / "scene.txt", "box\n");
+  expect_error(run("view " + quote(run_dir.string()) + " -o " + quote(other.string())),
+               "seqsync: error: " + (run_dir / "qpos.csv").string() + ":1: ", "not the box scene's joints");
+  write(run_dir / "scene.txt", "simple\n");
+  write(run_dir / "qpos.csv", qpos.substr(0, qpos.rfind(',')) + "\n");  // the last row a field short
+  expect_error(run("view " + quote(run_dir.string()) + " -o " + quote(other.string())),
+               "seqsync: error: " + (run_dir / "qpos.csv").string() + ":" + std::to_string(lines(qpos).size()) + ": ",
+               "fields");
+  fs::remove(run_dir / "qpos.csv");
+  expect_error(run("view " + quote(run_dir.string()) + " -o " + quote(other.string())),
+               "seqsync: error: " + (run_dir / "qpos.csv").string() + ": ", "missing");
+  EXPECT_FALSE(fs::exists(other));
+}
+
 // eval --require-success RATE: exit 3 exactly when the first approach's rate (results.json) is
 // below RATE; trials.csv has the start offsets of every flow.
 TEST_F(CliTest, EvalRequireSuccessAndTrialStartOffsets) {

@@ -10,9 +10,9 @@ of the run; at each, read the 3D canvas's pixels back. Fails (exit 1, one line p
 the page has script errors, console.error calls, failed loads or fetches anything (the probe of
 check_report.py), when a replay's canvas is blank (fewer than BLANK_PIXELS pixels differ from the
 background) or does not change between the two times (fewer than CHANGED_PIXELS differ), or when
-a timeline lacks its MP bars. Also takes two screenshots of the page with its address's #t=SECONDS
-set to those two times (the player shows that time at load); they must be non-blank PNGs that
-differ. Exits 77 (skipped) when Chromium is not installed, unless CI=true. Standard library only.
+a timeline lacks its MP bars. For a page of one replay (seqsync view's), also takes two
+screenshots with the address's #t=SECONDS set to those two times (the player shows that time at
+load); they must be non-blank PNGs that differ. (A report's replays lie below the first screen.) Exits 77 (skipped) when Chromium is not installed, unless CI=true. Standard library only.
 """
 
 import argparse
@@ -36,8 +36,8 @@ CHANGED_PIXELS = 200
 WINDOW = (1000, 900)
 # Chromium draws WebGL in software here (SwiftShader); newer versions want it asked for.
 BROWSER_FLAGS = ["--enable-unsafe-swiftshader"]
-# The driver waits up to 4 s (virtual) for playing to move the scrubber.
-DRIVER_BUDGET = ["--virtual-time-budget=8000"]
+# The driver waits up to 4 s (virtual) per replay for playing to move the scrubber.
+BUDGET_PER_REPLAY_MS = 6000
 
 # Runs after the page's scripts (a module script: after the player's). Drives each replay through
 # its controls and writes what it saw into RESULT_ATTR of <html>, which --dump-dom prints.
@@ -75,10 +75,11 @@ async function check(div) {
   out.bars = el("timeline").querySelectorAll("rect.mp").length;
   out.events = el("timeline").querySelectorAll("g.sync-event").length;
   const before = parseFloat(scrub.value);
-  // Software WebGL draws few animation frames per second of the browser's virtual time: wait
-  // (at most 4 s) until playing has moved the scrubber.
+  // Wait (at most 300 animation frames) until playing has moved the scrubber.
   play.click();
-  for (let i = 0; i < 40 && parseFloat(scrub.value) === before; i++) await sleep(100);
+  const frame = () => new Promise((resolve) => requestAnimationFrame(resolve));
+  for (let i = 0; i < 300 && parseFloat(scrub.value) === before; i++) await frame();
+  await sleep(50);
   out.played = parseFloat(scrub.value) - before;
   out.playLabel = play.textContent;
   play.click();  // pause
@@ -168,6 +169,7 @@ def main(argv):
 
     problems = []
     results = []
+    budget = 2000 + BUDGET_PER_REPLAY_MS * max(1, page.count(b'<div class="seqsync-view"'))
     with tempfile.TemporaryDirectory(prefix="check_view-") as work:
         driven = os.path.join(work, "view.html")
         with open(driven, "wb") as f:
@@ -177,7 +179,7 @@ def main(argv):
             f.write(page)
         try:
             rc, dom, log = cr.run_chromium(chromium, os.path.join(work, "profile-dom"),
-                                           BROWSER_FLAGS + DRIVER_BUDGET + ["--dump-dom", pathlib.Path(driven).as_uri()])
+                                           BROWSER_FLAGS + ["--virtual-time-budget=%d" % budget, "--dump-dom", pathlib.Path(driven).as_uri()])
             if rc != 0 or "<html" not in dom:
                 problems.append("chromium --dump-dom failed (exit code %d); its log:\n%s" % (rc, log))
             else:
@@ -185,7 +187,7 @@ def main(argv):
                 cr.check_log(log, problems)
             # Screenshots at the two times the driver looked at, through the page's #t=SECONDS.
             shots = []
-            for k, r in enumerate(results[:1] if results and "times" in results[0] else []):
+            for r in results if len(results) == 1 and "times" in results[0] else []:
                 for i, t in enumerate(r["times"]):
                     shot = os.path.join(work, "shot%d.png" % i)
                     url = pathlib.Path(plain).as_uri() + "#t=%.3f" % t

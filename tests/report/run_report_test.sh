@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # ReportTest.RendersInChromium: `seqsync demo` writes its HTML report into a temporary folder, then
-# check_report.py opens it in headless Chromium. Usage: run_report_test.sh SEQSYNC_CLI
+# check_report.py opens it in headless Chromium, and check_view.py drives its 3D replays.
+# Usage: run_report_test.sh SEQSYNC_CLI [SANITIZED] (SANITIZED=1: the replays are not driven, as in
+# run_view_test.sh).
 # Exit 77 (skipped) when Chromium is not installed, unless CI=true (then 1). On failure the
 # temporary folder (report and screenshot) is kept and named.
 set -euo pipefail
 cli="$1"
+sanitized="${2:-0}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 python=/usr/bin/python3
 
@@ -20,4 +23,8 @@ trap 'if [[ $keep -eq 0 ]]; then rm -rf "$work"; else echo "run_report_test: kep
 # under the sanitizers, several times slower; the full demo is `make demo`.
 "$cli" demo -o "$work/demo" --scene simple --scene handover --demos 4 --trials 2 --force
 "$python" "$here/check_report.py" "$work/demo/report.html" --screenshot "$work/screenshot.png"
+# The report's 3D replays (one per scene, three.js inlined once) play and scrub as seqsync view's do.
+if [[ "$sanitized" != 1 ]]; then
+  "$python" "$here/check_view.py" "$work/demo/report.html"
+fi
 keep=0

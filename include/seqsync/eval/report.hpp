@@ -34,6 +34,9 @@ struct SceneReport {
   std::vector<ScenePicture> pictures;
   // Per approach with a failed evaluation trial: its first one, re-run, at the end of the run.
   std::vector<ScenePicture> failure_pictures;
+  // The sync run as a 3D replay (eval/view.hpp's replay_html; "" for none): the report adds
+  // three.js and the player once when any scene has one.
+  std::string replay;
 };
 
 // The HTML report. Sequence graphs are drawn with Graphviz `dot` when it is installed (else
