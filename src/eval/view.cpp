@@ -398,7 +398,7 @@ RunTable read_run_table(const fs::path& path) {
     if (line.empty()) continue;
     if (!split_fields(line, ',', fields) || fields.size() != table.header.size() + 1)
       throw InputError(file, lines.number(),
-                       "expected " + std::to_string(table.header.size() + 1) + " fields, got " +
+                       "expected " + std::to_string(table.header.size() + 1) + " fields, found " +
                            std::to_string(field_count(line, ',')));
     double t = 0.0;
     if (!parse_decimal(fields[0], t))
