@@ -132,9 +132,7 @@ Runner add_reproduce(CLI::App& app) {
       // For seqsync view: the poses per tick and the scene (a built-in name, or the scene file's
       // absolute path, so the folder can be viewed from anywhere).
       write_text(dir / "qpos.csv", eval::qpos_csv(simulation.scene(), run.t, run.qpos));
-      const bool builtin = sim::resolve_scene(opt->scene) != std::filesystem::path(opt->scene);
-      write_text(dir / "scene.txt",
-                 (builtin ? opt->scene : std::filesystem::absolute(opt->scene).lexically_normal().string()) + "\n");
+      write_text(dir / "scene.txt", eval::scene_reference(opt->scene) + "\n");
     });
     log(std::string("reproduced ") + (run.outcome.success() ? "successfully" : "with failure") + " in " +
         seconds_text(run.outcome.time) + " -> " + opt->output);

@@ -1,10 +1,12 @@
-// seqsync teach SCENE -o DIR [--teacher scripted|human] [--demos N] [--seed S] [--rate HZ] [--force]
+// seqsync teach SCENE -o DIR [--teacher scripted|human] [--demos N] [--seed S] [--rate HZ] [--poses] [--force]
 // Records labelled demonstrations with a scene's scripted teacher (thesis 4.2.1, 5.1, 5.2). SCENE is
 // a built-in scene's name (box, simple, ...) or a scene file's path.
 #include <cstdio>
 
 #include "cli_common.hpp"
+#include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/eval/view.hpp"
 #include "seqsync/sim/teacher.hpp"
 
 namespace seqsync::cli {
@@ -28,7 +30,7 @@ namespace {
 struct Options {
   std::string scene, dir, teacher = "scripted";
   sim::TeacherConfig config;
-  bool force = false;
+  bool force = false, poses = false;
   std::uint64_t max_memory = 0;
 };
 }  // namespace
@@ -45,9 +47,13 @@ Runner add_teach(CLI::App& app) {
   sub->add_option("--seed", opt->config.seed, "Seed of the random delays, jitter and scatter")->capture_default_str();
   sub->add_option("--rate", opt->config.control_rate_hz, "Control and recording rate (Hz)")->capture_default_str();
   sub->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
+  sub->add_flag("--poses", opt->poses,
+                "Also write every demonstration's MuJoCo qpos (qpos/DEMO.csv) and the scene (scene.txt), for "
+                "seqsync view DIR/DEMO.csv");
   add_max_memory_option(sub, opt->max_memory);
   return [opt]() {
     opt->config.scene = sim::load_scene(opt->scene);
+    opt->config.record_qpos = opt->poses;
     sim::parse_teacher_kind(opt->teacher, opt->config.kind);
     if (const std::string s = sim::check(opt->config); !s.empty()) throw ConfigError(s);
     check_memory(sim::teaching_bytes(opt->config), opt->max_memory, "teach",
@@ -62,7 +68,22 @@ Runner add_teach(CLI::App& app) {
                                  std::to_string(o.time) + " s (" + o.detail + "); nothing written");
       seconds += run.set.demos[m].t[run.set.demos[m].num_samples() - 1];
     }
-    save_demo_set(run.set, opt->dir, opt->force);
+    if (!opt->poses) {
+      save_demo_set(run.set, opt->dir, opt->force);
+    } else {
+      // The set, and for seqsync view its poses (qpos/DEMO.csv, as a run folder's qpos.csv) and
+      // its scene (scene.txt); the set's readers ignore both.
+      write_folder_atomically(opt->dir, opt->force, [&](const std::filesystem::path& dir) {
+        save_demo_set(run.set, dir, false);  // into the fresh, empty temporary folder
+        std::filesystem::create_directory(dir / "qpos");
+        for (size_t m = 0; m < run.set.demos.size(); ++m) {
+          const Demonstration& demo = run.set.demos[m];
+          const std::vector<double> t(demo.t.data(), demo.t.data() + demo.t.size());
+          write_text(dir / "qpos" / demo.name, eval::qpos_csv(*opt->config.scene, t, run.qpos[m]));
+        }
+        write_text(dir / "scene.txt", eval::scene_reference(opt->scene) + "\n");
+      });
+    }
     char mean[32];
     std::snprintf(mean, sizeof(mean), "%.1f", seconds / static_cast<double>(run.outcomes.size()));
     log("wrote " + counted(static_cast<long long>(run.set.demos.size()), "demonstration") + " of the " +

@@ -1,6 +1,7 @@
-// seqsync view RUN_DIR -o VIEW.html [--fps HZ] [--force]: a self-contained 3D replay of a
+// seqsync view RUN_DIR|DEMO.csv -o VIEW.html [--fps HZ] [--force]: a self-contained 3D replay of a
 // reproduction (eval/view.hpp): the run folder's qpos.csv on its scene (scene.txt), with the
-// activations and sync events as a timeline. One HTML file, three.js inlined: no network needed.
+// activations and sync events as a timeline; or of a taught demonstration (its qpos/ poses and
+// labels). One HTML file, three.js inlined: no network needed.
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -21,7 +22,7 @@ struct Options {
 Runner add_view(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
-      "view", "Write a self-contained 3D replay (HTML, three.js inlined) of a reproduction's run folder");
+      "view", "Write a self-contained 3D replay (HTML, three.js inlined) of a reproduction or a demonstration");
   sub->add_option("RUN_DIR", opt->run,
                   "Run folder of seqsync reproduce (qpos.csv, scene.txt, activations.csv, "
                   "result.json)")
@@ -34,7 +35,9 @@ Runner add_view(CLI::App& app) {
   sub->add_flag("--force", opt->force, "Replace an existing file");
   return [opt]() {
     if (const std::string s = eval::check(opt->config); !s.empty()) throw ConfigError(s);
-    const eval::RunFolder run = eval::read_run_folder(opt->run);
+    std::error_code ec;
+    const eval::RunFolder run = std::filesystem::is_regular_file(opt->run, ec) ? eval::read_demonstration(opt->run)
+                                                                               : eval::read_run_folder(opt->run);
     const std::string page = eval::view_page(*run.scene, run.replay, opt->config);
     write_file_atomically(opt->output, page, opt->force);
     log("wrote the replay of " + opt->run + " (" + run.replay.title + ", " +

@@ -132,6 +132,11 @@ std::string qpos_csv(const sim::SceneModel& scene, const std::vector<double>& t,
   return csv;
 }
 
+std::string scene_reference(const std::string& name_or_path) {
+  const bool builtin = sim::resolve_scene(name_or_path) != fs::path(name_or_path);
+  return builtin ? name_or_path : fs::absolute(name_or_path).lexically_normal().string();
+}
+
 ViewScene export_scene(const sim::SceneModel& scene) {
   const mjModel* m = scene.mujoco_model();
   ViewScene view;
@@ -414,55 +419,65 @@ RunTable read_run_table(const fs::path& path) {
 
 }  // namespace
 
+namespace {
+
+// The scene named by dir/scene.txt, loaded. `writer`: what writes the file, for the message when
+// it is missing.
+std::shared_ptr<const sim::SceneModel> scene_of_folder(const fs::path& dir, const std::string& writer) {
+  std::error_code ec;
+  const fs::path scene_path = dir / "scene.txt";
+  if (!fs::is_regular_file(scene_path, ec)) throw InputError(scene_path.string(), 0, "missing (" + writer + ")");
+  std::string scene = read_file(scene_path, 1 << 16);
+  while (!scene.empty() && (scene.back() == '\n' || scene.back() == '\r')) scene.pop_back();
+  if (scene.empty() || scene.find('\n') != std::string::npos)
+    throw InputError(scene_path.string(), 1, "expected one line: the scene's name or file");
+  return sim::SceneModel::load(scene);
+}
+
+// A qpos.csv (of a run folder, or qpos/DEMO.csv of a set) of `scene`: its times and qpos.
+void read_qpos(const fs::path& path, const sim::SceneModel& scene, Replay& replay) {
+  const RunTable qpos = read_run_table(path);
+  const std::vector<std::string> names = qpos_names(scene);
+  if (qpos.header != names) {
+    std::string expected;
+    for (const auto& n : names) expected += (expected.empty() ? "" : ",") + n;
+    throw InputError(
+        path.string(), 1,
+        "the columns are not the " + scene.name() + " scene's joints (expected t," + quoted_value(expected).substr(1));
+  }
+  replay.t = qpos.t;
+  replay.qpos.resize(static_cast<Eigen::Index>(names.size()), static_cast<Eigen::Index>(qpos.t.size()));
+  for (size_t i = 0; i < qpos.cells.size(); ++i)
+    for (size_t k = 0; k < names.size(); ++k) {
+      double v = 0.0;
+      if (!parse_decimal(qpos.cells[i][k], v))
+        throw InputError(path.string(), static_cast<int>(i + 2),
+                         names[k] + ": " + quoted_value(qpos.cells[i][k]) + " is not a number");
+      replay.qpos(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = v;
+    }
+}
+
+}  // namespace
+
 RunFolder read_run_folder(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw InputError(dir.string(), 0, "not a folder (a run folder is what seqsync reproduce -o RUN_DIR writes)");
   RunFolder run;
-  // scene.txt: one line, the scene's built-in name or file.
-  const fs::path scene_path = dir / "scene.txt";
-  if (!fs::is_regular_file(scene_path, ec))
-    throw InputError(scene_path.string(), 0,
-                     "missing (seqsync reproduce writes it into RUN_DIR; runs of older "
-                     "versions have none: reproduce again)");
-  std::string scene = read_file(scene_path, 1 << 16);
-  while (!scene.empty() && (scene.back() == '\n' || scene.back() == '\r')) scene.pop_back();
-  if (scene.empty() || scene.find('\n') != std::string::npos)
-    throw InputError(scene_path.string(), 1, "expected one line: the scene's name or file");
-  const fs::path scene_file = sim::resolve_scene(scene);
-  // A scene file named relative to the run folder (scene.txt written by hand).
-  run.scene = sim::SceneModel::load(
-      scene_file.is_relative() && fs::exists(dir / scene_file, ec) ? (dir / scene_file).string() : scene);
-
-  const RunTable qpos = read_run_table(dir / "qpos.csv");
-  const std::vector<std::string> names = qpos_names(*run.scene);
-  if (qpos.header != names) {
-    std::string expected;
-    for (const auto& n : names) expected += (expected.empty() ? "" : ",") + n;
-    throw InputError((dir / "qpos.csv").string(), 1,
-                     "the columns are not the " + run.scene->name() + " scene's joints (expected t," +
-                         quoted_value(expected).substr(1));
-  }
-  run.replay.t = qpos.t;
-  run.replay.qpos.resize(static_cast<Eigen::Index>(names.size()), static_cast<Eigen::Index>(qpos.t.size()));
-  for (size_t i = 0; i < qpos.cells.size(); ++i)
-    for (size_t k = 0; k < names.size(); ++k) {
-      double v = 0.0;
-      if (!parse_decimal(qpos.cells[i][k], v))
-        throw InputError((dir / "qpos.csv").string(), static_cast<int>(i + 2),
-                         names[k] + ": " + quoted_value(qpos.cells[i][k]) + " is not a number");
-      run.replay.qpos(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = v;
-    }
+  run.scene =
+      scene_of_folder(dir, "seqsync reproduce writes it; run folders of older versions have none: reproduce again");
+  read_qpos(dir / "qpos.csv", *run.scene, run.replay);
+  const std::vector<double>& qpos_t = run.replay.t;
 
   // activations.csv: per flow the active MP per tick (empty before its start), at the same ticks.
   const RunTable act = read_run_table(dir / "activations.csv");
   const std::string act_file = (dir / "activations.csv").string();
-  if (act.t.size() != qpos.t.size())
+  if (act.t.size() != qpos_t.size())
     throw InputError(act_file, 0,
-                     "has " + std::to_string(act.t.size()) + " rows, qpos.csv " + std::to_string(qpos.t.size()) +
+                     "has " + std::to_string(act.t.size()) + " rows, qpos.csv " + std::to_string(qpos_t.size()) +
                          ": not the same run");
   for (size_t i = 0; i < act.t.size(); ++i)
-    if (std::abs(act.t[i] - qpos.t[i]) > 1e-5)
+    if (std::abs(act.t[i] - qpos_t[i]) > 1e-5)
       throw InputError(act_file, static_cast<int>(i + 2), "t differs from qpos.csv's: not the same run");
   for (size_t c = 0; c < act.header.size(); ++c) {
     ActivationRow row;
@@ -515,6 +530,41 @@ RunFolder read_run_folder(const fs::path& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(result_path.string(), 0, std::string("not a reproduce result.json: ") + e.what());
   }
+  return run;
+}
+
+RunFolder read_demonstration(const fs::path& csv) {
+  std::error_code ec;
+  if (!fs::is_regular_file(csv, ec))
+    throw InputError(csv.string(), 0, "not a file (a demonstration of a set that seqsync teach wrote)");
+  const fs::path dir = csv.has_parent_path() ? csv.parent_path() : fs::path(".");
+  RunFolder run;
+  run.scene = scene_of_folder(dir, "seqsync teach --poses writes it with the demonstrations' poses");
+  const fs::path qpos_path = dir / "qpos" / csv.filename();
+  if (!fs::is_regular_file(qpos_path, ec))
+    throw InputError(qpos_path.string(), 0,
+                     "missing (seqsync teach --poses writes the poses of every demonstration there)");
+  read_qpos(qpos_path, *run.scene, run.replay);
+  DemoSet set;
+  const fs::path task_path = dir / "task.json";
+  set.task = parse_task_json(read_file(task_path), task_path.string());
+  const Demonstration demo = parse_demo_csv(read_file(csv), csv.string(), set);
+  if (demo.num_samples() != static_cast<int>(run.replay.t.size()))
+    throw InputError(qpos_path.string(), 0,
+                     "has " + std::to_string(run.replay.t.size()) + " rows, " + csv.filename().string() + " " +
+                         std::to_string(demo.num_samples()) + ": not its poses");
+  for (int i = 0; i < demo.num_samples(); ++i)
+    if (std::abs(demo.t[i] - run.replay.t[static_cast<size_t>(i)]) > 1e-5)
+      throw InputError(qpos_path.string(), i + 2, "t differs from the demonstration's: not its poses");
+  if (demo.labels.empty()) throw InputError(csv.string(), 1, "the demonstration has no labels to show");
+  for (size_t c = 0; c < set.task.flows.size(); ++c) {
+    ActivationRow row;
+    row.flow = set.task.flows[c].name;
+    row.mps = set.mp_names[c];
+    row.nodes = demo.labels[c];
+    run.replay.rows.push_back(std::move(row));
+  }
+  run.replay.title = run.scene->name() + " scene, demonstration " + csv.filename().string();
   return run;
 }
 

@@ -2,6 +2,8 @@
 // demonstrations.
 #include "seqsync/sim/teacher.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -39,8 +41,9 @@ std::uint64_t teaching_bytes(const TeacherConfig& config) {
   const SceneSpec& spec = config.scene->spec();
   const double seconds = config.max_duration > 0.0 ? config.max_duration : spec.teacher.max_duration;
   const Task task = scene_task(spec, config.control_rate_hz);
+  const double qpos = config.record_qpos ? config.scene->mujoco_model()->nq : 0;
   return recording_bytes(config.demonstrations, config.control_rate_hz, seconds,
-                         static_cast<double>(task.features.size() + 1 + task.flows.size()));
+                         static_cast<double>(task.features.size() + 1 + task.flows.size()) + qpos);
 }
 
 namespace {
@@ -71,7 +74,8 @@ std::vector<std::vector<double>> reaction_times(const TeacherConfig& config, con
 // Recording and running one demonstration: the script decides, the simulation executes.
 class Recorder {
  public:
-  Recorder(Simulation& sim, DemoSet& set, std::string name) : sim_(sim), set_(set) {
+  Recorder(Simulation& sim, DemoSet& set, std::string name, bool record_qpos)
+      : sim_(sim), set_(set), record_qpos_(record_qpos) {
     demo_.name = std::move(name);
     d_ = static_cast<int>(sim.task().features.size());
     demo_.labels.resize(sim.num_flows());
@@ -88,6 +92,10 @@ class Recorder {
     const size_t at = values_.size();
     values_.resize(at + d_);
     sim_.features(values_.data() + at, d_);
+    if (record_qpos_) {
+      const mjData* d = sim_.mujoco_data();
+      qpos_.insert(qpos_.end(), d->qpos, d->qpos + sim_.mujoco_model()->nq);
+    }
     for (int c = 0; c < sim_.num_flows(); ++c) demo_.labels[c].push_back(label_[c]);
     const SimStatus s = sim_.control_tick();
     if (s != SimStatus::ok) throw std::runtime_error("demonstration " + demo_.name + ": " + sim_.error());
@@ -98,6 +106,11 @@ class Recorder {
     demo_.F = Eigen::Map<const Eigen::MatrixXd>(values_.data(), d_, n);
     return std::move(demo_);
   }
+  Eigen::MatrixXd qpos() const {
+    if (!record_qpos_) return {};
+    const int nq = sim_.mujoco_model()->nq;
+    return Eigen::Map<const Eigen::MatrixXd>(qpos_.data(), nq, static_cast<Eigen::Index>(qpos_.size()) / nq);
+  }
   double t() const { return static_cast<double>(sim_.ticks()) / sim_.config().control_rate_hz; }
 
  private:
@@ -107,6 +120,8 @@ class Recorder {
   int d_ = 0;
   std::vector<int> label_;
   std::vector<double> times_, values_;
+  bool record_qpos_ = false;
+  std::vector<double> qpos_;  // nq per sample
 };
 
 // One demonstration: the variant's steps, flow by flow, until the outcome is decided.
@@ -202,6 +217,7 @@ std::string demo_name(int m, int count) {
 struct Trial {
   Demonstration demo;
   Outcome outcome;
+  Eigen::MatrixXd qpos;  // with record_qpos
 };
 
 Trial run_demonstration(const TeacherConfig& config, int m, int count, DemoSet& set, const Perturbation& perturbation) {
@@ -217,7 +233,7 @@ Trial run_demonstration(const TeacherConfig& config, int m, int count, DemoSet& 
     sc.object_offsets.push_back(offset);
   }
   Simulation sim(config.scene, sc);
-  Recorder rec(sim, set, demo_name(m, count));
+  Recorder rec(sim, set, demo_name(m, count), config.record_qpos);
   const TeacherVariant& variant = spec.teacher.variants[static_cast<size_t>(m) % spec.teacher.variants.size()];
   run_script(spec, sim, rec, rng, variant, reaction_times(config, variant, m), perturbation, max_duration);
   Outcome outcome = sim.outcome();
@@ -227,7 +243,8 @@ Trial run_demonstration(const TeacherConfig& config, int m, int count, DemoSet& 
     outcome.time = sim.time();
     outcome.detail = "not finished within " + std::to_string(max_duration) + " s";
   }
-  return {rec.finish(), outcome};
+  Eigen::MatrixXd qpos = rec.qpos();
+  return {rec.finish(), outcome, std::move(qpos)};
 }
 
 DemoSet empty_set(const TeacherConfig& config) {
@@ -251,6 +268,7 @@ TeacherRun teach(const TeacherConfig& config) {
     Trial trial = run_demonstration(config, m, config.demonstrations, run.set, {});
     run.set.demos.push_back(std::move(trial.demo));
     run.outcomes.push_back(trial.outcome);
+    if (config.record_qpos) run.qpos.push_back(std::move(trial.qpos));
   }
   return run;
 }

@@ -1370,7 +1370,7 @@ TEST_F(CliTest, ViewWritesAReplayAndRefusesBadRunFolders) {
   EXPECT_FALSE(fs::exists(page));
 
   const fs::path demos = root_ / "demos", model = root_ / "sync.json", run_dir = root_ / "run";
-  ASSERT_EQ(run("teach simple -o " + quote(demos.string()) + " --demos 2").code, 0);
+  ASSERT_EQ(run("teach simple -o " + quote(demos.string()) + " --demos 2 --poses").code, 0);
   ASSERT_EQ(run("learn " + quote(demos.string()) + " -o " + quote(model.string())).code, 0);
   Result r = run("reproduce " + quote(model.string()) + " --scene simple -o " + quote(run_dir.string()));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -1409,6 +1409,17 @@ TEST_F(CliTest, ViewWritesAReplayAndRefusesBadRunFolders) {
   expect_error(run("view " + quote(run_dir.string()) + " -o " + quote(other.string())),
                "seqsync: error: " + (run_dir / "qpos.csv").string() + ": ", "missing");
   EXPECT_FALSE(fs::exists(other));
+
+  // A taught demonstration: with --poses its qpos/ and scene.txt replay it; without, it is refused.
+  r = run("view " + quote((demos / "demo_000.csv").string()) + " -o " + quote(other.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(read(other).find("demonstration demo_000.csv"), std::string::npos);
+  const fs::path plain = root_ / "plain";
+  ASSERT_EQ(run("teach simple -o " + quote(plain.string()) + " --demos 2").code, 0);
+  EXPECT_FALSE(fs::exists(plain / "qpos"));
+  expect_error(run("view " + quote((plain / "demo_000.csv").string()) + " -o " + quote((root_ / "p.html").string())),
+               "seqsync: error: " + (plain / "scene.txt").string() + ": ", "teach --poses");
+  EXPECT_FALSE(fs::exists(root_ / "p.html"));
 }
 
 // eval --require-success RATE: exit 3 exactly when the first approach's rate (results.json) is

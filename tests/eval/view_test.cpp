@@ -272,5 +272,55 @@ TEST(View, RunFolderRoundTripAndRefusals) {
   EXPECT_THROW(read_run_folder(dir), InputError);
 }
 
+// The teacher's recorded qpos (teach --poses) sits at its samples' features, as the reproduction's,
+// and a set written with it replays its demonstration's labels as the timeline.
+TEST(View, TaughtDemonstrationPosesAndTheirReplay) {
+  sim::TeacherConfig tc;
+  tc.scene = sim::load_scene("simple");
+  tc.demonstrations = 1;
+  tc.record_qpos = true;
+  const sim::TeacherRun taught = sim::teach(tc);
+  ASSERT_EQ(taught.qpos.size(), 1u);
+  const Demonstration& demo = taught.set.demos[0];
+  const mjModel* m = tc.scene->mujoco_model();
+  ASSERT_EQ(taught.qpos[0].rows(), m->nq);
+  ASSERT_EQ(taught.qpos[0].cols(), demo.num_samples());
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m), mj_deleteData);
+  for (int i = 1; i + 1 < demo.num_samples(); i += 11) {
+    for (int k = 0; k < m->nq; ++k) d->qpos[k] = taught.qpos[0](k, i);
+    mj_kinematics(m, d.get());
+    for (size_t c = 0; c < tc.scene->arms().size(); ++c) {
+      const std::string flow = taught.set.task.flows[c].name;
+      Eigen::Vector3d x[3];
+      for (int s = -1; s <= 1; ++s)
+        for (int a = 0; a < 3; ++a) x[s + 1][a] = demo.F(taught.set.task.feature_index(flow + "." + "xyz"[a]), i + s);
+      const Eigen::Vector3d fk(d->site_xpos + 3 * tc.scene->arms()[c].site);
+      EXPECT_LE((fk - x[1]).norm(), 0.5 * std::max((x[2] - x[1]).norm(), (x[1] - x[0]).norm()) + 1e-9) << flow << i;
+    }
+  }
+  sim::TeacherConfig without = tc;
+  without.record_qpos = false;
+  EXPECT_TRUE(sim::teach(without).qpos.empty());
+
+  const fs::path dir = fs::temp_directory_path() / ("seqsync_view_demo_test-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  save_demo_set(taught.set, dir, false);
+  fs::create_directory(dir / "qpos");
+  const std::vector<double> t(demo.t.data(), demo.t.data() + demo.t.size());
+  std::ofstream(dir / "qpos" / demo.name) << qpos_csv(*tc.scene, t, taught.qpos[0]);
+  EXPECT_THROW(read_demonstration(dir / demo.name), InputError);  // no scene.txt yet
+  std::ofstream(dir / "scene.txt") << scene_reference("simple") << "\n";
+  const RunFolder run = read_demonstration(dir / demo.name);
+  EXPECT_EQ(run.replay.qpos, taught.qpos[0]);
+  ASSERT_EQ(run.replay.rows.size(), taught.set.task.flows.size());
+  for (size_t c = 0; c < run.replay.rows.size(); ++c) {
+    EXPECT_EQ(run.replay.rows[c].nodes, demo.labels[c]);
+    EXPECT_EQ(run.replay.rows[c].mps, taught.set.mp_names[c]);
+  }
+  EXPECT_TRUE(run.replay.sync_events.empty());
+  EXPECT_NE(replay_html(*run.scene, run.replay, "demo").find("view-demo-canvas"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace seqsync::eval

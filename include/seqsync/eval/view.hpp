@@ -33,6 +33,11 @@ std::vector<std::string> qpos_names(const sim::SceneModel& scene);
 // t.size()), numbers as number_text writes them. Throws ConfigError on mismatched sizes.
 std::string qpos_csv(const sim::SceneModel& scene, const std::vector<double>& t, const Eigen::MatrixXd& qpos);
 
+// What scene.txt of a run folder (and of a taught demonstration set) holds for the scene `--scene`
+// named: a built-in scene's name as given, a scene file's absolute path (so the folder can be
+// viewed from anywhere).
+std::string scene_reference(const std::string& name_or_path);
+
 // One visible geom of a scene (MuJoCo geom groups 0-2, not fully transparent), in its body's frame.
 struct ViewGeom {
   int geom = -1;                                       // MuJoCo geom id
@@ -118,5 +123,9 @@ struct RunFolder {
   Replay replay;
 };
 RunFolder read_run_folder(const std::filesystem::path& dir);
+// A demonstration of a set seqsync teach wrote, read back for a replay: the set's scene.txt, the
+// demonstration's poses qpos/DEMO.csv (a run folder's qpos.csv layout) and its MP labels as the
+// timeline (no sync events). Throws InputError naming the file, line and problem.
+RunFolder read_demonstration(const std::filesystem::path& csv);
 
 }  // namespace seqsync::eval

@@ -35,6 +35,8 @@ struct TeacherConfig {
   std::uint64_t seed = 1;
   double control_rate_hz = 100.0;  // also the recording rate
   double max_duration = 0.0;       // s: a demonstration longer than this fails (0: the scene's)
+  // Also record MuJoCo's qpos at every sample (TeacherRun::qpos), for 3D replays (seqsync view).
+  bool record_qpos = false;
 };
 
 // Returns "" when valid, otherwise what is wrong.
@@ -54,6 +56,8 @@ struct Perturbation {
 struct TeacherRun {
   DemoSet set;                    // demonstrations demo_000.csv, demo_001.csv, ...
   std::vector<Outcome> outcomes;  // per demonstration
+  // With record_qpos, per demonstration MuJoCo's qpos at its samples (nq x samples); else empty.
+  std::vector<Eigen::MatrixXd> qpos;
 };
 
 // Runs the scene's teacher. Same config, same set (byte-identical files).
