@@ -54,18 +54,6 @@ std::string summary_text(const nlohmann::json& result, const std::string& dir) {
 
 }  // namespace
 
-std::vector<eval::ActivationRow> activation_rows(const SkillModel& model, const eval::ReproduceRun& run) {
-  std::vector<eval::ActivationRow> rows;
-  for (size_t c = 0; c < model.flows.size(); ++c) {
-    eval::ActivationRow row;
-    row.flow = model.flows[c].name;
-    for (const auto& n : model.flows[c].nodes) row.mps.push_back(n.mp);
-    row.nodes = run.nodes[c];
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
 Runner add_reproduce(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("reproduce", "Run a model in closed loop with a simulated scene");
@@ -126,7 +114,7 @@ Runner add_reproduce(CLI::App& app) {
       recorded.mp_names = model.mp_names();
       write_text(dir / "features.csv", demo_to_csv(recorded, run.features));
       write_text(dir / "activations.svg",
-                 eval::activation_svg(run.t, activation_rows(model, run),
+                 eval::activation_svg(run.t, eval::activation_rows(model, run),
                                       std::string(to_string(model.approach)) + " on " + simulation.scene().name()));
       write_text(dir / "result.json", result.dump(2) + "\n");
       // For seqsync view: the poses per tick and the scene (a built-in name, or the scene file's

@@ -215,18 +215,24 @@ std::string check(const ViewConfig& config) {
   return "";
 }
 
-Replay replay_of(const SkillModel& model, const ReproduceRun& run, const std::string& title) {
-  Replay replay;
-  replay.title = title;
-  replay.t = run.t;
-  replay.qpos = run.qpos;
+std::vector<ActivationRow> activation_rows(const SkillModel& model, const ReproduceRun& run) {
+  std::vector<ActivationRow> rows;
   for (size_t c = 0; c < model.flows.size(); ++c) {
     ActivationRow row;
     row.flow = model.flows[c].name;
     for (const auto& n : model.flows[c].nodes) row.mps.push_back(n.mp);
     row.nodes = run.nodes[c];
-    replay.rows.push_back(std::move(row));
+    rows.push_back(std::move(row));
   }
+  return rows;
+}
+
+Replay replay_of(const SkillModel& model, const ReproduceRun& run, const std::string& title) {
+  Replay replay;
+  replay.title = title;
+  replay.t = run.t;
+  replay.qpos = run.qpos;
+  replay.rows = activation_rows(model, run);
   for (const SyncEvent& e : run.sync_events) {
     ViewSyncEvent event{e.time, e.group, {}};
     std::set<int> flows;
@@ -302,7 +308,7 @@ std::string replay_html(const sim::SceneModel& scene, const Replay& replay, cons
       if (!view.moving[b]) continue;
       for (int k = 0; k < 7; ++k)
         frame += (frame.empty() ? "" : ",") +
-                 short_number(poses(static_cast<Eigen::Index>(7 * b) + k, static_cast<Eigen::Index>(f)), k < 3 ? 4 : 4);
+                 short_number(poses(static_cast<Eigen::Index>(7 * b) + k, static_cast<Eigen::Index>(f)), 4);
     }
     json += std::string(f ? "," : "") + "[" + frame + "]";
   }

@@ -98,6 +98,9 @@ struct ViewConfig {
 // Returns "" when valid, otherwise what is wrong.
 std::string check(const ViewConfig& config);
 
+// A reproduction's activation chart rows: per flow of the model its MP names and node per tick.
+std::vector<ActivationRow> activation_rows(const SkillModel& model, const ReproduceRun& run);
+
 // The replay of a reproduction: its ticks, qpos, activations and the model's sync groups that fired.
 Replay replay_of(const SkillModel& model, const ReproduceRun& run, const std::string& title);
 
