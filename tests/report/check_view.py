@@ -36,8 +36,10 @@ CHANGED_PIXELS = 200
 WINDOW = (1000, 900)
 # Chromium draws WebGL in software here (SwiftShader); newer versions want it asked for.
 BROWSER_FLAGS = ["--enable-unsafe-swiftshader"]
-# The driver waits up to 4 s (virtual) per replay for playing to move the scrubber.
-BUDGET_PER_REPLAY_MS = 6000
+# The browser's virtual time for the driver: generous (a loaded machine parses the page's 700 kB of
+# script slowly), and cheap once the driver is done, as the page is then idle (no timers, no
+# animation frames) and virtual time runs out at once.
+BUDGET_MS, BUDGET_PER_REPLAY_MS = 30000, 10000
 
 # Runs after the page's scripts (a module script: after the player's). Drives each replay through
 # its controls and writes what it saw into RESULT_ATTR of <html>, which --dump-dom prints.
@@ -169,7 +171,7 @@ def main(argv):
 
     problems = []
     results = []
-    budget = 2000 + BUDGET_PER_REPLAY_MS * max(1, page.count(b'<div class="seqsync-view"'))
+    budget = BUDGET_MS + BUDGET_PER_REPLAY_MS * page.count(b'<div class="seqsync-view"')
     with tempfile.TemporaryDirectory(prefix="check_view-") as work:
         driven = os.path.join(work, "view.html")
         with open(driven, "wb") as f:
