@@ -77,11 +77,15 @@ async function check(div) {
   out.bars = el("timeline").querySelectorAll("rect.mp").length;
   out.events = el("timeline").querySelectorAll("g.sync-event").length;
   const before = parseFloat(scrub.value);
-  // Wait (at most 300 animation frames) until playing has moved the scrubber.
+  // Wait until playing has moved the scrubber: at most 200 times an animation frame or 50 ms
+  // (headless Chromium under virtual time sometimes produces no frames for a while, and then the
+  // timers make the browser's time go on).
   play.click();
-  const frame = () => new Promise((resolve) => requestAnimationFrame(resolve));
-  for (let i = 0; i < 300 && parseFloat(scrub.value) === before; i++) await frame();
-  await sleep(50);
+  const frameOrTimeout = () => new Promise((resolve) => {
+    requestAnimationFrame(resolve);
+    setTimeout(resolve, 50);
+  });
+  for (let i = 0; i < 200 && parseFloat(scrub.value) === before; i++) await frameOrTimeout();
   out.played = parseFloat(scrub.value) - before;
   out.playLabel = play.textContent;
   play.click();  // pause
