@@ -61,7 +61,7 @@
     const duration = frames.t[frames.t.length - 1];
     const t0 = frames.t[0];
     let time = t0, playing = false, speed = 1, last = null, dirty = true;
-    let pending = false;  // an animation frame is requested
+    let pending = 0, token = 0;  // the requested frame's token (0: none)
 
     let renderer;
     try {
@@ -257,15 +257,21 @@
     scrub.addEventListener("input", () => seek(parseFloat(scrub.value)));
     speedSelect.addEventListener("change", () => { speed = parseFloat(speedSelect.value); });
 
-    // Animation frames only while playing or after a change (an idle page costs nothing).
+    // Animation frames only while playing or after a change (an idle page costs nothing). A timer
+    // stands in for a frame the browser holds back for 100 ms (headless browsers at times do).
     function schedule() {
-      if (!pending) {
-        pending = true;
-        requestAnimationFrame(tick);
-      }
+      if (pending) return;
+      const mine = (pending = ++token);
+      const run = () => {
+        if (pending !== mine) return;
+        pending = 0;
+        tick();
+      };
+      requestAnimationFrame(run);
+      setTimeout(run, 100);
     }
-    function tick(now) {
-      pending = false;
+    function tick() {
+      const now = performance.now();
       if (playing) {
         if (last !== null) {
           time = Math.min(duration, time + speed * (now - last) / 1000);

@@ -80,11 +80,11 @@ async function check(div) {
   // Wait until playing has moved the scrubber: at most 200 times an animation frame or 50 ms
   // (headless Chromium under virtual time sometimes produces no frames for a while, and then the
   // timers make the browser's time go on).
-  play.click();
   const frameOrTimeout = () => new Promise((resolve) => {
     requestAnimationFrame(resolve);
     setTimeout(resolve, 50);
   });
+  play.click();
   for (let i = 0; i < 200 && parseFloat(scrub.value) === before; i++) await frameOrTimeout();
   out.played = parseFloat(scrub.value) - before;
   out.playLabel = play.textContent;
