@@ -122,7 +122,7 @@ void rerun_trial(const Options& opt, bool approaches_given) {
       const std::filesystem::path run_dir = out / approach;
       std::filesystem::create_directories(run_dir);
       write_text(run_dir / "model.json", model_to_json(model));
-      eval::write_run_files(run_dir, model, run, simulation.scene().name());
+      eval::write_run_files(run_dir, model, run, simulation.scene(), config.scene);
       const std::string now = std::string(run.outcome.success() ? "success" : "failure") + "," +
                               eval::failure_reason(run) + "," + number_text(run.outcome.time);
       const auto it = recorded.find(approach);
@@ -298,7 +298,7 @@ Runner add_eval(CLI::App& app) {
       // appears, whole, when the evaluation is done.
       write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
         std::mutex runs_mutex;
-        const std::string scene_name = sim::SceneModel::load(opt->scene)->name();
+        const auto scene = sim::SceneModel::load(opt->scene);  // the runs' qpos.csv columns
         if (opt->keep_runs) {
           opt->config.on_run = [&](int trial, const std::string& approach, const SkillModel& model,
                                    const eval::ReproduceRun& run) {
@@ -308,7 +308,7 @@ Runner add_eval(CLI::App& app) {
               std::filesystem::create_directories(run_dir);
             }
             write_text(run_dir / "model.json", model_to_json(model));
-            eval::write_run_files(run_dir, model, run, scene_name);
+            eval::write_run_files(run_dir, model, run, *scene, opt->scene);
           };
         }
         result = run();

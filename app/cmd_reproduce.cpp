@@ -48,7 +48,8 @@ std::string summary_text(const nlohmann::json& result, const std::string& dir) {
   if (result["sync_group_violations"].get<long>() > 0)
     out += "\nviolations   " + result["sync_group_violations"].dump() +
            " ticks a sync group switched with a member missing";
-  out += "\nrun folder   " + dir + " (activations.csv, features.csv, activations.svg, result.json)\n";
+  out +=
+      "\nrun folder   " + dir + " (activations.csv, features.csv, activations.svg, result.json, qpos.csv, scene.txt)\n";
   return out;
 }
 
@@ -99,7 +100,7 @@ Runner add_reproduce(CLI::App& app) {
 
     const nlohmann::json result = eval::run_json(model, run);
     write_folder_atomically(opt->output, opt->force, [&](const std::filesystem::path& dir) {
-      eval::write_run_files(dir, model, run, simulation.scene().name());
+      eval::write_run_files(dir, model, run, simulation.scene(), opt->scene);
     });
     log(std::string("reproduced ") + (run.outcome.success() ? "successfully" : "with failure") + " in " +
         seconds_text(run.outcome.time) + " -> " + opt->output);

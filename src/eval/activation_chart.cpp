@@ -25,6 +25,16 @@ const char* mp_colour(int k) {
   return palette[k % 8];
 }
 
+std::map<std::string, std::string> mp_colours(const std::vector<ActivationRow>& rows) {
+  std::map<std::string, int> order;
+  for (const auto& row : rows)
+    for (const auto& mp : row.mps)
+      if (!order.count(mp)) order.emplace(mp, static_cast<int>(order.size()));
+  std::map<std::string, std::string> colours;
+  for (const auto& [mp, k] : order) colours.emplace(mp, mp_colour(k));
+  return colours;
+}
+
 std::string activation_svg(const std::vector<double>& t, const std::vector<ActivationRow>& rows,
                            const std::string& title, const ActivationOptions& options) {
   const double left = 90, right = 20, top = title.empty() ? 10 : 34, row_h = 34, axis_h = 40, legend_h = 28;
@@ -37,10 +47,7 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   if (options.t_end > t1) t1 = options.t_end;
   auto x_of = [&](double time) { return left + plot_w * (time - t0) / (t1 - t0); };
 
-  std::map<std::string, int> colours;
-  for (const auto& row : rows)
-    for (const auto& mp : row.mps)
-      if (!colours.count(mp)) colours.emplace(mp, static_cast<int>(colours.size()));
+  const std::map<std::string, std::string> colours = mp_colours(rows);
 
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + svg_number(width) + "\" height=\"" +
                     svg_number(height) + "\" viewBox=\"0 0 " + svg_number(width) + " " + svg_number(height) +
@@ -62,10 +69,9 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
         const double xa = x_of(t[i]);
         const double xb = j < t.size() ? x_of(t[j]) : x_of(t.back());  // the run ends at its last tick
         const std::string& mp = row.mps[node];
-        svg += "<rect x=\"" + svg_number(xa) + "\" y=\"" + svg_number(y + 4) + "\" width=\"" +
-               svg_number(std::max(0.5, xb - xa)) + "\" height=\"" + svg_number(row_h - 8) + "\" fill=\"" +
-               mp_colour(colours[mp]) + "\"><title>" + escape(row.flow) + ": " + escape(mp) + " from " +
-               svg_number(t[i]) + " s</title></rect>\n";
+        svg += "<rect x=\"" + svg_number(xa) + "\" y=\"" + svg_number(y + 4) + "\" width=\"" + svg_number(std::max(0.5, xb - xa)) +
+               "\" height=\"" + svg_number(row_h - 8) + "\" fill=\"" + colours.at(mp) + "\"><title>" + escape(row.flow) +
+               ": " + escape(mp) + " from " + svg_number(t[i]) + " s</title></rect>\n";
         if (xb - xa > 7.0 * static_cast<double>(mp.size()))
           svg += "<text x=\"" + svg_number(xa + 4) + "\" y=\"" + svg_number(y + row_h / 2 + 4) + "\" fill=\"white\">" +
                  escape(mp) + "</text>\n";
@@ -75,7 +81,7 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   }
   // Sync events: a dashed line across the row at the switch (solid where the whole group switched
   // on that tick), with the group's number above.
-  for (const SyncEvent& e : options.events) {
+  for (const SyncMarker& e : options.events) {
     if (e.row < 0 || e.row >= static_cast<int>(rows.size())) continue;
     const double x = x_of(e.time), y = top + row_h * e.row;
     svg += "<g class=\"sync-event\" data-time=\"" + number_text(e.time) + "\" data-row=\"" + std::to_string(e.row) +
@@ -102,9 +108,8 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   // Legend.
   double lx = left;
   const double ly = ay + 40;
-  for (const auto& [mp, k] : colours) {
-    svg += "<rect x=\"" + svg_number(lx) + "\" y=\"" + svg_number(ly) + "\" width=\"12\" height=\"12\" fill=\"" +
-           mp_colour(k) + "\"/>";
+  for (const auto& [mp, fill] : colours) {
+    svg += "<rect x=\"" + svg_number(lx) + "\" y=\"" + svg_number(ly) + "\" width=\"12\" height=\"12\" fill=\"" + fill + "\"/>";
     svg += "<text x=\"" + svg_number(lx + 16) + "\" y=\"" + svg_number(ly + 11) + "\">" + escape(mp) + "</text>\n";
     lx += 30 + 7.0 * static_cast<double>(mp.size());
   }
@@ -120,12 +125,12 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   return svg;
 }
 
-std::vector<SyncEvent> sync_events(const SkillModel& model, const ReproduceRun& run,
+std::vector<SyncMarker> sync_markers(const SkillModel& model, const ReproduceRun& run,
                                    const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis) {
   // The MP name of a graph's MP id or a model's node (kNoMp / -1: a start, "").
   auto graph_mp = [&](int flow, int mp) { return mp < 0 ? std::string() : graphs[flow].mp_names[mp]; };
   auto node_mp = [&](int flow, int node) { return node < 0 ? std::string() : model.flows[flow].nodes[node].mp; };
-  std::vector<SyncEvent> events;
+  std::vector<SyncMarker> events;
   for (size_t g = 0; g < analysis.groups.size(); ++g) {
     std::map<int, bool> member_flows;  // flow -> switched along a member on the current tick
     for (const TransitionId& m : analysis.groups[g]) member_flows[m.flow] = false;
@@ -136,7 +141,7 @@ std::vector<SyncEvent> sync_events(const SkillModel& model, const ReproduceRun& 
         if (m.flow != s.flow || graph_mp(m.flow, m.from) != node_mp(s.flow, s.from) ||
             graph_mp(m.flow, m.to) != node_mp(s.flow, s.to))
           continue;
-        SyncEvent e;
+        SyncMarker e;
         e.row = s.flow;
         e.time = s.time;
         e.group = static_cast<int>(g);
@@ -155,7 +160,7 @@ std::vector<SyncEvent> sync_events(const SkillModel& model, const ReproduceRun& 
     }
   }
   std::stable_sort(events.begin(), events.end(),
-                   [](const SyncEvent& a, const SyncEvent& b) { return a.time < b.time; });
+                   [](const SyncMarker& a, const SyncMarker& b) { return a.time < b.time; });
   return events;
 }
 

@@ -17,6 +17,7 @@
 #include "seqsync/eval/switch_score_chart.hpp"
 #include "seqsync/eval/sync_histogram.hpp"
 #include "seqsync/eval/trajectory_chart.hpp"
+#include "seqsync/eval/view.hpp"
 #include "seqsync/learn/graph_dot.hpp"
 #include "seqsync/version.hpp"
 
@@ -349,7 +350,7 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
       const std::string verdict = run.outcome.success() ? "success" : std::string("failure: ") + run.outcome.reason;
       ActivationOptions chart;
       chart.t_end = t_end;
-      chart.events = sync_events(model, run, s.graphs, s.analysis);
+      chart.events = sync_markers(model, run, s.graphs, s.analysis);
       h += activation_svg(run.t, rows, name + " (" + verdict + ")", chart);
     }
     h += switch_scores_html(s, t_end);
@@ -361,6 +362,7 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
              "\"><figcaption>" + escape(p.caption) + "</figcaption></figure>\n";
       h += "</div>\n";
     };
+    if (!s.replay.empty()) h += "<h3>3D replay of the sync run</h3>\n" + s.replay;
     pictures("The sync model at key moments", s.pictures);
     h += "<h3>Evaluation over " + std::to_string(s.eval.config.trials) +
          " trials</h3>\n<p>Each trial teaches a fresh set, learns every "
@@ -370,6 +372,8 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
          columns_legend() + "<h4>Every trial (click to open)</h4>\n" + trial_details(s.eval, flows);
     pictures("One failed trial per approach (the end of the run, as it failed)", s.failure_pictures);
   }
+  if (std::any_of(scenes.begin(), scenes.end(), [](const SceneReport& s) { return !s.replay.empty(); }))
+    h += replay_styles() + replay_scripts();  // three.js and the player, once
   return h + "</body></html>\n";
 }
 

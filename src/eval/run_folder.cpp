@@ -3,6 +3,7 @@
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/demo_set.hpp"
 #include "seqsync/eval/results_json.hpp"
+#include "seqsync/eval/view.hpp"
 
 namespace seqsync::eval {
 
@@ -19,7 +20,7 @@ std::vector<ActivationRow> activation_rows(const SkillModel& model, const Reprod
 }
 
 void write_run_files(const std::filesystem::path& dir, const SkillModel& model, const ReproduceRun& run,
-                     const std::string& scene_name) {
+                     const sim::SceneModel& scene, const std::string& scene_given) {
   std::string csv = "t";
   for (const auto& f : model.flows) csv += "," + f.name;
   csv += "\n";
@@ -36,10 +37,12 @@ void write_run_files(const std::filesystem::path& dir, const SkillModel& model, 
   recorded.task = model.task;
   recorded.mp_names = model.mp_names();
   write_text_file(dir / "features.csv", demo_to_csv(recorded, run.features));
-  write_text_file(
-      dir / "activations.svg",
-      activation_svg(run.t, activation_rows(model, run), std::string(to_string(model.approach)) + " on " + scene_name));
+  write_text_file(dir / "activations.svg",
+                  activation_svg(run.t, activation_rows(model, run),
+                                 std::string(to_string(model.approach)) + " on " + scene.name()));
   write_text_file(dir / "result.json", run_json(model, run).dump(2) + "\n");
+  write_text_file(dir / "qpos.csv", qpos_csv(scene, run.t, run.qpos));
+  write_text_file(dir / "scene.txt", scene_reference(scene_given) + "\n");
 }
 
 }  // namespace seqsync::eval

@@ -26,3 +26,6 @@ endif()
 add_test(NAME ReportTest.SmallDemoReport COMMAND report_test)
 set_tests_properties(ReportTest.SmallDemoReport PROPERTIES TIMEOUT 300
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sim/lsan.supp")
+# The 3D replay's export against MuJoCo's own data (needs MuJoCo's headers for the cross-checks).
+include(${PROJECT_SOURCE_DIR}/src/sim/mujoco.cmake)
+seqsync_test(view_test view_test.cpp seqsync::eval mujoco::mujoco)

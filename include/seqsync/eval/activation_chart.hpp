@@ -3,6 +3,7 @@
 #pragma once
 
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,9 +27,10 @@ std::string svg_number(double v);
 // chart of the report colours MPs through it.
 const char* mp_colour(int k);
 
-// A synchronisation event: row `row` switched along a member of sync group `group` at `time`.
-// `joint`: every member flow of the group switched on that tick.
-struct SyncEvent {
+// A mark on an activation chart: row `row` switched along a member of sync group `group` at `time`.
+// `joint`: every member flow of the group switched on that tick. (A sync group firing in a run is
+// reproduce.hpp's SyncEvent.)
+struct SyncMarker {
   int row = 0;
   double time = 0.0;  // s
   int group = 0;
@@ -40,8 +42,12 @@ struct ActivationOptions {
   // The time axis's end (s): the charts of one scene share the longest run's, so widths compare.
   // NaN (or before the last tick): the chart's own last tick.
   double t_end = std::numeric_limits<double>::quiet_NaN();
-  std::vector<SyncEvent> events;  // marked on their rows (class "sync-event")
+  std::vector<SyncMarker> events;  // marked on their rows (class "sync-event")
 };
+
+// The colour of every MP name of `rows` ("#RRGGBB"): a colour-blind-friendly palette (Okabe-Ito, then
+// greys) in the order the names first appear; activation charts and 3D replays (eval/view.hpp) share it.
+std::map<std::string, std::string> mp_colours(const std::vector<ActivationRow>& rows);
 
 // t: tick times (s), one per entry of every row's nodes. title: a heading ("" for none).
 // MPs with the same name get the same colour in every row. The <svg> carries the axis's extent
@@ -53,7 +59,7 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
 // transitions are named by `graphs`' MP names: model nodes match by MP name, so every approach
 // learned from those labels is marked alike (a baseline's switches at the demonstrated SPs too).
 // One event per switch, row = the switch's flow, in time order.
-std::vector<SyncEvent> sync_events(const SkillModel& model, const ReproduceRun& run,
+std::vector<SyncMarker> sync_markers(const SkillModel& model, const ReproduceRun& run,
                                    const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis);
 
 }  // namespace seqsync::eval

@@ -42,6 +42,9 @@ struct SceneReport {
   // Per flow, per MP id of the Segmenter's labels: the teacher's MP it matches (segment-score's
   // matching, matched_name), "" when none.
   std::vector<std::vector<std::string>> segmented_matched;
+  // The sync run as a 3D replay (eval/view.hpp's replay_html; "" for none): the report adds
+  // three.js and the player once when any scene has one.
+  std::string replay;
 };
 
 // Where and how a report was made: shown at its top.

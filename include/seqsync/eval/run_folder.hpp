@@ -9,6 +9,7 @@
 #include "seqsync/eval/activation_chart.hpp"
 #include "seqsync/eval/reproduce.hpp"
 #include "seqsync/learn/skill_model.hpp"
+#include "seqsync/sim/scene.hpp"
 
 namespace seqsync::eval {
 
@@ -17,9 +18,11 @@ std::vector<ActivationRow> activation_rows(const SkillModel& model, const Reprod
 
 // Writes into the existing folder `dir`: activations.csv (t, then one column per flow with its
 // active MP, empty before its start), features.csv (the demonstration-set CSV layout, labelled with
-// the active MPs), activations.svg (titled "<approach> on <scene_name>") and result.json
-// (run_json). Throws MachineError naming the file that cannot be written.
+// the active MPs), activations.svg (titled "<approach> on <scene's name>"), result.json (run_json),
+// and for seqsync view qpos.csv (the poses per tick) and scene.txt (`scene_given`, a built-in
+// scene's name or a scene file's path, as scene_reference writes it, so the folder can be viewed
+// from anywhere). Throws MachineError naming the file that cannot be written.
 void write_run_files(const std::filesystem::path& dir, const SkillModel& model, const ReproduceRun& run,
-                     const std::string& scene_name);
+                     const sim::SceneModel& scene, const std::string& scene_given);
 
 }  // namespace seqsync::eval
