@@ -1,6 +1,7 @@
-// seqsync teach SCENE OUT_DIR|-o OUT_DIR [--teacher scripted|human] [--demos N] [--seed S] [--rate HZ] [--poses] [--force]
-// Records labelled demonstrations with a scene's scripted teacher (thesis 4.2.1, 5.1, 5.2). SCENE is
-// a built-in scene's name (box, simple, ...) or a scene file's path.
+// seqsync teach SCENE OUT_DIR|-o OUT_DIR [--teacher scripted|human] [--demos N] [--seed S]
+//               [--rate HZ] [--poses] [--force]
+// Records labelled demonstrations with a scene's scripted teacher (thesis 4.2.1, 5.1, 5.2). SCENE
+// is a built-in scene's name (box, simple, ...) or a scene file's path.
 #include <cstdio>
 
 #include "cli_common.hpp"

@@ -58,7 +58,7 @@ def _named_keywords():
                 return fn(*args, **kwargs)
             except TypeError as e:
                 unknown = [k for k in kwargs if k not in names]
-                if "incompatible function arguments" not in str(e) or not unknown:
+                if not re.search(r"incompatible (function|constructor) arguments", str(e)) or not unknown:
                     raise
                 close = difflib.get_close_matches(unknown[0], names, n=1)
                 hint = " (did you mean %r?)" % close[0] if close else ""

@@ -103,7 +103,7 @@ def test_strided_features_give_the_same_decisions(box_model_file, box_dir):
     [
         (np.zeros(10), ValueError, "features must have shape (11,) (the model's features), got (10,)"),
         (np.zeros((1, 11)), ValueError, "got (1, 11)"),
-        (np.zeros(11, dtype=np.float32), TypeError, "float64 array, got dtype float32"),
+        (np.zeros(11, dtype=np.float16), TypeError, "float64 or float32 array, got dtype float16"),
         (np.zeros(11, dtype=np.int64), TypeError, "got dtype int64"),
         (np.zeros(11, dtype=np.complex128), TypeError, "got dtype complex128"),
         ([0.0] * 11, TypeError, "got list"),
@@ -170,7 +170,7 @@ def test_a_mistyped_keyword_argument_is_named(box_model_file):
     with pytest.raises(TypeError) as e:
         seqsync.Model.load(box_model_file, pth="x")
     assert "no keyword argument 'pth'" in str(e.value) and "incompatible" not in str(e.value)
-    with pytest.raises(TypeError, match="incompatible function arguments"):  # a wrong type: pybind11's own
+    with pytest.raises(TypeError, match="incompatible constructor arguments"):  # a wrong type: pybind11's own
         seqsync.Executor("not a model")
 
 

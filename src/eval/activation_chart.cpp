@@ -69,9 +69,10 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
         const double xa = x_of(t[i]);
         const double xb = j < t.size() ? x_of(t[j]) : x_of(t.back());  // the run ends at its last tick
         const std::string& mp = row.mps[node];
-        svg += "<rect x=\"" + svg_number(xa) + "\" y=\"" + svg_number(y + 4) + "\" width=\"" + svg_number(std::max(0.5, xb - xa)) +
-               "\" height=\"" + svg_number(row_h - 8) + "\" fill=\"" + colours.at(mp) + "\"><title>" + escape(row.flow) +
-               ": " + escape(mp) + " from " + svg_number(t[i]) + " s</title></rect>\n";
+        svg += "<rect x=\"" + svg_number(xa) + "\" y=\"" + svg_number(y + 4) + "\" width=\"" +
+               svg_number(std::max(0.5, xb - xa)) + "\" height=\"" + svg_number(row_h - 8) + "\" fill=\"" +
+               colours.at(mp) + "\"><title>" + escape(row.flow) + ": " + escape(mp) + " from " + svg_number(t[i]) +
+               " s</title></rect>\n";
         if (xb - xa > 7.0 * static_cast<double>(mp.size()))
           svg += "<text x=\"" + svg_number(xa + 4) + "\" y=\"" + svg_number(y + row_h / 2 + 4) + "\" fill=\"white\">" +
                  escape(mp) + "</text>\n";
@@ -109,7 +110,8 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
   double lx = left;
   const double ly = ay + 40;
   for (const auto& [mp, fill] : colours) {
-    svg += "<rect x=\"" + svg_number(lx) + "\" y=\"" + svg_number(ly) + "\" width=\"12\" height=\"12\" fill=\"" + fill + "\"/>";
+    svg += "<rect x=\"" + svg_number(lx) + "\" y=\"" + svg_number(ly) + "\" width=\"12\" height=\"12\" fill=\"" + fill +
+           "\"/>";
     svg += "<text x=\"" + svg_number(lx + 16) + "\" y=\"" + svg_number(ly + 11) + "\">" + escape(mp) + "</text>\n";
     lx += 30 + 7.0 * static_cast<double>(mp.size());
   }
@@ -126,7 +128,7 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
 }
 
 std::vector<SyncMarker> sync_markers(const SkillModel& model, const ReproduceRun& run,
-                                   const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis) {
+                                     const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis) {
   // The MP name of a graph's MP id or a model's node (kNoMp / -1: a start, "").
   auto graph_mp = [&](int flow, int mp) { return mp < 0 ? std::string() : graphs[flow].mp_names[mp]; };
   auto node_mp = [&](int flow, int node) { return node < 0 ? std::string() : model.flows[flow].nodes[node].mp; };

@@ -174,7 +174,9 @@ DemoResult run_demo(const DemoConfig& config, const std::filesystem::path& outpu
   DemoResult result;
   write_folder_atomically(output, force, [&](const std::filesystem::path& dir) {
     for (const std::string& name : config.scenes) result.scenes.push_back(demo_scene(name, config, dir));
-    write_text_file(dir / "report.html", report_html(result.scenes, "seqsync: synchronisation points for bimanual skills", current_provenance(config.seed)));
+    write_text_file(dir / "report.html",
+                    report_html(result.scenes, "seqsync: synchronisation points for bimanual skills",
+                                current_provenance(config.seed)));
   });
   result.report = std::filesystem::absolute(output) / "report.html";
   return result;

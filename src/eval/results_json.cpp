@@ -6,7 +6,6 @@
 #include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
 #include "seqsync/learn/skill_model.hpp"
-
 #include "seqsync/sync/sync_json.hpp"
 
 namespace seqsync::eval {

@@ -60,7 +60,7 @@ errors)
   status=0
   mpi "$seqsync" eval --scene box --trials 0 >/dev/null 2>"$tmp/err" || status=$?
   [[ $status == 2 ]] || fail "eval --trials 0 under mpirun: exit $status, expected 2"
-  n="$(grep -c '^seqsync: error: trials must be in \[1, 100000\]$' "$tmp/err" || true)"
+  n="$(grep -c "^seqsync: error: --trials: must be an integer from 1 to 100000, got '0'" "$tmp/err" || true)"
   [[ "$n" == 1 ]] || fail "expected the error once, got $n: $(cat "$tmp/err")"
   # A grid error names the file and key, once.
   echo '{"format": "seqsync-sweep", "version": 1, "trials": 2, "axes": [{"parameter": "nois", "values": [0]}]}' \

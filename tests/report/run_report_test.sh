@@ -21,7 +21,20 @@ trap 'if [[ $keep -eq 0 ]]; then rm -rf "$work"; else echo "run_report_test: kep
 
 # Two of the demo's four scenes, one with grippers, and fewer demonstrations: this test also runs
 # under the sanitizers, several times slower; the full demo is `make demo`.
-"$cli" demo -o "$work/demo" --scene simple --scene handover --demos 4 --trials 2 --force
+# --json: the report's path and each scene's eval object on stdout; on stderr a progress line while
+# each scene evaluates (issue 16: demo printed nothing for a minute).
+"$cli" demo -o "$work/demo" --scene simple --scene handover --demos 4 --trials 2 --force --json \
+  > "$work/demo.json" 2> "$work/demo.err"
+"$python" - "$work/demo.json" "$work/demo.err" "$work/demo/report.html" <<'PY'
+import json, sys
+out = json.load(open(sys.argv[1]))
+err = open(sys.argv[2]).read()
+assert out["report"] == sys.argv[3], out["report"]
+assert [s["scene"] for s in out["scenes"]] == ["simple", "handover"], out
+assert all(s["trials"] == 2 for s in out["scenes"]), out
+for scene in ("simple", "handover"):
+    assert f"seqsync: {scene}: evaluating: 2 of 2 trials done" in err, err
+PY
 "$python" "$here/check_report.py" "$work/demo/report.html" --screenshot "$work/screenshot.png"
 # The report's 3D replays (one per scene, three.js inlined once) play and scrub as seqsync view's do.
 if [[ "$sanitized" != 1 ]]; then

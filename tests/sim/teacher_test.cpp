@@ -346,7 +346,9 @@ TEST(Teacher, SceneGoalsAreAValidGoalSetOfTheTask) {
         EXPECT_EQ(g->frame, mp.frame);
         ASSERT_EQ(g->goal.size(), static_cast<Eigen::Index>(task.flows[c].controls.size()));
         EXPECT_LT((g->goal.head<3>() - mp.goal).norm(), 1e-12);
-        if (g->goal.size() == 4) EXPECT_EQ(g->goal[3], mp.grip ? 1.0 : 0.0);
+        if (g->goal.size() == 4) {
+          EXPECT_EQ(g->goal[3], mp.grip ? 1.0 : 0.0);
+        }
       }
   }
 }

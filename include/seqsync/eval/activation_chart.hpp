@@ -60,6 +60,6 @@ std::string activation_svg(const std::vector<double>& t, const std::vector<Activ
 // learned from those labels is marked alike (a baseline's switches at the demonstrated SPs too).
 // One event per switch, row = the switch's flow, in time order.
 std::vector<SyncMarker> sync_markers(const SkillModel& model, const ReproduceRun& run,
-                                   const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis);
+                                     const std::vector<SequenceGraph>& graphs, const SyncAnalysis& analysis);
 
 }  // namespace seqsync::eval
