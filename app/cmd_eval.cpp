@@ -244,8 +244,8 @@ Runner add_eval(CLI::App& app) {
       ->type_name("DIR");
   CLI::Option* keep = sub->add_flag(
       "--keep-runs", opt->keep_runs,
-      "With -o: keep every trial's model and run folder, runs/trial_K/APPROACH/ (model.json, result.json, "
-      "activations.csv, features.csv, activations.svg)");
+      "With -o: keep every trial's model and run folder, runs/trial_KKKK/APPROACH/ (model.json and reproduce's run "
+      "files; seqsync view opens them)");
   CLI::Option* rerun = sub->add_option("--rerun", opt->rerun,
                                        "Run one trial of an earlier `eval -o DIR` again, exactly: DIR (with --trial "
                                        "and -o; --approaches picks some of its approaches)")

@@ -39,6 +39,7 @@
 #include "seqsync/teach/kinematic_teacher.hpp"
 #ifdef SEQSYNC_WITH_SIM
 #include "seqsync/eval/reproduce.hpp"
+#include "seqsync/sim/bare_physics.hpp"
 #include "seqsync/sim/teacher.hpp"
 #endif
 // Last: it defines malloc and friends, after every header has declared them.
@@ -54,6 +55,8 @@ using Clock = std::chrono::steady_clock;
 // The targets of the performance issue (docs/performance.md).
 constexpr double kTargetStepSvmUs = 20.0, kTargetStepLrUs = 2.0;
 constexpr double kTargetLearnSvmS = 5.0, kTargetLearnLrS = 1.0, kTargetSegmentS = 2.0, kTargetSimFactor = 50.0;
+// Closed loop against bare mj_step on the same scene (issue 17): the control layer's cost.
+constexpr double kTargetSimVsBare = 0.8;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
@@ -221,7 +224,7 @@ void run_bench(const BenchOptions* opt) {
   }
   const double segment_s = summarise_times(std::move(segment_seconds)).p50;
 
-  nlohmann::json sim_factor = nullptr;
+  nlohmann::json sim_factor = nullptr, bare_factor = nullptr, sim_vs_bare = nullptr;
   double simulated = 0.0, wall = 0.0;
   int runs = 0, successes = 0;
 #ifdef SEQSYNC_WITH_SIM
@@ -239,6 +242,10 @@ void run_bench(const BenchOptions* opt) {
     ++runs;
   }
   sim_factor = simulated / wall;
+  // The same scene file's physics alone, for as many simulated seconds, in the same process.
+  log("bench: bare MuJoCo (mj_step) on the same scene");
+  bare_factor = sim::bare_physics_realtime_factor(simulation, simulated);
+  sim_vs_bare = sim_factor.get<double>() / bare_factor.get<double>();
 #endif
 
   const unsigned cores = std::thread::hardware_concurrency();
@@ -249,6 +256,8 @@ void run_bench(const BenchOptions* opt) {
       {"learn_from_files_seconds", {{"svm_20", learn_command}}},
       {"segment_seconds_20", segment_s},
       {"sim_realtime_factor", sim_factor},
+      {"bare_mujoco_realtime_factor", bare_factor},
+      {"sim_vs_bare_mujoco", sim_vs_bare},
       {"data", {{"description", data}, {"demonstrations", demos}, {"samples", samples}, {"seed", opt->seed}}},
       {"repeats", opt->repeats},
       {"closed_loop",
@@ -259,7 +268,8 @@ void run_bench(const BenchOptions* opt) {
         {"allocations_per_step", 0},
         {"learn_seconds", {{"svm_20", kTargetLearnSvmS}, {"sparse_lr_20", kTargetLearnLrS}}},
         {"segment_seconds_20", kTargetSegmentS},
-        {"sim_realtime_factor", kTargetSimFactor}}}};
+        {"sim_realtime_factor", kTargetSimFactor},
+        {"sim_vs_bare_mujoco", kTargetSimVsBare}}}};
   if (opt->json) {
     std::cout << out.dump(2) << "\n";
     return;
@@ -287,9 +297,13 @@ void run_bench(const BenchOptions* opt) {
   row("segment 20 demos (s)", segment_s, "<= ", kTargetSegmentS, segment_s <= kTargetSegmentS, "s");
   if (sim_factor.is_null())
     std::printf("%-36s %12s\n", "closed-loop sim (sim s / wall s)", "n/a (built without the simulation stage)");
-  else
+  else {
     row("closed-loop sim (sim s / wall s)", sim_factor.get<double>(), ">= ", kTargetSimFactor,
         sim_factor.get<double>() >= kTargetSimFactor, "x");
+    std::printf("%-36s %12.3f\n", "bare mj_step, same scene (sim s / wall s)", bare_factor.get<double>());
+    row("closed loop / bare mj_step", sim_vs_bare.get<double>(), ">= ", kTargetSimVsBare,
+        sim_vs_bare.get<double>() >= kTargetSimVsBare, "");
+  }
 }
 
 }  // namespace

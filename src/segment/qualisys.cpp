@@ -334,6 +334,14 @@ DemoSet import_qualisys(const std::vector<std::filesystem::path>& files, const Q
       throw InputError(
           sorted[k].string(), 0,
           "same name as " + sorted[k - 1].string() + ": both would become " + sorted[k].stem().string() + ".csv");
+  // Each TSV becomes <stem>.csv: a name the set's reader and writer take (found by fuzz_import: a
+  // stem with control characters or invalid UTF-8 gave a set that could not be saved).
+  for (const auto& path : sorted)
+    if (const std::string name = path.stem().string() + ".csv"; !valid_demo_file_name(name))
+      throw InputError(path.string(), 0,
+                       "its demonstration would be named " + quoted_value(name) +
+                           ", which is not a demonstration file name (UTF-8, no control characters or path "
+                           "separators, not starting with '.'): rename the file");
 
   DemoSet set;
   Task& task = set.task;

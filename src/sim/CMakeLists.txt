@@ -18,6 +18,7 @@ seqsync_add_stage(sim
     ${CMAKE_CURRENT_SOURCE_DIR}/controller.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/outcome.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/simulation.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/bare_physics.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/teacher.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
   DEPS seqsync::execute

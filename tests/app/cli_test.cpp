@@ -823,9 +823,10 @@ TEST_F(CliTest, BenchJsonContract) {
     for (const auto& item : object.items()) out.push_back(item.key());
     return out;
   };
-  EXPECT_EQ(keys(j), (std::vector<std::string>{"allocations_per_step", "closed_loop", "data", "executor_step_us",
-                                               "learn_from_files_seconds", "learn_seconds", "machine", "repeats",
-                                               "segment_seconds_20", "sim_realtime_factor", "targets"}));
+  EXPECT_EQ(keys(j), (std::vector<std::string>{"allocations_per_step", "bare_mujoco_realtime_factor", "closed_loop",
+                                               "data", "executor_step_us", "learn_from_files_seconds", "learn_seconds",
+                                               "machine", "repeats", "segment_seconds_20", "sim_realtime_factor",
+                                               "sim_vs_bare_mujoco", "targets"}));
   EXPECT_EQ(keys(j.at("learn_from_files_seconds")), (std::vector<std::string>{"svm_20"}));
   EXPECT_EQ(keys(j.at("closed_loop")),
             (std::vector<std::string>{"runs", "simulated_seconds", "successes", "wall_seconds"}));
@@ -833,7 +834,7 @@ TEST_F(CliTest, BenchJsonContract) {
   EXPECT_EQ(keys(j.at("machine")), (std::vector<std::string>{"cores", "cpu"}));
   EXPECT_EQ(keys(j.at("targets")),
             (std::vector<std::string>{"allocations_per_step", "executor_step_p99_us", "learn_seconds",
-                                      "segment_seconds_20", "sim_realtime_factor"}));
+                                      "segment_seconds_20", "sim_realtime_factor", "sim_vs_bare_mujoco"}));
   EXPECT_EQ(keys(j.at("executor_step_us").at("sync_svm")),
             (std::vector<std::string>{"max", "mean", "p50", "p99", "steps"}));
   for (const char* approach : {"sync_svm", "sync_sparse_lr"}) {
@@ -854,6 +855,13 @@ TEST_F(CliTest, BenchJsonContract) {
   EXPECT_GT(j.at("segment_seconds_20").get<double>(), 0.0);
   const json& sim = j.at("sim_realtime_factor");
   EXPECT_TRUE(sim.is_null() || sim.get<double>() > 0.0) << sim;
+  // Issue 17: the closed loop against bare mj_step on the same scene, measured in the same run.
+  const json &bare = j.at("bare_mujoco_realtime_factor"), &ratio = j.at("sim_vs_bare_mujoco");
+  EXPECT_EQ(bare.is_null(), sim.is_null());
+  if (!sim.is_null()) {
+    EXPECT_GT(bare.get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(ratio.get<double>(), sim.get<double>() / bare.get<double>());
+  }
   EXPECT_EQ(j.at("data").at("demonstrations").get<int>(), 20);
   EXPECT_GE(j.at("machine").at("cores").get<int>(), 1);
 }

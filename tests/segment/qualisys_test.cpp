@@ -236,6 +236,14 @@ TEST_F(QualisysImport, InconsistentFilesAndFlowsAreRefused) {
   QualisysImportConfig segmented = config;
   segmented.segmentation = true;  // a_manually_segmented.json does not exist
   EXPECT_NE(error({a}, segmented).find("a_manually_segmented.json: cannot open"), std::string::npos);
+  // Found by fuzz_import: a file name with control characters or invalid UTF-8 gave a demonstration
+  // name the set's writer refuses. Refused first, naming the file.
+  for (const std::string& stem : {std::string("g\x04x"), std::string("run\xff"), std::string(".hidden")}) {
+    const fs::path odd = write(stem + ".tsv", kTsv);
+    const std::string e = error({a, odd}, config);
+    EXPECT_EQ(e.rfind(odd.string() + ": its demonstration would be named ", 0), 0u) << e;
+    EXPECT_NE(e.find("rename the file"), std::string::npos) << e;
+  }
 }
 
 // A file's markers are matched with the first file's by name through a hash map: an import of
