@@ -11,7 +11,10 @@
 
 namespace seqsync::cli {
 
-std::string eval_table(const eval::EvalResult& r);  // cmd_eval.cpp
+// cmd_eval.cpp: eval's table of one result (with the legend of its columns unless !legend), and
+// that legend alone.
+std::string eval_table(const eval::EvalResult& r, bool legend = true);
+std::string eval_table_legend();
 
 namespace {
 struct Options {
@@ -71,9 +74,9 @@ Runner add_demo(CLI::App& app) {
     for (const auto& s : result.scenes) {
       std::cout << "\n"
                 << s.scene << " scene, " << counted(s.eval.config.trials, "trial") << ":\n"
-                << eval_table(s.eval);
+                << eval_table(s.eval, /*legend=*/false);
     }
-    std::cout << "\nreport: " << result.report.string() << "\n";
+    std::cout << "\n" << eval_table_legend() << "\nreport: " << result.report.string() << "\n";
   };
 }
 

@@ -166,7 +166,11 @@ eval::EvalResult evaluate_over_processes(const eval::EvalConfig& config) {
 
 }  // namespace
 
-std::string eval_table(const eval::EvalResult& r) {
+std::string eval_table_legend() {
+  return "columns (error cases, summed over the trials; docs/evaluation.md):\n" + eval::result_columns_text();
+}
+
+std::string eval_table(const eval::EvalResult& r, bool legend) {
   std::string out;
   char buf[320];
   const std::map<std::string, double> p = eval::versus_sync(r);
@@ -185,7 +189,7 @@ std::string eval_table(const eval::EvalResult& r) {
                   s.error_cases.wrong_successor, s.error_cases.async_sync_point, s.error_cases.stuck, failures.c_str());
     out += buf;
   }
-  out += "columns (error cases, summed over the trials; docs/evaluation.md):\n" + eval::result_columns_text();
+  if (legend) out += eval_table_legend();
   if (!r.config.faults.empty()) {
     std::string faults;
     for (const auto& f : r.config.faults) faults += (faults.empty() ? "" : ", ") + f;
@@ -321,7 +325,7 @@ Runner add_eval(CLI::App& app) {
     if (opt->json)
       std::cout << j.dump(2) << "\n";
     else
-      std::cout << eval_table(result);
+      std::cout << eval_table(result, /*legend=*/true);
     std::cout << std::flush;
     if (result.interrupted) {
       throw Interrupted(interrupt_signal(), "interrupted: " + std::to_string(result.finished_trials) + " of " +
