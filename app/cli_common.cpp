@@ -16,7 +16,6 @@
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
-#include "seqsync/sync/sync_json.hpp"
 
 namespace seqsync::cli {
 
@@ -160,13 +159,6 @@ void add_max_memory_option(CLI::App* sub, std::uint64_t& cap) {
          },
          "Refuse to start when the estimated memory exceeds this (4G unless given; docs/formats.md, \"Limits\")")
       ->type_name("SIZE");
-}
-
-nlohmann::json transition_json(const SkillModel& model, const TransitionId& id) {
-  const ModelFlow& f = model.flows[id.flow];
-  return seqsync::transition_json(f.name,
-                                  id.is_start() ? std::nullopt : std::optional<std::string>(f.nodes[id.from].mp),
-                                  f.nodes[id.to].mp, model.repeats(id));
 }
 
 void add_sync_options(CLI::App* sub, SyncConfig& config, SyncOptions& options) {

@@ -57,9 +57,6 @@ void add_output_folder(CLI::App* sub, OutputFolder& out, const std::string& name
 // (generate, teach, eval, demo): the cap of their estimated memory, kDefaultMaxMemoryBytes unless given.
 void add_max_memory_option(CLI::App* sub, std::uint64_t& cap);
 
-// T of docs/formats.md for a transition of a model.
-nlohmann::json transition_json(const SkillModel& model, const TransitionId& id);
-
 // The synchronisation-point options of sync-points and learn: --mean-threshold, --var-threshold,
 // --min-support, --thresholds. Call apply_sync_options() after parsing.
 struct SyncOptions {

@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/execute/executor.hpp"
+#include "seqsync/learn/model_json.hpp"
 
 namespace seqsync::cli {
 
@@ -79,7 +80,7 @@ Runner add_replay(CLI::App& app) {
       for (int k = 0; k < state.num_fired; ++k) {
         const int g = state.fired_groups[k];
         nlohmann::json members = nlohmann::json::array();
-        for (const auto& id : model.sync_groups[g]) members.push_back(transition_json(model, id));
+        for (const auto& id : model.sync_groups[g]) members.push_back(model_transition_json(model, id));
         events.push_back({{"group", g}, {"time", t}, {"transitions", members}});
       }
     }

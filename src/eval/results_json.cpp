@@ -5,6 +5,7 @@
 
 #include "seqsync/data/json_field.hpp"
 #include "seqsync/data/json_util.hpp"
+#include "seqsync/learn/model_json.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_json.hpp"
 
@@ -47,12 +48,8 @@ nlohmann::json run_json(const SkillModel& model, const ReproduceRun& run) {
   nlohmann::json events = nlohmann::json::array();
   for (const SyncEvent& e : run.sync_events) {
     nlohmann::json members = nlohmann::json::array();
-    for (const TransitionId& id : model.sync_groups[static_cast<size_t>(e.group)]) {
-      const ModelFlow& f = model.flows[id.flow];
-      members.push_back(transition_json(f.name,
-                                        id.is_start() ? std::nullopt : std::optional<std::string>(f.nodes[id.from].mp),
-                                        f.nodes[id.to].mp, model.repeats(id)));
-    }
+    for (const TransitionId& id : model.sync_groups[static_cast<size_t>(e.group)])
+      members.push_back(model_transition_json(model, id));
     events.push_back({{"group", e.group}, {"time", rounded_time(e.time)}, {"transitions", members}});
   }
   return {{"outcome", run.outcome.success() ? "success" : "failure"},

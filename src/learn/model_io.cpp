@@ -14,6 +14,7 @@
 #include "seqsync/data/text_fields.hpp"
 #include "seqsync/learn/classifier_registry.hpp"
 #include "seqsync/learn/hierarchy.hpp"
+#include "seqsync/learn/model_json.hpp"
 #include "seqsync/learn/skill_model.hpp"
 #include "seqsync/sync/sync_json.hpp"
 
@@ -28,12 +29,6 @@ namespace {
 using classifier_detail::vector_json;
 
 json mp_or_null(const ModelFlow& flow, int mp) { return mp == kNoMp ? json(nullptr) : json(flow.nodes[mp].mp); }
-
-json model_transition_json(const SkillModel& model, const TransitionId& id) {
-  const ModelFlow& flow = model.flows[id.flow];
-  return transition_json(flow.name, id.is_start() ? std::nullopt : std::optional<std::string>(flow.nodes[id.from].mp),
-                         flow.nodes[id.to].mp, model.repeats(id));
-}
 
 // ---- one table per object: the writer writes its fields, the reader reads them ----
 
@@ -826,6 +821,12 @@ const std::vector<Field<SkillModel>>& model_fields() {
 }
 
 }  // namespace
+
+json model_transition_json(const SkillModel& model, const TransitionId& id) {
+  const ModelFlow& flow = model.flows[id.flow];
+  return transition_json(flow.name, id.is_start() ? std::nullopt : std::optional<std::string>(flow.nodes[id.from].mp),
+                         flow.nodes[id.to].mp, model.repeats(id));
+}
 
 std::string model_to_json(const SkillModel& model) { return write_fields(model_fields(), model).dump(1) + "\n"; }
 
