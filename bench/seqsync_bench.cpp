@@ -224,28 +224,31 @@ void run_bench(const BenchOptions* opt) {
   }
   const double segment_s = summarise_times(std::move(segment_seconds)).p50;
 
-  nlohmann::json sim_factor = nullptr, bare_factor = nullptr, sim_vs_bare = nullptr;
-  double simulated = 0.0, wall = 0.0;
+  nlohmann::json sim_factor = nullptr, bare_factor = nullptr, sim_vs_bare = nullptr, rest_factor = nullptr;
+  double simulated = 0.0, wall = 0.0, bare_wall = 0.0;
   int runs = 0, successes = 0;
 #ifdef SEQSYNC_WITH_SIM
-  log("bench: closed-loop simulation");
+  log("bench: closed-loop simulation, then its physics alone (bare MuJoCo replaying its controls)");
   sim::Simulation simulation(scene);
   for (int r = 0; r < std::max(3, opt->repeats); ++r) {
     eval::ReproduceConfig rc;
     rc.noise = 0.002;
     rc.seed = opt->seed + static_cast<std::uint64_t>(r);
+    rc.record_controls = true;
     const auto start = Clock::now();
     const eval::ReproduceRun run = eval::reproduce(svm, simulation, rc);
-    wall += seconds_since(start);
+    const double run_wall = seconds_since(start);
+    wall += run_wall;
     simulated += run.duration;
     successes += run.outcome.success() ? 1 : 0;
     ++runs;
+    // The same scene file's physics alone on the same motion, in the same process.
+    bare_wall += run.duration / sim::bare_physics_realtime_factor(simulation, run.controls);
   }
   sim_factor = simulated / wall;
-  // The same scene file's physics alone, for as many simulated seconds, in the same process.
-  log("bench: bare MuJoCo (mj_step) on the same scene");
-  bare_factor = sim::bare_physics_realtime_factor(simulation, simulated);
+  bare_factor = simulated / bare_wall;
   sim_vs_bare = sim_factor.get<double>() / bare_factor.get<double>();
+  rest_factor = sim::bare_physics_at_rest_realtime_factor(simulation, simulated);
 #endif
 
   const unsigned cores = std::thread::hardware_concurrency();
@@ -258,6 +261,7 @@ void run_bench(const BenchOptions* opt) {
       {"sim_realtime_factor", sim_factor},
       {"bare_mujoco_realtime_factor", bare_factor},
       {"sim_vs_bare_mujoco", sim_vs_bare},
+      {"bare_mujoco_at_rest_realtime_factor", rest_factor},
       {"data", {{"description", data}, {"demonstrations", demos}, {"samples", samples}, {"seed", opt->seed}}},
       {"repeats", opt->repeats},
       {"closed_loop",
@@ -300,9 +304,10 @@ void run_bench(const BenchOptions* opt) {
   else {
     row("closed-loop sim (sim s / wall s)", sim_factor.get<double>(), ">= ", kTargetSimFactor,
         sim_factor.get<double>() >= kTargetSimFactor, "x");
-    std::printf("%-36s %12.3f\n", "bare mj_step, same scene (sim s / wall s)", bare_factor.get<double>());
+    std::printf("%-36s %12.3f\n", "bare mj_step, same motion (sim s / wall s)", bare_factor.get<double>());
     row("closed loop / bare mj_step", sim_vs_bare.get<double>(), ">= ", kTargetSimVsBare,
         sim_vs_bare.get<double>() >= kTargetSimVsBare, "");
+    std::printf("%-36s %12.3f\n", "bare mj_step, at rest (sim s / wall s)", rest_factor.get<double>());
   }
 }
 

@@ -185,9 +185,10 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
 
   run.features.name = "features.csv";
   std::vector<double> truth_x(d), seen(d);
-  std::vector<std::vector<double>> columns;
-  std::vector<double> qpos;  // nq per tick
-  const int nq = sim.mujoco_model()->nq;
+  std::vector<double> columns;  // d per tick: the true features
+  std::vector<double> qpos;     // nq per tick
+  const int nq = sim.mujoco_model()->nq, nu = sim.mujoco_model()->nu;
+  std::vector<double> controls;  // nu per completed tick (config.record_controls)
   std::vector<int> nodes(model.flows.size(), -1);
   DecisionScratch score_scratch;
   if (config.record_switch_scores) {
@@ -246,13 +247,14 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
     for (int k = 0; k < state.num_fired; ++k) run.sync_events.push_back({state.fired_groups[k], run.ticks, t});
     run.sync_group_violations += group_switched_incomplete(model, state) ? 1 : 0;
     run.t.push_back(t);
-    columns.push_back(truth_x);
+    columns.insert(columns.end(), truth_x.begin(), truth_x.end());
     qpos.insert(qpos.end(), sim.mujoco_data()->qpos, sim.mujoco_data()->qpos + nq);
     judge.observe(run.ticks, sim, nodes);
     if (config.knock_at >= 0.0 && t >= config.knock_at && t < config.knock_at + sim.control_period() / 2)
       knock_object(sim, config.knock_velocity);
     ++run.ticks;
     if (sim.control_tick() != sim::SimStatus::ok) break;
+    if (config.record_controls) controls.insert(controls.end(), sim.mujoco_data()->ctrl, sim.mujoco_data()->ctrl + nu);
   }
   run.outcome = sim.outcome();
   if (!run.outcome.decided()) {
@@ -268,11 +270,12 @@ ReproduceRun reproduce(const SkillModel& model, sim::Simulation& sim, const Repr
   run.sync_gaps = judge.sync_gaps();
 
   // The recorded features, labelled with the active MPs (a flow not yet started: its initial MP).
-  const int n = static_cast<int>(columns.size());
+  const int n = static_cast<int>(run.t.size());
   run.features.t = Eigen::Map<const Eigen::VectorXd>(run.t.data(), n);
-  run.features.F.resize(d, n);
-  for (int i = 0; i < n; ++i) run.features.F.col(i) = Eigen::Map<const Eigen::VectorXd>(columns[i].data(), d);
+  run.features.F = Eigen::Map<const Eigen::MatrixXd>(columns.data(), d, n);
   run.qpos = Eigen::Map<const Eigen::MatrixXd>(qpos.data(), nq, n);
+  run.controls = Eigen::Map<const Eigen::MatrixXd>(controls.data(), nu,
+                                                   static_cast<Eigen::Index>(controls.size()) / std::max(nu, 1));
   run.features.labels.resize(model.flows.size());
   for (size_t c = 0; c < model.flows.size(); ++c)
     for (int i = 0; i < n; ++i)

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "seqsync/data/error.hpp"
 
@@ -74,7 +75,8 @@ TaskSpaceController::TaskSpaceController(TaskSpaceController&& o) noexcept
       upper_(std::move(o.upper_)),
       jacp_(std::move(o.jacp_)),
       jacr_(std::move(o.jacr_)),
-      J_(o.J_) {
+      J_(o.J_),
+      forwarded_q_(o.forwarded_q_) {
   o.data_ = nullptr;
 }
 
@@ -91,16 +93,22 @@ TaskSpaceController& TaskSpaceController::operator=(TaskSpaceController&& o) noe
     jacp_ = std::move(o.jacp_);
     jacr_ = std::move(o.jacr_);
     J_ = o.J_;
+    forwarded_q_ = o.forwarded_q_;
   }
   return *this;
 }
 
 void TaskSpaceController::forward(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  // Bitwise equal targets give bitwise equal kinematics: skipping them changes no result.
+  if (forwarded_q_.size() == q.size() &&
+      std::memcmp(forwarded_q_.data(), q.data(), sizeof(double) * static_cast<size_t>(q.size())) == 0)
+    return;
   const mjModel* m = scene_->mujoco_model();
   const auto& idx = scene_->arms()[arm_];
   for (int i = 0; i < num_joints(); ++i) data_->qpos[idx.qpos[i]] = q[i];
   mj_kinematics(m, data_);
   mj_comPos(m, data_);
+  forwarded_q_ = q;
 }
 
 namespace {

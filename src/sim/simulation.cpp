@@ -325,6 +325,14 @@ SimStatus Simulation::control_tick() {
       d->ctrl[idx.gripper] = f.grip ? arm.grip_closed : arm.grip_open;
     }
   }
+  if (const SimStatus s = physics_tick(); s != SimStatus::ok) return s;
+  ++ticks_;
+  observe();
+  return SimStatus::ok;
+}
+
+SimStatus Simulation::physics_tick() {
+  if (stopped_) return SimStatus::stopped;
   try {
     for (int s = 0; s < steps_per_tick_; ++s)
       if (!physics_step()) return SimStatus::physics_warning;
@@ -332,8 +340,6 @@ SimStatus Simulation::control_tick() {
     // A fatal MuJoCo error (its error handler throws, see install_mujoco_handlers).
     return stop(SimStatus::physics_warning, e.what());
   }
-  ++ticks_;
-  observe();
   return SimStatus::ok;
 }
 

@@ -823,10 +823,11 @@ TEST_F(CliTest, BenchJsonContract) {
     for (const auto& item : object.items()) out.push_back(item.key());
     return out;
   };
-  EXPECT_EQ(keys(j), (std::vector<std::string>{"allocations_per_step", "bare_mujoco_realtime_factor", "closed_loop",
-                                               "data", "executor_step_us", "learn_from_files_seconds", "learn_seconds",
-                                               "machine", "repeats", "segment_seconds_20", "sim_realtime_factor",
-                                               "sim_vs_bare_mujoco", "targets"}));
+  EXPECT_EQ(keys(j),
+            (std::vector<std::string>{"allocations_per_step", "bare_mujoco_at_rest_realtime_factor",
+                                      "bare_mujoco_realtime_factor", "closed_loop", "data", "executor_step_us",
+                                      "learn_from_files_seconds", "learn_seconds", "machine", "repeats",
+                                      "segment_seconds_20", "sim_realtime_factor", "sim_vs_bare_mujoco", "targets"}));
   EXPECT_EQ(keys(j.at("learn_from_files_seconds")), (std::vector<std::string>{"svm_20"}));
   EXPECT_EQ(keys(j.at("closed_loop")),
             (std::vector<std::string>{"runs", "simulated_seconds", "successes", "wall_seconds"}));
@@ -857,9 +858,12 @@ TEST_F(CliTest, BenchJsonContract) {
   EXPECT_TRUE(sim.is_null() || sim.get<double>() > 0.0) << sim;
   // Issue 17: the closed loop against bare mj_step on the same scene, measured in the same run.
   const json &bare = j.at("bare_mujoco_realtime_factor"), &ratio = j.at("sim_vs_bare_mujoco");
+  const json& rest = j.at("bare_mujoco_at_rest_realtime_factor");
   EXPECT_EQ(bare.is_null(), sim.is_null());
+  EXPECT_EQ(rest.is_null(), sim.is_null());
   if (!sim.is_null()) {
     EXPECT_GT(bare.get<double>(), 0.0);
+    EXPECT_GT(rest.get<double>(), 0.0);
     EXPECT_DOUBLE_EQ(ratio.get<double>(), sim.get<double>() / bare.get<double>());
   }
   EXPECT_EQ(j.at("data").at("demonstrations").get<int>(), 20);

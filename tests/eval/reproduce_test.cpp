@@ -1,6 +1,7 @@
 #include "seqsync/eval/reproduce.hpp"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "seqsync/learn/switch_score.hpp"
 #include "seqsync/segment/segmenter.hpp"
 #include "seqsync/sequence/sequence_graph.hpp"
+#include "seqsync/sim/bare_physics.hpp"
 #include "seqsync/sim/teacher.hpp"
 #include "seqsync/sync/sync_points.hpp"
 
@@ -161,6 +163,42 @@ TEST(Reproduce, SwitchScoresAreRecordedBesideTheRunWithoutChangingIt) {
     }
     EXPECT_GT(scored_ticks, 100);
   }
+}
+
+// `seqsync bench`'s bare MuJoCo reference replays a run's recorded controls through the physics
+// alone: that must be the run's own motion (qpos of every tick, bit for bit), so the figure times
+// the same physics (grasp contacts and all) without the control layer.
+TEST(Reproduce, RecordedControlsReplayTheSameMotionThroughThePhysicsAlone) {
+  sim::Simulation simulation(sim::SceneModel::load("box"));
+  ReproduceConfig config;
+  config.start_offsets = {0.0, 0.4};
+  config.noise = 0.002;
+  const ReproduceRun plain = reproduce(sync_model("box"), simulation, config);
+  config.record_controls = true;
+  const ReproduceRun run = reproduce(sync_model("box"), simulation, config);
+  ASSERT_TRUE(run.outcome.success()) << run.outcome.detail;
+  EXPECT_EQ(plain.controls.size(), 0);
+  EXPECT_EQ(run.ticks, plain.ticks);  // recording changes nothing
+  EXPECT_EQ(run.qpos, plain.qpos);
+  const mjModel* m = simulation.mujoco_model();
+  ASSERT_EQ(run.controls.rows(), m->nu);
+  ASSERT_EQ(run.controls.cols(), run.ticks);
+  ASSERT_GT(run.ticks, 300);
+
+  simulation.reset();
+  mjData* d = simulation.mujoco_data();
+  for (Eigen::Index k = 0; k + 1 < run.controls.cols(); ++k) {
+    for (int i = 0; i < m->nu; ++i) d->ctrl[i] = run.controls(i, k);
+    ASSERT_EQ(simulation.physics_tick(), sim::SimStatus::ok) << k;
+    // qpos is recorded at each tick's start: after tick k, tick k + 1's.
+    for (int i = 0; i < m->nq; ++i) ASSERT_EQ(d->qpos[i], run.qpos(i, k + 1)) << "tick " << k + 1 << " qpos " << i;
+  }
+  EXPECT_EQ(simulation.ticks(), 0);  // physics ticks are not control ticks
+
+  EXPECT_GT(sim::bare_physics_realtime_factor(simulation, run.controls), 0.0);
+  EXPECT_THROW(sim::bare_physics_realtime_factor(simulation, run.controls.topRows(m->nu - 1)), ConfigError);
+  EXPECT_THROW(sim::bare_physics_realtime_factor(simulation, Eigen::MatrixXd(m->nu, 0)), ConfigError);
+  EXPECT_GT(sim::bare_physics_at_rest_realtime_factor(simulation, 1.0), 0.0);
 }
 
 TEST(Reproduce, VeryLateFlowEndsWithAnOutcome) {

@@ -59,6 +59,9 @@ struct ReproduceConfig {
   // Record every tick's switch score of each flow's active classifier (ReproduceRun::switch_scores),
   // computed beside the executor's step, not in it.
   bool record_switch_scores = false;
+  // Record MuJoCo's controls of every tick (ReproduceRun::controls): what the physics alone needs
+  // to run the same motion again (sim/bare_physics.hpp, `seqsync bench`'s sim_vs_bare_mujoco).
+  bool record_controls = false;
 };
 
 std::string check(const ReproduceConfig& config, const SkillModel& model);
@@ -107,6 +110,9 @@ struct ReproduceRun {
   // executor saw (NaN before the flow's start, or when the node has no classifier of its own:
   // terminal, as every flow node of the hierarchical and combination approaches). Else empty.
   std::vector<std::vector<double>> switch_scores;
+  // With ReproduceConfig::record_controls: MuJoCo's ctrl of every completed tick (nu x ticks), as
+  // the control layer set it for the tick's physics steps. Else empty.
+  Eigen::MatrixXd controls;
 };
 
 // Runs `model` in `sim` (reset first) until the outcome is decided or the simulation's timeout.

@@ -65,6 +65,9 @@ class TaskSpaceController {
   const std::vector<double>& upper() const { return upper_; }
 
  private:
+  // Forward kinematics of q into data_ (kinematics and com positions, what the Jacobian needs);
+  // nothing to do when data_ already holds exactly these q (commanded_hand, then the next tick's
+  // first DLS step, evaluate the same targets).
   void forward(const Eigen::Ref<const Eigen::VectorXd>& q);
   void dls_step(const Eigen::Vector3d& target, Eigen::Ref<Eigen::VectorXd> q, double max_step);
 
@@ -76,6 +79,7 @@ class TaskSpaceController {
   std::vector<double> jacp_, jacr_;  // 3 x nv each, MuJoCo's row-major layout
   // Fixed-capacity Eigen storage: the tick never touches the heap.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, kMaxArmJoints> J_;  // (3 or 6) x n
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxArmJoints, 1> forwarded_q_;     // data_'s q; empty: none
 };
 
 }  // namespace seqsync::sim

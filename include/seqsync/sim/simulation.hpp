@@ -93,6 +93,11 @@ class Simulation {
   // One control period: MPs -> references -> IK -> joint targets -> physics steps, then the outcome
   // rules. After a non-ok status the simulation is stopped (error() says why).
   SimStatus control_tick();
+  // The physics of one control period alone: MuJoCo's steps with the controls as they are (and the
+  // arms' gravity compensation), without MPs, IK, features or the outcome rules: control_tick's
+  // physics, and what `seqsync bench` times as bare MuJoCo (sim/bare_physics.hpp). Does not count
+  // as a tick. After a non-ok status the simulation is stopped.
+  SimStatus physics_tick();
 
   const Outcome& outcome() const { return outcome_; }
   const std::string& error() const { return error_; }
