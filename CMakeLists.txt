@@ -93,9 +93,18 @@ if(SEQSYNC_BUILD_CLI)
     app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp app/cmd_bench.cpp app/distributed.cpp)
   target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
   if(SEQSYNC_BUILD_MPI)
+    # The MPI calls live in a module the executable opens only under an MPI launcher
+    # (app/mpi_transport.hpp): every other seqsync process starts without loading Open MPI.
     find_package(MPI REQUIRED COMPONENTS CXX)
-    target_link_libraries(seqsync PRIVATE MPI::MPI_CXX)
-    target_compile_definitions(seqsync PRIVATE SEQSYNC_WITH_MPI=1)
+    add_library(seqsync_mpi MODULE app/mpi_transport.cpp)
+    target_link_libraries(seqsync_mpi PRIVATE MPI::MPI_CXX seqsync_warnings)
+    set_target_properties(seqsync_mpi PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+      CXX_VISIBILITY_PRESET hidden)
+    file(RELATIVE_PATH _seqsync_mpi_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/seqsync)
+    target_link_libraries(seqsync PRIVATE ${CMAKE_DL_LIBS})
+    target_compile_definitions(seqsync PRIVATE SEQSYNC_WITH_MPI=1 SEQSYNC_MPI_MODULE_DIR="${_seqsync_mpi_dir}")
+    add_dependencies(seqsync seqsync_mpi)
+    install(TARGETS seqsync_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/seqsync)
   endif()
   # Under the sanitizers the command-line layer (option parsing, printing) is compiled without
   # optimisation, as the test programs are (tests/CMakeLists.txt): the libraries under test keep

@@ -22,7 +22,11 @@
 #include "seqsync/data/parallel.hpp"
 
 #ifdef SEQSYNC_WITH_MPI
-#include <mpi.h>
+#include <dlfcn.h>
+
+#include <filesystem>
+
+#include "mpi_transport.hpp"
 #endif
 
 namespace seqsync::cli {
@@ -140,19 +144,47 @@ class LocalItems {
 #ifdef SEQSYNC_WITH_MPI
 constexpr int kResultTag = 17;
 
+// The module with the MPI calls (mpi_transport.hpp): next to the executable in the build tree, in
+// SEQSYNC_MPI_MODULE_DIR (relative to the executable's folder) once installed. Opened with
+// RTLD_GLOBAL: Open MPI's own components, which it opens in turn, look for its symbols there.
+const MpiTransport& mpi() {
+  static const MpiTransport* const transport = []() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) throw MachineError("cannot find the running executable (/proc/self/exe): " + ec.message());
+    std::string tried;
+    for (const fs::path& dir : {exe.parent_path(), exe.parent_path() / SEQSYNC_MPI_MODULE_DIR}) {
+      const fs::path file = (dir / "libseqsync_mpi.so").lexically_normal();
+      if (!fs::exists(file, ec)) {
+        tried += (tried.empty() ? "" : ", ") + file.string();
+        continue;
+      }
+      void* module = ::dlopen(file.c_str(), RTLD_NOW | RTLD_GLOBAL);
+      if (module == nullptr) throw MachineError("cannot open " + file.string() + ": " + ::dlerror());
+      using Entry = const MpiTransport* (*)();
+      const auto entry = reinterpret_cast<Entry>(::dlsym(module, "seqsync_mpi_transport"));
+      if (entry == nullptr)
+        throw MachineError(file.string() + " is not seqsync's MPI module (no seqsync_mpi_transport)");
+      return entry();
+    }
+    throw MachineError("seqsync's MPI module is missing (looked for " + tried +
+                       "): it is built and installed with seqsync when SEQSYNC_BUILD_MPI is on");
+  }();
+  return *transport;
+}
+
 void start_mpi() {
   Distribution& d = distribution();
-  int provided = 0;
-  if (MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
-    throw MachineError("MPI_Init_thread failed");
+  const MpiTransport& transport = mpi();
+  const int started = transport.start(&d.rank, &d.size);
+  if (started == 1) throw MachineError("MPI_Init_thread failed");
   d.started = true;
-  MPI_Comm_rank(MPI_COMM_WORLD, &d.rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &d.size);
   speak_again();
-  if (provided < MPI_THREAD_FUNNELED) {
+  if (started == 2) {
     std::cerr << "seqsync: machine error: this MPI library cannot be used from a program with threads "
                  "(MPI_THREAD_FUNNELED)\n";
-    MPI_Abort(MPI_COMM_WORLD, 1);
+    transport.abort(1);
   }
 }
 
@@ -162,7 +194,7 @@ void start_mpi() {
             << (item >= 0 ? " at work item " + std::to_string(item) : std::string()) << "\n";
   const int code = run_reporting_errors([&]() { std::rethrow_exception(failure); });
   std::cerr << std::flush;
-  MPI_Abort(MPI_COMM_WORLD, code == 0 ? 1 : code);
+  mpi().abort(code == 0 ? 1 : code);
   std::abort();  // MPI_Abort does not return
 }
 
@@ -172,24 +204,20 @@ void send_result(const Finished& f) {
   std::memcpy(message.data(), &item, sizeof(item));
   message += f.bytes;
   if (message.size() > static_cast<size_t>(INT_MAX)) throw MachineError("a work item's result exceeds 2 GiB");
-  MPI_Send(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, kResultTag, MPI_COMM_WORLD);
+  mpi().send(message.data(), static_cast<int>(message.size()), kResultTag);
 }
 
 // Rank 0: a result of another rank, if one has arrived.
 bool receive_result(const Distribution& d, int count, std::vector<char>& seen,
                     const std::function<void(int, std::string)>& on_result) {
-  int arrived = 0;
-  MPI_Status status;
-  MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &arrived, &status);
-  if (!arrived) return false;
-  int bytes = 0;
-  MPI_Get_count(&status, MPI_BYTE, &bytes);
+  int source = -1, bytes = 0;
+  if (!mpi().probe(kResultTag, &source, &bytes)) return false;
   std::string message(static_cast<size_t>(bytes), '\0');
-  MPI_Recv(message.data(), bytes, MPI_BYTE, status.MPI_SOURCE, kResultTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  mpi().receive(message.data(), bytes, source, kResultTag);
   std::int32_t item = -1;
   if (message.size() >= sizeof(item)) std::memcpy(&item, message.data(), sizeof(item));
-  if (item < 0 || item >= count || item % d.size != status.MPI_SOURCE || seen[static_cast<size_t>(item)])
-    throw MachineError("rank " + std::to_string(status.MPI_SOURCE) + " sent a result for no work item of its own");
+  if (item < 0 || item >= count || item % d.size != source || seen[static_cast<size_t>(item)])
+    throw MachineError("rank " + std::to_string(source) + " sent a result for no work item of its own");
   seen[static_cast<size_t>(item)] = 1;
   on_result(item, message.substr(sizeof(item)));
   return true;
@@ -280,8 +308,8 @@ int finish_distribution(int exit_code) {
     std::cerr << std::flush;
     // A failure before rank 0 has every result ends the job at once (no rank is left waiting);
     // after (a failed task, exit 3: results printed) every rank finishes normally.
-    if (exit_code != 0 && !(d.rank == 0 && d.gathered)) MPI_Abort(MPI_COMM_WORLD, exit_code);
-    MPI_Finalize();
+    if (exit_code != 0 && !(d.rank == 0 && d.gathered)) mpi().abort(exit_code);
+    mpi().finalize();
   }
 #endif
   return exit_code;

@@ -1,7 +1,8 @@
 // Independent work items spread over the processes of an MPI job (`mpirun -n N seqsync eval|sweep`),
 // their results gathered on rank 0, which alone prints and writes; a plain run (no MPI launcher)
 // runs them all in this process. MPI stays out of the libraries: this file of the command-line
-// tool is the only one that calls it (SEQSYNC_BUILD_MPI; without it an MPI launch is refused).
+// tool is the only one that uses it, through the module of mpi_transport.hpp, opened only under an
+// MPI launcher (SEQSYNC_BUILD_MPI; without it an MPI launch is refused).
 #pragma once
 
 #include <functional>

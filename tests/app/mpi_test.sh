@@ -70,6 +70,19 @@ errors)
   [[ $status == 2 ]] || fail "sweep of a bad grid under mpirun: exit $status, expected 2"
   n="$(grep -c "^seqsync: error: $tmp/bad.json: axes\[0\].parameter: unknown parameter 'nois'" "$tmp/err" || true)"
   [[ "$n" == 1 ]] || fail "expected the grid error once, got $n: $(cat "$tmp/err")"
+  # Open MPI is loaded only under a launcher, from seqsync's MPI module (app/mpi_transport.hpp):
+  # the executable itself needs no MPI library, and without its module an MPI launch says so.
+  if readelf -d "$seqsync" | grep NEEDED | grep -i -E 'mpi|open-(rte|pal)'; then
+    fail "$seqsync links an MPI library: every process would load it"
+  fi
+  mkdir "$tmp/alone"
+  cp "$seqsync" "$tmp/alone/seqsync"
+  status=0
+  mpi "$tmp/alone/seqsync" eval --scene box --trials 2 --approaches sync >/dev/null 2>"$tmp/err" || status=$?
+  [[ $status == 1 ]] || fail "an MPI launch without the module: exit $status, expected 1"
+  n="$(grep -c "^seqsync: machine error: seqsync's MPI module is missing (looked for $tmp/alone/libseqsync_mpi.so" \
+    "$tmp/err" || true)"
+  [[ "$n" == 1 ]] || fail "expected the missing module's message once, got $n: $(cat "$tmp/err")"
   ;;
 *) fail "unknown test '$what'" ;;
 esac

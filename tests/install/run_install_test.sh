@@ -11,3 +11,15 @@ cmake --build "$work/build" -j2 > /dev/null
 "$work/build/consumer"
 test -x "$work/prefix/bin/seqsync"
 test -x "$work/prefix/bin/seqsync-bench"  # what `seqsync bench` runs, next to seqsync
+# The MPI module (SEQSYNC_BUILD_MPI), where the installed seqsync opens it under a launcher.
+if [[ -f "$build_dir/libseqsync_mpi.so" ]]; then
+  compgen -G "$work/prefix/lib*/seqsync/libseqsync_mpi.so" >/dev/null || {
+    echo "install: libseqsync_mpi.so is not installed in lib/seqsync" >&2
+    exit 1
+  }
+  if command -v mpirun >/dev/null; then
+    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader TMPDIR="$work" \
+      timeout --kill-after=10 120 mpirun -n 2 --oversubscribe "$work/prefix/bin/seqsync" eval --scene simple \
+      --trials 2 --approaches sync >/dev/null
+  fi
+fi
