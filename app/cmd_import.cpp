@@ -1,6 +1,11 @@
 // seqsync import qualisys FILE.tsv... -o DIR --flow NAME=MARKER[,MARKER]... [--segmentation] [--fill-gaps] [--force]
+// seqsync import hdf5 FILE.hdf5... -o DIR [--layout aloha|robomimic] [--rate HZ] [--gripper-threshold X] [--force]
+#include <cmath>
+#include <cstdio>
+
 #include "cli_common.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/segment/hdf5_import.hpp"
 #include "seqsync/segment/qualisys.hpp"
 
 namespace seqsync::cli {
@@ -13,6 +18,23 @@ struct Options {
   QualisysImportConfig config;
   bool force = false;
 };
+
+struct Hdf5Options {
+  std::vector<std::string> files;
+  std::string dir, layout = "aloha", gripper_closed = "low";
+  double gripper_threshold = std::nan("");
+  Hdf5ImportConfig config;
+  bool force = false;
+};
+
+// What every import writes: the set, atomically (refused when the folder exists unless --force),
+// and one log line.
+void save_imported(const DemoSet& set, const std::string& dir, bool force, const std::string& what) {
+  save_demo_set(set, dir, force);
+  log("imported " + counted(static_cast<long long>(set.demos.size()), what) + " (" +
+      counted(static_cast<long long>(set.task.features.size()), "feature") + ", " +
+      (set.labelled() ? "labelled from the manual segmentations" : "unlabelled") + ") to " + dir);
+}
 
 }  // namespace
 
@@ -36,16 +58,59 @@ Runner add_import(CLI::App& app) {
   qualisys->add_flag("--fill-gaps", opt->config.fill_gaps,
                      "Interpolate missing marker samples (empty fields, 0 0 0) instead of refusing them");
   qualisys->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
-  return [opt, qualisys]() {
-    if (!qualisys->parsed()) return;
+  const auto run_qualisys = [opt]() {
     for (const auto& f : opt->flows) opt->config.flows.push_back(parse_qualisys_flow(f));
     if (std::string s = check(opt->config); !s.empty()) throw ConfigError("--flow: " + s);
     const std::vector<std::filesystem::path> files(opt->files.begin(), opt->files.end());
-    const DemoSet set = import_qualisys(files, opt->config);
-    save_demo_set(set, opt->dir, opt->force);
-    log("imported " + counted(static_cast<long long>(set.demos.size()), "recording") + " (" +
-        counted(static_cast<long long>(set.task.features.size()), "feature") + ", " +
-        (set.labelled() ? "labelled from the manual segmentations" : "unlabelled") + ") to " + opt->dir);
+    save_imported(import_qualisys(files, opt->config), opt->dir, opt->force, "recording");
+  };
+  CLI::App* hdf5 = sub->add_subcommand(
+      "hdf5",
+      "HDF5 episodes (ALOHA episode_N.hdf5, robomimic data/demo_N) in joint space: one flow per arm, its joints as "
+      "controls, its gripper as a 0/1 grasp contact");
+  auto h = std::make_shared<Hdf5Options>();
+  hdf5->add_option("FILE", h->files, "HDF5 files (aloha: one episode each; robomimic: data/demo_N groups)")->required();
+  hdf5->add_option("-o,--output", h->dir, "Folder to write (task.json + CSVs)")->required();
+  hdf5->add_option("--layout", h->layout,
+                   "aloha: /observations/qpos T x 14 (left joints 0-5, gripper 6, right joints 7-12, gripper 13), "
+                   "one <stem>.csv per file; robomimic: data/demo_N/obs/robotR_joint_pos and robotR_gripper_qpos, "
+                   "one <stem>_demo_N.csv per demonstration")
+      ->check(CLI::IsMember({"aloha", "robomimic"}))
+      ->capture_default_str();
+  hdf5->add_option("--rate", h->config.rate_hz, "Sample rate in Hz, t = i / rate (default: aloha 50, robomimic 20)")
+      ->check(positive_number());
+  hdf5->add_option("--gripper-threshold", h->gripper_threshold,
+                   "Gripper signal at which the grasp closes (aloha: qpos 6 and 13; robomimic: mean |gripper_qpos|); "
+                   "default: midway between the set's extremes of each gripper")
+      ->type_name("X");
+  hdf5->add_option("--gripper-closed", h->gripper_closed,
+                   "Which end of the gripper signal is closed: low (ALOHA, parallel fingers) or high (Robotiq angles)")
+      ->check(CLI::IsMember({"low", "high"}))
+      ->capture_default_str();
+  hdf5->add_option("--gripper-hysteresis", h->config.gripper_hysteresis,
+                   "Half-width of the band around the threshold the signal must cross, as a fraction of the set's "
+                   "gripper range")
+      ->check(in_range(0, 0.49))
+      ->capture_default_str();
+  hdf5->add_flag("--force", h->force, "Replace an existing non-empty output folder");
+  return [run_qualisys, qualisys, h, hdf5]() {
+    if (qualisys->parsed()) {
+      run_qualisys();
+      return;
+    }
+    if (!hdf5->parsed()) return;
+    h->config.layout = h->layout == "aloha" ? Hdf5Layout::aloha : Hdf5Layout::robomimic;
+    h->config.gripper_closed = h->gripper_closed == "low" ? GripperClosed::low : GripperClosed::high;
+    if (!std::isnan(h->gripper_threshold)) h->config.gripper_threshold = h->gripper_threshold;
+    if (std::string s = check(h->config); !s.empty()) throw ConfigError(s);
+    const std::vector<std::filesystem::path> files(h->files.begin(), h->files.end());
+    const DemoSet set = import_hdf5(files, h->config);
+    char rate[64];
+    std::snprintf(rate, sizeof(rate), " at %g Hz", set.task.rate_hz);
+    save_imported(set, h->dir, h->force, std::string(layout_name(h->config.layout)) + " episode");
+    log(std::string(layout_name(h->config.layout)) + ": " +
+        counted(static_cast<long long>(set.task.flows.size()), "flow") + rate +
+        (set.task.flows.size() == 1 ? " (one robot: no synchronisation points between flows)" : ""));
   };
 }
 

@@ -16,12 +16,16 @@ packages=(
   clang-format-14
   # libraries
   libeigen3-dev libsvm-dev liblinear-dev nlohmann-json3-dev libcli11-dev libmujoco-dev
+  # seqsync import hdf5 (ALOHA, robomimic episodes): the HDF5 C library, serial flavour
+  libhdf5-dev
   # bookworm's libmujoco-dev CMake target names /usr/include/libqhull_r/ without depending on it
   libqhull-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # Python bindings and their tests
   pybind11-dev python3-dev python3-numpy python3-pytest python3-sklearn
+  # the HDF5 import's tests write their episodes with h5py
+  python3-h5py
   # the Python examples' plots
   python3-matplotlib
   # the demo report: off-screen pictures (OSMesa, libpng), graphs (graphviz), its browser test (chromium)

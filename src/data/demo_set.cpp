@@ -15,6 +15,7 @@
 
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/input_file.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/text_fields.hpp"
 
@@ -90,7 +91,11 @@ Eigen::MatrixXd feature_rows(const Eigen::Ref<const Eigen::MatrixXd>& F, const s
   return out;
 }
 
-std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+namespace {
+
+// Opens `path` for reading and checks it is a regular file of at most `max_bytes` (read_file's
+// checks); returns the open descriptor and sets `size`. Throws InputError(path, 0, ...).
+int open_regular_file(const fs::path& path, std::uintmax_t max_bytes, std::uintmax_t& size) {
   // Opened without blocking (a FIFO would wait for a writer), then checked on the open file itself,
   // so what is read is what was checked.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
@@ -100,27 +105,54 @@ std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
     if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "is a folder, expected a file");
     throw InputError(path.string(), 0, std::string("cannot open: ") + std::strerror(err));
   }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
   struct stat st {};
-  if (::fstat(fd, &st) != 0) throw InputError(path.string(), 0, std::string("cannot read: ") + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw InputError(path.string(), 0, "is a folder, expected a file");
-  if (!S_ISREG(st.st_mode)) {
-    const char* kind = S_ISCHR(st.st_mode)    ? "a character device"
-                       : S_ISBLK(st.st_mode)  ? "a block device"
-                       : S_ISFIFO(st.st_mode) ? "a FIFO"
-                       : S_ISSOCK(st.st_mode) ? "a socket"
-                                              : "not a regular file";
-    throw InputError(path.string(), 0, std::string("is ") + kind + ", expected a regular file");
+  const char* kind = nullptr;
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw InputError(path.string(), 0, std::string("cannot read: ") + std::strerror(err));
   }
-  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  if (S_ISDIR(st.st_mode))
+    kind = "a folder, expected a file";
+  else if (S_ISCHR(st.st_mode))
+    kind = "a character device, expected a regular file";
+  else if (S_ISBLK(st.st_mode))
+    kind = "a block device, expected a regular file";
+  else if (S_ISFIFO(st.st_mode))
+    kind = "a FIFO, expected a regular file";
+  else if (S_ISSOCK(st.st_mode))
+    kind = "a socket, expected a regular file";
+  else if (!S_ISREG(st.st_mode))
+    kind = "not a regular file, expected a regular file";
+  if (kind != nullptr) {
+    ::close(fd);
+    throw InputError(path.string(), 0, std::string("is ") + kind);
+  }
+  size = static_cast<std::uintmax_t>(st.st_size);
   if (size > max_bytes) {
+    ::close(fd);
     throw InputError(path.string(), 0,
                      "is " + std::to_string(size) + " bytes, more than the limit of " + std::to_string(max_bytes) +
                          " bytes for an input file (docs/formats.md, \"Limits\")");
   }
+  return fd;
+}
+
+}  // namespace
+
+std::uintmax_t require_regular_file(const fs::path& path, std::uintmax_t max_bytes) {
+  std::uintmax_t size = 0;
+  ::close(open_regular_file(path, max_bytes, size));
+  return size;
+}
+
+std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+  std::uintmax_t size = 0;
+  const int fd = open_regular_file(path, max_bytes, size);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
   std::string text(static_cast<size_t>(size), '\0');
   size_t done = 0;
   while (done < text.size()) {
