@@ -51,14 +51,18 @@ class Hid {
   herr_t (*close_)(hid_t);
 };
 
-// The deepest description on HDF5's error stack (the most specific: "file signature not found",
+// The deepest description on HDF5's error stack (the most specific: "truncated file: ...",
 // "required filter 'lzf' is not registered"), then the stack cleared.
 std::string hdf5_error_detail() {
   std::string detail;
   H5Ewalk2(
       H5E_DEFAULT, H5E_WALK_DOWNWARD,
       [](unsigned, const H5E_error2_t* err, void* data) -> herr_t {
-        if (err->desc != nullptr && err->desc[0] != '\0') *static_cast<std::string*>(data) = err->desc;
+        // The plugin loader's own entries ("can't open directory: .../plugins") explain less than
+        // the one above them ("required filter 'lzf' is not registered").
+        const bool plugin_search = err->func_name != nullptr && std::string_view(err->func_name).substr(0, 4) == "H5PL";
+        if (err->desc != nullptr && err->desc[0] != '\0' && !plugin_search)
+          *static_cast<std::string*>(data) = err->desc;
         return 0;
       },
       &detail);
@@ -253,17 +257,18 @@ Episode read_aloha(const std::filesystem::path& path, Columns& columns) {
   const Hdf5File f = open_hdf5(path);
   const std::string qpos = "/observations/qpos";
   const std::string note = " (left arm joints 0-5, left gripper 6, right arm joints 7-12, right gripper 13)";
-  if (object_kind(f, qpos) != Kind::dataset)
-    fail_missing(f, qpos, "the aloha layout needs the joint positions, a T x 14 dataset");
+  const Kind kind = object_kind(f, qpos);
+  if (kind == Kind::missing) fail_missing(f, qpos, "the aloha layout needs the joint positions, a T x 14 dataset");
+  if (kind != Kind::dataset) f.fail(qpos, "expected a T x 14 dataset, found a group");
   Episode ep;
   ep.values = read_matrix(f, qpos, -1, kAlohaColumns, note);
   const auto T = static_cast<long long>(ep.values.cols());
   // Checked, not imported: /action is the leader arms' command (qpos is what the robot did), and
   // the Segmenter takes speeds from the positions themselves.
   for (const char* optional : {"/action", "/observations/qvel"}) {
-    const Kind kind = object_kind(f, optional);
-    if (kind == Kind::missing) continue;
-    if (kind != Kind::dataset) f.fail(optional, "expected a dataset, found a group");
+    const Kind found = object_kind(f, optional);
+    if (found == Kind::missing) continue;
+    if (found != Kind::dataset) f.fail(optional, "expected a T x 14 dataset, found a group");
     read_matrix(f, optional, T, kAlohaColumns, " as " + qpos);
   }
   if (columns.flows.empty()) {
