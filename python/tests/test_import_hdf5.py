@@ -136,14 +136,35 @@ def test_aloha_rate_threshold_and_qpos_only(cli, tmp_path):
     np.testing.assert_array_equal(data[:, 15], grasp_rule(q[:, 6], 0.2, 0.1 * (hi - lo)))
 
 
-def test_aloha_gripper_that_never_moves_is_open(cli, tmp_path):
+def jitter_gaussian(n, rng):
+    return 1.0 + rng.normal(0, 2e-3, n)
+
+
+def jitter_quantised(n, rng):
+    """A 12-bit reading that flips one step down in 2 % of the samples."""
+    return 1.0 - (rng.random(n) < 0.02) / 4096.0
+
+
+@pytest.mark.parametrize("jitter", [jitter_gaussian, jitter_quantised])
+def test_aloha_gripper_that_never_moves_is_open(cli, tmp_path, jitter):
     q, _ = aloha_episode(np.random.default_rng(3))
-    q[:, 13] = 1.0 + np.random.default_rng(4).normal(0, 2e-3, q.shape[0])  # the right gripper only jitters
-    write_aloha(tmp_path / "ep.hdf5", q)
+    q[:, 13] = jitter(q.shape[0], np.random.default_rng(4))  # the right gripper only jitters
+    write_aloha(tmp_path / "ep.hdf5", q, dtype=np.float64)
     out = tmp_path / "set"
     cli.run("import", "hdf5", tmp_path / "ep.hdf5", "-o", out)
     _, data = read_csv(out / "ep.csv")
     assert np.all(data[:, 16] == 0) and np.count_nonzero(np.diff(data[:, 15])) == 2
+
+
+def test_aloha_gripper_that_steps_moves(cli, tmp_path):
+    """An ideal gripper (simulation): exactly 1, then 0 from one sample to the next, then 1."""
+    q, _ = aloha_episode(np.random.default_rng(8))
+    q[:, 6] = 1.0
+    q[150:300, 6] = 0.0
+    write_aloha(tmp_path / "ep.hdf5", q, dtype=np.float64)
+    cli.run("import", "hdf5", tmp_path / "ep.hdf5", "-o", tmp_path / "set")
+    _, data = read_csv(tmp_path / "set" / "ep.csv")
+    np.testing.assert_array_equal(data[:, 15], 1.0 - q[:, 6])
 
 
 def panda_gripper(t, close, open_at):

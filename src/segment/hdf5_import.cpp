@@ -24,8 +24,8 @@ namespace {
 constexpr unsigned long long kMaxDatasetValues = (1ULL << 30) / sizeof(double);
 // Robots of a robomimic file (flows), at most.
 constexpr int kMaxRobots = 16;
-// A gripper moves when its range over the set exceeds this many standard deviations of its
-// sample-to-sample noise (a gripper that holds still still spans a few noise deviations).
+// A gripper moves when its range over the set exceeds this many times its noise (opening_noise; a
+// gripper that holds still spans a few noise deviations).
 constexpr double kGripperMotionNoiseFactor = 20.0;
 
 // One HDF5 identifier, closed with its kind's close function.
@@ -389,25 +389,29 @@ std::vector<Episode> read_robomimic(const std::filesystem::path& path, Columns& 
   return episodes;
 }
 
-// The opening's sample-to-sample noise: the median absolute first difference scaled to a
-// Gaussian's standard deviation (robust to the gripper's own motion, which is rare), and at least
-// the smallest change it ever makes (a quantised reading that jitters by one step now and then has
-// a median difference of 0).
+// The gripper signal's noise: the root mean square of its deviation from its running median over
+// 5 samples (centred; 3 and 1 at the ends). A median keeps the gripper's own moves (a ramp, even a one-sample step) and
+// removes noise, including a quantised reading's occasional one-step jitter, which a median of the sample-to-sample
+// changes would miss (it is 0 when fewer than half the samples jitter).
 double opening_noise(const std::vector<Episode>& episodes, size_t flow) {
-  std::vector<double> diffs;
-  double smallest = 0.0;
+  double sum = 0.0;
+  long long count = 0;
   for (const auto& ep : episodes) {
     const Eigen::VectorXd& g = ep.openings[flow];
-    for (Eigen::Index i = 1; i < g.size(); ++i) {
-      const double step = std::abs(g[i] - g[i - 1]);
-      diffs.push_back(step);
-      if (step > 0.0 && (smallest == 0.0 || step < smallest)) smallest = step;
+    const Eigen::Index n = g.size();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      // Centred, narrower at the ends (the first and last sample are their own median).
+      const Eigen::Index half = std::min<Eigen::Index>({2, i, n - 1 - i});
+      double window[5];
+      int k = 0;
+      for (Eigen::Index j = i - half; j <= i + half; ++j) window[k++] = g[j];
+      std::nth_element(window, window + k / 2, window + k);
+      const double r = g[i] - window[k / 2];
+      sum += r * r;
+      ++count;
     }
   }
-  if (diffs.empty()) return 0.0;
-  auto mid = diffs.begin() + static_cast<std::ptrdiff_t>(diffs.size() / 2);
-  std::nth_element(diffs.begin(), mid, diffs.end());
-  return std::max(1.4826 * *mid / std::sqrt(2.0), smallest);
+  return count == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(count));
 }
 
 }  // namespace

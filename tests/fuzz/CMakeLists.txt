@@ -1,6 +1,6 @@
 # libFuzzer harnesses for seqsync's input parsers: demonstration CSV, task.json, model files,
-# goals.json and VMCI segmentations, Qualisys TSV exports, scene files, and whole demonstration-set
-# folders through the synchronisation analysis, the executor replaying accepted models, and the CLI's per-flow option values.
+# goals.json and VMCI segmentations, Qualisys TSV exports, HDF5 episodes (ALOHA, robomimic), scene
+# files, and whole demonstration-set folders through the synchronisation analysis, the executor replaying accepted models, and the CLI's per-flow option values.
 #
 # A standalone project, separate from the main build: libFuzzer needs clang, and clang 14 cannot
 # compile libstdc++ 12's <ranges>, so everything here is built with clang 14 against libc++ 14.
@@ -45,6 +45,9 @@ find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 find_library(LIBSVM_LIBRARY svm REQUIRED)
 find_path(LIBLINEAR_INCLUDE_DIR linear.h REQUIRED)
 find_library(LIBLINEAR_LIBRARY linear REQUIRED)
+# fuzz_import_hdf5: Debian's libhdf5 (C, so it links with the libc++ code; not instrumented).
+find_path(HDF5_SERIAL_INCLUDE_DIR hdf5.h PATH_SUFFIXES hdf5/serial REQUIRED)
+find_library(HDF5_SERIAL_LIBRARY NAMES hdf5_serial hdf5 PATH_SUFFIXES hdf5/serial REQUIRED)
 
 set(SEQSYNC_FUZZ_COMMON_FLAGS -stdlib=libc++ -g -O1 -fno-omit-frame-pointer)
 # Every UBSan finding aborts, so libFuzzer records it as a crash.
@@ -77,6 +80,7 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_ROOT}/src/sync/sync_json.cpp
   ${SEQSYNC_ROOT}/src/sequence/sequence_graph.cpp
   ${SEQSYNC_ROOT}/src/segment/qualisys.cpp
+  ${SEQSYNC_ROOT}/src/segment/hdf5_import.cpp
   ${SEQSYNC_ROOT}/src/segment/cut_candidates.cpp
   ${SEQSYNC_ROOT}/src/segment/hmm.cpp
   ${SEQSYNC_ROOT}/src/segment/goal_hmm.cpp
@@ -86,15 +90,15 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_ROOT}/src/segment/score.cpp
   ${SEQSYNC_ROOT}/src/sim/scene_file.cpp)
 target_include_directories(seqsync_fuzz_core PUBLIC ${SEQSYNC_ROOT}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_include_directories(seqsync_fuzz_core PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
+target_include_directories(seqsync_fuzz_core PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR} ${HDF5_SERIAL_INCLUDE_DIR})
 target_compile_options(seqsync_fuzz_core PRIVATE -fsanitize=fuzzer-no-link,${SEQSYNC_FUZZ_SANITIZERS})
 target_link_libraries(seqsync_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY})
+  ${LIBSVM_LIBRARY} ${LIBLINEAR_LIBRARY} ${HDF5_SERIAL_LIBRARY})
 
 # One executable per harness: fuzz_NAME.cpp defines LLVMFuzzerTestOneInput; its seed corpus is
 # corpus/fuzz_NAME/ (scripts/run_fuzzers.sh runs them all).
 set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options
-  fuzz_import)
+  fuzz_import fuzz_import_hdf5)
 foreach(harness IN LISTS SEQSYNC_FUZZERS)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE seqsync_fuzz_core)
