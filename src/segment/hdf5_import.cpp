@@ -22,6 +22,9 @@ namespace {
 // The most doubles one dataset may hold (1 GiB, as kMaxInputFileBytes): a hostile file can declare
 // any shape without storing it.
 constexpr unsigned long long kMaxDatasetValues = (1ULL << 30) / sizeof(double);
+// How many times smaller than its values a dataset's storage may be (compression; joint positions
+// compress a few-fold, a constant column more).
+constexpr unsigned long long kMaxCompression = 1000;
 // Robots of a robomimic file (flows), at most.
 constexpr int kMaxRobots = 16;
 // A gripper moves when its range over the set exceeds this many times its noise (opening_noise; a
@@ -201,6 +204,15 @@ Eigen::MatrixXd read_matrix(const Hdf5File& f, const std::string& path, long lon
   if (dims[0] > kMaxDatasetValues / dims[1])
     f.fail(path, found + " values, more than the limit of " + std::to_string(kMaxDatasetValues) +
                      " (1 GiB of doubles) for a dataset (docs/formats.md, \"Limits\")");
+  // A declared shape costs a file nothing: before allocating, the values must be stored (a
+  // dataset never written reads as its fill value), at most kMaxCompression-fold compressed.
+  const hsize_t stored = H5Dget_storage_size(ds.get());
+  const unsigned long long bytes = dims[0] * dims[1] * size;
+  if (stored == 0) f.fail(path, found + " values declared, none stored (the dataset was never written)");
+  if (bytes / kMaxCompression > stored)
+    f.fail(path, found + " values declared (" + std::to_string(bytes) + " bytes) in " + std::to_string(stored) +
+                     " bytes stored: more than " + std::to_string(kMaxCompression) +
+                     "-fold compression, not a recording");
   // Row-major T x C is column-major C x T: read straight into the matrix.
   Eigen::MatrixXd M(static_cast<Eigen::Index>(dims[1]), static_cast<Eigen::Index>(dims[0]));
   if (H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, M.data()) < 0)
