@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
@@ -93,6 +94,15 @@ Eigen::MatrixXd feature_rows(const Eigen::Ref<const Eigen::MatrixXd>& F, const s
 
 namespace {
 
+// An open file descriptor, closed unless released.
+struct Descriptor {
+  int fd;
+  ~Descriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+  int release() { return std::exchange(fd, -1); }
+};
+
 // Opens `path` for reading and checks it is a regular file of at most `max_bytes` (read_file's
 // checks); returns the open descriptor and sets `size`. Throws InputError(path, 0, ...).
 int open_regular_file(const fs::path& path, std::uintmax_t max_bytes, std::uintmax_t& size) {
@@ -105,37 +115,25 @@ int open_regular_file(const fs::path& path, std::uintmax_t max_bytes, std::uintm
     if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "is a folder, expected a file");
     throw InputError(path.string(), 0, std::string("cannot open: ") + std::strerror(err));
   }
+  Descriptor closer{fd};
   struct stat st {};
-  const char* kind = nullptr;
-  if (::fstat(fd, &st) != 0) {
-    const int err = errno;
-    ::close(fd);
-    throw InputError(path.string(), 0, std::string("cannot read: ") + std::strerror(err));
-  }
-  if (S_ISDIR(st.st_mode))
-    kind = "a folder, expected a file";
-  else if (S_ISCHR(st.st_mode))
-    kind = "a character device, expected a regular file";
-  else if (S_ISBLK(st.st_mode))
-    kind = "a block device, expected a regular file";
-  else if (S_ISFIFO(st.st_mode))
-    kind = "a FIFO, expected a regular file";
-  else if (S_ISSOCK(st.st_mode))
-    kind = "a socket, expected a regular file";
-  else if (!S_ISREG(st.st_mode))
-    kind = "not a regular file, expected a regular file";
-  if (kind != nullptr) {
-    ::close(fd);
-    throw InputError(path.string(), 0, std::string("is ") + kind);
+  if (::fstat(fd, &st) != 0) throw InputError(path.string(), 0, std::string("cannot read: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(path.string(), 0, "is a folder, expected a file");
+  if (!S_ISREG(st.st_mode)) {
+    const char* kind = S_ISCHR(st.st_mode)    ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw InputError(path.string(), 0, std::string("is ") + kind + ", expected a regular file");
   }
   size = static_cast<std::uintmax_t>(st.st_size);
   if (size > max_bytes) {
-    ::close(fd);
     throw InputError(path.string(), 0,
                      "is " + std::to_string(size) + " bytes, more than the limit of " + std::to_string(max_bytes) +
                          " bytes for an input file (docs/formats.md, \"Limits\")");
   }
-  return fd;
+  return closer.release();
 }
 
 }  // namespace
@@ -149,10 +147,7 @@ std::uintmax_t require_regular_file(const fs::path& path, std::uintmax_t max_byt
 std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
   std::uintmax_t size = 0;
   const int fd = open_regular_file(path, max_bytes, size);
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
+  const Descriptor closer{fd};
   std::string text(static_cast<size_t>(size), '\0');
   size_t done = 0;
   while (done < text.size()) {
