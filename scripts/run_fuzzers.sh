@@ -6,9 +6,13 @@
 #
 #   scripts/run_fuzzers.sh [SECONDS]
 #
-# Environment: FUZZ_CXX (default clang++-14), FUZZERS (default: all ten, "fuzz_csv
+# Environment: FUZZ_CXX (default clang++-14), FUZZERS (default: ten, "fuzz_csv
 # fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options fuzz_import"), JOBS (build parallelism, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).
+# The eleventh harness, fuzz_import_hdf5, is built but runs only when named (FUZZERS=fuzz_import_hdf5):
+# Debian's libhdf5 1.10.8 crashes inside itself on malformed files within seconds of fuzzing (a NULL
+# read in H5Gget_info, tests/segment/hdf5/malformed_group_btree.hdf5), which seqsync cannot fix;
+# `import hdf5` reads each file in a child process, so such a file is exit 2, not a crash.
 # Reproduce a crash:  build-fuzz/fuzz_model build-fuzz/artifacts/fuzz_model/crash-...
 set -euo pipefail
 
@@ -75,7 +79,10 @@ run_one() {
   echo "run_fuzzers: $name for ${duration}s (log: $log)" >&2
   local start status=0 elapsed runs
   start=$(date +%s)
-  "$build/$name" -max_total_time="$duration" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  # libhdf5's own leaks on malformed files (tests/fuzz/lsan_hdf5.supp), for its harness only.
+  local lsan="${LSAN_OPTIONS:-}"
+  if [[ "$name" == fuzz_import_hdf5 ]]; then lsan="suppressions=$root/tests/fuzz/lsan_hdf5.supp"; fi
+  LSAN_OPTIONS="$lsan" "$build/$name" -max_total_time="$duration" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$artifacts/" "${dict[@]}" "$corpus" >"$log" 2>&1 || status=$?
   elapsed=$(($(date +%s) - start))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)

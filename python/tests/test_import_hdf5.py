@@ -8,6 +8,7 @@ together must give a synchronisation point.
 import csv
 import json
 import math
+import pathlib
 
 import h5py
 import numpy as np
@@ -309,6 +310,16 @@ def test_errors_name_file_and_dataset(cli, tmp_path, name, make, options, messag
     assert error.startswith(f"{path}: {message}"), error
     assert not out.exists()
     assert [p.name for p in tmp_path.iterdir()] == ["episode_3.hdf5"]  # no temporary left behind
+
+
+def test_file_that_crashes_libhdf5_is_bad_input(cli, tmp_path):
+    """libhdf5 1.10.8 reads NULL inside H5Gget_info on this file (found by fuzz_import_hdf5): the
+    import reads every file in a child process, so it is exit 2 naming the file, not a crash."""
+    malformed = pathlib.Path(__file__).resolve().parents[2] / "tests/segment/hdf5/malformed_group_btree.hdf5"
+    out = tmp_path / "set"
+    error = cli.error("import", "hdf5", "--layout", "robomimic", malformed, "-o", out)
+    assert error.startswith(f"{malformed}: "), error
+    assert not out.exists()
 
 
 def test_error_in_one_file_writes_nothing(cli, tmp_path):

@@ -2,11 +2,18 @@
 // HDF5's own error printing off, its failures turned into InputError naming file and dataset path.
 #include "seqsync/segment/hdf5_import.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string_view>
 #include <utility>
@@ -426,6 +433,194 @@ double opening_noise(const std::vector<Episode>& episodes, size_t flow) {
   return count == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(count));
 }
 
+// The episodes of one file, read by the layout's reader (`columns`: those of the files before).
+std::vector<Episode> read_episodes(const std::filesystem::path& path, Hdf5Layout layout, Columns& columns) {
+  if (layout == Hdf5Layout::aloha) return {read_aloha(path, columns)};
+  return read_robomimic(path, columns);
+}
+
+// ---- one file in a child process: a crash inside libhdf5 becomes an InputError ----
+
+// The child's answer, as bytes through a pipe: 'R' and the columns and episodes, or 'E' and an
+// InputError's message, or 'M' (out of memory).
+class ByteWriter {
+ public:
+  void raw(const void* p, size_t n) { bytes_.append(static_cast<const char*>(p), n); }
+  void count(std::uint64_t n) { raw(&n, sizeof n); }
+  void text(const std::string& s) {
+    count(s.size());
+    raw(s.data(), s.size());
+  }
+  void texts(const std::vector<std::string>& v) {
+    count(v.size());
+    for (const auto& s : v) text(s);
+  }
+  void matrix(const Eigen::MatrixXd& m) {
+    count(static_cast<std::uint64_t>(m.rows()));
+    count(static_cast<std::uint64_t>(m.cols()));
+    raw(m.data(), sizeof(double) * static_cast<size_t>(m.size()));
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class ByteReader {
+ public:
+  explicit ByteReader(const std::string& bytes) : bytes_(bytes) {}
+  void raw(void* p, size_t n) {
+    if (n > bytes_.size() - pos_) throw MachineError("import hdf5: the reading process's answer is cut short");
+    std::memcpy(p, bytes_.data() + pos_, n);
+    pos_ += n;
+  }
+  std::uint64_t count() {
+    std::uint64_t n = 0;
+    raw(&n, sizeof n);
+    return n;
+  }
+  std::string text() {
+    std::string s(checked(count(), 1), '\0');
+    raw(s.data(), s.size());
+    return s;
+  }
+  std::vector<std::string> texts() {
+    std::vector<std::string> v(checked(count(), sizeof(std::uint64_t)));
+    for (auto& s : v) s = text();
+    return v;
+  }
+  Eigen::MatrixXd matrix() {
+    const std::uint64_t rows = count(), cols = count();
+    if (cols != 0 && rows > (bytes_.size() - pos_) / sizeof(double) / cols)
+      throw MachineError("import hdf5: the reading process's answer is cut short");
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+    raw(m.data(), sizeof(double) * static_cast<size_t>(m.size()));
+    return m;
+  }
+
+ private:
+  // n items of at least `item` bytes each must fit in what is left.
+  size_t checked(std::uint64_t n, size_t item) const {
+    if (n > (bytes_.size() - pos_) / item) throw MachineError("import hdf5: the reading process's answer is cut short");
+    return static_cast<size_t>(n);
+  }
+  const std::string& bytes_;
+  size_t pos_ = 0;
+};
+
+void write_columns(ByteWriter& w, const Columns& c) {
+  w.texts(c.flows);
+  w.texts(c.first);
+  w.count(c.features.size());
+  for (size_t k = 0; k < c.features.size(); ++k) {
+    w.texts(c.features[k]);
+    w.count(c.joints[k].size());
+    for (int j : c.joints[k]) w.count(static_cast<std::uint64_t>(j));
+  }
+}
+
+Columns read_columns(ByteReader& r) {
+  Columns c;
+  c.flows = r.texts();
+  c.first = r.texts();
+  const std::uint64_t flows = r.count();
+  for (std::uint64_t k = 0; k < flows; ++k) {
+    c.features.push_back(r.texts());
+    c.joints.emplace_back();
+    const std::uint64_t joints = r.count();
+    for (std::uint64_t j = 0; j < joints && j <= c.features.back().size(); ++j)
+      c.joints.back().push_back(static_cast<int>(r.count()));
+  }
+  return c;
+}
+
+// Writes all of `bytes` to `fd` (in the child; no exceptions).
+bool write_all(int fd, const std::string& bytes) {
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// read_episodes in a child process: libhdf5 (1.10.8) can crash inside itself on a malformed file
+// (fuzz_import_hdf5 found a NULL read in H5Gget_info within seconds), and a damaged recording is
+// bad input, exit 2, not a crash of seqsync. The child has the parent's memory (fork), so it
+// starts from the same columns; it answers through a pipe and ends with _exit.
+std::vector<Episode> read_episodes_isolated(const std::filesystem::path& path, Hdf5Layout layout, Columns& columns) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw MachineError(std::string("import hdf5: pipe: ") + std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int err = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw MachineError(std::string("import hdf5: fork: ") + std::strerror(err));
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    ByteWriter w;
+    try {
+      Columns c = columns;
+      const std::vector<Episode> episodes = read_episodes(path, layout, c);
+      w.raw("R", 1);
+      write_columns(w, c);
+      w.count(episodes.size());
+      for (const auto& ep : episodes) {
+        w.text(ep.name);
+        w.matrix(ep.values);
+        w.count(ep.openings.size());
+        for (const auto& o : ep.openings) w.matrix(o);
+      }
+    } catch (const InputError& e) {
+      w.bytes() = "E" + e.message();
+    } catch (const std::bad_alloc&) {
+      w.bytes() = "M";
+    } catch (...) {
+      ::_exit(3);
+    }
+    ::_exit(write_all(fds[1], w.bytes()) ? 0 : 4);
+  }
+  ::close(fds[1]);
+  std::string answer;
+  char buf[65536];
+  while (true) {
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    answer.append(buf, static_cast<size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw InputError(path.string(), 0,
+                     std::string("libhdf5 crashed reading it (") + ::strsignal(WTERMSIG(status)) + ", signal " +
+                         std::to_string(WTERMSIG(status)) + "): a damaged or malformed HDF5 file");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || answer.empty())
+    throw MachineError("import hdf5: the process reading " + path.string() + " failed (exit " +
+                       std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  if (answer[0] == 'E') throw InputError(path.string(), 0, answer.substr(1));
+  if (answer[0] == 'M') throw std::bad_alloc();
+  ByteReader r(answer);
+  char tag = 0;
+  r.raw(&tag, 1);
+  columns = read_columns(r);
+  std::vector<Episode> episodes;
+  for (std::uint64_t k = 0, n = r.count(); k < n; ++k) {
+    Episode ep;
+    ep.name = r.text();
+    ep.values = r.matrix();
+    for (std::uint64_t j = 0, m = r.count(); j < m; ++j) ep.openings.emplace_back(r.matrix());
+    episodes.push_back(std::move(ep));
+  }
+  return episodes;
+}
+
 }  // namespace
 
 double default_rate_hz(Hdf5Layout layout) { return layout == Hdf5Layout::aloha ? 50.0 : 20.0; }
@@ -476,16 +671,15 @@ DemoSet import_hdf5(const std::vector<std::filesystem::path>& files, const Hdf5I
   Columns columns;
   std::vector<Episode> episodes;
   for (const auto& path : sorted) {
-    if (config.layout == Hdf5Layout::aloha) {
-      // Each episode becomes <stem>.csv: a name the set's reader and writer take.
-      if (const std::string name = path.stem().string() + ".csv"; !valid_demo_file_name(name))
-        throw InputError(path.string(), 0,
-                         "its demonstration would be named " + quoted_value(name) +
-                             ", which is not a demonstration file name (" + kDemoFileNameRule + "): rename the file");
-      episodes.push_back(read_aloha(path, columns));
-    } else {
-      for (auto& ep : read_robomimic(path, columns)) episodes.push_back(std::move(ep));
-    }
+    // Each ALOHA episode becomes <stem>.csv: a name the set's reader and writer take.
+    if (const std::string name = path.stem().string() + ".csv";
+        config.layout == Hdf5Layout::aloha && !valid_demo_file_name(name))
+      throw InputError(path.string(), 0,
+                       "its demonstration would be named " + quoted_value(name) +
+                           ", which is not a demonstration file name (" + kDemoFileNameRule + "): rename the file");
+    for (auto& ep : config.isolate ? read_episodes_isolated(path, config.layout, columns)
+                                   : read_episodes(path, config.layout, columns))
+      episodes.push_back(std::move(ep));
   }
   std::sort(episodes.begin(), episodes.end(), [](const Episode& a, const Episode& b) { return a.name < b.name; });
   for (size_t k = 1; k < episodes.size(); ++k)

@@ -109,5 +109,6 @@ foreach(harness IN LISTS SEQSYNC_FUZZERS)
   # (clang rewrites -lstdc++ to -lc++ under -stdlib=libc++, hence the -l: form.)
   target_link_libraries(${harness} PRIVATE -l:libstdc++.so.6)
 endforeach()
+target_include_directories(fuzz_import_hdf5 PRIVATE ${HDF5_SERIAL_INCLUDE_DIR})
 # fuzz_scene reads its input as models/box.json (relative robot paths resolve there).
 target_compile_definitions(fuzz_scene PRIVATE SEQSYNC_FUZZ_MODELS_DIR="${SEQSYNC_ROOT}/models")

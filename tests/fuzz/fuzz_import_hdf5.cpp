@@ -5,6 +5,8 @@
 // and grasp are features, every value is finite, every grasp 0 or 1, the time column i / rate, and
 // that saves and reads back with the same content hash. Anything else is a bug. libhdf5 itself is
 // not instrumented (Debian's build): a crash inside it is HDF5's, reported as found.
+#include <hdf5.h>
+
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   seqsync::Hdf5ImportConfig config;
   config.layout = data[0] % 2 == 0 ? seqsync::Hdf5Layout::aloha : seqsync::Hdf5Layout::robomimic;
+  config.isolate = false;  // in this process: coverage, and crashes inside libhdf5 are seen
 
   const fs::path& scratch = fuzz::scratch_folder("import-hdf5");
   const fs::path file = scratch / "episode.hdf5", out = scratch / "out";
@@ -46,13 +49,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!f) fail("cannot write " + file.string());
   }
 
+  // Every HDF5 identifier the import opened is closed again, whatever it found.
+  const auto check_closed = [] {
+    if (const ssize_t open = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL); open != 0)
+      fail(std::to_string(open) + " HDF5 identifiers left open");
+  };
   seqsync::DemoSet set;
   try {
     set = seqsync::import_hdf5({file}, config);
   } catch (const seqsync::InputError& e) {
     if (e.file() != file.string()) fail("an error names another file: " + std::string(e.what()));
+    check_closed();
     return 0;
   }
+  check_closed();
   const seqsync::Task& task = set.task;
   if (set.demos.empty() || task.flows.empty()) fail("a set without demonstrations or flows");
   if (config.layout == seqsync::Hdf5Layout::aloha && (set.demos.size() != 1 || task.flows.size() != 2))

@@ -134,6 +134,10 @@ TEST_F(Hdf5ImportTest, AlohaEpisodesInJointSpace) {
   EXPECT_EQ(set.demos[1].F.row(14), closes_at_5);
   EXPECT_EQ(set.demos[1].F.row(15), Eigen::RowVectorXd::Zero(10));  // its right gripper stays open
 
+  Hdf5ImportConfig here;
+  here.isolate = false;
+  EXPECT_EQ(content_hash(import_hdf5({dir_ / "b.hdf5", dir_ / "a.hdf5"}, here)), content_hash(set));
+
   // An explicit threshold and rate.
   Hdf5ImportConfig config;
   config.gripper_threshold = 0.8;
@@ -169,6 +173,11 @@ TEST_F(Hdf5ImportTest, AlohaErrorsNameFileAndDataset) {
   write_dataset(file, "/action", 4, 14, std::vector<double>(4 * 14, 0.0));
   EXPECT_EQ(import_error({file}),
             file.string() + ": /action: expected shape T = 5 x 14 as /observations/qpos, found 4 x 14");
+  // A file on which libhdf5 1.10.8 crashes inside itself (found by fuzz_import_hdf5): bad input.
+  const fs::path malformed = fs::path(SEQSYNC_SOURCE_DIR) / "tests/segment/hdf5/malformed_group_btree.hdf5";
+  Hdf5ImportConfig robomimic;
+  robomimic.layout = Hdf5Layout::robomimic;
+  EXPECT_EQ(import_error({malformed}, robomimic).rfind(malformed.string() + ": ", 0), 0u);
   { std::ofstream(dir_ / "text.hdf5") << "not hdf5\n"; }
   EXPECT_EQ(import_error({dir_ / "text.hdf5"}),
             (dir_ / "text.hdf5").string() + ": not an HDF5 file (no HDF5 signature)");
@@ -210,6 +219,11 @@ TEST_F(Hdf5ImportTest, RobomimicDemosAndRobots) {
   EXPECT_EQ(set.demos[0].F(9 + 3, 2), 100 + 2 + 0.3);
   EXPECT_EQ(set.demos[0].F(8, 0), -0.04);
   EXPECT_EQ(set.demos[0].F.row(19), (Eigen::RowVectorXd(4) << 0, 0, 1, 1).finished());
+
+  // Read in this process, the same set as through the child process.
+  Hdf5ImportConfig here = config;
+  here.isolate = false;
+  EXPECT_EQ(content_hash(import_hdf5({file}, here)), content_hash(set));
 
   // A later demonstration with other joints is refused, naming both.
   std::vector<double> six(4 * 6, 0.0), two(4 * 2, 0.0);

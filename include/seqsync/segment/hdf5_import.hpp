@@ -29,6 +29,10 @@ struct Hdf5ImportConfig {
   std::optional<double> gripper_threshold;  // closed beyond it; default: midway between the set's extremes
   GripperClosed gripper_closed = GripperClosed::low;
   double gripper_hysteresis = 0.1;  // half-width of the hysteresis band, as a fraction of the set's gripper range
+  // Read each file in a child process (fork), so that a crash inside libhdf5 on a malformed file is
+  // an InputError rather than the end of the program. Off: in this process (the fuzz harness, to
+  // see such crashes).
+  bool isolate = true;
 };
 
 // The layout's recording rate: ALOHA 50 Hz, robomimic (robosuite's control_freq) 20 Hz.
@@ -50,7 +54,9 @@ Eigen::VectorXd grasp_signal(const Eigen::VectorXd& opening, double threshold, d
 // controls are its joints and whose contact is its gripper's grasp signal (grasp_signal, threshold
 // and band from the whole set unless config.gripper_threshold); t = i / rate. Throws InputError
 // naming the file and the dataset path at fault (`episode_3.hdf5: /observations/qpos: expected
-// shape T x 14, found 100 x 12`); ConfigError when `config` fails check() or `files` is empty.
+// shape T x 14, found 100 x 12`; `FILE: libhdf5 crashed reading it (...)` with config.isolate);
+// ConfigError when `config` fails check() or `files` is empty; MachineError when the reading
+// process cannot be started.
 DemoSet import_hdf5(const std::vector<std::filesystem::path>& files, const Hdf5ImportConfig& config);
 
 }  // namespace seqsync
