@@ -10,7 +10,7 @@
 # fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options fuzz_import"), JOBS (build parallelism, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).
 # The eleventh harness, fuzz_import_hdf5, is built but runs only when named (FUZZERS=fuzz_import_hdf5):
-# Debian's libhdf5 1.10.8 crashes inside itself on malformed files within seconds of fuzzing (a NULL
+# Debian's libhdf5 1.10.8 crashes inside itself on malformed files within minutes of fuzzing (a NULL
 # read in H5Gget_info, tests/segment/hdf5/malformed_group_btree.hdf5), which seqsync cannot fix;
 # `import hdf5` reads each file in a child process, so such a file is exit 2, not a crash.
 # Reproduce a crash:  build-fuzz/fuzz_model build-fuzz/artifacts/fuzz_model/crash-...

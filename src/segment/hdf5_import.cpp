@@ -547,7 +547,7 @@ bool write_all(int fd, const std::string& bytes) {
 }
 
 // read_episodes in a child process: libhdf5 (1.10.8) can crash inside itself on a malformed file
-// (fuzz_import_hdf5 found a NULL read in H5Gget_info within seconds), and a damaged recording is
+// (fuzz_import_hdf5 found a NULL read in H5Gget_info after 2,000 inputs), and a damaged recording is
 // bad input, exit 2, not a crash of seqsync. The child has the parent's memory (fork), so it
 // starts from the same columns; it answers through a pipe and ends with _exit.
 std::vector<Episode> read_episodes_isolated(const std::filesystem::path& path, Hdf5Layout layout, Columns& columns) {
