@@ -50,7 +50,7 @@ std::string check(const Hdf5ImportConfig& config);
 Eigen::VectorXd grasp_signal(const Eigen::VectorXd& opening, double threshold, double band, GripperClosed closed);
 
 // One demonstration per episode: ALOHA, `<stem>.csv` per file; robomimic, `<stem>_<demo>.csv` per
-// group under /data (demo_N in the order of N). Features in joint space, one flow per arm whose
+// group under /data (the set in byte-wise name order, as always). Features in joint space, one flow per arm whose
 // controls are its joints and whose contact is its gripper's grasp signal (grasp_signal, threshold
 // and band from the whole set unless config.gripper_threshold); t = i / rate. Throws InputError
 // naming the file and the dataset path at fault (`episode_3.hdf5: /observations/qpos: expected
