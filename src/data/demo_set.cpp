@@ -12,9 +12,11 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/input_file.hpp"
 #include "seqsync/data/parallel.hpp"
 #include "seqsync/data/text_fields.hpp"
 
@@ -90,7 +92,20 @@ Eigen::MatrixXd feature_rows(const Eigen::Ref<const Eigen::MatrixXd>& F, const s
   return out;
 }
 
-std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+namespace {
+
+// An open file descriptor, closed unless released.
+struct Descriptor {
+  int fd;
+  ~Descriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+  int release() { return std::exchange(fd, -1); }
+};
+
+// Opens `path` for reading and checks it is a regular file of at most `max_bytes` (read_file's
+// checks); returns the open descriptor and sets `size`. Throws InputError(path, 0, ...).
+int open_regular_file(const fs::path& path, std::uintmax_t max_bytes, std::uintmax_t& size) {
   // Opened without blocking (a FIFO would wait for a writer), then checked on the open file itself,
   // so what is read is what was checked.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
@@ -100,10 +115,7 @@ std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
     if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, "is a folder, expected a file");
     throw InputError(path.string(), 0, std::string("cannot open: ") + std::strerror(err));
   }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
+  Descriptor closer{fd};
   struct stat st {};
   if (::fstat(fd, &st) != 0) throw InputError(path.string(), 0, std::string("cannot read: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw InputError(path.string(), 0, "is a folder, expected a file");
@@ -115,12 +127,27 @@ std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
                                               : "not a regular file";
     throw InputError(path.string(), 0, std::string("is ") + kind + ", expected a regular file");
   }
-  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  size = static_cast<std::uintmax_t>(st.st_size);
   if (size > max_bytes) {
     throw InputError(path.string(), 0,
                      "is " + std::to_string(size) + " bytes, more than the limit of " + std::to_string(max_bytes) +
                          " bytes for an input file (docs/formats.md, \"Limits\")");
   }
+  return closer.release();
+}
+
+}  // namespace
+
+std::uintmax_t require_regular_file(const fs::path& path, std::uintmax_t max_bytes) {
+  std::uintmax_t size = 0;
+  ::close(open_regular_file(path, max_bytes, size));
+  return size;
+}
+
+std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+  std::uintmax_t size = 0;
+  const int fd = open_regular_file(path, max_bytes, size);
+  const Descriptor closer{fd};
   std::string text(static_cast<size_t>(size), '\0');
   size_t done = 0;
   while (done < text.size()) {
