@@ -24,14 +24,14 @@ def min_jerk(t, t0, duration, a, b):
     return np.asarray(a)[None, :] + s[:, None] * (np.asarray(b) - np.asarray(a))[None, :]
 
 
-def aloha_episode(rng, seconds=9.0, close_at=None):
+def aloha_episode(rng, seconds=14.0, close_at=None):
     """One bimanual pick: each arm reaches on its own (unsynchronised timing), both grippers close
-    together (one moment, with a robot's jitter between episodes), both arms lift together, then
-    each arm places and opens its gripper on its own. Joint positions in rad, grippers normalised
+    together (one moment, with a robot's jitter between episodes), then each arm lifts, places and
+    opens its gripper on its own. Joint positions in rad, grippers normalised
     as ALOHA records them (1 open, 0 closed, a little noise and overshoot). Returns qpos (T x 14)
     and the grippers' closing moments."""
     t = np.arange(int(seconds * RATE)) / RATE
-    close = close_at if close_at is not None else 3.2 + rng.uniform(-0.3, 0.3)
+    close = close_at if close_at is not None else 4.4 + rng.uniform(-0.3, 0.3)
     qpos = np.zeros((t.size, 14))
     closes = []
     for arm, sign in ((0, 1.0), (1, -1.0)):
@@ -39,10 +39,12 @@ def aloha_episode(rng, seconds=9.0, close_at=None):
         reach = home + sign * np.array([0.35, 0.45, -0.30, 0.20, 0.40, 0.25]) + rng.normal(0, 0.02, 6)
         lift = reach + np.array([0.0, -0.35, 0.30, 0.0, -0.2, 0.0])
         place = lift + sign * np.array([-0.45, 0.20, -0.10, -0.25, 0.15, -0.30]) + rng.normal(0, 0.02, 6)
-        reach_start = rng.uniform(0.3, 1.3)  # each arm on its own
-        place_start = close + 1.6 + rng.uniform(0.0, 1.5)
+        # Each arm on its own, spread over 2 s: the start times of two flows' transitions differ
+        # with a variance of about 0.67 s^2 across episodes, far above the 0.3 s^2 threshold.
+        reach_start = rng.uniform(0.2, 2.2)
         joints = min_jerk(t, reach_start, rng.uniform(1.0, 1.4), home, reach)
-        lift_start = close + 0.4 + rng.uniform(-0.02, 0.02)  # together, once both grippers hold
+        lift_start = close + rng.uniform(0.4, 2.4)  # each arm on its own, once its gripper holds
+        place_start = lift_start + 1.0 + rng.uniform(0.0, 2.0)
         joints = np.where((t >= lift_start)[:, None], min_jerk(t, lift_start, 0.9, reach, lift), joints)
         joints = np.where((t >= place_start)[:, None], min_jerk(t, place_start, 1.1, lift, place), joints)
         my_close = close + rng.uniform(-0.02, 0.02)
@@ -106,8 +108,9 @@ def test_aloha_csv_holds_the_arrays(cli, tmp_path):
     joints = [f"left.j{j}" for j in range(6)]
     assert task["name"] == "aloha" and task["rate_hz"] == 50
     assert task["flows"] == [
-        {"name": "left", "controls": joints, "contacts": ["left.grasp"]},
-        {"name": "right", "controls": [j.replace("left", "right") for j in joints], "contacts": ["right.grasp"]},
+        {"name": "left", "controls": joints + ["left.gripper"], "contacts": ["left.grasp"]},
+        {"name": "right", "controls": [j.replace("left", "right") for j in joints] + ["right.gripper"],
+         "contacts": ["right.grasp"]},
     ]
     qpos32 = [q.astype(np.float32).astype(np.float64) for q in episodes]
     grasps = [expected_grasp([q[:, col] for q in qpos32]) for col in (6, 13)]
@@ -212,7 +215,7 @@ def test_robomimic_two_robots(cli, tmp_path):
     assert [f["name"] for f in task["flows"]] == ["robot0", "robot1"]
     assert task["flows"][1] == {
         "name": "robot1",
-        "controls": [f"robot1.j{j}" for j in range(7)],
+        "controls": [f"robot1.j{j}" for j in range(7)] + ["robot1.gripper0", "robot1.gripper1"],
         "contacts": ["robot1.grasp"],
     }
     assert task["features"][:9] == [f"robot0.j{j}" for j in range(7)] + ["robot0.gripper0", "robot0.gripper1"]
@@ -362,24 +365,20 @@ def test_aloha_grippers_closing_together_are_a_synchronisation_point(cli, tmp_pa
     assert sp["flows"] == ["left", "right"] and sp["demonstrations"] == 6
 
     def at_closing(point):
-        """Every occurrence within 0.6 s after both grippers closed (the lift that follows the grasp
-        starts 0.4 s after it; the Segmenter cuts at its onset)."""
+        """Both transitions of every occurrence at the grippers' closing: the Segmenter cuts at the
+        onset of the gripper's own movement (it is one of the flow's controls), the arm still; its
+        smoothed speed finds the onset of a minimum-jerk closing up to 0.15 s early."""
         if {point["a"]["flow"], point["b"]["flow"]} != {"left", "right"} or len(point["occurrences"]) != 6:
             return False
         for occ in point["occurrences"]:
             c = closes[occ["demo"]]
-            if not all(max(c) - 0.05 <= occ[k] <= max(c) + 0.6 for k in ("a", "b")):
+            if not all(min(c) - 0.2 <= occ[k] <= max(c) + 0.15 for k in ("a", "b")):
                 return False
         return True
 
-    found = [p for p in sp["sync_points"] if at_closing(p)]
-    assert found, json.dumps(sp["sync_points"], indent=1)
-    # The unsynchronised reaches are no synchronisation point: the first transitions of the two
-    # flows (from their initial MP) are not paired.
-    for p in sp["sync_points"]:
-        for occ in p["occurrences"]:
-            c = closes[occ["demo"]]
-            assert occ["a"] > min(c) - 0.05, p
+    # The closing is the one synchronisation point: the reaches, lifts, places and openings, each
+    # arm on its own timing, are none.
+    assert len(sp["sync_points"]) == 1 and at_closing(sp["sync_points"][0]), json.dumps(sp["sync_points"], indent=1)
     model = tmp_path / "model.json"
     cli.run("learn", segmented, "-o", model)
     m = json.loads(model.read_text())

@@ -694,7 +694,9 @@ DemoSet import_hdf5(const std::vector<std::filesystem::path>& files, const Hdf5I
   for (size_t c = 0; c < columns.flows.size(); ++c) {
     FlowSpec flow;
     flow.name = columns.flows[c];
-    for (int j : columns.joints[c]) flow.controls.push_back(offset + j);
+    // Controls: the arm's joints and its gripper's (ALOHA's /action commands all of them): a grasp
+    // with the arm still is the gripper's own movement, so the Segmenter cuts at its onset.
+    for (int j = 0; j < static_cast<int>(columns.features[c].size()); ++j) flow.controls.push_back(offset + j);
     for (const auto& name : columns.features[c]) task.features.push_back(name);
     offset += static_cast<int>(columns.features[c].size());
     task.flows.push_back(std::move(flow));

@@ -115,7 +115,7 @@ TEST_F(Hdf5ImportTest, AlohaEpisodesInJointSpace) {
   EXPECT_EQ(set.task.features, features);
   ASSERT_EQ(set.task.flows.size(), 2u);
   EXPECT_EQ(set.task.flows[1].name, "right");
-  EXPECT_EQ(set.task.flows[1].controls, (std::vector<int>{7, 8, 9, 10, 11, 12}));
+  EXPECT_EQ(set.task.flows[1].controls, (std::vector<int>{7, 8, 9, 10, 11, 12, 13}));  // joints and gripper
   EXPECT_EQ(set.task.flows[1].contacts, std::vector<int>{15});
   EXPECT_TRUE(set.task.flows[0].commands.empty());
   EXPECT_FALSE(set.labelled());
@@ -214,7 +214,7 @@ TEST_F(Hdf5ImportTest, RobomimicDemosAndRobots) {
   ASSERT_EQ(set.task.features.size(), 2u * 9 + 2);
   EXPECT_EQ(set.task.features[9], "robot1.j0");
   EXPECT_EQ(set.task.features[8], "robot0.gripper1");
-  EXPECT_EQ(set.task.flows[1].controls.front(), 9);
+  EXPECT_EQ(set.task.flows[1].controls, (std::vector<int>{9, 10, 11, 12, 13, 14, 15, 16, 17}));
   EXPECT_EQ(set.task.flows[1].contacts, std::vector<int>{19});
   EXPECT_EQ(set.demos[0].F(9 + 3, 2), 100 + 2 + 0.3);
   EXPECT_EQ(set.demos[0].F(8, 0), -0.04);
