@@ -76,6 +76,9 @@ seqsync_add_stage(learn SOURCES src/learn/classifier.cpp src/learn/classifier_re
 target_include_directories(seqsync_learn PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
 seqsync_add_stage(execute SOURCES src/execute/executor.cpp DEPS seqsync::learn)
 seqsync_add_stage(teach SOURCES src/teach/kinematic_teacher.cpp DEPS seqsync::data)
+# Robot I/O without ROS (issue 14): the topic map, tf chaining, resampling and the import of rosbags
+# (read through Debian's python3-rosbag at run time; docs/ros_bags.md). ROS-free, MuJoCo-free.
+seqsync_add_stage(rosio SOURCES src/ros/topic_map.cpp DEPS seqsync::data)
 
 install(DIRECTORY include/seqsync DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_BINARY_DIR}/generated/seqsync/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/seqsync)
@@ -91,7 +94,7 @@ if(SEQSYNC_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   add_executable(seqsync app/main.cpp app/cli_common.cpp app/cmd_sync_points.cpp app/cmd_learn.cpp
     app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp app/cmd_bench.cpp app/distributed.cpp)
-  target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
+  target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach seqsync::rosio CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
   if(SEQSYNC_BUILD_MPI)
     find_package(MPI REQUIRED COMPONENTS CXX)
     target_link_libraries(seqsync PRIVATE MPI::MPI_CXX)

@@ -21,7 +21,8 @@ seqsync_add_stage(sim
     ${CMAKE_CURRENT_SOURCE_DIR}/bare_physics.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/teacher.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
-  DEPS seqsync::execute
+    ${CMAKE_CURRENT_SOURCE_DIR}/scene_topic_map.cpp
+  DEPS seqsync::execute seqsync::rosio
   PRIVATE_DEPS mujoco::mujoco ${CMAKE_DL_LIBS} ${PNG_LIBRARIES})
 target_include_directories(seqsync_sim PRIVATE ${OSMESA_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
 # Build-tree lookup of the scenes; installed ones are found relative to the executable.
