@@ -78,7 +78,11 @@ seqsync_add_stage(execute SOURCES src/execute/executor.cpp DEPS seqsync::learn)
 seqsync_add_stage(teach SOURCES src/teach/kinematic_teacher.cpp DEPS seqsync::data)
 # Robot I/O without ROS (issue 14): the topic map, tf chaining, resampling and the import of rosbags
 # (read through Debian's python3-rosbag at run time; docs/ros_bags.md). ROS-free, MuJoCo-free.
-seqsync_add_stage(rosio SOURCES src/ros/topic_map.cpp DEPS seqsync::data)
+seqsync_add_stage(rosio SOURCES src/ros/topic_map.cpp src/ros/bag.cpp src/ros/bag_import.cpp DEPS seqsync::data)
+# The bag script: installed beside the models, found from the build tree through this path.
+target_compile_definitions(seqsync_rosio PRIVATE
+  SEQSYNC_ROSBAG_SOURCE_SCRIPT="${PROJECT_SOURCE_DIR}/python/ros/seqsync_rosbag.py")
+install(PROGRAMS python/ros/seqsync_rosbag.py DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsync/python)
 
 install(DIRECTORY include/seqsync DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_BINARY_DIR}/generated/seqsync/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/seqsync)
@@ -93,7 +97,7 @@ install(FILES ${CMAKE_BINARY_DIR}/seqsyncConfig.cmake ${CMAKE_BINARY_DIR}/seqsyn
 if(SEQSYNC_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   add_executable(seqsync app/main.cpp app/cli_common.cpp app/cmd_sync_points.cpp app/cmd_learn.cpp
-    app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp app/cmd_bench.cpp app/distributed.cpp)
+    app/cmd_replay.cpp app/cmd_graph.cpp app/cmd_generate.cpp app/cmd_bench.cpp app/distributed.cpp app/cmd_ros.cpp)
   target_link_libraries(seqsync PRIVATE seqsync::execute seqsync::teach seqsync::rosio CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
   if(SEQSYNC_BUILD_MPI)
     find_package(MPI REQUIRED COMPONENTS CXX)

@@ -1,6 +1,11 @@
 // seqsync import qualisys FILE.tsv... -o DIR --flow NAME=MARKER[,MARKER]... [--segmentation] [--fill-gaps] [--force]
+// seqsync import rosbag BAG... -o DIR --map MAP.json [--rate HZ] [--fill-gaps] [--max-gap S]
+//                      [--labels FLOW=TOPIC]... [--python PATH] [--force]
 #include "cli_common.hpp"
+#include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
+#include "seqsync/data/text_fields.hpp"
+#include "seqsync/ros/bag_import.hpp"
 #include "seqsync/segment/qualisys.hpp"
 
 namespace seqsync::cli {
@@ -13,6 +18,60 @@ struct Options {
   QualisysImportConfig config;
   bool force = false;
 };
+
+struct RosbagOptions {
+  std::vector<std::string> bags, labels;
+  std::string dir, map;
+  BagImportConfig config;
+  bool force = false;
+};
+
+// --labels FLOW=TOPIC.
+std::pair<std::string, std::string> parse_label_option(const std::string& entry) {
+  const size_t eq = entry.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == entry.size())
+    throw ConfigError("--labels: expected FLOW=TOPIC, got " + quoted_value(entry));
+  return {entry.substr(0, eq), entry.substr(eq + 1)};
+}
+
+// `import rosbag`: the map's sources resampled from each bag (seqsync/ros/bag_import.hpp).
+Runner add_import_rosbag(CLI::App* sub) {
+  auto opt = std::make_shared<RosbagOptions>();
+  CLI::App* rosbag = sub->add_subcommand(
+      "rosbag",
+      "ROS 1 bags: one CSV per bag (same stem), the map's sources resampled to a fixed rate (read with Debian's "
+      "python3-rosbag; docs/ros_bags.md)");
+  rosbag->add_option("BAG", opt->bags, "Bag files (BAG.bag ...)")->required();
+  rosbag->add_option("-o,--output", opt->dir, "Folder to write (task.json + CSVs)")->required();
+  rosbag->add_option("--map", opt->map, "Topic map (seqsync-topic-map JSON; docs/formats.md, \"Topic map\")")
+      ->required();
+  rosbag->add_option("--rate", opt->config.rate_hz, "Resampling rate, Hz (default: the map's task rate_hz)");
+  rosbag->add_flag("--fill-gaps", opt->config.fill_gaps,
+                   "Interpolate across gaps between a source's messages instead of refusing them");
+  rosbag->add_option("--max-gap", opt->config.max_gap, "Longest gap between two messages of a source (s)")
+      ->capture_default_str();
+  rosbag
+      ->add_option("--labels", opt->labels,
+                   "FLOW=TOPIC: a std_msgs/String topic of the flow's MP labels, over the map's labels (repeatable; "
+                   "every flow or none)")
+      ->type_name("FLOW=TOPIC");
+  rosbag->add_option("--python", opt->config.python,
+                     "Interpreter with python3-rosbag (default: $SEQSYNC_PYTHON, else /usr/bin/python3)");
+  rosbag->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
+  return [opt, rosbag]() {
+    if (!rosbag->parsed()) return;
+    for (const auto& l : opt->labels) opt->config.labels.push_back(parse_label_option(l));
+    const TopicMap map = read_topic_map(opt->map);
+    if (std::string s = check(opt->config, map); !s.empty()) throw ConfigError(opt->map + ": " + s);
+    const std::vector<std::filesystem::path> bags(opt->bags.begin(), opt->bags.end());
+    check_folder_output(opt->dir, opt->force);  // before the bags are read
+    const DemoSet set = import_rosbags(bags, map, opt->config);
+    save_demo_set(set, opt->dir, opt->force);
+    log("imported " + counted(static_cast<long long>(set.demos.size()), "bag") + " (" +
+        counted(static_cast<long long>(set.task.features.size()), "feature") + " at " + number_text(set.task.rate_hz) +
+        " Hz, " + (set.labelled() ? "labelled" : "unlabelled") + ") to " + opt->dir);
+  };
+}
 
 }  // namespace
 
@@ -36,7 +95,9 @@ Runner add_import(CLI::App& app) {
   qualisys->add_flag("--fill-gaps", opt->config.fill_gaps,
                      "Interpolate missing marker samples (empty fields, 0 0 0) instead of refusing them");
   qualisys->add_flag("--force", opt->force, "Replace an existing non-empty output folder");
-  return [opt, qualisys]() {
+  Runner run_rosbag = add_import_rosbag(sub);
+  return [opt, qualisys, run_rosbag]() {
+    run_rosbag();
     if (!qualisys->parsed()) return;
     for (const auto& f : opt->flows) opt->config.flows.push_back(parse_qualisys_flow(f));
     if (std::string s = check(opt->config); !s.empty()) throw ConfigError("--flow: " + s);

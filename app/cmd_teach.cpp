@@ -2,9 +2,10 @@
 //               [--rate HZ] [--poses] [--force]
 // Records labelled demonstrations with a scene's scripted teacher (thesis 4.2.1, 5.1, 5.2). SCENE
 // is a built-in scene's name (box, simple, ...) or a scene file's path.
+#include "cmd_teach.hpp"
+
 #include <cstdio>
 
-#include "cli_common.hpp"
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/eval/view.hpp"
@@ -25,6 +26,26 @@ std::string scene_option_help() {
 std::string teacher_option_help() {
   return "scripted: steps fire when their condition has held for their wait | human: each switch a random "
          "reaction time later, drawn per flow (the scene file's teacher.reaction; docs/simulation.md)";
+}
+
+sim::TeacherRun run_teacher(sim::TeacherConfig& config, const std::string& teacher, std::uint64_t max_memory,
+                            double& mean_seconds) {
+  sim::parse_teacher_kind(teacher, config.kind);
+  if (const std::string s = sim::check(config); !s.empty()) throw ConfigError(s);
+  check_memory(sim::teaching_bytes(config), max_memory, "teach", "--demos x --rate x the scene's longest demonstration",
+               "lower --demos or --rate");
+  sim::TeacherRun run = sim::teach(config);
+  double seconds = 0.0;
+  for (size_t m = 0; m < run.outcomes.size(); ++m) {
+    const sim::Outcome& o = run.outcomes[m];
+    // A teacher that fails its own task would teach the failure: write nothing.
+    if (!o.success())
+      throw std::runtime_error("demonstration " + run.set.demos[m].name + " failed: " + o.reason + " at " +
+                               std::to_string(o.time) + " s (" + o.detail + "); nothing written");
+    seconds += run.set.demos[m].t[run.set.demos[m].num_samples() - 1];
+  }
+  mean_seconds = seconds / static_cast<double>(std::max<size_t>(run.outcomes.size(), 1));
+  return run;
 }
 
 namespace {
@@ -57,20 +78,8 @@ Runner add_teach(CLI::App& app) {
     opt->dir = opt->out.resolve();
     opt->config.scene = sim::load_scene(opt->scene);
     opt->config.record_qpos = opt->poses;
-    sim::parse_teacher_kind(opt->teacher, opt->config.kind);
-    if (const std::string s = sim::check(opt->config); !s.empty()) throw ConfigError(s);
-    check_memory(sim::teaching_bytes(opt->config), opt->max_memory, "teach",
-                 "--demos x --rate x the scene's longest demonstration", "lower --demos or --rate");
-    const sim::TeacherRun run = sim::teach(opt->config);
     double seconds = 0.0;
-    for (size_t m = 0; m < run.outcomes.size(); ++m) {
-      const sim::Outcome& o = run.outcomes[m];
-      // A teacher that fails its own task would teach the failure: write nothing.
-      if (!o.success())
-        throw std::runtime_error("demonstration " + run.set.demos[m].name + " failed: " + o.reason + " at " +
-                                 std::to_string(o.time) + " s (" + o.detail + "); nothing written");
-      seconds += run.set.demos[m].t[run.set.demos[m].num_samples() - 1];
-    }
+    const sim::TeacherRun run = run_teacher(opt->config, opt->teacher, opt->max_memory, seconds);
     if (!opt->poses) {
       save_demo_set(run.set, opt->dir, opt->force);
     } else {
@@ -88,7 +97,7 @@ Runner add_teach(CLI::App& app) {
       });
     }
     char mean[32];
-    std::snprintf(mean, sizeof(mean), "%.1f", seconds / static_cast<double>(run.outcomes.size()));
+    std::snprintf(mean, sizeof(mean), "%.1f", seconds);
     log("wrote " + counted(static_cast<long long>(run.set.demos.size()), "demonstration") + " of the " +
         opt->config.scene->name() + " scene (" + sim::to_string(opt->config.kind) + " teacher) to " + opt->dir +
         " (all succeeded, " + mean + " s of simulated time each on average)");

@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   add(cli::add_segment_score);
   add(cli::add_import);
   add(cli::add_bench);
+#if defined(SEQSYNC_WITH_SIM) || defined(SEQSYNC_WITH_ROS)
+  add(cli::add_ros);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

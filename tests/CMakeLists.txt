@@ -50,6 +50,7 @@ endif()
 seqsync_test(kinematic_teacher_test teach/kinematic_teacher_test.cpp seqsync::teach seqsync::sync)
 seqsync_test(cli_test app/cli_test.cpp seqsync::data)
 seqsync_test(topic_map_test ros/topic_map_test.cpp seqsync::rosio)
+seqsync_test(bag_import_test ros/bag_import_test.cpp seqsync::rosio)
 if(SEQSYNC_BUILD_SIM)
   target_compile_definitions(cli_test PRIVATE SEQSYNC_WITH_SIM=1)  # the tests of teach, eval and demo
 endif()

@@ -22,6 +22,7 @@ seqsync_add_stage(sim
     ${CMAKE_CURRENT_SOURCE_DIR}/teacher.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/scene_topic_map.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/scene_bag.cpp
   DEPS seqsync::execute seqsync::rosio
   PRIVATE_DEPS mujoco::mujoco ${CMAKE_DL_LIBS} ${PNG_LIBRARIES})
 target_include_directories(seqsync_sim PRIVATE ${OSMESA_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
@@ -32,7 +33,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATA
   FILES_MATCHING PATTERN "*.xml" PATTERN "*.json" PATTERN "*.urdf")
 
 if(TARGET seqsync)
-  target_sources(seqsync PRIVATE ${PROJECT_SOURCE_DIR}/app/cmd_teach.cpp)
+  target_sources(seqsync PRIVATE ${PROJECT_SOURCE_DIR}/app/cmd_teach.cpp ${PROJECT_SOURCE_DIR}/app/cmd_ros_teach.cpp)
   target_link_libraries(seqsync PRIVATE seqsync::sim)
   target_compile_definitions(seqsync PRIVATE SEQSYNC_WITH_SIM=1)
 endif()

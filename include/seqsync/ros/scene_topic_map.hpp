@@ -3,6 +3,9 @@
 // library, beside the scene types it reads.
 #pragma once
 
+#include <cstdint>
+
+#include "seqsync/ros/bag.hpp"
 #include "seqsync/ros/topic_map.hpp"
 #include "seqsync/sim/scene.hpp"
 
@@ -21,5 +24,22 @@ std::string grip_topic(const std::string& flow);           // "/seqsync/<flow>/g
 // orientation when the scene asks) from object_pose_topic; per contact feature a std_msgs/Bool on
 // feature_topic(feature); labels on label_topic(flow).
 TopicMap scene_topic_map(const sim::SceneSpec& spec, double rate_hz, const std::string& world_frame = "world");
+
+// The time `ros teach` stamps a demonstration's first sample with: 1 s, so no stamp is ROS's
+// "unset" 0 (sample i of a demonstration is stamped kTeachStartNs + round(t_i * 1e9)).
+inline constexpr std::int64_t kTeachStartNs = 1000000000;
+
+// One demonstration of the scene's teacher as the messages a robot's drivers would publish at its
+// sample times (the topics of scene_topic_map(scene.spec(), ...), plus /<flow>/joint_states): per
+// sample one /tf message (world_frame -> hand_frame(flow) for every flow: the hand position of the
+// demonstration's features, the hand site's orientation from `qpos`), each object's PoseStamped
+// (its position features, its orientation from qpos), each contact's Bool, each gripper's command
+// (Float64), each flow's JointState (its joints' qpos), and each flow's label (String) at the
+// first sample and whenever it changes. Header and bag times are equal, start + t_i.
+// `qpos`: nq x demo.num_samples() (TeacherConfig::record_qpos).
+std::vector<BagMessage> demonstration_messages(const sim::SceneModel& scene, const DemoSet& set,
+                                               const Demonstration& demo, const Eigen::MatrixXd& qpos,
+                                               std::int64_t start = kTeachStartNs,
+                                               const std::string& world_frame = "world");
 
 }  // namespace seqsync
