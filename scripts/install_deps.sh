@@ -30,6 +30,9 @@ packages=(
   openmpi-bin libopenmpi-dev
   # seqsync view's three.js (npm ci, below)
   npm
+  # import rosbag and ros teach: bag files through the pure-Python rosbag (bookworm's C++ rosbag
+  # headers do not compile: docs/ros_bags.md) and the message packages it reads and writes
+  python3-rosbag python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-tf2-msgs python3-rosgraph-msgs
 )
 
 if [[ "${SEQSYNC_SKIP_DEPS:-0}" == 1 ]]; then

@@ -6,8 +6,8 @@
 #
 #   scripts/run_fuzzers.sh [SECONDS]
 #
-# Environment: FUZZ_CXX (default clang++-14), FUZZERS (default: all ten, "fuzz_csv
-# fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options fuzz_import"), JOBS (build parallelism, default 2),
+# Environment: FUZZ_CXX (default clang++-14), FUZZERS (default: all eleven, "fuzz_csv
+# fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options fuzz_import fuzz_topic_map"), JOBS (build parallelism, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).
 # Reproduce a crash:  build-fuzz/fuzz_model build-fuzz/artifacts/fuzz_model/crash-...
 set -euo pipefail
@@ -19,7 +19,7 @@ if ! [[ "$duration" =~ ^[0-9]+$ ]] || [[ "$duration" -lt 1 ]]; then
   exit 2
 fi
 cxx="${FUZZ_CXX:-clang++-14}"
-fuzzers="${FUZZERS:-fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options fuzz_import}"
+fuzzers="${FUZZERS:-fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options fuzz_import fuzz_topic_map}"
 jobs="${JOBS:-2}"
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
 
@@ -70,7 +70,7 @@ run_one() {
   local dict=()
   case "$name" in
     fuzz_csv) dict=(-dict="$root/tests/fuzz/csv.dict") ;;
-    fuzz_task_json | fuzz_model | fuzz_goals | fuzz_scene | fuzz_replay) dict=(-dict="$root/tests/fuzz/json.dict") ;;
+    fuzz_task_json | fuzz_model | fuzz_goals | fuzz_scene | fuzz_replay | fuzz_topic_map) dict=(-dict="$root/tests/fuzz/json.dict") ;;
   esac
   echo "run_fuzzers: $name for ${duration}s (log: $log)" >&2
   local start status=0 elapsed runs

@@ -75,6 +75,12 @@ if(SEQSYNC_BUILD_SIM)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/example_scene_test.sh $<TARGET_FILE:seqsync>
             ${PROJECT_SOURCE_DIR}/examples/lid_placing ${seqsync_sanitized})
   set_tests_properties(example_scene PROPERTIES LABELS sim TIMEOUT 300)
+  # Demonstrations through rosbags (ros teach, import rosbag) against the CSV route, and the bag and
+  # map errors. Needs python3-rosbag at run time (skipped without it, unless CI=true).
+  add_test(NAME rosbag_import
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/rosbag_test.sh $<TARGET_FILE:seqsync> ${PROJECT_SOURCE_DIR}
+            ${seqsync_sanitized})
+  set_tests_properties(rosbag_import PROPERTIES LABELS "sim;rosbag" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
 # The installed package works from another project (find_package(seqsync)). Not in the sanitizer

@@ -91,6 +91,9 @@ int run_program(const std::vector<std::string>& args, const fs::path* in, const 
   pid_t pid = 0;
   const int spawned = ::posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&files);
+  if (spawned == ENOENT || spawned == EACCES)  // a wrong --python or SEQSYNC_PYTHON
+    throw ConfigError("cannot run the Python interpreter " + args[0] +
+                      " (--python or SEQSYNC_PYTHON): " + std::strerror(spawned));
   if (spawned != 0) throw MachineError("cannot run " + args[0] + ": " + std::strerror(spawned));
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {

@@ -1,5 +1,5 @@
 # libFuzzer harnesses for seqsync's input parsers: demonstration CSV, task.json, model files,
-# goals.json and VMCI segmentations, Qualisys TSV exports, scene files, and whole demonstration-set
+# goals.json and VMCI segmentations, Qualisys TSV exports, scene files, topic maps and rosbag imports, and whole demonstration-set
 # folders through the synchronisation analysis, the executor replaying accepted models, and the CLI's per-flow option values.
 #
 # A standalone project, separate from the main build: libFuzzer needs clang, and clang 14 cannot
@@ -84,7 +84,13 @@ add_library(seqsync_fuzz_core STATIC
   ${SEQSYNC_ROOT}/src/segment/sync_pass.cpp
   ${SEQSYNC_ROOT}/src/segment/matching.cpp
   ${SEQSYNC_ROOT}/src/segment/score.cpp
-  ${SEQSYNC_ROOT}/src/sim/scene_file.cpp)
+  ${SEQSYNC_ROOT}/src/sim/scene_file.cpp
+  ${SEQSYNC_ROOT}/src/ros/topic_map.cpp
+  ${SEQSYNC_ROOT}/src/ros/bag.cpp
+  ${SEQSYNC_ROOT}/src/ros/bag_import.cpp)
+# bag.cpp looks for the bag script in the source tree (fuzz_topic_map never runs it).
+target_compile_definitions(seqsync_fuzz_core PRIVATE
+  SEQSYNC_ROSBAG_SOURCE_SCRIPT="${SEQSYNC_ROOT}/python/ros/seqsync_rosbag.py")
 target_include_directories(seqsync_fuzz_core PUBLIC ${SEQSYNC_ROOT}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(seqsync_fuzz_core PRIVATE ${LIBSVM_INCLUDE_DIR} ${LIBLINEAR_INCLUDE_DIR})
 target_compile_options(seqsync_fuzz_core PRIVATE -fsanitize=fuzzer-no-link,${SEQSYNC_FUZZ_SANITIZERS})
@@ -94,7 +100,7 @@ target_link_libraries(seqsync_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nloh
 # One executable per harness: fuzz_NAME.cpp defines LLVMFuzzerTestOneInput; its seed corpus is
 # corpus/fuzz_NAME/ (scripts/run_fuzzers.sh runs them all).
 set(SEQSYNC_FUZZERS fuzz_csv fuzz_task_json fuzz_model fuzz_goals fuzz_tsv fuzz_scene fuzz_demo_set fuzz_replay fuzz_options
-  fuzz_import)
+  fuzz_import fuzz_topic_map)
 foreach(harness IN LISTS SEQSYNC_FUZZERS)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE seqsync_fuzz_core)
