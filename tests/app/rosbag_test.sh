@@ -109,27 +109,33 @@ expect_error() {  # expect_error SUBSTRING COMMAND...
 edit_map() {  # edit_map OUT PYTHON_STATEMENTS (on m, the map)
   "$python" -c "import json; m = json.load(open('bags/map.json')); $2; json.dump(m, open('$1', 'w'))"
 }
-# A copy of demo_01.bag through the line format, PYTHON_EXPR deciding per line l (a dict) to keep it.
-filtered_bag() {  # filtered_bag OUT PYTHON_EXPR
-  "$python" "$script" read --topic /tf --topic /box/pose --topic /wam/contact --topic /schunk/contact \
-    --topic /seqsync/wam/label --topic /seqsync/schunk/label bags/demo_01.bag lines.txt
-  "$python" -c "
+# Copies of demo_01.bag through the line format, each keeping the lines l (dicts) for which its
+# Python expression holds: one read and one write of the script for all (a run takes a second).
+"$python" "$script" read --topic /tf --topic /box/pose --topic /wam/contact --topic /schunk/contact \
+  --topic /seqsync/wam/label --topic /seqsync/schunk/label bags/demo_01.bag lines.txt
+filtered_bags() {  # filtered_bags NAME EXPR [NAME EXPR]...
+  local args=()
+  while [[ $# -gt 0 ]]; do
+    "$python" -c "
 import json
 rows = [json.loads(r) for r in open('lines.txt')][1:]
-open('kept.txt', 'w').writelines(json.dumps(l) + '\n' for l in rows if ($2))"
-  "$python" "$script" write "$1" kept.txt
+open('$1.txt', 'w').writelines(json.dumps(l) + '\n' for l in rows if ($2))"
+    args+=("$1" "$1.txt")
+    shift 2
+  done
+  "$python" "$script" write "${args[@]}"
 }
+# No /box/pose; a gap of 0.8 s in /box/pose after t=4 s (stamps start at 1 s); no schunk labels.
+filtered_bags no_box.bag "l['topic'] != '/box/pose'" \
+  gap.bag "l['topic'] != '/box/pose' or not (5.0e9 < l['s'] < 5.8e9)" \
+  nolabel.bag "l['topic'] != '/seqsync/schunk/label'"
 
-filtered_bag no_box.bag "l['topic'] != '/box/pose'"
 expect_error "no_box.bag: /box/pose: no such topic in the bag (topics: " \
   "$seqsync" import rosbag no_box.bag --map bags/map.json -o bad_out
-# A gap of 0.8 s in /box/pose after t=4 s (stamps start at 1 s).
-filtered_bag gap.bag "l['topic'] != '/box/pose' or not (5.0e9 < l['s'] < 5.8e9)"
 expect_error "gap.bag: /box/pose: no message for 0.8 s after t=4 s (limit 0.25 s; --fill-gaps interpolates)" \
   "$seqsync" import rosbag gap.bag --map bags/map.json -o bad_out
 "$seqsync" import rosbag gap.bag --map bags/map.json -o filled --fill-gaps > /dev/null 2>&1 || fail "--fill-gaps"
 [[ -s filled/gap.csv ]] || fail "--fill-gaps wrote no gap.csv"
-filtered_bag nolabel.bag "l['topic'] != '/seqsync/schunk/label'"
 expect_error "nolabel.bag: /seqsync/schunk/label: no such topic" \
   "$seqsync" import rosbag nolabel.bag --map bags/map.json -o bad_out
 

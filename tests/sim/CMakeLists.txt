@@ -13,9 +13,10 @@ seqsync_test(sim_teacher_test teacher_test.cpp seqsync::sim seqsync::sync)
 seqsync_test(sim_tray_test tray_test.cpp seqsync::sim)
 seqsync_test(sim_cmd_teach_test cmd_teach_test.cpp seqsync::data nlohmann_json::nlohmann_json)
 seqsync_test(render_test render_test.cpp seqsync::sim)
+seqsync_test(sim_scene_bag_test scene_bag_test.cpp seqsync::sim mujoco::mujoco)
 
 foreach(t sim_scene_test sim_primitive_test sim_controller_test sim_outcome_test sim_simulation_test sim_teacher_test
-          sim_tray_test sim_cmd_teach_test)
+          sim_tray_test sim_cmd_teach_test sim_scene_bag_test)
   if(TARGET ${t})
     target_compile_definitions(${t} PRIVATE SEQSYNC_MODELS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/models")
     if(SEQSYNC_SANITIZE)

@@ -35,7 +35,9 @@ inline constexpr std::int64_t kTeachStartNs = 1000000000;
 // demonstration's features, the hand site's orientation from `qpos`), each object's PoseStamped
 // (its position features, its orientation from qpos), each contact's Bool, each gripper's command
 // (Float64), each flow's JointState (its joints' qpos), and each flow's label (String) at the
-// first sample and whenever it changes. Header and bag times are equal, start + t_i.
+// first sample and whenever it changes. Header and bag times are equal, start + t_i. (The
+// orientations are the kinematics of the recorded qpos, the positions the features, which MuJoCo
+// computed before the last physics step's integration: the two are one step apart, < 0.1 mm.)
 // `qpos`: nq x demo.num_samples() (TeacherConfig::record_qpos).
 std::vector<BagMessage> demonstration_messages(const sim::SceneModel& scene, const DemoSet& set,
                                                const Demonstration& demo, const Eigen::MatrixXd& qpos,
