@@ -42,10 +42,11 @@ Runner add_import_rosbag(CLI::App* sub) {
       "ROS 1 bags: one CSV per bag (same stem), the map's sources resampled to a fixed rate (read with Debian's "
       "python3-rosbag; docs/ros_bags.md)");
   rosbag->add_option("BAG", opt->bags, "Bag files (BAG.bag ...)")->required();
-  rosbag->add_option("-o,--output", opt->dir, "Folder to write (task.json + CSVs)")->required();
+  rosbag->add_option("-o,--output", opt->dir, "Folder to write (task.json + CSVs)")->type_name("DIR")->required();
   rosbag->add_option("--map", opt->map, "Topic map (seqsync-topic-map JSON; docs/formats.md, \"Topic map\")")
       ->required();
-  rosbag->add_option("--rate", opt->config.rate_hz, "Resampling rate, Hz (default: the map's task rate_hz)");
+  rosbag->add_option("--rate", opt->config.rate_hz, "Resampling rate, Hz (default: the map's task rate_hz)")
+      ->type_name("HZ");
   rosbag->add_flag("--fill-gaps", opt->config.fill_gaps,
                    "Interpolate across gaps between a source's messages instead of refusing them");
   rosbag->add_option("--max-gap", opt->config.max_gap, "Longest gap between two messages of a source (s)")

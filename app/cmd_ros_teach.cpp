@@ -27,7 +27,9 @@ Runner add_ros_teach(CLI::App& ros) {
   CLI::App* sub = ros.add_subcommand(
       "teach", "Record the scene teacher's demonstrations as rosbags (demo_01.bag, ...) with the topic map map.json");
   sub->add_option("--scene", opt->scene, scene_option_help())->required();
-  sub->add_option("-o,--output", opt->dir, "Folder to write (demo_01.bag, ..., map.json)")->required();
+  sub->add_option("-o,--output", opt->dir, "Folder to write (demo_01.bag, ..., map.json)")
+      ->type_name("BAG_DIR")
+      ->required();
   sub->add_option("--teacher", opt->teacher, teacher_option_help())
       ->check(CLI::IsMember({"scripted", "human"}))
       ->capture_default_str();
