@@ -88,6 +88,8 @@ Stream make_stream(std::string name, const std::vector<std::int64_t>& stamps, co
   if (interpolation == Interpolation::pose) {
     for (Eigen::Index i = 0; i < s.values.cols(); ++i) {
       const double norm = s.values.block<4, 1>(3, i).norm();
+      if (std::isfinite(norm) && std::abs(norm - 1.0) > kQuaternionNormTolerance && s.first_bad_rotation < 0)
+        s.first_bad_rotation = s.stamps[static_cast<size_t>(i)];
       if (norm > 0.0 && std::isfinite(norm)) s.values.block<4, 1>(3, i) /= norm;
     }
     make_sign_continuous(s.values);
@@ -203,11 +205,13 @@ TfTree build_tf_tree(const std::vector<BagMessage>& messages, const std::string&
     for (size_t i = 0; i < e.poses.size(); ++i) values.col(static_cast<Eigen::Index>(i)) = e.poses[i];
     Stream s = make_stream("/tf " + e.parent + " -> " + child, e.stamps, values, Interpolation::pose);
     if (e.all_static) {
-      // A static transform holds its latest value for all time.
+      // A static transform holds its latest value (by stamp; of equal stamps the later message) for all time.
+      size_t latest = 0;
+      for (size_t i = 1; i < e.stamps.size(); ++i)
+        if (e.stamps[i] >= e.stamps[latest]) latest = i;
+      s = make_stream("/tf_static " + e.parent + " -> " + child, {e.stamps[latest]},
+                      values.col(static_cast<Eigen::Index>(latest)), Interpolation::pose);
       s.constant = true;
-      s.values = s.values.rightCols(1).eval();
-      s.stamps = {s.stamps.back()};
-      s.name = "/tf_static " + e.parent + " -> " + child;
     }
     tree.edges.push_back(std::move(s));
     tree.parent.push_back(e.parent);
@@ -340,6 +344,7 @@ struct ImportStream {
   std::string topic;            // for messages
   bool label = false;           // a label stream counts for the start only (labels are sent on change)
   std::int64_t first_bad = -1;  // the stamp of its first non-finite value, -1 when none
+  bool rotation_used = false;   // its quaternions matter (tf edges, 7-feature poses)
 };
 
 // Every stream value finite? Records the first bad stamp.
@@ -397,9 +402,13 @@ ParsedDemo demo_from_bag(const TopicMap& map, const BagContents& contents, const
       plan.chain = tf_chain(*tree, src.parent, src.child, bag);
       for (const TfLink& link : plan.chain) {
         const Stream& edge = tree->edges[static_cast<size_t>(link.edge)];
+        if (edge.constant && edge.first_bad_rotation >= 0)
+          throw InputError(bag, 0, edge.name + ": the quaternion's norm is not 1: not a rotation");
+        if (edge.constant && !edge.values.allFinite())
+          throw InputError(bag, 0, edge.name + ": a non-finite value (NaN or infinity)");
         if (edge.constant || edge_stream[static_cast<size_t>(link.edge)] >= 0) continue;
         edge_stream[static_cast<size_t>(link.edge)] = static_cast<int>(streams.size());
-        streams.push_back({edge, kTfTopic, false, first_non_finite(edge)});
+        streams.push_back({edge, kTfTopic, false, first_non_finite(edge), true});
       }
       continue;
     }
@@ -457,7 +466,7 @@ ParsedDemo demo_from_bag(const TopicMap& map, const BagContents& contents, const
     Stream s = make_stream(src.topic, stamps, values, how);
     plan.streams.push_back(static_cast<int>(streams.size()));
     const std::int64_t bad = first_non_finite(s);
-    streams.push_back({std::move(s), src.topic, false, bad});
+    streams.push_back({std::move(s), src.topic, false, bad, src.kind == SourceKind::pose && src.orientation()});
   }
 
   // Labels: per flow a hold stream of MP ids (its own numbering, ParsedDemo's).
@@ -505,10 +514,16 @@ ParsedDemo demo_from_bag(const TopicMap& map, const BagContents& contents, const
                      "the sources do not overlap in time: " + earliest_end->stream.name + " ends " +
                          seconds(static_cast<double>(start - end) * 1e-9) + " s before " + latest_start->stream.name +
                          " starts");
-  for (const ImportStream& s : streams)
+  for (const ImportStream& s : streams) {
     if (s.first_bad >= 0 && s.first_bad >= start && s.first_bad <= end)
       throw InputError(
           bag, 0, s.stream.name + ": a non-finite value (NaN or infinity) at t=" + since_start(s.first_bad) + " s");
+    const std::int64_t r = s.stream.first_bad_rotation;
+    if (s.rotation_used && r >= 0 && r >= start && r <= end)
+      throw InputError(bag, 0,
+                       s.stream.name + ": a quaternion whose norm is not 1 (off by more than " +
+                           seconds(kQuaternionNormTolerance) + ") at t=" + since_start(r) + " s: not a rotation");
+  }
   if (!config.fill_gaps) {
     const std::int64_t limit = std::llround(config.max_gap * 1e9);
     for (const ImportStream& s : streams) {
@@ -552,6 +567,14 @@ ParsedDemo demo_from_bag(const TopicMap& map, const BagContents& contents, const
       v = resample(streams[static_cast<size_t>(plan.streams[0])].stream, grid);
     }
     for (size_t r = 0; r < src.features.size(); ++r) demo.F.row(src.features[r]) = v.row(static_cast<Eigen::Index>(r));
+    // A non-finite message just outside the range still reaches the first or last sample through
+    // the interpolation.
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!v.col(i).allFinite())
+        throw InputError(bag, 0,
+                         (src.kind == SourceKind::tf ? "/tf " + src.parent + " -> " + src.child : src.topic) +
+                             ": a non-finite value (NaN or infinity) reaches the sample at t=" +
+                             since_start(grid[static_cast<size_t>(i)]) + " s");
   }
   if (labelled) {
     demo.labels.resize(task.flows.size());

@@ -368,6 +368,37 @@ TEST(BagImportTest, BagErrorsNameTheBagTheTopicAndTheTime) {
   EXPECT_EQ(error_of([&] { demo_from_bag(map, nan, "run.bag", {}); }),
             "run.bag: /box/pose: a non-finite value (NaN or infinity) at t=0.2 s");
 
+  BagContents zero_q = small_bag(5);
+  for (BagMessage& m : zero_q.messages)
+    for (BagTransform& t : m.transforms)
+      if (t.child == "hand" && t.stamp == 100 * kSec + 3 * kSec / 10) t.pose.tail<4>().setZero();
+  EXPECT_EQ(error_of([&] { demo_from_bag(map, zero_q, "run.bag", {}); }),
+            "run.bag: /tf base -> hand: a quaternion whose norm is not 1 (off by more than 0.01) at t=0.3 s: not a "
+            "rotation");
+  BagContents static_q = small_bag(5);
+  static_q.messages[0].transforms[0].pose[3] = 2.0;
+  EXPECT_EQ(error_of([&] { demo_from_bag(map, static_q, "run.bag", {}); }),
+            "run.bag: /tf_static world -> base: the quaternion's norm is not 1: not a rotation");
+  // A 3-feature pose's orientation is not read: a zero quaternion there is no error.
+  BagContents box_q = small_bag(5);
+  for (BagMessage& m : box_q.messages)
+    if (m.topic == "/box/pose") std::fill(m.values.begin() + 3, m.values.end(), 0.0);
+  EXPECT_NO_THROW(demo_from_bag(map, box_q, "run.bag", {}));
+  // A NaN just before the range reaches the first sample through the interpolation.
+  BagContents early = small_bag(10);
+  for (BagMessage& m : early.messages)
+    if (m.topic == "/arm/joint_states" && m.stamp == 100 * kSec) m.values[1] = std::nan("");
+  std::erase_if(early.messages, [](const BagMessage& m) { return m.topic == "/box/pose" && m.stamp == 100 * kSec; });
+  for (BagMessage& m : early.messages)  // the box now starts at 0.05 s, between two joint states
+    if (m.topic == "/box/pose" && m.stamp == 100 * kSec + kSec / 10) {
+      BagMessage first = m;
+      first.stamp = 100 * kSec + kSec / 20;
+      early.messages.push_back(first);
+      break;
+    }
+  EXPECT_EQ(error_of([&] { demo_from_bag(map, early, "run.bag", {}); }),
+            "run.bag: /arm/joint_states: a non-finite value (NaN or infinity) reaches the sample at t=0 s");
+
   BagContents frame_id = small_bag(5);
   for (BagMessage& m : frame_id.messages)
     if (m.topic == "/box/pose") m.frame = "camera";

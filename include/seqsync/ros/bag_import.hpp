@@ -36,7 +36,12 @@ struct Stream {
   Eigen::MatrixXd values;            // k x n, one column per sample
   Interpolation interpolation = Interpolation::linear;
   bool constant = false;  // one value for all time (a /tf_static transform): no start, end or gaps
+  // pose: the stamp of the first quaternion whose norm is off 1 by more than kQuaternionNormTolerance
+  // (not a rotation; tf2 refuses it too), -1 when none.
+  std::int64_t first_bad_rotation = -1;
 };
+
+inline constexpr double kQuaternionNormTolerance = 0.01;
 
 // A stream from samples in any order: sorted by stamp (stable), a later sample with the same stamp
 // replaces the earlier (a republished message), pose quaternions normalised and made
