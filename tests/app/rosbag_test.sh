@@ -78,6 +78,14 @@ compare() { "$python" compare.py "$@" || fail "$1 and $2 differ"; }
 "$seqsync" ros teach --scene box --demos $demos --seed 1 -o bags || fail "ros teach"
 for i in $(seq 1 $demos); do [[ -s bags/demo_0$i.bag ]] || fail "ros teach wrote no demo_0$i.bag"; done
 [[ -s bags/map.json ]] || fail "ros teach wrote no map.json"
+# ROS's own tool reads the bags (Debian's rosbag, when installed): the topics and their types.
+if command -v rosbag > /dev/null; then
+  rosbag info bags/demo_01.bag > info.txt || fail "rosbag info cannot read demo_01.bag"
+  for want in "/tf .*tf2_msgs/TFMessage" "/box/pose .*geometry_msgs/PoseStamped" "/wam/contact .*std_msgs/Bool" \
+    "/wam/joint_states .*sensor_msgs/JointState" "/seqsync/schunk/label .*std_msgs/String"; do
+    grep -q "$want" info.txt || fail "rosbag info: no $want in $(cat info.txt)"
+  done
+fi
 "$seqsync" import rosbag bags/*.bag --map bags/map.json -o bagset || fail "import rosbag"
 compare csvset bagset 1e-9
 "$seqsync" sync-points csvset --json > sync_csv.json || fail "sync-points csvset"
