@@ -297,7 +297,7 @@ std::vector<std::string> label_topics(const TopicMap& map, const BagImportConfig
 }
 
 std::string check(const BagImportConfig& config, const TopicMap& map) {
-  if (!(config.rate_hz >= 0.0 && config.rate_hz <= 1e5)) return "--rate must be in (0, 100000] Hz";
+  if (!(config.rate_hz >= 0.0 && config.rate_hz <= 1e5)) return "--rate must be positive and at most 100000 Hz";
   if (!(config.max_gap > 0.0 && config.max_gap <= 1e6)) return "--max-gap must be positive (s)";
   std::vector<std::string> flows;
   for (const FlowSpec& f : map.task.flows) flows.push_back(f.name);
@@ -358,6 +358,7 @@ std::int64_t first_non_finite(const Stream& s) {
 
 ParsedDemo demo_from_bag(const TopicMap& map, const BagContents& contents, const std::string& bag,
                          const BagImportConfig& config) {
+  if (const std::string s = check(config, map); !s.empty()) throw ConfigError(s);
   const Task& task = map.task;
   const double rate = config.rate_hz > 0.0 ? config.rate_hz : task.rate_hz;
   std::vector<std::string> bag_topics;

@@ -61,7 +61,7 @@ std::string frame_of(const JsonField& f) {
   return frame;
 }
 
-TopicSource parse_source(const JsonField& s, const Task& task, const std::unordered_map<std::string, int>& index_of) {
+TopicSource parse_source(const JsonField& s, const std::unordered_map<std::string, int>& index_of) {
   if (!s.value().is_object()) s.fail("expected an object");
   s.allow_only({"features", "tf", "topic", "type", "joints"});
   TopicSource src;
@@ -134,7 +134,6 @@ TopicSource parse_source(const JsonField& s, const Task& task, const std::unorde
         features.fail("a " + std::string(message_type(src.kind)) + " source gives 1 feature, not " + std::to_string(n));
       break;
   }
-  (void)task;
   return src;
 }
 
@@ -189,7 +188,7 @@ TopicMap parse_topic_map(const std::string& text, const std::string& path) {
   std::vector<int> owner(task.features.size(), -1);
   const JsonField sources = j["sources"];
   for (const JsonField& s : sources.items()) {
-    TopicSource src = parse_source(s, task, index_of);
+    TopicSource src = parse_source(s, index_of);
     const std::vector<JsonField> names = s["features"].items();
     for (size_t i = 0; i < src.features.size(); ++i) {
       const int f = src.features[i];

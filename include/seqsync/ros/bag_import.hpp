@@ -127,7 +127,7 @@ std::vector<std::string> import_topics(const TopicMap& map, const BagImportConfi
 
 // One bag's demonstration (name: the bag's stem + ".csv"), its labels numbered with its own MP
 // names. `bag` names the bag in errors: InputError(bag, 0, "<topic>: what is wrong [at t=... s]"),
-// times counted from the demonstration's first sample.
+// times counted from the demonstration's first sample; ConfigError when `config` fails check().
 ParsedDemo demo_from_bag(const TopicMap& map, const BagContents& contents, const std::string& bag,
                          const BagImportConfig& config);
 
