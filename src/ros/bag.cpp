@@ -53,10 +53,18 @@ std::vector<double> numbers_of(const nlohmann::json& j, const char* key, const s
   return out;
 }
 
+// A ROS time in ns: secs and nsecs are unsigned 32-bit, so [0, 2^32 s).
 std::int64_t integer_of(const nlohmann::json& j, const char* key, const std::string& bag, int line) {
-  if (!j.contains(key) || !j.at(key).is_number_integer())
+  constexpr std::int64_t kMaxRosTimeNs = (std::int64_t{1} << 32) * 1000000000;
+  const auto it = j.find(key);
+  if (it == j.end() || !(it->is_number_unsigned() || it->is_number_integer()))
     throw InputError(bag, 0, "bag script output line " + std::to_string(line) + ": missing integer \"" + key + "\"");
-  return j.at(key).get<std::int64_t>();
+  const bool in_range = it->is_number_unsigned()
+                            ? it->get<std::uint64_t>() < static_cast<std::uint64_t>(kMaxRosTimeNs)
+                            : it->get<std::int64_t>() >= 0 && it->get<std::int64_t>() < kMaxRosTimeNs;
+  if (!in_range)
+    throw InputError(bag, 0, "bag script output line " + std::to_string(line) + ": \"" + key + "\" is not a ROS time");
+  return it->get<std::int64_t>();
 }
 
 // A temporary folder, removed with its files when it goes out of scope.

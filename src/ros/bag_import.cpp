@@ -536,6 +536,11 @@ ParsedDemo demo_from_bag(const TopicMap& map, const BagContents& contents, const
                              " s; --fill-gaps interpolates)");
     }
   }
+  if (static_cast<double>(end - start) * 1e-9 * rate >= static_cast<double>(kMaxImportSamples))
+    throw InputError(bag, 0,
+                     "the sources overlap for " + seconds(static_cast<double>(end - start) * 1e-9) + " s, more than " +
+                         std::to_string(kMaxImportSamples) + " samples at " + seconds(rate) +
+                         " Hz, the limit of one demonstration (docs/formats.md, \"Limits\"); lower --rate");
   const std::vector<std::int64_t> grid = sample_grid(start, end, rate);
   if (grid.size() < 2)
     throw InputError(bag, 0,

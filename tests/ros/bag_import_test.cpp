@@ -214,6 +214,15 @@ TEST(BagImportTest, LineFormatRoundTripsValuesExactlyWithNonFiniteOnes) {
   EXPECT_EQ(back.values[6], std::numeric_limits<double>::infinity());
   EXPECT_NE(error_of([] { parse_bag_lines("not json\n", "run.bag"); }).find("run.bag: bag script output line 1"),
             std::string::npos);
+  // Times beyond ROS's (unsigned 32-bit seconds) are refused, so stamp differences cannot overflow.
+  const std::string huge =
+      "{\"topics\": {}}\n{\"topic\": \"/c\", \"type\": \"std_msgs/Bool\", \"b\": 9223372036854775807, \"v\": [1]}\n";
+  EXPECT_EQ(error_of([&] { parse_bag_lines(huge, "run.bag"); }),
+            "run.bag: bag script output line 2: \"b\" is not a ROS time");
+  const std::string negative =
+      "{\"topics\": {}}\n{\"topic\": \"/c\", \"type\": \"std_msgs/Bool\", \"b\": -5, \"v\": [1]}\n";
+  EXPECT_EQ(error_of([&] { parse_bag_lines(negative, "run.bag"); }),
+            "run.bag: bag script output line 2: \"b\" is not a ROS time");
 }
 
 // ---- one bag's demonstration ----
@@ -412,6 +421,23 @@ TEST(BagImportTest, BagErrorsNameTheBagTheTopicAndTheTime) {
             "run.bag: /seqsync/arm/label: label 'reach out' is not an MP name ([A-Za-z0-9_-]+)");
   EXPECT_NE(error_of([&] { demo_from_bag(map, small_bag(5), "dir/.hidden.bag", {}); }).find("not a valid name"),
             std::string::npos);
+  // Ten samples at 10 Hz are fine; at 2 GHz they would be 1.8e9 samples: refused before any is made.
+  BagImportConfig huge_rate;
+  huge_rate.rate_hz = 1e5;
+  EXPECT_NO_THROW(demo_from_bag(map, small_bag(10), "run.bag", huge_rate));
+  BagContents long_bag = small_bag(10);
+  for (BagMessage& m : long_bag.messages)  // the last samples 30 hours later
+    if (m.receive >= 100 * kSec + 9 * kSec / 10) {
+      m.receive += 30LL * 3600 * kSec;
+      m.stamp += m.has_header ? 30LL * 3600 * kSec : 0;
+      for (BagTransform& t : m.transforms) t.stamp += 30LL * 3600 * kSec;
+    }
+  BagImportConfig gaps;
+  gaps.fill_gaps = true;
+  gaps.rate_hz = 100;
+  EXPECT_NE(
+      error_of([&] { demo_from_bag(map, long_bag, "run.bag", gaps); }).find("more than 10000000 samples at 100 Hz"),
+      std::string::npos);
 }
 
 TEST(BagImportTest, ConfigChecksLabelsForEveryFlowOrNoneAndCommandSources) {

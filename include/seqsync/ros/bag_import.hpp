@@ -53,6 +53,10 @@ Stream make_stream(std::string name, const std::vector<std::int64_t>& stamps, co
 // from double seconds may round a nanosecond apart).
 inline constexpr std::int64_t kHoldToleranceNs = 1000;
 
+// The most samples one imported demonstration may have (docs/formats.md, "Limits"): 10,000,000,
+// 28 hours at 100 Hz.
+inline constexpr std::int64_t kMaxImportSamples = 10000000;
+
 // The sample times from `start` to `end` (ns, inclusive within kHoldToleranceNs) at `rate_hz`:
 // start + round(k * 1e9 / rate_hz).
 std::vector<std::int64_t> sample_grid(std::int64_t start, std::int64_t end, double rate_hz);
