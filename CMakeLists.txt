@@ -16,6 +16,24 @@ option(SEQSYNC_BUILD_EXAMPLES "Build the C++ examples (examples/)" ON)
 set(MPI_CXX_SKIP_MPICXX ON)  # the C API only (the C++ bindings are deprecated)
 find_package(MPI QUIET COMPONENTS CXX)
 option(SEQSYNC_BUILD_MPI "Build the CLI's evaluation across MPI processes (needs an MPI library)" ${MPI_CXX_FOUND})
+# `seqsync ros executor|sim` (src/rosnode/, docs/ros.md): ROS 1 nodes over roscpp. On when Debian's
+# roscpp (pkg-config) and the message headers the nodes use are found; catkin is not needed.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(ROSCPP QUIET IMPORTED_TARGET roscpp)
+endif()
+set(_seqsync_ros_found ${ROSCPP_FOUND})
+foreach(_h std_msgs/String.h std_msgs/Bool.h std_msgs/Float64.h std_msgs/Empty.h geometry_msgs/PointStamped.h
+        geometry_msgs/PoseStamped.h sensor_msgs/JointState.h tf2_msgs/TFMessage.h
+        diagnostic_msgs/DiagnosticArray.h rosgraph_msgs/Clock.h)
+  string(MAKE_C_IDENTIFIER "SEQSYNC_ROS_${_h}" _var)
+  find_path(${_var} ${_h})
+  if(NOT ${_var})
+    set(_seqsync_ros_found OFF)
+  endif()
+endforeach()
+option(SEQSYNC_BUILD_ROS "Build the ROS 1 nodes (seqsync ros executor|sim; needs roscpp and the message -dev packages)"
+  ${_seqsync_ros_found})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -115,6 +133,7 @@ add_subdirectory(src/segment)
 if(SEQSYNC_BUILD_SIM)
   add_subdirectory(src/sim)
   add_subdirectory(src/eval)
+  add_subdirectory(src/rosnode)
 endif()
 
 # seqsync-bench: the program behind `seqsync bench` (app/cmd_bench.cpp runs it from the folder of

@@ -100,6 +100,7 @@ Runner add_demo(CLI::App& app);
 Runner add_sweep(CLI::App& app);
 Runner add_view(CLI::App& app);
 Runner add_bench(CLI::App& app);
+Runner add_ros(CLI::App& app);  // ros executor|sim (SEQSYNC_BUILD_ROS)
 
 // Thrown by a command that ran and wrote its outputs but whose task failed (reproduce's outcome,
 // eval --require-success): "seqsync: task failed: ..." on stderr, exit code 3.

@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   add(cli::add_sweep);
   add(cli::add_view);
 #endif
+#ifdef SEQSYNC_WITH_ROS
+  add(cli::add_ros);
+#endif
   add(cli::add_segment);
   add(cli::add_segment_score);
   add(cli::add_import);

@@ -1,0 +1,83 @@
+// seqsync ros executor MODEL.json --map MAP.json [--max-age S] [--start FLOW=SECONDS]... [--wait-start]
+//   [--rate HZ] [--tick-on TOPIC] [--duration S] [--node-name NAME]
+// seqsync ros sim --scene NAME|FILE [--seed S] [--rate X] [--start-jitter] [--model MODEL.json]
+//   [--max-speed V] [--omega W] [--wait S] [--json]: exit 3 when the task failed.
+// The ROS 1 nodes (src/rosnode/, docs/ros.md); built with SEQSYNC_BUILD_ROS.
+#include "cli_common.hpp"
+#include "seqsync/data/interrupt.hpp"
+#include "seqsync/rosnode/nodes.hpp"
+
+namespace seqsync::cli {
+
+void add_ros_node_commands(CLI::App* ros, std::vector<std::pair<CLI::App*, Runner>>& commands) {
+  {
+    auto opt = std::make_shared<rosnode::ExecutorNodeOptions>();
+    CLI::App* sub = ros->add_subcommand(
+        "executor", "Run a model as a ROS node: the map's topics in, each flow's MP, goal and status out");
+    sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
+    sub->add_option("--map", opt->map, "Topic map file (seqsync-topic-map; ros teach writes one)")->required();
+    CLI::Option* age = sub->add_option("--max-age", opt->max_age,
+                                       "Inputs older than this (s) hold every flow with status stale [param ~max_age]")
+                           ->check(positive_number())
+                           ->capture_default_str();
+    sub->add_option("--start", opt->starts, "Delay a flow's start: FLOW=SECONDS [param ~start/FLOW]")
+        ->type_name("FLOW=SECONDS");
+    sub->add_flag("--wait-start", opt->wait_start,
+                  "Start the flows at the first /seqsync/start message, not at once [param ~wait_start]");
+    sub->add_option("--rate", opt->rate, "Tick rate (Hz; default: the model's) [param ~rate]")->check(positive_number());
+    sub->add_option("--tick-on", opt->tick_on,
+                    "Step on each message of this source topic instead of the timer [param ~tick_on]");
+    sub->add_option("--duration", opt->duration, "Exit after this many seconds of ROS time since the start (0: run on)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--node-name", opt->node_name, "The node's name")->capture_default_str();
+    commands.emplace_back(sub, [opt, age]() {
+      opt->max_age_given = age->count() > 0;
+      const CooperativeInterrupt cooperative;  // a signal ends the node cleanly (unregistered)
+      rosnode::run_executor_node(*opt);
+      if (interrupt_requested()) throw Interrupted(interrupt_signal(), "ros executor: stopped");
+    });
+  }
+  {
+    auto opt = std::make_shared<rosnode::SimNodeOptions>();
+    CLI::App* sub = ros->add_subcommand(
+        "sim", "Run a simulated scene as a ROS node (/clock, /tf, poses, contacts) driven by /seqsync/<flow>/goal");
+    sub->add_option("--scene", opt->scene, scene_option_help())->required();
+    sub->add_option("--seed", opt->seed, "Seed of the objects' start jitter")
+        ->check(non_negative_integer())
+        ->capture_default_str();
+    sub->add_option("--rate", opt->rate, "Pace: this many times real time")->check(in_range(0.01, 100))->capture_default_str();
+    sub->add_flag("--start-jitter", opt->start_jitter, "Start each object uniformly within its scene jitter (seeded)");
+    sub->add_option("--model", opt->model, "Model file: use its learned per-MP speed limits (by MP name)");
+    sub->add_option("--max-speed", opt->max_speed, "Attractor speed limit (m/s; 0: the model's or the simulation's)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--omega", opt->omega, "Attractor natural frequency (rad/s; 0: the simulation's)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--wait", opt->wait, "Seconds to wait for the executor's publishers")
+        ->check(positive_number())
+        ->capture_default_str();
+    sub->add_option("--node-name", opt->node_name, "The node's name")->capture_default_str();
+    sub->add_flag("--json", opt->json, "Print the outcome as JSON");
+    commands.emplace_back(sub, [opt]() {
+      const CooperativeInterrupt cooperative;
+      const bool success = rosnode::run_sim_node(*opt);
+      if (interrupt_requested()) throw Interrupted(interrupt_signal(), "ros sim: stopped before the outcome");
+      if (!success) throw TaskFailed("ros sim: the task failed (outcome above)");
+    });
+  }
+}
+
+}  // namespace seqsync::cli
+
+// The `ros` command group (until the group of ros teach takes it over).
+Runner add_ros(CLI::App& app) {
+  CLI::App* ros = app.add_subcommand("ros", "ROS 1: the executor and the simulated scene as nodes (docs/ros.md)");
+  ros->require_subcommand(1);
+  auto commands = std::make_shared<std::vector<std::pair<CLI::App*, Runner>>>();
+  add_ros_node_commands(ros, *commands);
+  return [commands]() {
+    for (auto& [sub, run] : *commands)
+      if (sub->parsed()) run();
+  };
+}
+
+}  // namespace seqsync::cli

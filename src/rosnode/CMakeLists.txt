@@ -1,0 +1,25 @@
+# The executor as a robot runs it (live_executor.cpp: ROS-free, always built with the simulator,
+# which provides reproduce's MP pieces it reuses) and, with SEQSYNC_BUILD_ROS, the ROS 1 nodes
+# behind `seqsync ros executor` and `seqsync ros sim` (docs/ros.md).
+include(${PROJECT_SOURCE_DIR}/src/sim/mujoco.cmake)
+seqsync_add_stage(live SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/live_executor.cpp DEPS seqsync::eval)
+
+if(SEQSYNC_BUILD_ROS)
+  if(NOT TARGET PkgConfig::ROSCPP)
+    message(FATAL_ERROR "SEQSYNC_BUILD_ROS is ON but roscpp was not found (scripts/install_deps.sh installs libroscpp-dev)")
+  endif()
+  # Not installed as a library: it is the CLI's (and the benchmark's) ROS layer.
+  add_library(seqsync_rosnode STATIC ${CMAKE_CURRENT_SOURCE_DIR}/ros_common.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/executor_node.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp)
+  target_link_libraries(seqsync_rosnode PUBLIC seqsync_live seqsync_rosio PkgConfig::ROSCPP
+    PRIVATE mujoco::mujoco seqsync_warnings)
+  target_include_directories(seqsync_rosnode PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  # ROS 1's generated message headers use std::allocator<void>::rebind, which C++20 removed: the
+  # sources that include ROS headers are C++17 (nodes.hpp, their interface, includes no ROS).
+  set_target_properties(seqsync_rosnode PROPERTIES CXX_STANDARD 17)
+  if(TARGET seqsync)
+    target_sources(seqsync PRIVATE ${PROJECT_SOURCE_DIR}/app/cmd_ros_nodes.cpp)
+    target_link_libraries(seqsync PRIVATE seqsync_rosnode)
+    target_compile_definitions(seqsync PRIVATE SEQSYNC_WITH_ROS=1)
+  endif()
+endif()
