@@ -66,8 +66,6 @@ void add_ros_node_commands(CLI::App* ros, std::vector<std::pair<CLI::App*, Runne
   }
 }
 
-}  // namespace seqsync::cli
-
 // The `ros` command group (until the group of ros teach takes it over).
 Runner add_ros(CLI::App& app) {
   CLI::App* ros = app.add_subcommand("ros", "ROS 1: the executor and the simulated scene as nodes (docs/ros.md)");

@@ -30,6 +30,13 @@ packages=(
   openmpi-bin libopenmpi-dev
   # seqsync view's three.js (npm ci, below)
   npm
+  # ROS 1 nodes (SEQSYNC_BUILD_ROS: seqsync ros executor|sim): roscpp and the message headers they use,
+  # rosmaster/roslaunch (ros-core) for the tests' private master and the launch example, rospy and the
+  # Python messages for the tests' feeder node (tests/ros/ros_test_node.py)
+  ros-core libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libtf2-msgs-dev
+  libdiagnostic-msgs-dev libros-rosgraph-msgs-dev
+  python3-rospy python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-tf2-msgs
+  python3-diagnostic-msgs python3-rosgraph-msgs
 )
 
 if [[ "${SEQSYNC_SKIP_DEPS:-0}" == 1 ]]; then

@@ -71,7 +71,12 @@ class ExecutorNode {
     status_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/seqsync/status", 10);
     if (opt_.tick_on.empty()) {
       const double rate = opt_.rate > 0.0 ? opt_.rate : live_.rate_hz();
-      timer_ = nh.createSteadyTimer(ros::WallDuration(1.0 / rate), [this](const ros::SteadyTimerEvent&) { tick(); });
+      // Under use_sim_time (ros sim's /clock) a timer of ROS time: one step per simulated control
+      // period, however fast the simulation is paced. Otherwise a steady (monotonic) timer.
+      if (ros::Time::isSimTime())
+        sim_timer_ = nh.createTimer(ros::Duration(1.0 / rate), [this](const ros::TimerEvent&) { tick(); });
+      else
+        timer_ = nh.createSteadyTimer(ros::WallDuration(1.0 / rate), [this](const ros::SteadyTimerEvent&) { tick(); });
     }
   }
 
@@ -262,6 +267,7 @@ class ExecutorNode {
   ros::Publisher status_;
   diagnostic_msgs::DiagnosticArray status_msg_;
   ros::SteadyTimer timer_;
+  ros::Timer sim_timer_;
   double t0_ = -1.0;
 };
 

@@ -139,8 +139,6 @@ bool run_sim_node(const SimNodeOptions& opt) {
 
   const auto publish_state = [&]() {
     const ros::Time stamp(sim.time());
-    clock_msg.clock = stamp;
-    clock.publish(clock_msg);
     for (int c = 0; c < flows; ++c) {
       const int site = scene->arms()[static_cast<size_t>(c)].site;
       double quat[4];
@@ -175,6 +173,9 @@ bool run_sim_node(const SimNodeOptions& opt) {
       contact_msg.data = sim.touching(spec.contacts[k].a, spec.contacts[k].b);
       contacts[k].publish(contact_msg);
     }
+    // The clock last: an executor stepping on a timer of ROS time sees this tick's state.
+    clock_msg.clock = stamp;
+    clock.publish(clock_msg);
   };
 
   // Wait for the executor: every flow's goal has a publisher, and the state has a subscriber.
