@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The ROS tests' fixture (sourced): a private rosmaster on a free loopback port, and the processes
+# The fixture of the ROS tests and of scripts/ros_closed_loop.sh (sourced): a private rosmaster on a free loopback port, and the processes
 # a test starts in the background, all stopped by PID on exit (success, failure or signal), with
 # a check that none of them survives. Nothing is written outside the test's temporary folder.
 #
-#   source tests/ros/ros_fixture.sh
+#   source scripts/ros_fixture.sh
 #   ros_fixture_start            # sets ROS_MASTER_URI, ROS_IP, ROS_HOME, ROS_LOG_DIR; exports them
 #   ros_bg NAME CMD ARGS...      # starts CMD in the background; its PID in ROS_PIDS[NAME], output in $ROS_TMP/NAME.log
 #   ros_stop NAME                # stops that process (SIGINT, then SIGKILL after 5 s) and waits for it
