@@ -24,7 +24,8 @@ void add_ros_node_commands(CLI::App* ros, std::vector<std::pair<CLI::App*, Runne
         ->type_name("FLOW=SECONDS");
     sub->add_flag("--wait-start", opt->wait_start,
                   "Start the flows at the first /seqsync/start message, not at once [param ~wait_start]");
-    sub->add_option("--rate", opt->rate, "Tick rate (Hz; default: the model's) [param ~rate]")->check(positive_number());
+    sub->add_option("--rate", opt->rate, "Tick rate (Hz; default: the model's) [param ~rate]")
+        ->check(positive_number());
     sub->add_option("--tick-on", opt->tick_on,
                     "Step on each message of this source topic instead of the timer [param ~tick_on]");
     sub->add_option("--duration", opt->duration, "Exit after this many seconds of ROS time since the start (0: run on)")
@@ -45,7 +46,9 @@ void add_ros_node_commands(CLI::App* ros, std::vector<std::pair<CLI::App*, Runne
     sub->add_option("--seed", opt->seed, "Seed of the objects' start jitter")
         ->check(non_negative_integer())
         ->capture_default_str();
-    sub->add_option("--rate", opt->rate, "Pace: this many times real time")->check(in_range(0.01, 100))->capture_default_str();
+    sub->add_option("--rate", opt->rate, "Pace: this many times real time")
+        ->check(in_range(0.01, 100))
+        ->capture_default_str();
     sub->add_flag("--start-jitter", opt->start_jitter, "Start each object uniformly within its scene jitter (seeded)");
     sub->add_option("--model", opt->model, "Model file: use its learned per-MP speed limits (by MP name)");
     sub->add_option("--max-speed", opt->max_speed, "Attractor speed limit (m/s; 0: the model's or the simulation's)")

@@ -46,10 +46,12 @@ stage_asan() {
   # advises: half the compile time of -O2 -g on this code, and the tests' time goes to MuJoCo and
   # libsvm, which are not rebuilt. Without MPI: Open MPI's own allocations are reported as leaks and
   # four sanitized ranks would oversubscribe two cores; trial_runs_test covers the serialisation
-  # and gathering here, the release stage runs mpirun (tests/app/mpi_test.sh).
+  # and gathering here, the release stage runs mpirun (tests/app/mpi_test.sh). Without ROS likewise:
+  # roscpp's own threads and allocations are not ours to check, and its tests need real time; the
+  # ROS-free LiveExecutor behind `ros executor` is tested there (live_executor_test).
   cmake -S . -B build-asan -DSEQSYNC_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DSEQSYNC_BUILD_BENCH=OFF -DSEQSYNC_BUILD_EXAMPLES=OFF -DSEQSYNC_BUILD_MPI=OFF
+    -DSEQSYNC_BUILD_BENCH=OFF -DSEQSYNC_BUILD_EXAMPLES=OFF -DSEQSYNC_BUILD_MPI=OFF -DSEQSYNC_BUILD_ROS=OFF
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"

@@ -96,6 +96,24 @@ if(SEQSYNC_BUILD_MPI AND SEQSYNC_BUILD_SIM AND NOT SEQSYNC_SANITIZE)
   endforeach()
 endif()
 if(SEQSYNC_BUILD_SIM)
+  # The executor as the ROS node runs it (ROS-free: in every build with the simulator).
+  seqsync_test(live_executor_test rosnode/live_executor_test.cpp seqsync::live seqsync::teach)
+endif()
+# The ROS nodes over a private rosmaster (scripts/ros_fixture.sh): label `ros`; not under the
+# sanitizers (scripts/test.sh builds that stage without ROS: roscpp's own allocations and threads
+# are not the project's to check, and the closed loop would not fit CI's time there).
+if(SEQSYNC_BUILD_ROS AND SEQSYNC_BUILD_SIM AND NOT SEQSYNC_SANITIZE)
+  foreach(mode decisions nan stale)
+    add_test(NAME RosExecutor.${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/executor_node_test.sh
+      $<TARGET_FILE:seqsync> ${PROJECT_SOURCE_DIR} ${mode})
+    set_tests_properties(RosExecutor.${mode} PROPERTIES LABELS "ros;sim" TIMEOUT 180)
+  endforeach()
+  # The closed loop (ros sim + ros executor on one master) over 3 trials with random start offsets.
+  add_test(NAME RosClosedLoop.ThreeTrials COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/ros_closed_loop.sh
+    --trials 3 --seqsync $<TARGET_FILE:seqsync> --csv)
+  set_tests_properties(RosClosedLoop.ThreeTrials PROPERTIES LABELS "ros;sim" TIMEOUT 300)
+endif()
+if(SEQSYNC_BUILD_SIM)
   seqsync_test(sweep_cli_test app/sweep_cli_test.cpp seqsync::data)  # seqsync sweep through the CLI
   if(SEQSYNC_SANITIZE)
     target_compile_definitions(sweep_cli_test PRIVATE SEQSYNC_SANITIZED=1)

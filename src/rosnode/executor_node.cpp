@@ -19,9 +19,9 @@
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/data/option_text.hpp"
 #include "seqsync/data/text_fields.hpp"
+#include "seqsync/ros/topic_map.hpp"
 #include "seqsync/rosnode/live_executor.hpp"
 #include "seqsync/rosnode/nodes.hpp"
-#include "seqsync/ros/topic_map.hpp"
 
 namespace seqsync::rosnode {
 
@@ -80,7 +80,9 @@ class ExecutorNode {
     }
   }
 
-  bool finished() const { return opt_.duration > 0.0 && live_.started() && ros::Time::now().toSec() - t0_ > opt_.duration; }
+  bool finished() const {
+    return opt_.duration > 0.0 && live_.started() && ros::Time::now().toSec() - t0_ > opt_.duration;
+  }
 
   // One control tick at the current ROS time (sim time under use_sim_time).
   void tick() {
@@ -104,7 +106,7 @@ class ExecutorNode {
     std_msgs::Float64 grip_msg;
   };
 
-  public:
+ public:
   static std::vector<bool> fed_mask(const TopicMap& map) {
     std::vector<bool> fed(map.task.features.size(), false);
     for (const TopicSource& s : map.sources)
@@ -117,7 +119,7 @@ class ExecutorNode {
     return fed;
   }
 
-  private:
+ private:
   void set(const TopicSource& src, size_t k, double v, double now) { live_.set_feature(src.features[k], v, now); }
 
   void after_source(const TopicSource& src) {
@@ -204,7 +206,8 @@ class ExecutorNode {
       if (src.kind != SourceKind::tf) continue;
       double v[7], arrival = 0.0;
       if (!tf_.lookup(src.parent, src.child, v, arrival)) continue;
-      for (size_t k = 0; k < src.features.size(); ++k) live_.set_feature(src.features[k], v[k], arrival < 0.0 ? t : arrival);
+      for (size_t k = 0; k < src.features.size(); ++k)
+        live_.set_feature(src.features[k], v[k], arrival < 0.0 ? t : arrival);
     }
   }
 

@@ -43,7 +43,8 @@ const char* to_string(TickResult r) {
 }
 
 std::string check(const LiveConfig& config, const SkillModel& model) {
-  if (!(config.max_age > 0.0) || !std::isfinite(config.max_age)) return "the maximum input age must be a positive number of seconds";
+  if (!(config.max_age > 0.0) || !std::isfinite(config.max_age))
+    return "the maximum input age must be a positive number of seconds";
   if (config.start_offsets.size() > model.flows.size()) return "more start offsets than flows";
   for (double s : config.start_offsets)
     if (!std::isfinite(s) || s < 0.0) return "start offsets must be finite and non-negative";
@@ -105,7 +106,8 @@ LiveExecutor::Impl::Impl(const SkillModel& m, const LiveConfig& c, const std::ve
   const SkillModel& model = m;
   if (const std::string s = check(c, model); !s.empty()) throw ConfigError(s);
   const int d = static_cast<int>(model.task.features.size());
-  if (static_cast<int>(fed_mask.size()) != d) throw ConfigError("the fed-feature mask does not have the model's features");
+  if (static_cast<int>(fed_mask.size()) != d)
+    throw ConfigError("the fed-feature mask does not have the model's features");
   fed.assign(fed_mask.begin(), fed_mask.end());
   features.assign(static_cast<size_t>(d), 0.0);
   arrival.assign(static_cast<size_t>(d), -std::numeric_limits<double>::infinity());
@@ -154,7 +156,9 @@ LiveExecutor::~LiveExecutor() = default;
 const SkillModel& LiveExecutor::model() const { return *impl_->model; }
 int LiveExecutor::num_flows() const { return static_cast<int>(impl_->model->flows.size()); }
 int LiveExecutor::num_features() const { return static_cast<int>(impl_->features.size()); }
-const std::string& LiveExecutor::flow_name(int flow) const { return impl_->model->flows[static_cast<size_t>(flow)].name; }
+const std::string& LiveExecutor::flow_name(int flow) const {
+  return impl_->model->flows[static_cast<size_t>(flow)].name;
+}
 const std::string& LiveExecutor::feature_name(int feature) const {
   return impl_->model->task.features[static_cast<size_t>(feature)];
 }
@@ -215,8 +219,8 @@ TickResult LiveExecutor::tick(double t) {
   }
   if (m.stale_feature >= 0) {
     for (size_t c = 0; c < m.status.size(); ++c)
-      m.status[c] = m.state.flows[c].node >= 0 || t >= m.state.flows[c].start_time ? LiveStatus::stale
-                                                                                   : LiveStatus::not_started;
+      m.status[c] =
+          m.state.flows[c].node >= 0 || t >= m.state.flows[c].start_time ? LiveStatus::stale : LiveStatus::not_started;
     return TickResult::stale;
   }
   // The commands (grip) are the executor's own: the active MP's, as the simulation reports them.

@@ -45,7 +45,8 @@ void LiveTf::update(const std::string& parent, const std::string& child, const s
 
 bool LiveTf::lookup(const std::string& parent, const std::string& child, double* out, double& arrival) const {
   // child's pose in the root of its tree, and parent's; both must reach the same root.
-  const auto to_root = [&](const std::string& frame, Eigen::Isometry3d& pose, double& oldest, const std::string*& root) {
+  const auto to_root = [&](const std::string& frame, Eigen::Isometry3d& pose, double& oldest,
+                           const std::string*& root) {
     pose.setIdentity();
     const std::string* f = &frame;
     for (int depth = 0; depth < 64; ++depth) {
@@ -64,7 +65,8 @@ bool LiveTf::lookup(const std::string& parent, const std::string& child, double*
   double oldest = -1.0;
   const std::string* child_root = nullptr;
   const std::string* parent_root = nullptr;
-  if (!to_root(child, child_pose, oldest, child_root) || !to_root(parent, parent_pose, oldest, parent_root)) return false;
+  if (!to_root(child, child_pose, oldest, child_root) || !to_root(parent, parent_pose, oldest, parent_root))
+    return false;
   if (*child_root != *parent_root) return false;  // not (yet) connected
   const Eigen::Isometry3d rel = parent_pose.inverse() * child_pose;
   const Eigen::Quaterniond q(rel.rotation());

@@ -25,9 +25,9 @@
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/data/random.hpp"
+#include "seqsync/ros/scene_topic_map.hpp"
 #include "seqsync/rosnode/live_executor.hpp"
 #include "seqsync/rosnode/nodes.hpp"
-#include "seqsync/ros/scene_topic_map.hpp"
 #include "seqsync/sim/simulation.hpp"
 
 namespace seqsync::rosnode {
@@ -96,7 +96,8 @@ bool run_sim_node(const SimNodeOptions& opt) {
     poses.push_back(nh.advertise<geometry_msgs::PoseStamped>(object_pose_topic(o.name), 10));
   for (const sim::ContactSpec& c : spec.contacts)
     contacts.push_back(nh.advertise<std_msgs::Bool>(feature_topic(c.feature), 10));
-  for (const sim::ArmSpec& a : spec.arms) joints.push_back(nh.advertise<sensor_msgs::JointState>(joint_states_topic(a.flow), 10));
+  for (const sim::ArmSpec& a : spec.arms)
+    joints.push_back(nh.advertise<sensor_msgs::JointState>(joint_states_topic(a.flow), 10));
 
   std::vector<Command> commands(static_cast<size_t>(flows));
   std::vector<ros::Subscriber> subs;
@@ -114,7 +115,8 @@ bool run_sim_node(const SimNodeOptions& opt) {
         "/seqsync/" + flow + "/mp", 10, [&cmd](const std_msgs::String::ConstPtr& m) { cmd.mp = m->data; }, {}, hints));
     if (spec.arms[static_cast<size_t>(c)].has_gripper())
       subs.push_back(nh.subscribe<std_msgs::Float64>(
-          grip_topic(flow), 10, [&cmd](const std_msgs::Float64::ConstPtr& m) { cmd.grip = m->data >= 0.5; }, {}, hints));
+          grip_topic(flow), 10, [&cmd](const std_msgs::Float64::ConstPtr& m) { cmd.grip = m->data >= 0.5; }, {},
+          hints));
   }
 
   // The messages, preallocated.
@@ -227,7 +229,8 @@ bool run_sim_node(const SimNodeOptions& opt) {
     ++ticks;
     publish_state();
     // Paced at rate x real time.
-    std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(static_cast<double>(ticks) * period / opt.rate));
+    std::this_thread::sleep_until(wall0 +
+                                  std::chrono::duration<double>(static_cast<double>(ticks) * period / opt.rate));
   }
   if (interrupt_requested() || !ros::ok()) {
     ros::shutdown();
@@ -256,7 +259,8 @@ bool run_sim_node(const SimNodeOptions& opt) {
               << std::flush;
   // Let the latched outcome reach its subscribers before leaving.
   const auto linger = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
-  while (std::chrono::steady_clock::now() < linger && ros::ok()) ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.02));
+  while (std::chrono::steady_clock::now() < linger && ros::ok())
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.02));
   ros::shutdown();
   return result.success();
 }

@@ -15,7 +15,7 @@ struct ExecutorNodeOptions {
   std::string map;    // topic map file (seqsync-topic-map)
   // Each one is used when given; otherwise the node's private parameter (~max_age, ~start/<flow>,
   // ~wait_start, ~rate, ~tick_on), otherwise the default.
-  double max_age = 0.5;             // s
+  double max_age = 0.5;  // s
   bool max_age_given = false;
   std::vector<std::string> starts;  // FLOW=SECONDS
   bool wait_start = false;          // flows start at the first /seqsync/start message
