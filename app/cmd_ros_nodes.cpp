@@ -9,7 +9,10 @@
 
 namespace seqsync::cli {
 
-void add_ros_node_commands(CLI::App* ros, std::vector<std::pair<CLI::App*, Runner>>& commands) {
+// The hook of the `ros` group (app/cmd_ros.cpp): each runner runs only when its subcommand was given.
+std::vector<Runner> add_ros_nodes(CLI::App& group) {
+  CLI::App* ros = &group;
+  std::vector<Runner> commands;
   {
     auto opt = std::make_shared<rosnode::ExecutorNodeOptions>();
     CLI::App* sub = ros->add_subcommand(
@@ -31,7 +34,8 @@ void add_ros_node_commands(CLI::App* ros, std::vector<std::pair<CLI::App*, Runne
     sub->add_option("--duration", opt->duration, "Exit after this many seconds of ROS time since the start (0: run on)")
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--node-name", opt->node_name, "The node's name")->capture_default_str();
-    commands.emplace_back(sub, [opt, age]() {
+    commands.emplace_back([sub, opt, age]() {
+      if (!sub->parsed()) return;
       opt->max_age_given = age->count() > 0;
       const CooperativeInterrupt cooperative;  // a signal ends the node cleanly (unregistered)
       rosnode::run_executor_node(*opt);
@@ -60,25 +64,15 @@ void add_ros_node_commands(CLI::App* ros, std::vector<std::pair<CLI::App*, Runne
         ->capture_default_str();
     sub->add_option("--node-name", opt->node_name, "The node's name")->capture_default_str();
     sub->add_flag("--json", opt->json, "Print the outcome as JSON");
-    commands.emplace_back(sub, [opt]() {
+    commands.emplace_back([sub, opt]() {
+      if (!sub->parsed()) return;
       const CooperativeInterrupt cooperative;
       const bool success = rosnode::run_sim_node(*opt);
       if (interrupt_requested()) throw Interrupted(interrupt_signal(), "ros sim: stopped before the outcome");
       if (!success) throw TaskFailed("ros sim: the task failed (outcome above)");
     });
   }
-}
-
-// The `ros` command group (until the group of ros teach takes it over).
-Runner add_ros(CLI::App& app) {
-  CLI::App* ros = app.add_subcommand("ros", "ROS 1: the executor and the simulated scene as nodes (docs/ros.md)");
-  ros->require_subcommand(1);
-  auto commands = std::make_shared<std::vector<std::pair<CLI::App*, Runner>>>();
-  add_ros_node_commands(ros, *commands);
-  return [commands]() {
-    for (auto& [sub, run] : *commands)
-      if (sub->parsed()) run();
-  };
+  return commands;
 }
 
 }  // namespace seqsync::cli

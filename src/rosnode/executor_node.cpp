@@ -31,7 +31,8 @@ namespace {
 class ExecutorNode {
  public:
   ExecutorNode(LiveExecutor& live, const TopicMap& map, const ExecutorNodeOptions& opt)
-      : map_(map), live_(live), opt_(opt), tf_(map), mp_sent_(static_cast<size_t>(live.num_flows()), false) {}
+      : map_(map), live_(live), opt_(opt), tf_(map), fed_(fed_mask(map)),
+        mp_sent_(static_cast<size_t>(live.num_flows()), false) {}
 
   void connect(ros::NodeHandle& nh) {
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -128,6 +129,10 @@ class ExecutorNode {
 
   void subscribe(ros::NodeHandle& nh, size_t index, const ros::TransportHints& hints) {
     const TopicSource& src = map_.sources[index];
+    // A command's source (a flow's grip: the executor's own output) is not an input.
+    bool fed = false;
+    for (int f : src.features) fed = fed || fed_[static_cast<size_t>(f)];
+    if (!fed) return;
     const auto now = [] { return ros::Time::now().toSec(); };
     switch (src.kind) {
       case SourceKind::tf:
@@ -202,12 +207,11 @@ class ExecutorNode {
       tf_.update(e.header.frame_id, e.child_frame_id, {tr.x, tr.y, tr.z, q.w, q.x, q.y, q.z}, is_static ? -1.0 : t);
     }
     // Every tf source whose chain is complete gets its value, aged by its oldest moving edge.
-    for (const TopicSource& src : map_.sources) {
-      if (src.kind != SourceKind::tf) continue;
+    for (int k = 0; k < tf_.num_sources(); ++k) {
       double v[7], arrival = 0.0;
-      if (!tf_.lookup(src.parent, src.child, v, arrival)) continue;
-      for (size_t k = 0; k < src.features.size(); ++k)
-        live_.set_feature(src.features[k], v[k], arrival < 0.0 ? t : arrival);
+      if (!tf_.lookup(k, v, arrival)) continue;
+      const TopicSource& src = tf_.source(k);
+      for (size_t i = 0; i < src.features.size(); ++i) live_.set_feature(src.features[i], v[i], arrival < 0.0 ? t : arrival);
     }
   }
 
@@ -264,6 +268,7 @@ class ExecutorNode {
   LiveExecutor& live_;
   ExecutorNodeOptions opt_;
   LiveTf tf_;
+  std::vector<bool> fed_;
   std::vector<ros::Subscriber> subs_;
   std::vector<Outputs> outputs_;
   std::vector<bool> mp_sent_;

@@ -3,6 +3,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -32,51 +33,64 @@ void spin_until(const std::function<bool()>& done) {
 }
 
 LiveTf::LiveTf(const TopicMap& map) {
-  for (const TopicSource& s : map.sources) needed_ = needed_ || s.kind == SourceKind::tf;
+  for (const TopicSource& s : map.sources)
+    if (s.kind == SourceKind::tf) sources_.push_back(&s);
+  chains_.resize(sources_.size());
+  complete_.assign(sources_.size(), 0);
+}
+
+void LiveTf::find_chains() {
+  for (size_t k = 0; k < sources_.size(); ++k) {
+    try {
+      chains_[k] = tf_chain(tree_, sources_[k]->parent, sources_[k]->child, "/tf");
+      complete_[k] = 1;
+    } catch (const InputError&) {  // a frame not seen yet, or not connected yet: keep waiting
+      complete_[k] = 0;
+    }
+  }
 }
 
 void LiveTf::update(const std::string& parent, const std::string& child, const std::array<double, 7>& v,
                     double arrival) {
-  Edge& e = edges_[child];
-  e.parent = parent;
-  e.pose = Eigen::Translation3d(v[0], v[1], v[2]) * Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();
-  e.arrival = arrival;
+  size_t e = 0;
+  while (e < tree_.child.size() && tree_.child[e] != child) ++e;
+  if (e == tree_.child.size() || tree_.parent[e] != parent) {
+    // A new edge (or a frame that changed its parent): the tree, then every chain, anew.
+    if (e == tree_.child.size()) {
+      tree_.child.push_back(child);
+      tree_.parent.push_back(parent);
+      tree_.edges.emplace_back();
+      pose_.emplace_back();
+      arrival_.push_back(0.0);
+    }
+    tree_.parent[e] = parent;
+    for (const std::string& f : {parent, child}) {
+      const auto at = std::lower_bound(tree_.frames.begin(), tree_.frames.end(), f);
+      if (at == tree_.frames.end() || *at != f) tree_.frames.insert(at, f);
+    }
+    find_chains();
+  }
+  pose_[e].p = Eigen::Vector3d(v[0], v[1], v[2]);
+  pose_[e].q = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();
+  arrival_[e] = arrival;
 }
 
-bool LiveTf::lookup(const std::string& parent, const std::string& child, double* out, double& arrival) const {
-  // child's pose in the root of its tree, and parent's; both must reach the same root.
-  const auto to_root = [&](const std::string& frame, Eigen::Isometry3d& pose, double& oldest,
-                           const std::string*& root) {
-    pose.setIdentity();
-    const std::string* f = &frame;
-    for (int depth = 0; depth < 64; ++depth) {
-      const auto it = edges_.find(*f);
-      if (it == edges_.end()) {
-        root = f;
-        return true;
-      }
-      pose = it->second.pose * pose;
-      if (it->second.arrival >= 0.0 && (oldest < 0.0 || it->second.arrival < oldest)) oldest = it->second.arrival;
-      f = &it->second.parent;
-    }
-    return false;  // a cycle
-  };
-  Eigen::Isometry3d child_pose, parent_pose;
+bool LiveTf::lookup(int k, double* out, double& arrival) const {
+  if (complete_[static_cast<size_t>(k)] == 0) return false;
+  Transform pose;
   double oldest = -1.0;
-  const std::string* child_root = nullptr;
-  const std::string* parent_root = nullptr;
-  if (!to_root(child, child_pose, oldest, child_root) || !to_root(parent, parent_pose, oldest, parent_root))
-    return false;
-  if (*child_root != *parent_root) return false;  // not (yet) connected
-  const Eigen::Isometry3d rel = parent_pose.inverse() * child_pose;
-  const Eigen::Quaterniond q(rel.rotation());
-  out[0] = rel.translation().x();
-  out[1] = rel.translation().y();
-  out[2] = rel.translation().z();
-  out[3] = q.w();
-  out[4] = q.x();
-  out[5] = q.y();
-  out[6] = q.z();
+  for (const TfLink& link : chains_[static_cast<size_t>(k)]) {
+    const size_t e = static_cast<size_t>(link.edge);
+    pose = compose(pose, link.inverted ? inverse(pose_[e]) : pose_[e]);
+    if (arrival_[e] >= 0.0 && (oldest < 0.0 || arrival_[e] < oldest)) oldest = arrival_[e];
+  }
+  out[0] = pose.p.x();
+  out[1] = pose.p.y();
+  out[2] = pose.p.z();
+  out[3] = pose.q.w();
+  out[4] = pose.q.x();
+  out[5] = pose.q.y();
+  out[6] = pose.q.z();
   arrival = oldest;
   return true;
 }
