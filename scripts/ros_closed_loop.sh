@@ -52,8 +52,9 @@ if [[ "$route" == bag ]]; then
   map="$work/bags/map.json"
 else
   "$seqsync" teach "$scene" --demos "$demos" --seed "$seed" -o "$work/set" >&2
-  map="$work/map.json"
-  /usr/bin/python3 "$root/tests/ros/scene_map.py" "$work/set/task.json" "$map"
+  # The scene's topic map, as ros teach writes it beside one bag.
+  "$seqsync" ros teach --scene "$scene" --demos 1 -o "$work/map_bag" --force >&2
+  map="$work/map_bag/map.json"
 fi
 # 2. The model.
 "$seqsync" learn "$work/set" -o "$work/model.json" >&2

@@ -109,9 +109,10 @@ if(SEQSYNC_BUILD_ROS AND SEQSYNC_BUILD_SIM AND NOT SEQSYNC_SANITIZE)
       $<TARGET_FILE:seqsync> ${PROJECT_SOURCE_DIR} ${mode})
     set_tests_properties(RosExecutor.${mode} PROPERTIES LABELS "ros;sim" TIMEOUT 180)
   endforeach()
-  # The closed loop (ros sim + ros executor on one master) over 3 trials with random start offsets.
+  # The closed loop from rosbags (ros teach, import rosbag, learn, then ros sim + ros executor on one
+  # master) over 3 trials with random start offsets and box positions.
   add_test(NAME RosClosedLoop.ThreeTrials COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/ros_closed_loop.sh
-    --trials 3 --seqsync $<TARGET_FILE:seqsync> --csv)
+    --trials 3 --seqsync $<TARGET_FILE:seqsync>)
   set_tests_properties(RosClosedLoop.ThreeTrials PROPERTIES LABELS "ros;sim" TIMEOUT 300)
 endif()
 if(SEQSYNC_BUILD_SIM)

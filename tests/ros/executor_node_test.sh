@@ -16,7 +16,9 @@ node=("/usr/bin/python3" "$src/tests/ros/ros_test_node.py")
 work="$ROS_TMP"
 "$seqsync" teach box --demos 6 --seed 1 -o "$work/set" 2>/dev/null
 "$seqsync" learn "$work/set" -o "$work/model.json" 2>/dev/null
-/usr/bin/python3 "$src/tests/ros/scene_map.py" "$work/set/task.json" "$work/map.json"
+# The scene's topic map (the one ros sim publishes), as ros teach writes it.
+"$seqsync" ros teach --scene box --demos 1 -o "$work/bags" 2>/dev/null
+cp "$work/bags/map.json" "$work/map.json"
 "$seqsync" replay "$work/model.json" "$work/set/demo_01.csv" --json >"$work/replay.json"
 ros_fixture_start
 
