@@ -152,6 +152,11 @@ if(SEQSYNC_BUILD_CLI)
     target_link_libraries(seqsync-bench PRIVATE seqsync::sim seqsync::eval)
     target_compile_definitions(seqsync-bench PRIVATE SEQSYNC_WITH_SIM=1)
   endif()
+  # The ROS section (bench --json's "ros"): the executor node's latency over loopback.
+  if(TARGET seqsync_rosnode)
+    target_link_libraries(seqsync-bench PRIVATE seqsync_rosnode)
+    target_compile_definitions(seqsync-bench PRIVATE SEQSYNC_WITH_ROS=1)
+  endif()
   # Building seqsync builds the program its bench subcommand runs.
   add_dependencies(seqsync seqsync-bench)
   install(TARGETS seqsync-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -44,6 +44,11 @@
 #endif
 // Last: it defines malloc and friends, after every header has declared them.
 #include "../bench/malloc_counter.hpp"
+#ifdef SEQSYNC_WITH_ROS
+#include "seqsync/learn/skill_model.hpp"
+#include "seqsync/ros/topic_map.hpp"
+#include "seqsync/rosnode/latency_bench.hpp"
+#endif
 
 namespace seqsync::cli {
 
@@ -153,6 +158,56 @@ std::string cpu_name() {
   return "unknown";
 }
 
+#ifdef SEQSYNC_WITH_ROS
+// The bench's malloc counter around the measured publish calls (-1: not counted here).
+long count_allocations(bool start) {
+  if (!SEQSYNC_COUNT_MALLOC) return -1;
+  test::g_counting = start;
+  return test::g_allocations.load();
+}
+
+// `seqsync ros executor` on `model` over loopback: one sensor_msgs/JointState topic carries every
+// fed feature, the executor steps on each of its messages (--tick-on), the first flow's goal comes
+// back (rosnode/latency_bench.hpp).
+nlohmann::json ros_latency(const SkillModel& model, const DemoSet& set, const fs::path& dir) {
+  TopicMap map;
+  map.task = model.task;
+  map.labels.assign(model.task.flows.size(), "");
+  TopicSource src;
+  src.kind = SourceKind::joint_state;
+  src.topic = "/seqsync_bench/state";
+  for (int i = 0; i < static_cast<int>(model.task.features.size()); ++i) {
+    const std::string& f = model.task.features[static_cast<size_t>(i)];
+    bool command = false;
+    for (const FlowSpec& flow : model.task.flows) command = command || f == flow.name + ".grip";
+    if (command) continue;
+    src.joints.push_back(f);
+    src.features.push_back(i);
+  }
+  map.sources.push_back(src);
+  rosnode::LatencyBenchConfig config;
+  config.model = (dir / "ros_model.json").string();
+  config.map = (dir / "ros_map.json").string();
+  std::ofstream(config.model) << model_to_json(model);
+  std::ofstream(config.map) << topic_map_json(map);
+  std::error_code ec;
+  config.seqsync = (fs::read_symlink("/proc/self/exe", ec).parent_path() / "seqsync").string();
+  config.topic = src.topic;
+  config.joints = src.joints;
+  config.goal_topic = "/seqsync/" + model.flows[0].name + "/goal";
+  for (const Demonstration& d : set.demos) {
+    config.demo_starts.push_back(static_cast<int>(config.samples.size()));
+    for (int k = 0; k < d.num_samples(); ++k) {
+      std::vector<double> v;
+      for (int f : src.features) v.push_back(d.F(f, k));
+      config.samples.push_back(std::move(v));
+    }
+  }
+  config.ticks = 10000;
+  return rosnode::ros_latency_bench(config, &count_allocations);
+}
+#endif
+
 nlohmann::json timing_json(const TimingSummary& s) {
   return {{"p50", s.p50}, {"p99", s.p99}, {"mean", s.mean}, {"max", s.max}, {"steps", s.count}};
 }
@@ -248,6 +303,16 @@ void run_bench(const BenchOptions* opt) {
   sim_vs_bare = sim_factor.get<double>() / bare_factor.get<double>();
 #endif
 
+  nlohmann::json ros = nullptr;
+#ifdef SEQSYNC_WITH_ROS
+  log("bench: seqsync ros executor over loopback, 10,000 ticks (a private rosmaster)");
+  try {
+    ros = ros_latency(svm, set, tmp.path);
+  } catch (const MachineError& e) {
+    log(std::string("bench: the ROS section could not run: ") + e.what());
+  }
+#endif
+
   const unsigned cores = std::thread::hardware_concurrency();
   nlohmann::json out{
       {"executor_step_us", {{"sync_svm", timing_json(step_svm.us)}, {"sync_sparse_lr", timing_json(step_lr.us)}}},
@@ -263,6 +328,7 @@ void run_bench(const BenchOptions* opt) {
       {"closed_loop",
        {{"runs", runs}, {"successes", successes}, {"simulated_seconds", simulated}, {"wall_seconds", wall}}},
       {"machine", {{"cores", cores}, {"cpu", cpu_name()}}},
+      {"ros", ros},
       {"targets",
        {{"executor_step_p99_us", {{"sync_svm", kTargetStepSvmUs}, {"sync_sparse_lr", kTargetStepLrUs}}},
         {"allocations_per_step", 0},
@@ -295,6 +361,13 @@ void run_bench(const BenchOptions* opt) {
   row("learn 20 demos, sparse-lr (s)", learn_lr, "<= ", kTargetLearnLrS, learn_lr <= kTargetLearnLrS, "s");
   std::printf("%-36s %12.3f\n", "seqsync learn command, svm (s)", learn_command);
   row("segment 20 demos (s)", segment_s, "<= ", kTargetSegmentS, segment_s <= kTargetSegmentS, "s");
+  if (ros.is_null())
+    std::printf("%-36s %12s\n", "ROS feature -> goal, p99 (us)", "n/a (built without ROS, or no rosmaster)");
+  else {
+    std::printf("%-36s %12.3f\n", "ROS feature -> goal, p50 (us)", ros["latency_us"]["p50"].get<double>());
+    row("ROS feature -> goal, p99 (us)", ros["latency_us"]["p99"].get<double>(), "< ", 1000,
+        ros["latency_us"]["p99"].get<double>() < 1000, "us");
+  }
   if (sim_factor.is_null())
     std::printf("%-36s %12s\n", "closed-loop sim (sim s / wall s)", "n/a (built without the simulation stage)");
   else {

@@ -10,7 +10,8 @@ if(SEQSYNC_BUILD_ROS)
   endif()
   # Not installed as a library: it is the CLI's (and the benchmark's) ROS layer.
   add_library(seqsync_rosnode STATIC ${CMAKE_CURRENT_SOURCE_DIR}/ros_common.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/executor_node.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/executor_node.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim_node.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/latency_bench.cpp)
   target_link_libraries(seqsync_rosnode PUBLIC seqsync_live seqsync_rosio PkgConfig::ROSCPP
     PRIVATE mujoco::mujoco seqsync_warnings)
   target_include_directories(seqsync_rosnode PUBLIC ${PROJECT_SOURCE_DIR}/include)
