@@ -31,7 +31,11 @@ namespace {
 class ExecutorNode {
  public:
   ExecutorNode(LiveExecutor& live, const TopicMap& map, const ExecutorNodeOptions& opt)
-      : map_(map), live_(live), opt_(opt), tf_(map), fed_(fed_mask(map)),
+      : map_(map),
+        live_(live),
+        opt_(opt),
+        tf_(map),
+        fed_(fed_mask(map)),
         mp_sent_(static_cast<size_t>(live.num_flows()), false) {}
 
   void connect(ros::NodeHandle& nh) {
@@ -211,7 +215,8 @@ class ExecutorNode {
       double v[7], arrival = 0.0;
       if (!tf_.lookup(k, v, arrival)) continue;
       const TopicSource& src = tf_.source(k);
-      for (size_t i = 0; i < src.features.size(); ++i) live_.set_feature(src.features[i], v[i], arrival < 0.0 ? t : arrival);
+      for (size_t i = 0; i < src.features.size(); ++i)
+        live_.set_feature(src.features[i], v[i], arrival < 0.0 ? t : arrival);
     }
   }
 

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <geometry_msgs/PointStamped.h>
+#include <netinet/in.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -10,7 +11,6 @@
 #include <std_msgs/Empty.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
-#include <netinet/in.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -88,7 +88,8 @@ struct Processes {
 nlohmann::json ros_latency_bench(const LatencyBenchConfig& config, long (*count_allocations)(bool start)) {
   Processes procs;
   char home[] = "/tmp/seqsync-bench-ros.XXXXXX";
-  if (::mkdtemp(home) == nullptr) throw MachineError(std::string("cannot create a temporary folder: ") + std::strerror(errno));
+  if (::mkdtemp(home) == nullptr)
+    throw MachineError(std::string("cannot create a temporary folder: ") + std::strerror(errno));
   procs.home = home;
   const int port = free_port();
   const std::string uri = "http://127.0.0.1:" + std::to_string(port);
@@ -99,7 +100,8 @@ nlohmann::json ros_latency_bench(const LatencyBenchConfig& config, long (*count_
   ::setenv("ROS_LOG_DIR", home, 1);
   procs.master = spawn({"rosmaster", "--core", "-p", std::to_string(port)});
   init_ros("seqsync_bench");  // waits for the master
-  procs.executor = spawn({config.seqsync, "ros", "executor", config.model, "--map", config.map, "--tick-on", config.topic});
+  procs.executor =
+      spawn({config.seqsync, "ros", "executor", config.model, "--map", config.map, "--tick-on", config.topic});
 
   ros::NodeHandle nh;
   ros::Publisher state = nh.advertise<sensor_msgs::JointState>(config.topic, 10);
@@ -132,7 +134,8 @@ nlohmann::json ros_latency_bench(const LatencyBenchConfig& config, long (*count_
   const size_t n = config.samples.size();
   for (int k = 0; k < config.ticks; ++k) {
     const size_t i = static_cast<size_t>(k) % n;
-    if (std::find(config.demo_starts.begin(), config.demo_starts.end(), static_cast<int>(i)) != config.demo_starts.end()) {
+    if (std::find(config.demo_starts.begin(), config.demo_starts.end(), static_cast<int>(i)) !=
+        config.demo_starts.end()) {
       start.publish(std_msgs::Empty());  // a new run from this demonstration's start
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
@@ -156,12 +159,17 @@ nlohmann::json ros_latency_bench(const LatencyBenchConfig& config, long (*count_
   if (latency_us.empty()) throw MachineError("ros bench: no goal message came back");
   std::vector<double> sorted = latency_us;
   std::sort(sorted.begin(), sorted.end());
-  const auto at = [&](double q) { return sorted[std::min(sorted.size() - 1, static_cast<size_t>(q * static_cast<double>(sorted.size())))]; };
+  const auto at = [&](double q) {
+    return sorted[std::min(sorted.size() - 1, static_cast<size_t>(q * static_cast<double>(sorted.size())))];
+  };
   double sum = 0.0;
   for (double v : sorted) sum += v;
   return {{"ticks", config.ticks},
           {"latency_us",
-           {{"p50", at(0.5)}, {"p99", at(0.99)}, {"mean", sum / static_cast<double>(sorted.size())}, {"max", sorted.back()}}},
+           {{"p50", at(0.5)},
+            {"p99", at(0.99)},
+            {"mean", sum / static_cast<double>(sorted.size())},
+            {"max", sorted.back()}}},
           {"lost", lost},
           {"publish_allocations_per_message",
            counted ? nlohmann::json(static_cast<double>(allocations) / config.ticks) : nlohmann::json(nullptr)},

@@ -9,14 +9,14 @@
 namespace seqsync::rosnode {
 
 struct LatencyBenchConfig {
-  std::string seqsync;  // the seqsync binary (runs `seqsync ros executor`)
-  std::string model;    // model file
-  std::string map;      // topic map whose only source is `topic`, a sensor_msgs/JointState
-  std::string topic;    // carrying every fed feature, one joint per feature (named as the feature)
-  std::vector<std::string> joints;            // that source's joint names, in feature order
-  std::vector<std::vector<double>> samples;   // feature values (the fed ones, in `joints` order), fed in a cycle
-  std::vector<int> demo_starts;               // sample indices where a demonstration starts (/seqsync/start)
-  std::string goal_topic;                     // the goal topic timed (/seqsync/<flow>/goal)
+  std::string seqsync;                       // the seqsync binary (runs `seqsync ros executor`)
+  std::string model;                         // model file
+  std::string map;                           // topic map whose only source is `topic`, a sensor_msgs/JointState
+  std::string topic;                         // carrying every fed feature, one joint per feature (named as the feature)
+  std::vector<std::string> joints;           // that source's joint names, in feature order
+  std::vector<std::vector<double>> samples;  // feature values (the fed ones, in `joints` order), fed in a cycle
+  std::vector<int> demo_starts;              // sample indices where a demonstration starts (/seqsync/start)
+  std::string goal_topic;                    // the goal topic timed (/seqsync/<flow>/goal)
   int ticks = 10000;
 };
 
