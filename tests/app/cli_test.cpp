@@ -825,8 +825,18 @@ TEST_F(CliTest, BenchJsonContract) {
   };
   EXPECT_EQ(keys(j), (std::vector<std::string>{"allocations_per_step", "bare_mujoco_realtime_factor", "closed_loop",
                                                "data", "executor_step_us", "learn_from_files_seconds", "learn_seconds",
-                                               "machine", "repeats", "segment_seconds_20", "sim_realtime_factor",
+                                               "machine", "repeats", "ros", "segment_seconds_20", "sim_realtime_factor",
                                                "sim_vs_bare_mujoco", "targets"}));
+  // The ROS section (null without SEQSYNC_BUILD_ROS): every one of its 10,000 goals came back.
+  if (!j.at("ros").is_null()) {
+    const json& ros = j.at("ros");
+    EXPECT_EQ(keys(ros), (std::vector<std::string>{"latency_us", "lost", "publish_allocations_per_message",
+                                                   "target_p99_us", "ticks"}));
+    EXPECT_EQ(ros.at("ticks").get<long>(), 10000);
+    EXPECT_EQ(ros.at("lost").get<long>(), 0);
+    EXPECT_GT(ros.at("latency_us").at("p50").get<double>(), 0.0);
+    EXPECT_LE(ros.at("latency_us").at("p50").get<double>(), ros.at("latency_us").at("p99").get<double>());
+  }
   EXPECT_EQ(keys(j.at("learn_from_files_seconds")), (std::vector<std::string>{"svm_20"}));
   EXPECT_EQ(keys(j.at("closed_loop")),
             (std::vector<std::string>{"runs", "simulated_seconds", "successes", "wall_seconds"}));

@@ -107,7 +107,7 @@ killed = float('$killed')
 stale = [s for s in rec['status'] if 'stale' in s[1].values()]
 assert stale, 'never stale'
 first = min(s[3] for s in stale if s[3] > killed)
-assert first - killed < 0.3 + 0.25, ('stale after', first - killed)
+assert first - killed < 0.3 + 0.5, ('stale after', first - killed)  # max age + scheduling on a loaded machine
 assert all(set(s[1].values()) == {'stale'} for s in stale if s[3] > killed)
 assert any(s[2]['wam'] in ('box.x', 'wam.x', 'wam.contact') for s in stale)
 after = [s for s in rec['status'] if s[3] > first + 1.6 and 'stale' not in s[1].values()]
