@@ -109,6 +109,8 @@ if(SEQSYNC_BUILD_ROS AND SEQSYNC_BUILD_SIM AND NOT SEQSYNC_SANITIZE)
       $<TARGET_FILE:seqsync> ${PROJECT_SOURCE_DIR} ${mode})
     set_tests_properties(RosExecutor.${mode} PROPERTIES LABELS "ros;sim" TIMEOUT 180)
   endforeach()
+  add_test(NAME RosNodes.Errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/node_errors_test.sh $<TARGET_FILE:seqsync>)
+  set_tests_properties(RosNodes.Errors PROPERTIES LABELS "ros;sim" TIMEOUT 120)
   # The closed loop from rosbags (ros teach, import rosbag, learn, then ros sim + ros executor on one
   # master) over 3 trials with random start offsets and box positions.
   add_test(NAME RosClosedLoop.ThreeTrials COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/ros_closed_loop.sh

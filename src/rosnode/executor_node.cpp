@@ -288,7 +288,12 @@ class ExecutorNode {
 
 void run_executor_node(const ExecutorNodeOptions& given) {
   ExecutorNodeOptions opt = given;
+  // The files first, so a bad one is reported without a master.
   const TopicMap map = read_topic_map(opt.map);
+  LiveConfig config;
+  config.max_age = opt.max_age;
+  config.start_offsets = parse_start_offsets(opt.starts, map.task, 3600.0, "an hour");
+  LiveExecutor live(opt.model, map.task.features, config, ExecutorNode::fed_mask(map));
   init_ros(opt.node_name);
   ros::NodeHandle nh, priv("~");
   // Options not given on the command line come from the node's private parameters.
@@ -309,10 +314,9 @@ void run_executor_node(const ExecutorNodeOptions& given) {
                         "'s sources (tf sources cannot trigger ticks)");
   }
   if (!(opt.rate >= 0.0) || !std::isfinite(opt.rate)) throw ConfigError("--rate must be a positive number of Hz");
-  LiveConfig config;
   config.max_age = opt.max_age;
   config.start_offsets = parse_start_offsets(opt.starts, map.task, 3600.0, "an hour");
-  LiveExecutor live(opt.model, map.task.features, config, ExecutorNode::fed_mask(map));
+  live.configure(config);
   ExecutorNode node(live, map, opt);
   node.connect(nh);
   spin_until([&] { return node.finished(); });

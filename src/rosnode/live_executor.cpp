@@ -187,6 +187,11 @@ const std::string& LiveExecutor::mp_name(int flow) const {
   return n < 0 ? none : impl_->primitives[static_cast<size_t>(flow)][static_cast<size_t>(n)].name;
 }
 
+void LiveExecutor::configure(const LiveConfig& config) {
+  if (const std::string s = check(config, *impl_->model); !s.empty()) throw ConfigError(s);
+  impl_->config = config;
+}
+
 void LiveExecutor::start(double t0) {
   Impl& m = *impl_;
   for (size_t c = 0; c < m.starts.size(); ++c)

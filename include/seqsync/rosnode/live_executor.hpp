@@ -74,6 +74,8 @@ class LiveExecutor {
   // The latest value of feature i, arrived at time `arrival` (s, the tick clock). Values are kept
   // as given (non-finite ones too: the next step rejects them).
   void set_feature(int i, double value, double arrival);
+  // Replaces the config (before start(); throws ConfigError when it does not fit the model).
+  void configure(const LiveConfig& config);
   // Starts (or restarts) the run: flow c starts at t0 + start_offsets[c].
   void start(double t0);
   bool started() const;
