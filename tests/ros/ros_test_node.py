@@ -37,6 +37,7 @@ class Recorder:
         self.sample = -1
         self.rec = {"mp": [], "goal": [], "status": []}
         self.current = {}
+        self.last_status = None
         self.subs = []
         for f in flows:
             self.subs.append(rospy.Subscriber("/seqsync/%s/mp" % f, String, self.on_mp, f, tcp_nodelay=True))
@@ -57,6 +58,7 @@ class Recorder:
             st[flow] = s.message
             stale[flow] = next((kv.value for kv in s.values if kv.key == "stale_input"), "")
         self.rec["status"].append([m.header.stamp.to_sec(), st, stale, time.time()])
+        self.last_status = m.header.stamp.to_sec()
 
     def save(self, path):
         with open(path, "w") as f:
@@ -102,6 +104,46 @@ def feed(args):
     wait_for(lambda: all(p.get_num_connections() > 0 for _, p in sources), 20, "the executor's subscriptions")
     wait_for(lambda: all(sub.get_num_connections() > 0 for sub in rec.subs), 20, "the executor's outputs")
     time.sleep(0.5)
+    def publish_source(i, row, k, stamp):
+        s, pub = sources[i]
+        vals = [row[col[f]] for f in s["features"]]
+        if nan_from <= k < nan_to:
+            vals = [math.nan] * len(vals)
+        if "tf" in s:
+            t_msg = TransformStamped()
+            t_msg.header.stamp = stamp
+            t_msg.header.frame_id = s["tf"]["parent"]
+            t_msg.child_frame_id = s["tf"]["child"]
+            t_msg.transform.translation.x, t_msg.transform.translation.y, t_msg.transform.translation.z = vals[:3]
+            if len(vals) == 7:
+                r = t_msg.transform.rotation
+                r.w, r.x, r.y, r.z = vals[3:]
+            else:
+                t_msg.transform.rotation.w = 1.0
+            pub.publish(TFMessage(transforms=[t_msg]))
+        elif s["type"] == "geometry_msgs/PoseStamped":
+            m = PoseStamped()
+            m.header.stamp = stamp
+            m.pose.position.x, m.pose.position.y, m.pose.position.z = vals[:3]
+            if len(vals) == 7:
+                m.pose.orientation.w, m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z = vals[3:]
+            else:
+                m.pose.orientation.w = 1.0
+            pub.publish(m)
+        elif s["type"] == "geometry_msgs/PointStamped":
+            m = PointStamped()
+            m.header.stamp = stamp
+            m.point.x, m.point.y, m.point.z = vals
+            pub.publish(m)
+        elif s["type"] == "sensor_msgs/JointState":
+            m = JointState(name=s["joints"], position=vals)
+            m.header.stamp = stamp
+            pub.publish(m)
+        elif s["type"] == "std_msgs/Bool":
+            pub.publish(Bool(data=vals[0] >= 0.5 if not math.isnan(vals[0]) else False))
+        else:
+            pub.publish(Float64(data=vals[0]))
+
     nan_from, nan_to = (int(v) for v in args.nan.split(":")) if args.nan else (-1, -1)
     first, last = args.from_sample, len(data) if args.to is None else args.to
     t_wall0 = time.time()
@@ -112,54 +154,30 @@ def feed(args):
         stamp = rospy.Time.from_sec((args.sim_time or 0.0) + t) if sim_time else rospy.Time.now()
         if sim_time:
             clock.publish(Clock(clock=stamp))
-            time.sleep(0.002)
+            time.sleep(0.003)
             if k == first:
                 start.publish(Empty())
                 time.sleep(0.05)
-        for i in order:
-            s, pub = sources[i]
-            vals = [row[col[f]] for f in s["features"]]
-            if nan_from <= k < nan_to:
-                vals = [math.nan] * len(vals)
-            if "tf" in s:
-                t_msg = TransformStamped()
-                t_msg.header.stamp = stamp
-                t_msg.header.frame_id = s["tf"]["parent"]
-                t_msg.child_frame_id = s["tf"]["child"]
-                t_msg.transform.translation.x, t_msg.transform.translation.y, t_msg.transform.translation.z = vals[:3]
-                if len(vals) == 7:
-                    r = t_msg.transform.rotation
-                    r.w, r.x, r.y, r.z = vals[3:]
-                else:
-                    t_msg.transform.rotation.w = 1.0
-                pub.publish(TFMessage(transforms=[t_msg]))
-            elif s["type"] == "geometry_msgs/PoseStamped":
-                m = PoseStamped()
-                m.header.stamp = stamp
-                m.pose.position.x, m.pose.position.y, m.pose.position.z = vals[:3]
-                if len(vals) == 7:
-                    m.pose.orientation.w, m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z = vals[3:]
-                else:
-                    m.pose.orientation.w = 1.0
-                pub.publish(m)
-            elif s["type"] == "geometry_msgs/PointStamped":
-                m = PointStamped()
-                m.header.stamp = stamp
-                m.point.x, m.point.y, m.point.z = vals
-                pub.publish(m)
-            elif s["type"] == "sensor_msgs/JointState":
-                m = JointState(name=s["joints"], position=vals)
-                m.header.stamp = stamp
-                pub.publish(m)
-            elif s["type"] == "std_msgs/Bool":
-                pub.publish(Bool(data=vals[0] >= 0.5 if not math.isnan(vals[0]) else False))
-            else:
-                pub.publish(Float64(data=vals[0]))
-            if sim_time and len(order) > 1 and i == order[-2]:
-                time.sleep(0.002)  # the trigger after every other source
+        for i in order[:-1]:
+            publish_source(i, row, k, stamp)
         if sim_time:
-            time.sleep(args.period)
+            # Lockstep: the trigger last, once the others had time to arrive; the step it causes
+            # publishes a status stamped with this sample's time. Without one (the trigger was
+            # handled before the clock), publish the trigger again: a step on the same time is
+            # ignored, so each sample is stepped exactly once.
+            time.sleep(0.003)
+            for attempt in range(40):
+                publish_source(order[-1], row, k, stamp)
+                wait_until = time.time() + 0.05
+                while time.time() < wait_until and not (rec.last_status is not None and abs(rec.last_status - stamp.to_sec()) < 1e-6):
+                    time.sleep(0.0005)
+                if rec.last_status is not None and abs(rec.last_status - stamp.to_sec()) < 1e-6:
+                    break
+            else:
+                sys.exit("ros_test_node: the executor did not step on sample %d" % k)
         else:
+            publish_source(order[-1], row, k, stamp)
+        if not sim_time:
             time.sleep(max(0.0, t_wall0 + (k - first + 1) / args.wall_rate - time.time()))
     time.sleep(0.3)
     rec.save(args.out)
