@@ -32,7 +32,7 @@ std::vector<Runner> add_ros_nodes(CLI::App& group) {
     sub->add_option("--tick-on", opt->tick_on,
                     "Step on each message of this source topic instead of the timer [param ~tick_on]");
     sub->add_option("--duration", opt->duration, "Exit after this many seconds of ROS time since the start (0: run on)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(in_range(0.0, 86400.0));
     sub->add_option("--node-name", opt->node_name, "The node's name")->capture_default_str();
     commands.emplace_back([sub, opt, age]() {
       if (!sub->parsed()) return;
@@ -56,9 +56,9 @@ std::vector<Runner> add_ros_nodes(CLI::App& group) {
     sub->add_flag("--start-jitter", opt->start_jitter, "Start each object uniformly within its scene jitter (seeded)");
     sub->add_option("--model", opt->model, "Model file: use its learned per-MP speed limits (by MP name)");
     sub->add_option("--max-speed", opt->max_speed, "Attractor speed limit (m/s; 0: the model's or the simulation's)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(in_range(0.0, 10.0));
     sub->add_option("--omega", opt->omega, "Attractor natural frequency (rad/s; 0: the simulation's)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(in_range(0.0, 100.0));
     sub->add_option("--wait", opt->wait, "Seconds to wait for the executor's publishers")
         ->check(positive_number())
         ->capture_default_str();
