@@ -85,9 +85,7 @@ class ExecutorNode {
     }
   }
 
-  bool finished() const {
-    return opt_.duration > 0.0 && t0_ >= 0.0 && ros::Time::now().toSec() - t0_ > opt_.duration;
-  }
+  bool finished() const { return opt_.duration > 0.0 && t0_ >= 0.0 && ros::Time::now().toSec() - t0_ > opt_.duration; }
 
   // One control tick at the current ROS time (sim time under use_sim_time).
   void tick() {
