@@ -18,7 +18,9 @@ std::vector<Runner> add_ros_nodes(CLI::App& group) {
     CLI::App* sub = ros->add_subcommand(
         "executor", "Run a model as a ROS node: the map's topics in, each flow's MP, goal and status out");
     sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
-    sub->add_option("--map", opt->map, "Topic map file (seqsync-topic-map; ros teach writes one)")->required();
+    sub->add_option("--map", opt->map, "Topic map file (seqsync-topic-map; ros teach writes one)")
+        ->type_name("MAP.json")
+        ->required();
     CLI::Option* age = sub->add_option("--max-age", opt->max_age,
                                        "Inputs older than this (s) hold every flow with status stale [param ~max_age]")
                            ->check(positive_number())
@@ -30,10 +32,11 @@ std::vector<Runner> add_ros_nodes(CLI::App& group) {
     sub->add_option("--rate", opt->rate, "Tick rate (Hz; default: the model's) [param ~rate]")
         ->check(positive_number());
     sub->add_option("--tick-on", opt->tick_on,
-                    "Step on each message of this source topic instead of the timer [param ~tick_on]");
+                    "Step on each message of this source topic instead of the timer [param ~tick_on]")
+        ->type_name("TOPIC");
     sub->add_option("--duration", opt->duration, "Exit after this many seconds of ROS time since the start (0: run on)")
         ->check(in_range(0.0, 86400.0));
-    sub->add_option("--node-name", opt->node_name, "The node's name")->capture_default_str();
+    sub->add_option("--node-name", opt->node_name, "The node's name")->type_name("NAME")->capture_default_str();
     commands.emplace_back([sub, opt, age]() {
       if (!sub->parsed()) return;
       opt->max_age_given = age->count() > 0;
@@ -62,7 +65,7 @@ std::vector<Runner> add_ros_nodes(CLI::App& group) {
     sub->add_option("--wait", opt->wait, "Seconds to wait for the executor's publishers")
         ->check(positive_number())
         ->capture_default_str();
-    sub->add_option("--node-name", opt->node_name, "The node's name")->capture_default_str();
+    sub->add_option("--node-name", opt->node_name, "The node's name")->type_name("NAME")->capture_default_str();
     sub->add_flag("--json", opt->json, "Print the outcome as JSON");
     commands.emplace_back([sub, opt]() {
       if (!sub->parsed()) return;
