@@ -36,7 +36,12 @@ struct Stream {
   Eigen::MatrixXd values;            // k x n, one column per sample
   Interpolation interpolation = Interpolation::linear;
   bool constant = false;  // one value for all time (a /tf_static transform): no start, end or gaps
+  // pose: the stamp of the first quaternion whose norm is off 1 by more than kQuaternionNormTolerance
+  // (not a rotation; tf2 refuses it too), -1 when none.
+  std::int64_t first_bad_rotation = -1;
 };
+
+inline constexpr double kQuaternionNormTolerance = 0.01;
 
 // A stream from samples in any order: sorted by stamp (stable), a later sample with the same stamp
 // replaces the earlier (a republished message), pose quaternions normalised and made
@@ -47,6 +52,10 @@ Stream make_stream(std::string name, const std::vector<std::int64_t>& stamps, co
 // A message at most this long after a sample time counts as at it for the hold (stamps written
 // from double seconds may round a nanosecond apart).
 inline constexpr std::int64_t kHoldToleranceNs = 1000;
+
+// The most samples one imported demonstration may have (docs/formats.md, "Limits"): 10,000,000,
+// 28 hours at 100 Hz.
+inline constexpr std::int64_t kMaxImportSamples = 10000000;
 
 // The sample times from `start` to `end` (ns, inclusive within kHoldToleranceNs) at `rate_hz`:
 // start + round(k * 1e9 / rate_hz).
@@ -122,7 +131,7 @@ std::vector<std::string> import_topics(const TopicMap& map, const BagImportConfi
 
 // One bag's demonstration (name: the bag's stem + ".csv"), its labels numbered with its own MP
 // names. `bag` names the bag in errors: InputError(bag, 0, "<topic>: what is wrong [at t=... s]"),
-// times counted from the demonstration's first sample.
+// times counted from the demonstration's first sample; ConfigError when `config` fails check().
 ParsedDemo demo_from_bag(const TopicMap& map, const BagContents& contents, const std::string& bag,
                          const BagImportConfig& config);
 
