@@ -776,7 +776,8 @@ const std::vector<Field<SkillModel>>& model_fields() {
        [](const JsonField& f, SkillModel& m) {
          m.task = task_from_json(f, "seqsync-demoset");
          check_keys(f, {"name", "rate_hz", "features", "flows"});
-         for (const JsonField& flow : f["flows"].items()) check_keys(flow, {"name", "controls"}, {"contacts"});
+         for (const JsonField& flow : f["flows"].items())
+           check_keys(flow, {"name", "controls"}, {"contacts", "commands"});
        },
        nullptr},
       {"approach", true, [](const SkillModel& m, json& o) { o["approach"] = to_string(m.approach); },

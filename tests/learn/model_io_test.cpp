@@ -60,6 +60,18 @@ TEST(ModelFile, RoundTripIsByteIdentical) {
   }
 }
 
+// A task with commands (a gripper flow's <flow>.grip, as the handover and tray scenes have) is
+// written into the model file's task and read back (seqsync reproduce and ros executor read it).
+TEST(ModelFile, TaskCommandsRoundTrip) {
+  SkillModel model = box_model(ClassifierType::sparse_lr);
+  model.task.flows[0].commands = {model.task.flows[0].controls.back()};
+  const std::string text = model_to_json(model);
+  const SkillModel back = parse_model_json(text, "model.json");
+  EXPECT_EQ(back.task.flows[0].commands, model.task.flows[0].commands);
+  EXPECT_TRUE(back.task.flows[1].commands.empty());
+  EXPECT_EQ(model_to_json(back), text);
+}
+
 // A looped set (the sawing task): repeating transitions are written with "repeats" / "max_per_demo"
 // and read back; the model file of a once-per-demonstration set keeps "occurrence": 1.
 TEST(ModelFile, LoopedModelRoundTrips) {
