@@ -19,8 +19,16 @@ if(SEQSYNC_BUILD_ROS)
   # sources that include ROS headers are C++17 (nodes.hpp, their interface, includes no ROS).
   set_target_properties(seqsync_rosnode PROPERTIES CXX_STANDARD 17)
   if(TARGET seqsync)
+    # seqsync parses `ros executor|sim` and runs seqsync-ros, the one program that links roscpp
+    # (app/ros_nodes.hpp): every other seqsync process starts without loading ROS.
     target_sources(seqsync PRIVATE ${PROJECT_SOURCE_DIR}/app/cmd_ros_nodes.cpp)
-    target_link_libraries(seqsync PRIVATE seqsync_rosnode)
     target_compile_definitions(seqsync PRIVATE SEQSYNC_WITH_ROS=1)
+    add_executable(seqsync-ros ${PROJECT_SOURCE_DIR}/app/ros_main.cpp ${PROJECT_SOURCE_DIR}/app/cmd_ros_nodes.cpp
+      ${PROJECT_SOURCE_DIR}/app/cli_common.cpp ${PROJECT_SOURCE_DIR}/app/cmd_teach.cpp)
+    target_link_libraries(seqsync-ros PRIVATE seqsync_rosnode seqsync::execute seqsync::teach seqsync::segment
+      seqsync::sim seqsync::eval CLI11::CLI11 nlohmann_json::nlohmann_json seqsync_warnings)
+    target_compile_definitions(seqsync-ros PRIVATE SEQSYNC_WITH_SIM=1 SEQSYNC_WITH_ROS=1)
+    add_dependencies(seqsync seqsync-ros)
+    install(TARGETS seqsync-ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endif()
