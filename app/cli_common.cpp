@@ -1,10 +1,15 @@
 #include "cli_common.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <new>
@@ -255,6 +260,39 @@ int run_reporting_errors(const Runner& run) {
     return 1;
   }
   return 0;
+}
+
+void save_imported(const DemoSet& set, const std::string& dir, bool force, const std::string& what) {
+  save_demo_set(set, dir, force);
+  log("imported " + counted(static_cast<long long>(set.demos.size()), what) + " (" +
+      counted(static_cast<long long>(set.task.features.size()), "feature") + ", " +
+      (set.labelled() ? "labelled from the manual segmentations" : "unlabelled") + ") to " + dir);
+}
+
+void run_companion_program(const std::string& program, const std::string& after) {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);  // st_size 0: read to the end
+  const std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::string> args;  // NUL-terminated arguments
+  for (size_t at = 0; at < cmdline.size();) {
+    const size_t end = std::min(cmdline.find('\0', at), cmdline.size());
+    args.push_back(cmdline.substr(at, end - at));
+    at = end + 1;
+  }
+  const auto from = args.empty() ? args.end() : std::find(args.begin() + 1, args.end(), after);
+  if (from == args.end()) throw MachineError("cannot find '" + after + "' in this process's command line");
+  args.erase(args.begin(), from + 1);
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw MachineError("cannot find the running executable (/proc/self/exe): " + ec.message());
+  std::string name = (exe.parent_path() / program).string();
+  std::vector<char*> argv{name.data()};
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  std::cerr.flush();
+  ::execv(name.c_str(), argv.data());
+  throw MachineError("cannot run " + name + ": " + std::strerror(errno) +
+                     " (it is built and installed next to seqsync)");
 }
 
 }  // namespace seqsync::cli

@@ -102,6 +102,16 @@ Runner add_view(CLI::App& app);
 Runner add_bench(CLI::App& app);
 Runner add_ros(CLI::App& app);  // the `ros` group (cmd_ros.cpp)
 
+// What every import writes: the set, atomically (refused when the folder exists unless --force),
+// and one log line ("imported 3 aloha episodes (16 features, unlabelled) to DIR").
+void save_imported(const DemoSet& set, const std::string& dir, bool force, const std::string& what);
+
+// Replaces this process by `program` (seqsync-ros, seqsync-hdf5: a program next to the running
+// executable that links a library seqsync itself does not load, so that every other seqsync
+// process starts without it) with the arguments that followed the first `after` on this process's
+// command line (/proc/self/cmdline). Only returns by throwing MachineError, when it cannot start.
+[[noreturn]] void run_companion_program(const std::string& program, const std::string& after);
+
 // Thrown by a command that ran and wrote its outputs but whose task failed (reproduce's outcome,
 // eval --require-success): "seqsync: task failed: ..." on stderr, exit code 3.
 class TaskFailed : public std::runtime_error {

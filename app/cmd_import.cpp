@@ -2,15 +2,12 @@
 // seqsync import hdf5 FILE.hdf5... -o DIR [--layout aloha|robomimic] [--rate HZ] [--gripper-threshold X] [--force]
 // seqsync import rosbag BAG... -o DIR --map MAP.json [--rate HZ] [--fill-gaps] [--max-gap S]
 //                      [--labels FLOW=TOPIC]... [--python PATH] [--force]
-#include <cmath>
-#include <cstdio>
-
 #include "cli_common.hpp"
+#include "import_hdf5.hpp"
 #include "seqsync/data/atomic_output.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/text_fields.hpp"
 #include "seqsync/ros/bag_import.hpp"
-#include "seqsync/segment/hdf5_import.hpp"
 #include "seqsync/segment/qualisys.hpp"
 
 namespace seqsync::cli {
@@ -23,23 +20,6 @@ struct Options {
   QualisysImportConfig config;
   bool force = false;
 };
-
-struct Hdf5Options {
-  std::vector<std::string> files;
-  std::string dir, layout = "aloha", gripper_closed = "low";
-  double gripper_threshold = std::nan("");
-  Hdf5ImportConfig config;
-  bool force = false;
-};
-
-// What every import writes: the set, atomically (refused when the folder exists unless --force),
-// and one log line.
-void save_imported(const DemoSet& set, const std::string& dir, bool force, const std::string& what) {
-  save_demo_set(set, dir, force);
-  log("imported " + counted(static_cast<long long>(set.demos.size()), what) + " (" +
-      counted(static_cast<long long>(set.task.features.size()), "feature") + ", " +
-      (set.labelled() ? "labelled from the manual segmentations" : "unlabelled") + ") to " + dir);
-}
 
 struct RosbagOptions {
   std::vector<std::string> bags, labels;
@@ -124,55 +104,14 @@ Runner add_import(CLI::App& app) {
     const std::vector<std::filesystem::path> files(opt->files.begin(), opt->files.end());
     save_imported(import_qualisys(files, opt->config), opt->dir, opt->force, "recording");
   };
-  CLI::App* hdf5 = sub->add_subcommand(
-      "hdf5",
-      "HDF5 episodes (ALOHA episode_N.hdf5, robomimic data/demo_N) in joint space: one flow per arm, its joints and "
-      "gripper as controls, its grasp as a 0/1 contact");
-  auto h = std::make_shared<Hdf5Options>();
-  hdf5->add_option("FILE", h->files, "HDF5 files (aloha: one episode each; robomimic: data/demo_N groups)")->required();
-  hdf5->add_option("-o,--output", h->dir, "Folder to write (task.json + CSVs)")->required();
-  hdf5->add_option("--layout", h->layout,
-                   "aloha: /observations/qpos T x 14 (left joints 0-5, gripper 6, right joints 7-12, gripper 13), "
-                   "one <stem>.csv per file; robomimic: data/demo_N/obs/robotR_joint_pos and robotR_gripper_qpos, "
-                   "one <stem>_demo_N.csv per demonstration")
-      ->check(CLI::IsMember({"aloha", "robomimic"}))
-      ->capture_default_str();
-  hdf5->add_option("--rate", h->config.rate_hz, "Sample rate in Hz, t = i / rate (default: aloha 50, robomimic 20)")
-      ->check(positive_number());
-  hdf5->add_option("--gripper-threshold", h->gripper_threshold,
-                   "Gripper signal at which the grasp closes (aloha: qpos 6 and 13; robomimic: mean |gripper_qpos|); "
-                   "default: midway between the set's extremes of each gripper")
-      ->type_name("X");
-  hdf5->add_option("--gripper-closed", h->gripper_closed,
-                   "Which end of the gripper signal is closed: low (ALOHA, parallel fingers) or high (Robotiq angles)")
-      ->check(CLI::IsMember({"low", "high"}))
-      ->capture_default_str();
-  hdf5->add_option("--gripper-hysteresis", h->config.gripper_hysteresis,
-                   "Half-width of the band around the threshold the signal must cross, as a fraction of the set's "
-                   "gripper range")
-      ->check(in_range(0, 0.49))
-      ->capture_default_str();
-  hdf5->add_flag("--force", h->force, "Replace an existing non-empty output folder");
+  // Parsed and checked here, run by seqsync-hdf5, the one program that links libhdf5 (import_hdf5.hpp).
+  const Runner run_hdf5 =
+      add_import_hdf5(*sub, [](const Hdf5Command&) { run_companion_program("seqsync-hdf5", "import"); });
   Runner run_rosbag = add_import_rosbag(sub);
-  return [run_qualisys, qualisys, h, hdf5, run_rosbag]() {
+  return [run_qualisys, qualisys, run_hdf5, run_rosbag]() {
     run_rosbag();
-    if (qualisys->parsed()) {
-      run_qualisys();
-      return;
-    }
-    if (!hdf5->parsed()) return;
-    h->config.layout = h->layout == "aloha" ? Hdf5Layout::aloha : Hdf5Layout::robomimic;
-    h->config.gripper_closed = h->gripper_closed == "low" ? GripperClosed::low : GripperClosed::high;
-    if (!std::isnan(h->gripper_threshold)) h->config.gripper_threshold = h->gripper_threshold;
-    if (std::string s = check(h->config); !s.empty()) throw ConfigError(s);
-    const std::vector<std::filesystem::path> files(h->files.begin(), h->files.end());
-    const DemoSet set = import_hdf5(files, h->config);
-    char rate[64];
-    std::snprintf(rate, sizeof(rate), " at %g Hz", set.task.rate_hz);
-    save_imported(set, h->dir, h->force, std::string(layout_name(h->config.layout)) + " episode");
-    log(std::string(layout_name(h->config.layout)) + ": " +
-        counted(static_cast<long long>(set.task.flows.size()), "flow") + rate +
-        (set.task.flows.size() == 1 ? " (one robot: no synchronisation points between flows)" : ""));
+    run_hdf5();
+    if (qualisys->parsed()) run_qualisys();
   };
 }
 

@@ -3,14 +3,6 @@
 // seqsync ros sim --scene NAME|FILE [--seed S] [--rate X] [--start-jitter] [--model MODEL.json]
 //   [--max-speed V] [--omega W] [--wait S] [--json]: exit 3 when the task failed.
 // The ROS 1 nodes (src/rosnode/, docs/ros.md); built with SEQSYNC_BUILD_ROS.
-#include <unistd.h>
-
-#include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 
 #include "ros_nodes.hpp"
 #include "seqsync/data/error.hpp"
@@ -87,37 +79,8 @@ std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run) {
 }
 
 RosNodeRunners ros_program_runners() {
-  const auto exec = []() {
-    // What followed `ros` on this process's command line: the subcommand and its arguments.
-    std::ifstream in("/proc/self/cmdline", std::ios::binary);  // st_size 0: read to the end
-    const std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::vector<std::string> args;
-    for (size_t at = 0; at < cmdline.size();) {
-      const size_t end = cmdline.find('\0', at);
-      args.push_back(cmdline.substr(at, end == std::string::npos ? std::string::npos : end - at));
-      at = end == std::string::npos ? cmdline.size() : end + 1;
-    }
-    const auto ros = std::find(args.begin() + (args.empty() ? 0 : 1), args.end(), "ros");
-    if (ros == args.end()) throw MachineError("cannot find the `ros` subcommand in /proc/self/cmdline");
-    args.erase(args.begin(), ros + 1);
-    std::error_code ec;
-    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (ec) throw MachineError("cannot find the running executable (/proc/self/exe): " + ec.message());
-    std::string name = (exe.parent_path() / "seqsync-ros").string();
-    std::vector<char*> argv_out{name.data()};
-    for (std::string& a : args) argv_out.push_back(a.data());
-    argv_out.push_back(nullptr);
-    std::cout.flush();
-    std::cerr.flush();
-    ::execv(name.c_str(), argv_out.data());
-    throw MachineError("cannot run " + name + ": " + std::strerror(errno) +
-                       " (seqsync ros executor|sim need the seqsync-ros program installed next to seqsync)");
-  };
-  return {[exec](const rosnode::ExecutorNodeOptions&) { exec(); },
-          [exec](const rosnode::SimNodeOptions&) -> bool {
-            exec();
-            return false;
-          }};
+  return {[](const rosnode::ExecutorNodeOptions&) { run_companion_program("seqsync-ros", "ros"); },
+          [](const rosnode::SimNodeOptions&) -> bool { run_companion_program("seqsync-ros", "ros"); }};
 }
 
 }  // namespace seqsync::cli

@@ -9,7 +9,7 @@ seqsync_test(segment_matching_test matching_test.cpp seqsync::segment)
 seqsync_test(segment_score_test score_test.cpp seqsync::segment)
 seqsync_test(segment_qualisys_test qualisys_test.cpp seqsync::segment)
 # Writes its HDF5 files with libhdf5's C API (found by src/segment/CMakeLists.txt).
-seqsync_test(segment_hdf5_import_test hdf5_import_test.cpp seqsync::segment ${HDF5_SERIAL_LIBRARY})
+seqsync_test(segment_hdf5_import_test hdf5_import_test.cpp seqsync::hdf5 ${HDF5_SERIAL_LIBRARY})
 target_include_directories(segment_hdf5_import_test PRIVATE ${HDF5_SERIAL_INCLUDE_DIR})
 # Acceptance on the real recordings in ../shared/data (skipped when absent, failing when CI=true).
 seqsync_test(segment_real_data_test real_data_test.cpp seqsync::segment)
