@@ -281,6 +281,10 @@ void run_companion_program(const std::string& program, const std::string& after)
   const auto from = args.empty() ? args.end() : std::find(args.begin() + 1, args.end(), after);
   if (from == args.end()) throw MachineError("cannot find '" + after + "' in this process's command line");
   args.erase(args.begin(), from + 1);
+  run_beside(program, std::move(args));
+}
+
+void run_beside(const std::string& program, std::vector<std::string> args) {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) throw MachineError("cannot find the running executable (/proc/self/exe): " + ec.message());
@@ -293,6 +297,18 @@ void run_companion_program(const std::string& program, const std::string& after)
   ::execv(name.c_str(), argv.data());
   throw MachineError("cannot run " + name + ": " + std::strerror(errno) +
                      " (it is built and installed next to seqsync)");
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line, like every other error; a CLI11 validator message names its option first.
+    std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  return std::nullopt;
 }
 
 }  // namespace seqsync::cli

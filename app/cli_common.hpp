@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -105,6 +106,15 @@ Runner add_ros(CLI::App& app);  // the `ros` group (cmd_ros.cpp)
 // What every import writes: the set, atomically (refused when the folder exists unless --force),
 // and one log line ("imported 3 aloha episodes (16 features, unlabelled) to DIR").
 void save_imported(const DemoSet& set, const std::string& dir, bool force, const std::string& what);
+
+// Parses the command line into `app`. Returns the exit code when the process is done: 0 after
+// --help or --version, 2 after a parse error (one line: "seqsync: error: ... (see --help)");
+// nothing when the command is to run.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
+
+// Replaces this process by `program` (a program next to the running executable) run with `args`.
+// Only returns by throwing MachineError, when it cannot start.
+[[noreturn]] void run_beside(const std::string& program, std::vector<std::string> args);
 
 // Replaces this process by `program` (seqsync-ros, seqsync-hdf5: a program next to the running
 // executable that links a library seqsync itself does not load, so that every other seqsync

@@ -39,12 +39,6 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.formatter(std::make_shared<cli::HelpFormatter>());
   const cli::Runner run = cli::add_import_hdf5(app, import);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const std::optional<int> done = cli::parse_command_line(app, argc, argv)) return *done;
   return cli::run_reporting_errors(run);
 }

@@ -48,14 +48,7 @@ int main(int argc, char** argv) {
 #if defined(SEQSYNC_WITH_SIM) || defined(SEQSYNC_WITH_ROS)
   add(cli::add_ros);
 #endif
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    // One line, like every other error; a CLI11 validator message names its option first.
-    std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const std::optional<int> done = cli::parse_command_line(app, argc, argv)) return *done;
   const int code = cli::run_reporting_errors([&]() {
     for (auto& [sub, run] : commands)
       if (sub->parsed()) run();

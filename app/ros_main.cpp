@@ -19,13 +19,7 @@ int main(int argc, char** argv) {
   app.formatter(std::make_shared<cli::HelpFormatter>());
   const std::vector<cli::Runner> commands =
       cli::add_ros_nodes(app, {rosnode::run_executor_node, rosnode::run_sim_node});
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const std::optional<int> done = cli::parse_command_line(app, argc, argv)) return *done;
   return cli::run_reporting_errors([&]() {
     for (const cli::Runner& run : commands) run();
   });

@@ -394,12 +394,6 @@ int main(int argc, char** argv) {
   CLI::App app{std::string(kBenchDescription) + " (the program behind `seqsync bench`)", "seqsync-bench"};
   BenchOptions opt;
   add_bench_options(&app, opt);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const std::optional<int> done = parse_command_line(app, argc, argv)) return *done;
   return run_reporting_errors([&]() { run_bench(&opt); });
 }
