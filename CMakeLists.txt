@@ -83,7 +83,7 @@ function(seqsync_add_stage name)
 endfunction()
 
 # Pipeline: data -> sequence -> sync -> learn -> execute; teach generates data.
-seqsync_add_stage(data SOURCES src/data/error.cpp src/data/demo_set.cpp src/data/csv.cpp src/data/task_json.cpp src/data/json_util.cpp src/data/json_field.cpp src/data/atomic_output.cpp src/data/goals.cpp src/data/text_fields.cpp src/data/parallel.cpp src/data/speed.cpp src/data/memory.cpp src/data/interrupt.cpp src/data/option_text.cpp
+seqsync_add_stage(data SOURCES src/data/error.cpp src/data/demo_set.cpp src/data/csv.cpp src/data/task_json.cpp src/data/json_util.cpp src/data/json_field.cpp src/data/atomic_output.cpp src/data/goals.cpp src/data/text_fields.cpp src/data/parallel.cpp src/data/speed.cpp src/data/memory.cpp src/data/page_buffer.cpp src/data/interrupt.cpp src/data/option_text.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE_DEPS Threads::Threads)
 seqsync_add_stage(sequence SOURCES src/sequence/sequence_graph.cpp DEPS seqsync::data)
 seqsync_add_stage(sync SOURCES src/sync/sync_points.cpp src/sync/order_constraints.cpp src/sync/sync_json.cpp

@@ -602,8 +602,25 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
 
   // The higher levels: one classifier per combination or phase on the global state, and per
   // phase and flow the lower level's node classifiers.
+  // The members of a sync group usually have the very same training data (the group's, on the
+  // global state) and the group's seed, so the very same classifier: it is trained once, for the
+  // first of them, and copied to the others (same_as: that first plan entry, or -1).
+  std::vector<NodeTrainingData> plan_data(plan.size());
+  std::vector<int> same_as(plan.size(), -1);
+  for (size_t j = 0; j < plan.size(); ++j) {
+    const TrainingJob& node = plan[j];
+    plan_data[j] = node_training_data(graphs[node.flow], node.node, graphs, with_sync ? &analysis : nullptr);
+    const auto& features = model.flows[node.flow].nodes[node.node].classifier.features;
+    for (size_t i = 0; i < j && same_as[j] < 0; ++i) {
+      const TrainingJob& first = plan[i];
+      if (same_as[i] < 0 && first.seed == node.seed && plan_data[i] == plan_data[j] &&
+          model.flows[first.flow].nodes[first.node].classifier.features == features)
+        same_as[j] = static_cast<int>(i);
+    }
+  }
   std::vector<Job> jobs;
-  for (size_t j = 0; j < plan.size(); ++j) jobs.push_back({Job::flow_node, static_cast<int>(j), 0, 0});
+  for (size_t j = 0; j < plan.size(); ++j)
+    if (same_as[j] < 0) jobs.push_back({Job::flow_node, static_cast<int>(j), 0, 0});
   CombinationGraph combinations;
   PhaseGraph phases;
   std::vector<std::vector<NodeTrainingData>> implicit_data;  // [flow][mp]: the lower level's labelling
@@ -667,8 +684,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
     switch (job.kind) {
       case Job::flow_node: {
         const TrainingJob& node = plan[static_cast<size_t>(job.index)];
-        train(node_training_data(graphs[node.flow], node.node, graphs, with_sync ? &analysis : nullptr),
-              model.flows[node.flow].nodes[node.node].classifier, node.seed);
+        train(plan_data[static_cast<size_t>(job.index)], model.flows[node.flow].nodes[node.node].classifier, node.seed);
         return;
       }
       case Job::combination: {
@@ -694,6 +710,11 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       }
     }
   });
+  for (size_t j = 0; j < plan.size(); ++j) {
+    if (same_as[j] < 0) continue;
+    const TrainingJob& first = plan[static_cast<size_t>(same_as[j])];
+    model.flows[plan[j].flow].nodes[plan[j].node].classifier = model.flows[first.flow].nodes[first.node].classifier;
+  }
   return model;
 }
 

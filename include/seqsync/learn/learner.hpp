@@ -49,6 +49,7 @@ struct NodeTrainingData {
   // after it that stay within the quiet tolerance of it. Set on the data after a switch that
   // closes a loop, whose next MP covers the ground of this one (a Pull after a Push).
   std::vector<std::uint8_t> quiet_head;
+  friend bool operator==(const NodeTrainingData&, const NodeTrainingData&) = default;
 };
 
 // Builds the training data of node `node` of graph `g` (Algorithm 3's replacement step when

@@ -32,6 +32,7 @@ struct SampleRange {
   int begin = 0;
   int end = 0;
   int size() const { return end - begin; }
+  friend bool operator==(const SampleRange&, const SampleRange&) = default;
 };
 
 // One occurrence of a transition in one demonstration.

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "cross_validation.hpp"
+#include "seqsync/data/page_buffer.hpp"
 
 namespace seqsync {
 namespace {
@@ -69,14 +70,17 @@ constexpr int kMaxPrecomputedSamples = 1500;
 // bit for bit libsvm's; the sums of one sample against all others run side by side over the
 // features (a transposed copy of the samples), which vectorises without changing any one sum's
 // order. Both kernels are symmetric in i and j (the same terms in the same order).
+// The three tables (about 9 MB at 600 samples) live in one PageBuffer: filled once per
+// classifier, they would otherwise cost more in page faults than in arithmetic.
 struct PrecomputedKernel {
   const int m;
   const std::size_t stride;  // nodes per row, m + 2
-  std::unique_ptr<svm_node[]> nodes;
+  PageBuffer memory;
+  svm_node* nodes;
   std::vector<svm_node*> rows;
   // The lower triangles (j <= i, at i (i + 1) / 2 + j) of what does not depend on gamma:
-  std::vector<double> bracket;   // |x_i|^2 + |x_j|^2 - 2 x_i . x_j, as kernel_rbf computes it
-  std::vector<double> distance;  // sum_f (x_if - x_jf)^2, as k_function computes it
+  double* bracket;   // |x_i|^2 + |x_j|^2 - 2 x_i . x_j, as kernel_rbf computes it
+  double* distance;  // sum_f (x_if - x_jf)^2, as k_function computes it
 
   static std::size_t at(int i, int j) {  // j <= i
     return static_cast<std::size_t>(i) * static_cast<std::size_t>(i + 1) / 2 + static_cast<std::size_t>(j);
@@ -85,10 +89,11 @@ struct PrecomputedKernel {
   explicit PrecomputedKernel(const TrainingSet& set)
       : m(set.size()),
         stride(static_cast<std::size_t>(m) + 2),
-        nodes(new svm_node[static_cast<std::size_t>(m) * stride]),
+        memory(static_cast<std::size_t>(m) * stride * sizeof(svm_node) + 2 * at(m, 0) * sizeof(double)),
+        nodes(static_cast<svm_node*>(memory.data())),
         rows(static_cast<std::size_t>(m)),
-        bracket(at(m, 0)),
-        distance(at(m, 0)) {
+        bracket(reinterpret_cast<double*>(nodes + static_cast<std::size_t>(m) * stride)),
+        distance(bracket + at(m, 0)) {
     const int p = set.p;
     const auto M = static_cast<std::size_t>(m);
     std::vector<double> features(static_cast<std::size_t>(p) * M);  // p x m: feature f of sample j at f * m + j
@@ -102,7 +107,7 @@ struct PrecomputedKernel {
     }
     std::vector<double> dot(M), dist(M);
     for (int i = 0; i < m; ++i) {
-      svm_node* row = nodes.get() + static_cast<std::size_t>(i) * stride;
+      svm_node* row = nodes + static_cast<std::size_t>(i) * stride;
       rows[static_cast<std::size_t>(i)] = row;
       row[0] = svm_node{0, static_cast<double>(i + 1)};
       for (int j = 0; j < m; ++j) row[j + 1] = svm_node{j + 1, 0.0};
@@ -120,8 +125,8 @@ struct PrecomputedKernel {
           dist[static_cast<std::size_t>(j)] += d * d;
         }
       }
-      double* const b = bracket.data() + at(i, 0);
-      double* const q = distance.data() + at(i, 0);
+      double* const b = bracket + at(i, 0);
+      double* const q = distance + at(i, 0);
       for (int j = 0; j < n; ++j) {
         b[j] = square[static_cast<std::size_t>(i)] + square[static_cast<std::size_t>(j)] - 2 * dot[j];
         q[j] = dist[j];
@@ -137,7 +142,7 @@ struct PrecomputedKernel {
       const int i1 = std::min(i0 + kTile, m);
       for (int j0 = 0; j0 <= i0; j0 += kTile) {
         for (int i = i0; i < i1; ++i) {
-          const double* const b = bracket.data() + at(i, 0);
+          const double* const b = bracket + at(i, 0);
           svm_node* const row = rows[static_cast<std::size_t>(i)] + 1;
           const int j1 = std::min(j0 + kTile, i + 1);
           for (int j = j0; j < j1; ++j) {
