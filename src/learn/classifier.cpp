@@ -216,17 +216,35 @@ void silence_libraries() {
   });
 }
 
-FeatureScaling fit_feature_scaling(const Eigen::MatrixXd& X) {
+FeatureScaling fit_feature_scaling(const Eigen::MatrixXd& X) { return fit_feature_scaling({&X}, X.rows()); }
+
+// Each feature's sums add the samples one after the other, the first sample first (Eigen's
+// reduction of a matrix row: the mean is that sum over n, the variance the same of the squared
+// deviations over n), all features side by side in one pass over each column.
+FeatureScaling fit_feature_scaling(const std::vector<const Eigen::MatrixXd*>& blocks, Eigen::Index P) {
   FeatureScaling s;
-  const Eigen::Index P = X.rows(), n = X.cols();
   s.mean = Eigen::VectorXd::Zero(P);
   s.scale = Eigen::VectorXd::Ones(P);
+  Eigen::Index n = 0;
+  for (const Eigen::MatrixXd* b : blocks) n += b->cols();
   if (n == 0) return s;
+  Eigen::VectorXd sum(P);
+  bool first = true;
+  for (const Eigen::MatrixXd* b : blocks)
+    for (Eigen::Index i = 0; i < b->cols(); ++i) {
+      if (first)
+        sum = b->col(i);
+      else
+        sum += b->col(i);
+      first = false;
+    }
+  const Eigen::VectorXd mean = sum / static_cast<double>(n);
+  Eigen::VectorXd squares = Eigen::VectorXd::Zero(P);
+  for (const Eigen::MatrixXd* b : blocks)
+    for (Eigen::Index i = 0; i < b->cols(); ++i) squares.array() += (b->col(i) - mean).array().square();
   for (Eigen::Index f = 0; f < P; ++f) {
-    const double mu = X.row(f).mean();
-    const double var = (X.row(f).array() - mu).square().sum() / static_cast<double>(n);
-    const double sd = std::sqrt(var);
-    s.mean[f] = mu;
+    const double sd = std::sqrt(squares[f] / static_cast<double>(n));
+    s.mean[f] = mean[f];
     s.scale[f] = sd < kMinScale ? 1.0 : sd;
   }
   return s;

@@ -367,15 +367,9 @@ TransitionClassifier train_on(const DemoSet& set, const NodeTrainingData& data, 
 // The mean and spread of every feature over all samples of the set; with `metric`, the positions
 // share one spread (ClassifierConfig::metric_positions).
 FeatureScaling set_scaling(const DemoSet& set, bool metric) {
-  Eigen::Index n = 0;
-  for (const auto& d : set.demos) n += d.F.cols();
-  Eigen::MatrixXd all(static_cast<Eigen::Index>(set.task.features.size()), n);
-  Eigen::Index col = 0;
-  for (const auto& d : set.demos) {
-    all.middleCols(col, d.F.cols()) = d.F;
-    col += d.F.cols();
-  }
-  FeatureScaling s = fit_feature_scaling(all);
+  std::vector<const Eigen::MatrixXd*> demos;
+  for (const auto& d : set.demos) demos.push_back(&d.F);
+  FeatureScaling s = fit_feature_scaling(demos, static_cast<Eigen::Index>(set.task.features.size()));
   if (!metric) return s;
   std::vector<bool> contact(set.task.features.size(), false);
   for (const FlowSpec& f : set.task.flows)
@@ -560,18 +554,12 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   if (uses_sync_points(config.approach) && !analysis.groups.empty())
     model.stall_after = config.stall_after > 0.0 ? config.stall_after : default_stall_after(set, analysis);
   model.provenance.seqsync_version = kVersion;
-  model.provenance.input_hash = hex64(content_hash(set));
   model.provenance.demonstrations = static_cast<int>(set.demos.size());
-  training_range(set, model.feature_min, model.feature_max);
   const bool with_sync = uses_sync_points(config.approach);
   if (with_sync) model.sync_groups = analysis.groups;
   if (with_sync && config.order_constraints) model.order_constraints = analysis.order_constraints;
 
-  const FeatureScaling scaling = set_scaling(set, config.classifier.metric_positions);
-  const Eigen::VectorXd noise = noise_levels(set);
-  const FeatureScaling* fixed = config.classifier.set_scaling ? &scaling : nullptr;
-
-  // Graph structure, goals and each node's features; every classifier starts terminal.
+  // Graph structure and each node's features; every classifier starts terminal.
   const std::vector<TrainingJob> plan = training_plan(graphs, analysis, config);
   for (const auto& g : graphs) {
     ModelFlow flow;
@@ -582,10 +570,6 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       node.mp = g.mp_names[n.mp];
       node.initial_count = n.initial_count;
       node.successors = n.successors;
-      const MpGoal goal = estimate_goal(set, g, n);
-      node.goal = goal.goal;
-      node.goal_frame = goal.frame;
-      node.max_speed = estimate_speed(set, g, n);
       if (n.initial_count > g.nodes[best_initial].initial_count) best_initial = n.mp;
       bool in_group = false;
       for (const TrainingJob& job : plan)
@@ -599,6 +583,28 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       flow.transitions.push_back({t.id, t.demonstrations, t.mean_time(), t.max_per_demo});
     model.flows.push_back(std::move(flow));
   }
+
+  // The set-wide statistics and each node's goal and speed depend on the set alone: computed side
+  // by side, each into its own place (the largest first).
+  FeatureScaling scaling;
+  Eigen::VectorXd noise;
+  std::vector<std::function<void()>> statistics = {
+      [&] { model.provenance.input_hash = hex64(content_hash(set)); },
+      [&] { scaling = set_scaling(set, config.classifier.metric_positions); },
+      [&] { noise = noise_levels(set); },
+      [&] { training_range(set, model.feature_min, model.feature_max); },
+  };
+  for (const auto& g : graphs)
+    for (const auto& n : g.nodes)
+      statistics.push_back([&set, &g, &n, &node = model.flows[g.flow].nodes[n.mp]] {
+        const MpGoal goal = estimate_goal(set, g, n);
+        node.goal = goal.goal;
+        node.goal_frame = goal.frame;
+        node.max_speed = estimate_speed(set, g, n);
+      });
+  run_parallel(static_cast<int>(statistics.size()), config.threads,
+               [&](int i) { statistics[static_cast<size_t>(i)](); });
+  const FeatureScaling* fixed = config.classifier.set_scaling ? &scaling : nullptr;
 
   // The higher levels: one classifier per combination or phase on the global state, and per
   // phase and flow the lower level's node classifiers.

@@ -113,6 +113,9 @@ struct FeatureScaling {
 // The mean and population standard deviation of every row of X (P x n); a (near) constant row
 // gets scale 1.
 FeatureScaling fit_feature_scaling(const Eigen::MatrixXd& X);
+// The same over the columns of `blocks` (each P x n_b) in order, as if they were one matrix: the
+// demonstrations of a set, without copying them. Bit for bit the single matrix's result.
+FeatureScaling fit_feature_scaling(const std::vector<const Eigen::MatrixXd*>& blocks, Eigen::Index P);
 
 // Checks a config; returns an empty string when valid, otherwise what is wrong.
 std::string check(const ClassifierConfig& config);
