@@ -1,6 +1,8 @@
 // seqsync: the command-line tool, a thin layer over the library.
 // Exit codes: 0 success, 2 bad input or configuration, 1 a failing machine or any other failure
 // (run_reporting_errors, cli_common.hpp), 130 and 143 interrupted by SIGINT and SIGTERM.
+#include <malloc.h>
+
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -12,6 +14,11 @@
 
 int main(int argc, char** argv) {
   using namespace seqsync;
+  // Blocks up to 32 MiB come from the heap, and freed memory stays in the process for the next
+  // block: learn, eval and demo allocate and free blocks of that size all along, and a fresh page
+  // costs a fault (about 10 us each on the CI's virtual machines; docs/performance.md).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // First, before any thread starts: SIGINT and SIGTERM remove temporary outputs (exit 130, 143).
   install_interrupt_handling();
   seqsync::silence_libraries();

@@ -145,10 +145,17 @@ std::uintmax_t require_regular_file(const fs::path& path, std::uintmax_t max_byt
 }
 
 std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+  std::string text;
+  read_file_into(path, text, max_bytes);
+  return text;
+}
+
+void read_file_into(const fs::path& path, std::string& text, std::uintmax_t max_bytes) {
   std::uintmax_t size = 0;
   const int fd = open_regular_file(path, max_bytes, size);
   const Descriptor closer{fd};
-  std::string text(static_cast<size_t>(size), '\0');
+  text.clear();
+  text.resize(static_cast<size_t>(size));
   size_t done = 0;
   while (done < text.size()) {
     const ssize_t got = ::read(fd, text.data() + done, text.size() - done);
@@ -158,7 +165,6 @@ std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
     done += static_cast<size_t>(got);
   }
   text.resize(done);
-  return text;
 }
 
 DemoSet load_demo_set(const fs::path& dir, int threads) {
@@ -194,10 +200,14 @@ DemoSet load_demo_set(const fs::path& dir, int threads) {
   // gives the ids, the set and the error of reading the files one after the other.
   std::vector<ParsedDemo> parsed(names.size());
   std::vector<std::exception_ptr> failure(names.size());
-  run_parallel(static_cast<int>(names.size()), threads, [&](int i) {
+  // Each thread reads into its own buffer, kept from file to file: fresh memory costs page faults.
+  std::vector<std::string> buffers(static_cast<size_t>(parallel_workers(static_cast<int>(names.size()), threads)));
+  run_parallel_with_worker(static_cast<int>(names.size()), threads, [&](int i, int worker) {
     const fs::path path = dir / names[static_cast<size_t>(i)];
     try {
-      parsed[static_cast<size_t>(i)] = parse_demo_csv(read_file(path), path.string(), set.task);
+      std::string& text = buffers[static_cast<size_t>(worker)];
+      read_file_into(path, text);
+      parsed[static_cast<size_t>(i)] = parse_demo_csv(text, path.string(), set.task);
     } catch (...) {
       failure[static_cast<size_t>(i)] = std::current_exception();
     }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <deque>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -403,8 +404,23 @@ TransitionClassifier untrained(const Task& task) {
 // MP within a phase (index: the plan entry, combination or phase).
 struct Job {
   enum Kind { flow_node, combination, phase, phase_mp } kind;
-  int index, flow, mp;  // phase_mp: flow and the position in the phase flow's mps
+  int index, flow, mp;              // phase_mp: flow and the position in the phase flow's mps
+  const NodeTrainingData* data{};  // its training data, before the labelling rules
 };
+
+// A job's expected share of the training time, to start the longest first: the square of the
+// samples its classifier keeps (each class at most `cap`), as its kernel tables and solver grow.
+double expected_cost(const NodeTrainingData& data, int cap) {
+  std::vector<std::pair<int, long long>> per_class;
+  for (size_t r = 0; r < data.ranges.size(); ++r) {
+    auto it = std::find_if(per_class.begin(), per_class.end(), [&](const auto& c) { return c.first == data.classes[r]; });
+    if (it == per_class.end()) it = per_class.insert(per_class.end(), {data.classes[r], 0});
+    it->second += data.ranges[r].size();
+  }
+  double kept = 0.0;
+  for (const auto& c : per_class) kept += static_cast<double>(cap > 0 ? std::min<long long>(c.second, cap) : c.second);
+  return kept * kept;
+}
 
 std::string hex64(std::uint64_t v) {
   char buf[17];
@@ -584,14 +600,19 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
     model.flows.push_back(std::move(flow));
   }
 
-  // The set-wide statistics and each node's goal and speed depend on the set alone: computed side
-  // by side, each into its own place (the largest first).
+  // The set-wide statistics and each node's goal and speed depend on the set alone. The scaling
+  // and the noise levels are needed by the training, first; the others share the training's pool
+  // (below). Each result goes to its own place.
   FeatureScaling scaling;
   Eigen::VectorXd noise;
-  std::vector<std::function<void()>> statistics = {
-      [&] { model.provenance.input_hash = hex64(content_hash(set)); },
+  const std::vector<std::function<void()>> first = {
       [&] { scaling = set_scaling(set, config.classifier.metric_positions); },
       [&] { noise = noise_levels(set); },
+  };
+  run_parallel(static_cast<int>(first.size()), config.threads, [&](int i) { first[static_cast<size_t>(i)](); });
+  const FeatureScaling* fixed = config.classifier.set_scaling ? &scaling : nullptr;
+  std::vector<std::function<void()>> statistics = {
+      [&] { model.provenance.input_hash = hex64(content_hash(set)); },
       [&] { training_range(set, model.feature_min, model.feature_max); },
   };
   for (const auto& g : graphs)
@@ -602,9 +623,6 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
         node.goal_frame = goal.frame;
         node.max_speed = estimate_speed(set, g, n);
       });
-  run_parallel(static_cast<int>(statistics.size()), config.threads,
-               [&](int i) { statistics[static_cast<size_t>(i)](); });
-  const FeatureScaling* fixed = config.classifier.set_scaling ? &scaling : nullptr;
 
   // The higher levels: one classifier per combination or phase on the global state, and per
   // phase and flow the lower level's node classifiers.
@@ -626,10 +644,11 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   }
   std::vector<Job> jobs;
   for (size_t j = 0; j < plan.size(); ++j)
-    if (same_as[j] < 0) jobs.push_back({Job::flow_node, static_cast<int>(j), 0, 0});
+    if (same_as[j] < 0) jobs.push_back({Job::flow_node, static_cast<int>(j), 0, 0, &plan_data[j]});
   CombinationGraph combinations;
   PhaseGraph phases;
   std::vector<std::vector<NodeTrainingData>> implicit_data;  // [flow][mp]: the lower level's labelling
+  std::deque<NodeTrainingData> phase_mp_data;                 // each phase_mp job's (stable addresses)
   if (config.approach == Approach::combination) {
     combinations = build_combination_graph(set);
     for (size_t h = 0; h < combinations.combinations.size(); ++h) {
@@ -638,7 +657,8 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       node.initial_count = combinations.initial_count[h];
       node.successors = combinations.successors[h];
       node.classifier = untrained(set.task);
-      if (!node.successors.empty()) jobs.push_back({Job::combination, static_cast<int>(h), 0, 0});
+      if (!node.successors.empty())
+        jobs.push_back({Job::combination, static_cast<int>(h), 0, 0, &combinations.training[h]});
       model.combinations.push_back(std::move(node));
       if (combinations.initial_count[h] > combinations.initial_count[model.combination_initial])
         model.combination_initial = static_cast<int>(h);
@@ -658,19 +678,21 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
       node.initial_count = phases.initial_count[p];
       node.successors = phases.successors[p];
       node.classifier = untrained(set.task);
-      if (!node.successors.empty()) jobs.push_back({Job::phase, static_cast<int>(p), 0, 0});
+      if (!node.successors.empty()) jobs.push_back({Job::phase, static_cast<int>(p), 0, 0, &phases.training[p]});
       for (size_t c = 0; c < graphs.size(); ++c) {
         PhaseFlow flow;
         flow.entry = phase.entry[c];
         for (int mp : phase.mps[c]) {
           PhaseMp m;
           m.mp = mp;
-          m.successors =
-              phase_node_data(implicit_data[c][static_cast<size_t>(mp)], graphs[c].nodes[mp], phase).successors;
+          PhaseNodeData data = phase_node_data(implicit_data[c][static_cast<size_t>(mp)], graphs[c].nodes[mp], phase);
+          m.successors = std::move(data.successors);
           m.classifier = untrained(set.task);
-          if (!m.successors.empty())
-            jobs.push_back(
-                {Job::phase_mp, static_cast<int>(p), static_cast<int>(c), static_cast<int>(flow.mps.size())});
+          if (!m.successors.empty()) {
+            phase_mp_data.push_back(std::move(data.training));
+            jobs.push_back({Job::phase_mp, static_cast<int>(p), static_cast<int>(c), static_cast<int>(flow.mps.size()),
+                            &phase_mp_data.back()});
+          }
           flow.mps.push_back(std::move(m));
         }
         node.flows.push_back(std::move(flow));
@@ -681,37 +703,41 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
     }
   }
 
-  // Training, in parallel; each result depends only on its job's data and seed.
-  run_parallel(static_cast<int>(jobs.size()), config.threads, [&](int j) {
+  // Training, in parallel, the longest expected first, then the statistics (short) fill the gaps;
+  // each result depends only on its job's data and seed.
+  std::stable_sort(jobs.begin(), jobs.end(), [&](const Job& a, const Job& b) {
+    const int cap = config.classifier.max_samples_per_class;
+    return expected_cost(*a.data, cap) > expected_cost(*b.data, cap);
+  });
+  const int trainings = static_cast<int>(jobs.size());
+  run_parallel(trainings + static_cast<int>(statistics.size()), config.threads, [&](int j) {
+    if (j >= trainings) return statistics[static_cast<size_t>(j - trainings)]();
     const Job& job = jobs[static_cast<size_t>(j)];
-    const auto train = [&](const NodeTrainingData& data, TransitionClassifier& out, std::uint64_t seed) {
-      out = train_on(set, data, out.features, config, seed, scaling, noise, fixed);
+    const auto train = [&](TransitionClassifier& out, std::uint64_t seed) {
+      out = train_on(set, *job.data, out.features, config, seed, scaling, noise, fixed);
     };
     switch (job.kind) {
       case Job::flow_node: {
         const TrainingJob& node = plan[static_cast<size_t>(job.index)];
-        train(plan_data[static_cast<size_t>(job.index)], model.flows[node.flow].nodes[node.node].classifier, node.seed);
+        train(model.flows[node.flow].nodes[node.node].classifier, node.seed);
         return;
       }
       case Job::combination: {
         const auto h = static_cast<size_t>(job.index);
-        train(combinations.training[h], model.combinations[h].classifier, derive_seed(config.seed, kHierarchySeeds, h));
+        train(model.combinations[h].classifier, derive_seed(config.seed, kHierarchySeeds, h));
         return;
       }
       case Job::phase: {
         const auto p = static_cast<size_t>(job.index);
-        train(phases.training[p], model.phases[p].classifier, derive_seed(config.seed, kPhaseSeeds, p));
+        train(model.phases[p].classifier, derive_seed(config.seed, kPhaseSeeds, p));
         return;
       }
       case Job::phase_mp: {
         const auto p = static_cast<size_t>(job.index);
         PhaseMp& m = model.phases[p].flows[static_cast<size_t>(job.flow)].mps[static_cast<size_t>(job.mp)];
-        const PhaseNodeData data =
-            phase_node_data(implicit_data[static_cast<size_t>(job.flow)][static_cast<size_t>(m.mp)],
-                            graphs[job.flow].nodes[m.mp], phases.phases[p]);
         // The seed stream of (phase, flow, MP): flow and MP share the second word.
         const std::uint64_t flow_mp = (static_cast<std::uint64_t>(job.flow) << 32) | static_cast<std::uint64_t>(m.mp);
-        train(data.training, m.classifier, derive_seed(config.seed, kPhaseMpSeeds, p, flow_mp));
+        train(m.classifier, derive_seed(config.seed, kPhaseMpSeeds, p, flow_mp));
         return;
       }
     }

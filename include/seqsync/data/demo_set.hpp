@@ -106,6 +106,9 @@ inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{1} << 30;
 // be read, is not a regular file (a folder, a device, a FIFO or a socket: never opened for reading
 // in a way that could block) or is larger.
 std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxInputFileBytes);
+// The same into `text`, whose memory is reused (read one file after another into one buffer).
+void read_file_into(const std::filesystem::path& path, std::string& text,
+                    std::uintmax_t max_bytes = kMaxInputFileBytes);
 
 // ---- writing ----
 

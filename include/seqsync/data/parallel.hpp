@@ -12,4 +12,11 @@ namespace seqsync {
 // threads as asked, the jobs run on those that did start (at least the calling thread).
 void run_parallel(int count, int threads, const std::function<void(int)>& job);
 
+// The number of threads run_parallel(count, threads, ...) uses at most: worker ids are below it.
+int parallel_workers(int count, int threads);
+
+// run_parallel, telling each job which thread runs it (0 <= worker < parallel_workers(count,
+// threads)): for scratch memory kept per thread from job to job, such as a read buffer.
+void run_parallel_with_worker(int count, int threads, const std::function<void(int job, int worker)>& job);
+
 }  // namespace seqsync
