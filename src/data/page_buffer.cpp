@@ -52,7 +52,8 @@ PageBuffer::PageBuffer(std::size_t bytes) {
     int best = -1;
     for (int i = 0; i < s.count; ++i) {
       const Mapping& m = s.kept[static_cast<std::size_t>(i)];
-      if (m.size >= usable && m.size / 2 <= usable && (best < 0 || m.size < s.kept[static_cast<std::size_t>(best)].size))
+      if (m.size >= usable && m.size / 2 <= usable &&
+          (best < 0 || m.size < s.kept[static_cast<std::size_t>(best)].size))
         best = i;
     }
     if (best >= 0) {

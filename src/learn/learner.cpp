@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <array>
-#include <deque>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <functional>
 #include <limits>
 
@@ -404,7 +404,7 @@ TransitionClassifier untrained(const Task& task) {
 // MP within a phase (index: the plan entry, combination or phase).
 struct Job {
   enum Kind { flow_node, combination, phase, phase_mp } kind;
-  int index, flow, mp;              // phase_mp: flow and the position in the phase flow's mps
+  int index, flow, mp;             // phase_mp: flow and the position in the phase flow's mps
   const NodeTrainingData* data{};  // its training data, before the labelling rules
 };
 
@@ -413,7 +413,8 @@ struct Job {
 double expected_cost(const NodeTrainingData& data, int cap) {
   std::vector<std::pair<int, long long>> per_class;
   for (size_t r = 0; r < data.ranges.size(); ++r) {
-    auto it = std::find_if(per_class.begin(), per_class.end(), [&](const auto& c) { return c.first == data.classes[r]; });
+    auto it =
+        std::find_if(per_class.begin(), per_class.end(), [&](const auto& c) { return c.first == data.classes[r]; });
     if (it == per_class.end()) it = per_class.insert(per_class.end(), {data.classes[r], 0});
     it->second += data.ranges[r].size();
   }
@@ -648,7 +649,7 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   CombinationGraph combinations;
   PhaseGraph phases;
   std::vector<std::vector<NodeTrainingData>> implicit_data;  // [flow][mp]: the lower level's labelling
-  std::deque<NodeTrainingData> phase_mp_data;                 // each phase_mp job's (stable addresses)
+  std::deque<NodeTrainingData> phase_mp_data;                // each phase_mp job's (stable addresses)
   if (config.approach == Approach::combination) {
     combinations = build_combination_graph(set);
     for (size_t h = 0; h < combinations.combinations.size(); ++h) {

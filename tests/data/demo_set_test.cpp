@@ -383,6 +383,27 @@ TEST_F(DemoSetTest, ParallelLoadEqualsSequentialRead) {
   }
 }
 
+// One buffer read into again and again (the loader's per-thread buffer) holds exactly the last
+// file: a shorter file after a longer one leaves nothing of the longer behind.
+TEST_F(DemoSetTest, ReadFileIntoReusesTheBufferAndHoldsExactlyTheFile) {
+  fs::create_directories(dir_);
+  const std::string long_text(300000, 'x'), short_text = "t,a\n0,1\n";
+  write(dir_ / "long.csv", long_text);
+  write(dir_ / "short.csv", short_text);
+  write(dir_ / "empty.csv", "");
+  std::string buffer;
+  read_file_into(dir_ / "long.csv", buffer);
+  EXPECT_EQ(buffer, long_text);
+  const std::size_t capacity = buffer.capacity();
+  read_file_into(dir_ / "short.csv", buffer);
+  EXPECT_EQ(buffer, short_text);
+  EXPECT_EQ(buffer.capacity(), capacity) << "the memory is kept";
+  read_file_into(dir_ / "empty.csv", buffer);
+  EXPECT_EQ(buffer, "");
+  EXPECT_EQ(read_file(dir_ / "short.csv"), short_text);
+  EXPECT_THROW(read_file_into(dir_ / "missing.csv", buffer), InputError);
+}
+
 // The error of a defective set is the first bad file's in name order, however the files are
 // spread over the threads: a parse error, or a file without labels after labelled ones.
 TEST_F(DemoSetTest, ParallelLoadReportsTheFirstBadFile) {

@@ -42,6 +42,35 @@ TEST(RunParallel, FirstFailureRethrownAfterAllJobs) {
   EXPECT_EQ(ran.load(), 20);
 }
 
+// Worker ids name threads: below parallel_workers, and never two jobs at once on one id (each
+// job marks its worker busy, and a second job on a busy worker would see the mark).
+TEST(RunParallel, WorkerIdsAreBelowTheCountAndNeverShared) {
+  EXPECT_EQ(parallel_workers(0, 4), 1);
+  EXPECT_EQ(parallel_workers(3, 8), 3);
+  EXPECT_EQ(parallel_workers(100, 2), 2);
+  EXPECT_GE(parallel_workers(100, 0), 1);
+  for (int threads : {0, 1, 2, 5}) {
+    const int workers = parallel_workers(200, threads);
+    std::vector<std::atomic<int>> busy(static_cast<size_t>(workers));
+    std::vector<std::atomic<int>> runs(200);
+    std::atomic<int> overlaps{0}, out_of_range{0};
+    run_parallel_with_worker(200, threads, [&](int j, int worker) {
+      if (worker < 0 || worker >= workers) {
+        out_of_range++;
+        return;
+      }
+      if (busy[static_cast<size_t>(worker)].exchange(1) != 0) overlaps++;
+      runs[static_cast<size_t>(j)]++;
+      volatile double x = 0.0;
+      for (int k = 0; k < 2000; ++k) x = x + k;  // long enough for the threads to overlap
+      busy[static_cast<size_t>(worker)] = 0;
+    });
+    EXPECT_EQ(out_of_range.load(), 0) << threads;
+    EXPECT_EQ(overlaps.load(), 0) << threads;
+    for (const auto& r : runs) EXPECT_EQ(r.load(), 1);
+  }
+}
+
 // The address space of the process, in bytes (VmSize of /proc/self/status).
 long address_space_bytes() {
   std::ifstream in("/proc/self/status");

@@ -431,6 +431,57 @@ TEST(TrainClassifierTest, ConcurrentTrainingMatchesSingleThreaded) {
 
 // ---- silence ----
 
+// The set's scaling is fitted over the demonstrations in place (fit_feature_scaling over blocks):
+// bit for bit what Eigen's row reductions give on the demonstrations copied into one matrix, for
+// blocks of any sizes (empty ones too), and close to a long-double two-pass computation.
+TEST(FitFeatureScalingTest, OverBlocksEqualsOneConcatenatedMatrixBitForBit) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> value(3.0, 7.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Index P = 1 + static_cast<Eigen::Index>(rng() % 12);
+    std::vector<Eigen::MatrixXd> blocks;
+    Eigen::Index n = 0;
+    for (int b = 0; b < 1 + static_cast<int>(rng() % 6); ++b) {
+      const Eigen::Index cols = static_cast<Eigen::Index>(rng() % 300);  // 0 sometimes
+      Eigen::MatrixXd B(P, cols);
+      for (Eigen::Index i = 0; i < B.size(); ++i) B.data()[i] = value(rng) * (i % 5 == 0 ? 1e6 : 1.0);
+      if (trial == 3 && cols > 0) B.row(0).setConstant(2.5);  // a constant feature: scale 1
+      blocks.push_back(B);
+      n += cols;
+    }
+    Eigen::MatrixXd all(P, n);
+    Eigen::Index col = 0;
+    std::vector<const Eigen::MatrixXd*> pointers;
+    for (const auto& B : blocks) {
+      all.middleCols(col, B.cols()) = B;
+      col += B.cols();
+      pointers.push_back(&B);
+    }
+    const FeatureScaling got = fit_feature_scaling(pointers, P);
+    for (Eigen::Index f = 0; f < P; ++f) {
+      if (n == 0) {
+        EXPECT_EQ(got.mean[f], 0.0);
+        EXPECT_EQ(got.scale[f], 1.0);
+        continue;
+      }
+      const double mu = all.row(f).mean();
+      const double sd = std::sqrt((all.row(f).array() - mu).square().sum() / static_cast<double>(n));
+      EXPECT_EQ(got.mean[f], mu) << "trial " << trial << " feature " << f;
+      EXPECT_EQ(got.scale[f], sd < 1e-12 ? 1.0 : sd) << "trial " << trial << " feature " << f;
+      long double m = 0.0L, v = 0.0L;
+      for (Eigen::Index i = 0; i < n; ++i) m += all(f, i);
+      m /= n;
+      for (Eigen::Index i = 0; i < n; ++i) v += (all(f, i) - m) * (all(f, i) - m);
+      EXPECT_NEAR(got.mean[f], static_cast<double>(m), 1e-9 * (1.0 + std::abs(static_cast<double>(m))));
+      if (sd >= 1e-12) {
+        EXPECT_NEAR(got.scale[f], std::sqrt(static_cast<double>(v / n)), 1e-9 * got.scale[f]);
+      }
+    }
+    EXPECT_EQ(fit_feature_scaling(all).mean, got.mean);
+    EXPECT_EQ(fit_feature_scaling(all).scale, got.scale);
+  }
+}
+
 TEST(TrainClassifierTest, PrintsNothingToStdout) {
   const Samples s = three_class(12, 40);
   testing::internal::CaptureStdout();
