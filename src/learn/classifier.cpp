@@ -226,7 +226,10 @@ FeatureScaling fit_feature_scaling(const std::vector<const Eigen::MatrixXd*>& bl
   s.mean = Eigen::VectorXd::Zero(P);
   s.scale = Eigen::VectorXd::Ones(P);
   Eigen::Index n = 0;
-  for (const Eigen::MatrixXd* b : blocks) n += b->cols();
+  for (const Eigen::MatrixXd* b : blocks) {
+    if (b->rows() != P) throw std::invalid_argument("fit_feature_scaling: a block without P rows");
+    n += b->cols();
+  }
   if (n == 0) return s;
   Eigen::VectorXd sum(P);
   bool first = true;

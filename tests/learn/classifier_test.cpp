@@ -480,6 +480,8 @@ TEST(FitFeatureScalingTest, OverBlocksEqualsOneConcatenatedMatrixBitForBit) {
     EXPECT_EQ(fit_feature_scaling(all).mean, got.mean);
     EXPECT_EQ(fit_feature_scaling(all).scale, got.scale);
   }
+  const Eigen::MatrixXd three = Eigen::MatrixXd::Ones(3, 4), two = Eigen::MatrixXd::Ones(2, 4);
+  EXPECT_THROW(fit_feature_scaling({&three, &two}, 3), std::invalid_argument);
 }
 
 TEST(TrainClassifierTest, PrintsNothingToStdout) {
