@@ -107,7 +107,7 @@ SceneReport demo_scene(const std::string& scene_name, const DemoConfig& config, 
     ReproduceConfig rc;
     rc.noise = 0.002;
     rc.seed = config.seed;
-    if (lc.approach != Approach::combination) rc.start_offsets = report.run_offsets;  // it starts all flows together
+    if (starts_flows_apart(lc.approach)) rc.start_offsets = report.run_offsets;
     if (approach == "sync") {
       rc.on_switch = picture;
       rc.record_switch_scores = true;  // the report's classifier confidence

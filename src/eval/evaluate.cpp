@@ -182,7 +182,7 @@ ReproduceRun run_approach(const EvalConfig& config, const TrialData& d, const st
   model = learn(d.set, d.graphs, analysis, lc);
   rc.noise = config.noise;
   rc.seed = d.seed;
-  if (lc.approach != Approach::combination) rc.start_offsets = d.offsets;  // it starts all flows together
+  if (starts_flows_apart(lc.approach)) rc.start_offsets = d.offsets;
   return reproduce(model, simulation, rc);
 }
 

@@ -331,11 +331,12 @@ std::string report_html(const std::vector<SceneReport>& scenes, const std::strin
     if (s.models.count("sync"))
       h += "<h3>Sequence graphs (sync model)</h3>\n" + dot_svg(graph_dot(s.models.at("sync")));
     const std::vector<std::string> flows = flow_names(s);
+    const bool together = std::any_of(s.approaches.begin(), s.approaches.end(), [](const std::string& name) {
+      Approach a{};
+      return parse_approach(name, a) && !starts_flows_apart(a);
+    });
     h += "<h3>Closed-loop activations</h3>\n<p class=\"start-offsets\">Start offsets: " +
-         offsets_text(s.run_offsets, flows) +
-         (std::count(s.approaches.begin(), s.approaches.end(), "combination")
-              ? " (combination starts all flows together)"
-              : "") +
+         offsets_text(s.run_offsets, flows) + (together ? " (combination starts all flows together)" : "") +
          ". Every chart has the time axis of the longest run; SPk marks a switch along sync group k of the "
          "teacher's labels.</p>\n";
     // One time axis for the scene: the longest run's.

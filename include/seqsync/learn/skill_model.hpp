@@ -41,6 +41,9 @@ const char* to_string(ClassifierKind k);
 bool parse_approach(const std::string& s, Approach& out);
 bool parse_classifier_type(const std::string& s, ClassifierType& out);
 inline bool uses_sync_points(Approach a) { return a == Approach::sync || a == Approach::mixed; }
+// Whether the flows can start at different times (per-flow start offsets): not with the
+// combination approach, whose one classifier per MP combination starts all flows together.
+inline bool starts_flows_apart(Approach a) { return a != Approach::combination; }
 
 struct ModelTransition {
   TransitionId id;
