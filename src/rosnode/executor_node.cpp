@@ -11,8 +11,10 @@
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "ros_common.hpp"
 #include "seqsync/data/error.hpp"
@@ -135,70 +137,59 @@ class ExecutorNode {
     bool fed = false;
     for (int f : src.features) fed = fed || fed_[static_cast<size_t>(f)];
     if (!fed) return;
-    const auto now = [] { return ros::Time::now().toSec(); };
     switch (src.kind) {
       case SourceKind::tf:
         return;  // from /tf and /tf_static (on_tf)
       case SourceKind::pose:
-        subs_.push_back(nh.subscribe<geometry_msgs::PoseStamped>(
-            src.topic, 10,
-            [this, &src, now](const geometry_msgs::PoseStamped::ConstPtr& m) {
-              const double t = now();
-              const auto& p = m->pose.position;
-              const auto& q = m->pose.orientation;
-              const double v[7] = {p.x, p.y, p.z, q.w, q.x, q.y, q.z};
-              for (size_t k = 0; k < src.features.size(); ++k) set(src, k, v[k], t);
-              after_source(src);
-            },
-            {}, hints));
-        return;
+        return listen<geometry_msgs::PoseStamped>(nh, src, hints, [this, &src](const auto& m, double t) {
+          const auto& p = m.pose.position;
+          const auto& q = m.pose.orientation;
+          const double v[7] = {p.x, p.y, p.z, q.w, q.x, q.y, q.z};
+          for (size_t k = 0; k < src.features.size(); ++k) set(src, k, v[k], t);
+        });
       case SourceKind::point:
-        subs_.push_back(nh.subscribe<geometry_msgs::PointStamped>(
-            src.topic, 10,
-            [this, &src, now](const geometry_msgs::PointStamped::ConstPtr& m) {
-              const double t = now();
-              const double v[3] = {m->point.x, m->point.y, m->point.z};
-              for (size_t k = 0; k < src.features.size(); ++k) set(src, k, v[k], t);
-              after_source(src);
-            },
-            {}, hints));
-        return;
+        return listen<geometry_msgs::PointStamped>(nh, src, hints, [this, &src](const auto& m, double t) {
+          const double v[3] = {m.point.x, m.point.y, m.point.z};
+          for (size_t k = 0; k < src.features.size(); ++k) set(src, k, v[k], t);
+        });
       case SourceKind::joint_state:
-        subs_.push_back(nh.subscribe<sensor_msgs::JointState>(
-            src.topic, 10,
-            [this, &src, now](const sensor_msgs::JointState::ConstPtr& m) {
-              const double t = now();
-              // Joints by name (a driver may order them as it likes, or publish a subset): a joint
-              // missing from this message keeps its value and age.
-              for (size_t k = 0; k < src.joints.size(); ++k)
-                for (size_t j = 0; j < m->name.size() && j < m->position.size(); ++j)
-                  if (m->name[j] == src.joints[k]) {
-                    set(src, k, m->position[j], t);
-                    break;
-                  }
-              after_source(src);
-            },
-            {}, hints));
-        return;
+        // Joints by name (a driver may order them as it likes, or publish a subset): a joint
+        // missing from this message keeps its value and age. Each joint's place in the previous
+        // message is tried first, so a driver's fixed order costs one comparison per joint.
+        return listen<sensor_msgs::JointState>(
+            nh, src, hints,
+            [this, &src, at = std::vector<size_t>(src.joints.size(), 0)](const auto& m, double t) mutable {
+              const size_t n = std::min(m.name.size(), m.position.size());
+              for (size_t k = 0; k < src.joints.size(); ++k) {
+                size_t j = at[k];
+                if (j >= n || m.name[j] != src.joints[k]) {
+                  for (j = 0; j < n && m.name[j] != src.joints[k];) ++j;
+                  if (j == n) continue;
+                  at[k] = j;
+                }
+                set(src, k, m.position[j], t);
+              }
+            });
       case SourceKind::boolean:
-        subs_.push_back(nh.subscribe<std_msgs::Bool>(
-            src.topic, 10,
-            [this, &src, now](const std_msgs::Bool::ConstPtr& m) {
-              set(src, 0, m->data ? 1.0 : 0.0, now());
-              after_source(src);
-            },
-            {}, hints));
-        return;
+        return listen<std_msgs::Bool>(nh, src, hints,
+                                      [this, &src](const auto& m, double t) { set(src, 0, m.data ? 1.0 : 0.0, t); });
       case SourceKind::float64:
-        subs_.push_back(nh.subscribe<std_msgs::Float64>(
-            src.topic, 10,
-            [this, &src, now](const std_msgs::Float64::ConstPtr& m) {
-              set(src, 0, m->data, now());
-              after_source(src);
-            },
-            {}, hints));
-        return;
+        return listen<std_msgs::Float64>(nh, src, hints,
+                                         [this, &src](const auto& m, double t) { set(src, 0, m.data, t); });
     }
+  }
+
+  // Subscribes to a source's topic: read(message, t) sets the source's features from one message
+  // received at ROS time t, then the tick rule runs.
+  template <class Message, class Read>
+  void listen(ros::NodeHandle& nh, const TopicSource& src, const ros::TransportHints& hints, Read read) {
+    subs_.push_back(nh.subscribe<Message>(
+        src.topic, 10,
+        [this, &src, read](const typename Message::ConstPtr& m) mutable {
+          read(*m, ros::Time::now().toSec());
+          after_source(src);
+        },
+        {}, hints));
   }
 
   void on_tf(const tf2_msgs::TFMessage& m, bool is_static) {

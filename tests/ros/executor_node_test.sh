@@ -4,6 +4,8 @@
 # Usage: executor_node_test.sh SEQSYNC SOURCE_DIR MODE
 #   decisions  the MPs, switch times and world-frame goals published for a fed demonstration equal
 #              replay's (sim time: one step per sample), goals recomputed from model.json + CSV
+#   joints     the same, with the wam's hand position arriving as a sensor_msgs/JointState whose
+#              joints change order from message to message (and an unknown joint among them)
 #   nan        NaN inputs for 30 samples: status rejected on those ticks, no switch, then the run goes on
 #   stale      the feeding publisher is killed mid-run (SIGKILL) and a new one started later: status
 #              stale within --max-age, then running again, and the run reaches the last MPs
@@ -42,10 +44,27 @@ PY
 }
 
 case "$mode" in
-  decisions)
+  decisions | joints)
+    map="$work/map.json"
+    feed_options=()
+    if [ "$mode" = joints ]; then
+      map="$work/map_joints.json"
+      feed_options=(--shuffle-joints)
+      /usr/bin/python3 - "$work/map.json" "$map" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+(wam,) = [s for s in m["sources"] if s.get("tf", {}).get("child") == "wam_hand"]
+# Last, so /box/pose stays the feeder's first non-tf source: the one it publishes last (the tick).
+m["sources"] = [s for s in m["sources"] if s is not wam] + [{
+    "features": wam["features"], "topic": "/wam/joint_states", "type": "sensor_msgs/JointState",
+    "joints": ["hand_x", "hand_y", "hand_z"]}]
+json.dump(m, open(sys.argv[2], "w"), indent=2)
+PY
+      grep -q sensor_msgs/JointState "$map"
+    fi
     rosparam set /use_sim_time true
-    ros_bg executor "$seqsync" ros executor "$work/model.json" --map "$work/map.json" --wait-start --tick-on /box/pose
-    "${node[@]}" feed "$work/set/demo_01.csv" "$work/map.json" "$work/rec.json" --sim-time 1.0
+    ros_bg executor "$seqsync" ros executor "$work/model.json" --map "$map" --wait-start --tick-on /box/pose
+    "${node[@]}" feed "$work/set/demo_01.csv" "$map" "$work/rec.json" --sim-time 1.0 "${feed_options[@]}"
     check '
 T0 = 1.0
 for flow in ("wam", "schunk"):

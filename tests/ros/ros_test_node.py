@@ -8,6 +8,8 @@ the topics of a topic map, and records what the executor publishes.
          executor with --tick-on on that topic steps exactly once per sample (the test of its
          decisions). --wall-rate: paced at HZ in wall time, no /clock (the stale test). Records
          every /seqsync/<flow>/mp (with the sample index being fed), goal and status.
+         --shuffle-joints: JointState messages list their joints in an order that changes from
+         message to message (as given, reversed, an unknown joint first), as drivers may.
   listen MAP OUT.json --until-mp FLOW=MP... [--timeout S]
          Records the executor's outputs (wall receive times) until every named flow runs its MP.
 Record: {"mp": [[flow, mp, sample, wall]], "goal": [[flow, stamp, x, y, z, wall]],
@@ -136,7 +138,12 @@ def feed(args):
             m.point.x, m.point.y, m.point.z = vals
             pub.publish(m)
         elif s["type"] == "sensor_msgs/JointState":
-            m = JointState(name=s["joints"], position=vals)
+            names, positions = list(s["joints"]), list(vals)
+            if args.shuffle_joints and rec.sample % 3 == 1:
+                names, positions = names[::-1], positions[::-1]
+            elif args.shuffle_joints and rec.sample % 3 == 2:
+                names, positions = ["unmapped_joint"] + names, [1e6] + positions
+            m = JointState(name=names, position=positions)
             m.header.stamp = stamp
             pub.publish(m)
         elif s["type"] == "std_msgs/Bool":
@@ -211,6 +218,7 @@ def main():
     f.add_argument("--from", dest="from_sample", type=int, default=0)
     f.add_argument("--to", type=int)
     f.add_argument("--nan")
+    f.add_argument("--shuffle-joints", action="store_true")
     lst = sub.add_parser("listen")
     lst.add_argument("map")
     lst.add_argument("out")
