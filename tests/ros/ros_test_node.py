@@ -60,7 +60,10 @@ class Recorder:
             st[flow] = s.message
             stale[flow] = next((kv.value for kv in s.values if kv.key == "stale_input"), "")
         self.rec["status"].append([m.header.stamp.to_sec(), st, stale, time.time()])
-        self.last_status = m.header.stamp.to_sec()
+        # A step's status (the lockstep waits for one): not the status of a trigger that came
+        # before the executor started (/seqsync/start not yet received), which steps nothing.
+        if any(v != "not_started" for v in st.values()):
+            self.last_status = m.header.stamp.to_sec()
 
     def save(self, path):
         with open(path, "w") as f:
@@ -105,6 +108,8 @@ def feed(args):
     # Every source has its subscriber (the executor), and the executor's outputs are connected.
     wait_for(lambda: all(p.get_num_connections() > 0 for _, p in sources), 20, "the executor's subscriptions")
     wait_for(lambda: all(sub.get_num_connections() > 0 for sub in rec.subs), 20, "the executor's outputs")
+    if sim_time:  # the executor's clock: a lost first /clock would leave its time at 0
+        wait_for(lambda: clock.get_num_connections() > 0, 20, "the executor's /clock subscription")
     time.sleep(0.5)
     def publish_source(i, row, k, stamp):
         s, pub = sources[i]
@@ -170,10 +175,18 @@ def feed(args):
         if sim_time:
             # Lockstep: the trigger last, once the others had time to arrive; the step it causes
             # publishes a status stamped with this sample's time. Without one (the trigger was
-            # handled before the clock), publish the trigger again: a step on the same time is
+            # handled before the clock, or a first message on a just-connected topic was lost and
+            # the executor still lacks its time or an input), publish the clock, the sample's
+            # sources and the trigger again: the same values, and a step on the same time is
             # ignored, so each sample is stepped exactly once.
             time.sleep(0.003)
             for attempt in range(40):
+                if attempt > 0:
+                    clock.publish(Clock(clock=stamp))
+                    time.sleep(0.003)
+                    for i in order[:-1]:
+                        publish_source(i, row, k, stamp)
+                    time.sleep(0.003)
                 publish_source(order[-1], row, k, stamp)
                 wait_until = time.time() + 0.05
                 while time.time() < wait_until and not (rec.last_status is not None and abs(rec.last_status - stamp.to_sec()) < 1e-6):
