@@ -406,6 +406,7 @@ struct Job {
   enum Kind { flow_node, combination, phase, phase_mp } kind;
   int index, flow, mp;             // phase_mp: flow and the position in the phase flow's mps
   const NodeTrainingData* data{};  // its training data, before the labelling rules
+  double cost = 0.0;               // expected_cost of its data, for the order of the jobs
 };
 
 // A job's expected share of the training time, to start the longest first: the square of the
@@ -706,10 +707,8 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
 
   // Training, in parallel, the longest expected first, then the statistics (short) fill the gaps;
   // each result depends only on its job's data and seed.
-  std::stable_sort(jobs.begin(), jobs.end(), [&](const Job& a, const Job& b) {
-    const int cap = config.classifier.max_samples_per_class;
-    return expected_cost(*a.data, cap) > expected_cost(*b.data, cap);
-  });
+  for (Job& job : jobs) job.cost = expected_cost(*job.data, config.classifier.max_samples_per_class);
+  std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.cost > b.cost; });
   const int trainings = static_cast<int>(jobs.size());
   run_parallel(trainings + static_cast<int>(statistics.size()), config.threads, [&](int j) {
     if (j >= trainings) return statistics[static_cast<size_t>(j - trainings)]();
