@@ -626,8 +626,6 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
         node.max_speed = estimate_speed(set, g, n);
       });
 
-  // The higher levels: one classifier per combination or phase on the global state, and per
-  // phase and flow the lower level's node classifiers.
   // The members of a sync group usually have the very same training data (the group's, on the
   // global state) and the group's seed, so the very same classifier: it is trained once, for the
   // first of them, and copied to the others (same_as: that first plan entry, or -1).
@@ -647,6 +645,8 @@ SkillModel learn(const DemoSet& set, const std::vector<SequenceGraph>& graphs, c
   std::vector<Job> jobs;
   for (size_t j = 0; j < plan.size(); ++j)
     if (same_as[j] < 0) jobs.push_back({Job::flow_node, static_cast<int>(j), 0, 0, &plan_data[j]});
+  // The higher levels: one classifier per combination or phase on the global state, and per
+  // phase and flow the lower level's node classifiers.
   CombinationGraph combinations;
   PhaseGraph phases;
   std::vector<std::vector<NodeTrainingData>> implicit_data;  // [flow][mp]: the lower level's labelling
