@@ -24,7 +24,20 @@
 
 namespace seqsync::cli {
 
-void log(const std::string& line) { std::cerr << "seqsync: " << line << "\n"; }
+void say(const std::string& text) {
+  // One write(2) for the whole line: under mpirun each rank's stderr is forwarded through a pipe,
+  // and the launcher's own banner lands between two writes of one line.
+  std::cerr.flush();
+  const std::string line = "seqsync: " + text + "\n";
+  for (size_t at = 0; at < line.size();) {
+    const ssize_t wrote = ::write(STDERR_FILENO, line.data() + at, line.size() - at);
+    if (wrote < 0 && errno == EINTR) continue;
+    if (wrote <= 0) return;  // stderr closed: nowhere left to report
+    at += static_cast<size_t>(wrote);
+  }
+}
+
+void log(const std::string& line) { say(line); }
 
 std::string seconds_text(double s) {
   char text[32];
@@ -230,33 +243,33 @@ int run_reporting_errors(const Runner& run) {
   try {
     run();
   } catch (const Interrupted& e) {
-    std::cerr << "seqsync: " << e.what() << "\n";
+    say(e.what());
     return 128 + e.signal();
   } catch (const TaskFailed& e) {
-    std::cerr << "seqsync: task failed: " << e.what() << "\n";
+    say(std::string("task failed: ") + e.what());
     return 3;
   } catch (const InputError& e) {
-    std::cerr << "seqsync: error: " << e.what() << "\n";
+    say(std::string("error: ") + e.what());
     return 2;
   } catch (const ConfigError& e) {
-    std::cerr << "seqsync: error: " << e.what() << "\n";
+    say(std::string("error: ") + e.what());
     return 2;
   } catch (const MachineError& e) {
-    std::cerr << "seqsync: machine error: " << e.what() << "\n";
+    say(std::string("machine error: ") + e.what());
     return 1;
   } catch (const std::bad_alloc&) {
-    std::cerr << "seqsync: machine error: out of memory: the input or the options need more memory than this "
-                 "machine could give (lower --threads, --demos or --trials, or see docs/formats.md, \"Limits\")\n";
+    say("machine error: out of memory: the input or the options need more memory than this machine could give "
+        "(lower --threads, --demos or --trials, or see docs/formats.md, \"Limits\")");
     return 1;
   } catch (const std::length_error& e) {
-    std::cerr << "seqsync: machine error: out of memory: a size beyond what can be allocated (" << e.what()
-              << "; see docs/formats.md, \"Limits\")\n";
+    say(std::string("machine error: out of memory: a size beyond what can be allocated (") + e.what() +
+        "; see docs/formats.md, \"Limits\")");
     return 1;
   } catch (const std::system_error& e) {
-    std::cerr << "seqsync: machine error: " << e.what() << " (" << e.code().message() << ")\n";
+    say(std::string("machine error: ") + e.what() + " (" + e.code().message() + ")");
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "seqsync: error: " << e.what() << "\n";
+    say(std::string("error: ") + e.what());
     return 1;
   }
   return 0;
@@ -305,7 +318,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // One line, like every other error; a CLI11 validator message names its option first.
-    std::cerr << "seqsync: error: " << e.what() << " (see --help)\n";
+    say(std::string("error: ") + e.what() + " (see --help)");
     return 2;
   }
   return std::nullopt;

@@ -17,6 +17,9 @@
 
 namespace seqsync::cli {
 
+// A line on stderr, "seqsync: " + text, in one write: the CLI's every message (errors, progress,
+// logs) goes through it, so no other output, not even another process's, lands inside a line.
+void say(const std::string& text);
 // A progress or log line on stderr ("seqsync: ...").
 void log(const std::string& line);
 // Seconds for a message, to the hundredth: "3.01 s".
