@@ -312,6 +312,16 @@ void run_beside(const std::string& program, std::vector<std::string> args) {
                      " (it is built and installed next to seqsync)");
 }
 
+std::vector<std::string> take_ros_arguments(std::vector<char*>& args, size_t at) {
+  std::vector<std::string> taken;
+  if (at >= args.size() || (std::strcmp(args[at], "executor") != 0 && std::strcmp(args[at], "sim") != 0)) return taken;
+  const auto ros = [](const char* a) { return std::strstr(a, ":=") != nullptr; };
+  for (size_t k = at + 1; k < args.size(); ++k)
+    if (ros(args[k])) taken.emplace_back(args[k]);
+  args.erase(std::remove_if(args.begin() + static_cast<std::ptrdiff_t>(at) + 1, args.end(), ros), args.end());
+  return taken;
+}
+
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

@@ -115,6 +115,12 @@ void save_imported(const DemoSet& set, const std::string& dir, bool force, const
 // nothing when the command is to run.
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
+// ROS's own arguments on a node's command line, as rosrun and roslaunch give them: every argument
+// with ":=" (a remapping FROM:=TO, __name:=, __ns:=, __log:=, a private parameter _NAME:=VALUE), as
+// ros::init takes them. When args[at] is a ROS node subcommand (`executor`, `sim`), they are moved
+// out of the arguments after it and returned in their order; otherwise nothing changes.
+std::vector<std::string> take_ros_arguments(std::vector<char*>& args, size_t at);
+
 // Replaces this process by `program` (a program next to the running executable) run with `args`.
 // Only returns by throwing MachineError, when it cannot start.
 [[noreturn]] void run_beside(const std::string& program, std::vector<std::string> args);

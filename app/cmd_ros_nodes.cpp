@@ -10,6 +10,14 @@
 
 namespace seqsync::cli {
 
+namespace {
+constexpr const char* kRosArgumentsHelp =
+    "ROS arguments (every argument with :=), as rosrun and roslaunch give them, go to ros::init:\n"
+    "  FROM:=TO         remaps a topic: a map's source (/box/pose:=/vrpn/box/pose) or an output\n"
+    "  __name:=NAME     the node's name (over --node-name); __ns:=, __log:=, __master:= likewise\n"
+    "  _PARAM:=VALUE    a private parameter (_max_age:=0.3); an option given wins over it";
+}  // namespace
+
 std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run) {
   CLI::App* ros = &group;
   std::vector<Runner> commands;
@@ -36,10 +44,14 @@ std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run) {
         ->type_name("TOPIC");
     sub->add_option("--duration", opt->duration, "Exit after this many seconds of ROS time since the start (0: run on)")
         ->check(in_range(0.0, 86400.0));
-    sub->add_option("--node-name", opt->node_name, "The node's name")->type_name("NAME")->capture_default_str();
+    sub->add_option("--node-name", opt->node_name, "The node's name (__name:= overrides it)")
+        ->type_name("NAME")
+        ->capture_default_str();
+    sub->footer(kRosArgumentsHelp);
     commands.emplace_back([sub, opt, age, run]() {
       if (!sub->parsed()) return;
       opt->max_age_given = age->count() > 0;
+      opt->ros_arguments = run.ros_arguments;
       const CooperativeInterrupt cooperative;  // a signal ends the node cleanly (unregistered)
       run.executor(*opt);
       if (interrupt_requested()) throw Interrupted(interrupt_signal(), "ros executor: stopped");
@@ -65,10 +77,14 @@ std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run) {
     sub->add_option("--wait", opt->wait, "Seconds to wait for the executor's publishers")
         ->check(positive_number())
         ->capture_default_str();
-    sub->add_option("--node-name", opt->node_name, "The node's name")->type_name("NAME")->capture_default_str();
+    sub->add_option("--node-name", opt->node_name, "The node's name (__name:= overrides it)")
+        ->type_name("NAME")
+        ->capture_default_str();
+    sub->footer(kRosArgumentsHelp);
     sub->add_flag("--json", opt->json, "Print the outcome as JSON");
     commands.emplace_back([sub, opt, run]() {
       if (!sub->parsed()) return;
+      opt->ros_arguments = run.ros_arguments;
       const CooperativeInterrupt cooperative;
       const bool success = run.sim(*opt);
       if (interrupt_requested()) throw Interrupted(interrupt_signal(), "ros sim: stopped before the outcome");
@@ -80,7 +96,8 @@ std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run) {
 
 RosNodeRunners ros_program_runners() {
   return {[](const rosnode::ExecutorNodeOptions&) { run_companion_program("seqsync-ros", "ros"); },
-          [](const rosnode::SimNodeOptions&) -> bool { run_companion_program("seqsync-ros", "ros"); }};
+          [](const rosnode::SimNodeOptions&) -> bool { run_companion_program("seqsync-ros", "ros"); },
+          {}};  // seqsync-ros takes the ROS arguments from the same command line
 }
 
 }  // namespace seqsync::cli

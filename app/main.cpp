@@ -55,7 +55,11 @@ int main(int argc, char** argv) {
 #if defined(SEQSYNC_WITH_SIM) || defined(SEQSYNC_WITH_ROS)
   add(cli::add_ros);
 #endif
-  if (const std::optional<int> done = cli::parse_command_line(app, argc, argv)) return *done;
+  // `ros executor|sim` take ROS's own arguments (FROM:=TO, __name:=...); seqsync-ros passes them on.
+  std::vector<char*> args(argv, argv + argc);
+  if (args.size() > 1 && std::string(args[1]) == "ros") cli::take_ros_arguments(args, 2);
+  if (const std::optional<int> done = cli::parse_command_line(app, static_cast<int>(args.size()), args.data()))
+    return *done;
   const int code = cli::run_reporting_errors([&]() {
     for (auto& [sub, run] : commands)
       if (sub->parsed()) run();

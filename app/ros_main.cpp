@@ -17,9 +17,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("seqsync-ros ") + kVersion);
   app.require_subcommand(1);
   app.formatter(std::make_shared<cli::HelpFormatter>());
+  std::vector<char*> args(argv, argv + argc);
+  std::vector<std::string> ros_arguments = cli::take_ros_arguments(args, 1);  // for ros::init
   const std::vector<cli::Runner> commands =
-      cli::add_ros_nodes(app, {rosnode::run_executor_node, rosnode::run_sim_node});
-  if (const std::optional<int> done = cli::parse_command_line(app, argc, argv)) return *done;
+      cli::add_ros_nodes(app, {rosnode::run_executor_node, rosnode::run_sim_node, std::move(ros_arguments)});
+  if (const std::optional<int> done = cli::parse_command_line(app, static_cast<int>(args.size()), args.data()))
+    return *done;
   return cli::run_reporting_errors([&]() {
     for (const cli::Runner& run : commands) run();
   });

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "cli_common.hpp"
@@ -17,6 +18,7 @@ namespace seqsync::cli {
 struct RosNodeRunners {
   std::function<void(const rosnode::ExecutorNodeOptions&)> executor;
   std::function<bool(const rosnode::SimNodeOptions&)> sim;  // true: the task succeeded
+  std::vector<std::string> ros_arguments;                   // ROS's own (take_ros_arguments), into the options
 };
 
 // Adds `executor` and `sim` to `group`; returns their runners (each runs only when its subcommand

@@ -111,7 +111,7 @@ endif()
 # sanitizers (scripts/test.sh builds that stage without ROS: roscpp's own allocations and threads
 # are not the project's to check, and the closed loop would not fit CI's time there).
 if(SEQSYNC_BUILD_ROS AND SEQSYNC_BUILD_SIM AND NOT SEQSYNC_SANITIZE)
-  foreach(mode decisions joints nan stale)
+  foreach(mode decisions joints remap nan stale)
     add_test(NAME RosExecutor.${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/executor_node_test.sh
       $<TARGET_FILE:seqsync> ${PROJECT_SOURCE_DIR} ${mode})
     set_tests_properties(RosExecutor.${mode} PROPERTIES LABELS "ros;sim" TIMEOUT 180)

@@ -11,7 +11,8 @@
   <node name="seqsync_sim" pkg="seqsync_ros_example" type="seqsync_node" required="true" output="screen"
         args="ros sim --scene $(arg scene) --rate $(arg rate) --model $(arg model) --start-jitter"/>
   <node name="seqsync_executor" pkg="seqsync_ros_example" type="seqsync_node" output="screen"
-        args="ros executor $(arg model) --map $(arg map) --node-name seqsync_executor">
+        args="ros executor $(arg model) --map $(arg map)">
+    <!-- A driver's topic under another name: <remap from="/box/pose" to="/vrpn/box/pose"/> -->
     <param name="wait_start" value="true"/>
     <param name="max_age" value="0.5"/>
     <param name="start/schunk" value="0.3"/>

@@ -283,7 +283,7 @@ void run_executor_node(const ExecutorNodeOptions& given) {
   config.max_age = opt.max_age;
   config.start_offsets = parse_start_offsets(opt.starts, map.task, 3600.0, "an hour");
   LiveExecutor live(opt.model, map.task.features, config, ExecutorNode::fed_mask(map));
-  init_ros(opt.node_name);
+  init_ros(opt.node_name, opt.ros_arguments);
   ros::NodeHandle nh, priv("~");
   // Options not given on the command line come from the node's private parameters.
   if (!opt.max_age_given) priv.param("max_age", opt.max_age, opt.max_age);

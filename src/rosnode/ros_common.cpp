@@ -9,14 +9,27 @@
 
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
+#include "seqsync/data/text_fields.hpp"
 
 namespace seqsync::rosnode {
 
-void init_ros(const std::string& node_name) {
-  // No remapping arguments: the command line is seqsync's (CLI11); names are set by options and
-  // parameters (docs/ros.md). NoSigintHandler: main's interrupt handling receives the signals.
-  ros::M_string remappings;
-  ros::init(remappings, node_name, ros::init_options::NoSigintHandler);
+void init_ros(const std::string& node_name, const std::vector<std::string>& ros_arguments) {
+  // ros::init parses the arguments as rosrun's: a private parameter is set on the master at once,
+  // which waits for the master; the retry timeout bounds that wait like the check below.
+  ros::master::setRetryTimeout(ros::WallDuration(10.0));
+  std::vector<std::string> storage{"seqsync-ros"};
+  storage.insert(storage.end(), ros_arguments.begin(), ros_arguments.end());
+  std::vector<char*> argv;
+  for (std::string& a : storage) argv.push_back(a.data());
+  int argc = static_cast<int>(argv.size());
+  try {
+    // NoSigintHandler: main's interrupt handling receives the signals.
+    ros::init(argc, argv.data(), node_name, ros::init_options::NoSigintHandler);
+  } catch (const ros::Exception& e) {  // InvalidNameException: a remapping or name ROS refuses
+    std::string given;
+    for (const std::string& a : ros_arguments) given += (given.empty() ? "" : " ") + quoted_value(a);
+    throw ConfigError("ROS arguments " + given + ": " + e.what());
+  }
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (!ros::master::check()) {
     if (std::chrono::steady_clock::now() > until || interrupt_requested())

@@ -11,10 +11,12 @@
 
 namespace seqsync::rosnode {
 
-// ros::init without ROS's own SIGINT handler (the CLI's interrupt handling owns the signals), then
-// waits up to 10 s for the master of ROS_MASTER_URI; throws MachineError naming it when it does
-// not answer.
-void init_ros(const std::string& node_name);
+// ros::init with ROS's own command-line arguments (FROM:=TO remappings, __name:=, __ns:=, __log:=,
+// _PARAM:=VALUE private parameters, as rosrun gives them) and without ROS's own SIGINT handler (the
+// CLI's interrupt handling owns the signals), then waits up to 10 s for the master of
+// ROS_MASTER_URI; throws MachineError naming it when it does not answer, ConfigError naming a
+// ROS argument that ROS refuses.
+void init_ros(const std::string& node_name, const std::vector<std::string>& ros_arguments = {});
 
 // Runs the callbacks (one thread) until `done()`, ros shutdown, or SIGINT/SIGTERM (then shuts
 // ROS down cleanly: the master forgets the node, its connections close).

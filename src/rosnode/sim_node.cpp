@@ -80,7 +80,7 @@ bool run_sim_node(const SimNodeOptions& opt) {
   std::vector<std::vector<std::pair<std::string, double>>> speeds(static_cast<size_t>(flows));
   if (!opt.model.empty()) speeds = model_mp_speeds(opt.model, sim.task().features);
 
-  init_ros(opt.node_name);
+  init_ros(opt.node_name, opt.ros_arguments);
   // Nodes started after this one see sim time; start the sim before the executor (docs/ros.md).
   ros::param::set("/use_sim_time", true);
   ros::NodeHandle nh;

@@ -6,6 +6,9 @@
 #              replay's (sim time: one step per sample), goals recomputed from model.json + CSV
 #   joints     the same, with the wam's hand position arriving as a sensor_msgs/JointState whose
 #              joints change order from message to message (and an unknown joint among them)
+#   remap      the same, with the box pose fed on another topic and ROS arguments on the executor's
+#              command line (/box/pose:=/vrpn/box, __name:=, _max_age:=): its decisions, and its name
+#              and private parameter on the master
 #   nan        NaN inputs for 30 samples: status rejected on those ticks, no switch, then the run goes on
 #   stale      the feeding publisher is killed mid-run (SIGKILL) and a new one started later: status
 #              stale within --max-age, then running again, and the run reaches the last MPs
@@ -44,9 +47,11 @@ PY
 }
 
 case "$mode" in
-  decisions | joints)
+  decisions | joints | remap)
     map="$work/map.json"
     feed_options=()
+    executor_map="$work/map.json"
+    ros_arguments=()
     if [ "$mode" = joints ]; then
       map="$work/map_joints.json"
       feed_options=(--shuffle-joints)
@@ -61,9 +66,20 @@ m["sources"] = [s for s in m["sources"] if s is not wam] + [{
 json.dump(m, open(sys.argv[2], "w"), indent=2)
 PY
       grep -q sensor_msgs/JointState "$map"
+      executor_map="$map"
+    fi
+    if [ "$mode" = remap ]; then
+      # The feeder publishes the box pose where a motion-capture driver would; the executor keeps
+      # the scene's map and is told by a remapping. Without it the box pose never arrives: stale.
+      map="$work/map_remap.json"
+      sed 's|"/box/pose"|"/vrpn/box"|' "$work/map.json" >"$map"
+      grep -q '"/vrpn/box"' "$map"
+      ros_arguments=(/box/pose:=/vrpn/box __name:=arm_executor _max_age:=0.75)
     fi
     rosparam set /use_sim_time true
-    ros_bg executor "$seqsync" ros executor "$work/model.json" --map "$map" --wait-start --tick-on /box/pose
+    # ROS arguments anywhere after the subcommand, as roslaunch appends them: here among the options.
+    ros_bg executor "$seqsync" ros executor "$work/model.json" "${ros_arguments[@]}" --map "$executor_map" \
+      --wait-start --tick-on /box/pose
     "${node[@]}" feed "$work/set/demo_01.csv" "$map" "$work/rec.json" --sim-time 1.0 "${feed_options[@]}"
     check '
 T0 = 1.0
@@ -85,6 +101,18 @@ for flow in ("wam", "schunk"):
         assert max(abs(g[2 + a] - want[a]) for a in range(3)) < 1e-9, (flow, e["mp"], g, want)
 print("ok: MPs, switch times and goals equal replay and the model")
 '
+    if [ "$mode" = remap ]; then
+      if ! rosnode list | grep -qx /arm_executor; then
+        echo "executor_node_test: no node /arm_executor on the master: $(rosnode list | tr '\n' ' ')" >&2
+        exit 1
+      fi
+      max_age="$(rosparam get /arm_executor/max_age)"
+      if [ "$max_age" != 0.75 ]; then
+        echo "executor_node_test: /arm_executor/max_age is '$max_age', expected 0.75" >&2
+        exit 1
+      fi
+      echo "ok: the executor runs as /arm_executor with ~max_age 0.75"
+    fi
     ;;
   nan)
     rosparam set /use_sim_time true

@@ -36,3 +36,9 @@ expect 2 "$tmp/simple.json" "$seqsync" ros sim --scene box --model "$tmp/simple.
 expect 2 "--rate" "$seqsync" ros sim --scene box --rate 0
 # Valid files, no master: exit 1 naming the URI (after init_ros's 10 s).
 expect 1 "no ROS master answers at $ROS_MASTER_URI" "$seqsync" ros executor "$tmp/box.json" --map "$tmp/bags/map.json"
+# A ROS argument ROS refuses (a name starting with a digit): exit 2 naming it, before any master.
+expect 2 "ROS arguments '1x:=/a'" "$seqsync" ros executor "$tmp/box.json" --map "$tmp/bags/map.json" 1x:=/a
+# A private parameter is set on the master inside ros::init: without a master that wait is bounded
+# too (exit 1 naming the URI, not a node that hangs).
+expect 1 "no ROS master answers at $ROS_MASTER_URI" \
+  "$seqsync" ros sim --scene box _wait:=5

@@ -22,6 +22,9 @@ struct ExecutorNodeOptions {
   double rate = 0.0;                // Hz, 0: the model's rate
   std::string tick_on;              // a source topic: step on its messages instead of the timer
   std::string node_name = "seqsync_executor";
+  // ROS's own arguments (FROM:=TO, __name:=, __ns:=, _PARAM:=VALUE) for ros::init, as rosrun gives
+  // them; a bad one is a ConfigError naming it.
+  std::vector<std::string> ros_arguments;
   // s of ROS time (0: run until shut down): the node exits on its own after this long since it
   // started the run (tests and the benchmark).
   double duration = 0.0;
@@ -39,7 +42,8 @@ struct SimNodeOptions {
   double max_speed = 0.0, omega = 0.0;  // attractor settings (0: the simulation's defaults)
   double wait = 30.0;                   // s: how long to wait for the executor's goal publishers
   std::string node_name = "seqsync_sim";
-  bool json = false;  // print the outcome as JSON
+  std::vector<std::string> ros_arguments;  // as the executor's
+  bool json = false;                       // print the outcome as JSON
 };
 // Runs the simulated scene as a node until its outcome is decided (or its time limit). Returns
 // true on success. Throws InputError / ConfigError on bad input, MachineError when the master
