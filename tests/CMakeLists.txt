@@ -116,6 +116,10 @@ if(SEQSYNC_BUILD_ROS AND SEQSYNC_BUILD_SIM AND NOT SEQSYNC_SANITIZE)
       $<TARGET_FILE:seqsync> ${PROJECT_SOURCE_DIR} ${mode})
     set_tests_properties(RosExecutor.${mode} PROPERTIES LABELS "ros;sim" TIMEOUT 180)
   endforeach()
+  # The launch example through roslaunch, inside a group that remaps the box pose.
+  add_test(NAME RosLaunch.Example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/launch_example_test.sh
+    $<TARGET_FILE:seqsync> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(RosLaunch.Example PROPERTIES LABELS "ros;sim" TIMEOUT 240)
   add_test(NAME RosNodes.Errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/node_errors_test.sh $<TARGET_FILE:seqsync>)
   set_tests_properties(RosNodes.Errors PROPERTIES LABELS "ros;sim" TIMEOUT 120)
   # The closed loop from rosbags (ros teach, import rosbag, learn, then ros sim + ros executor on one
