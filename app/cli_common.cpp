@@ -24,20 +24,18 @@
 
 namespace seqsync::cli {
 
-void say(const std::string& text) {
+void log(const std::string& line) {
   // One write(2) for the whole line: under mpirun each rank's stderr is forwarded through a pipe,
   // and the launcher's own banner lands between two writes of one line.
   std::cerr.flush();
-  const std::string line = "seqsync: " + text + "\n";
-  for (size_t at = 0; at < line.size();) {
-    const ssize_t wrote = ::write(STDERR_FILENO, line.data() + at, line.size() - at);
+  const std::string text = "seqsync: " + line + "\n";
+  for (size_t at = 0; at < text.size();) {
+    const ssize_t wrote = ::write(STDERR_FILENO, text.data() + at, text.size() - at);
     if (wrote < 0 && errno == EINTR) continue;
     if (wrote <= 0) return;  // stderr closed: nowhere left to report
     at += static_cast<size_t>(wrote);
   }
 }
-
-void log(const std::string& line) { say(line); }
 
 std::string seconds_text(double s) {
   char text[32];
@@ -243,33 +241,33 @@ int run_reporting_errors(const Runner& run) {
   try {
     run();
   } catch (const Interrupted& e) {
-    say(e.what());
+    log(e.what());
     return 128 + e.signal();
   } catch (const TaskFailed& e) {
-    say(std::string("task failed: ") + e.what());
+    log(std::string("task failed: ") + e.what());
     return 3;
   } catch (const InputError& e) {
-    say(std::string("error: ") + e.what());
+    log(std::string("error: ") + e.what());
     return 2;
   } catch (const ConfigError& e) {
-    say(std::string("error: ") + e.what());
+    log(std::string("error: ") + e.what());
     return 2;
   } catch (const MachineError& e) {
-    say(std::string("machine error: ") + e.what());
+    log(std::string("machine error: ") + e.what());
     return 1;
   } catch (const std::bad_alloc&) {
-    say("machine error: out of memory: the input or the options need more memory than this machine could give "
+    log("machine error: out of memory: the input or the options need more memory than this machine could give "
         "(lower --threads, --demos or --trials, or see docs/formats.md, \"Limits\")");
     return 1;
   } catch (const std::length_error& e) {
-    say(std::string("machine error: out of memory: a size beyond what can be allocated (") + e.what() +
+    log(std::string("machine error: out of memory: a size beyond what can be allocated (") + e.what() +
         "; see docs/formats.md, \"Limits\")");
     return 1;
   } catch (const std::system_error& e) {
-    say(std::string("machine error: ") + e.what() + " (" + e.code().message() + ")");
+    log(std::string("machine error: ") + e.what() + " (" + e.code().message() + ")");
     return 1;
   } catch (const std::exception& e) {
-    say(std::string("error: ") + e.what());
+    log(std::string("error: ") + e.what());
     return 1;
   }
   return 0;
@@ -312,23 +310,13 @@ void run_beside(const std::string& program, std::vector<std::string> args) {
                      " (it is built and installed next to seqsync)");
 }
 
-std::vector<std::string> take_ros_arguments(std::vector<char*>& args, size_t at) {
-  std::vector<std::string> taken;
-  if (at >= args.size() || (std::strcmp(args[at], "executor") != 0 && std::strcmp(args[at], "sim") != 0)) return taken;
-  const auto ros = [](const char* a) { return std::strstr(a, ":=") != nullptr; };
-  for (size_t k = at + 1; k < args.size(); ++k)
-    if (ros(args[k])) taken.emplace_back(args[k]);
-  args.erase(std::remove_if(args.begin() + static_cast<std::ptrdiff_t>(at) + 1, args.end(), ros), args.end());
-  return taken;
-}
-
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // One line, like every other error; a CLI11 validator message names its option first.
-    say(std::string("error: ") + e.what() + " (see --help)");
+    log(std::string("error: ") + e.what() + " (see --help)");
     return 2;
   }
   return std::nullopt;

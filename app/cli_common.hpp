@@ -17,10 +17,8 @@
 
 namespace seqsync::cli {
 
-// A line on stderr, "seqsync: " + text, in one write: the CLI's every message (errors, progress,
+// A line on stderr, "seqsync: " + line, in one write: every message of the CLI (errors, progress,
 // logs) goes through it, so no other output, not even another process's, lands inside a line.
-void say(const std::string& text);
-// A progress or log line on stderr ("seqsync: ...").
 void log(const std::string& line);
 // Seconds for a message, to the hundredth: "3.01 s".
 std::string seconds_text(double s);
@@ -114,12 +112,6 @@ void save_imported(const DemoSet& set, const std::string& dir, bool force, const
 // --help or --version, 2 after a parse error (one line: "seqsync: error: ... (see --help)");
 // nothing when the command is to run.
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
-
-// ROS's own arguments on a node's command line, as rosrun and roslaunch give them: every argument
-// with ":=" (a remapping FROM:=TO, __name:=, __ns:=, __log:=, a private parameter _NAME:=VALUE), as
-// ros::init takes them. When args[at] is a ROS node subcommand (`executor`, `sim`), they are moved
-// out of the arguments after it and returned in their order; otherwise nothing changes.
-std::vector<std::string> take_ros_arguments(std::vector<char*>& args, size_t at);
 
 // Replaces this process by `program` (a program next to the running executable) run with `args`.
 // Only returns by throwing MachineError, when it cannot start.

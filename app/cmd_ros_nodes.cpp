@@ -4,6 +4,9 @@
 //   [--max-speed V] [--omega W] [--wait S] [--json]: exit 3 when the task failed.
 // The ROS 1 nodes (src/rosnode/, docs/ros.md); built with SEQSYNC_BUILD_ROS.
 
+#include <algorithm>
+#include <cstring>
+
 #include "ros_nodes.hpp"
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
@@ -11,6 +14,8 @@
 namespace seqsync::cli {
 
 namespace {
+constexpr const char* kExecutorCommand = "executor";
+constexpr const char* kSimCommand = "sim";
 constexpr const char* kRosArgumentsHelp =
     "ROS arguments (every argument with :=), as rosrun and roslaunch give them, go to ros::init:\n"
     "  FROM:=TO         remaps a topic: a map's source (/box/pose:=/vrpn/box/pose) or an output\n"
@@ -24,7 +29,7 @@ std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run) {
   {
     auto opt = std::make_shared<rosnode::ExecutorNodeOptions>();
     CLI::App* sub = ros->add_subcommand(
-        "executor", "Run a model as a ROS node: the map's topics in, each flow's MP, goal and status out");
+        kExecutorCommand, "Run a model as a ROS node: the map's topics in, each flow's MP, goal and status out");
     sub->add_option("MODEL", opt->model, "Model file (from seqsync learn)")->required();
     sub->add_option("--map", opt->map, "Topic map file (seqsync-topic-map; ros teach writes one)")
         ->type_name("MAP.json")
@@ -60,7 +65,8 @@ std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run) {
   {
     auto opt = std::make_shared<rosnode::SimNodeOptions>();
     CLI::App* sub = ros->add_subcommand(
-        "sim", "Run a simulated scene as a ROS node (/clock, /tf, poses, contacts) driven by /seqsync/<flow>/goal");
+        kSimCommand,
+        "Run a simulated scene as a ROS node (/clock, /tf, poses, contacts) driven by /seqsync/<flow>/goal");
     sub->add_option("--scene", opt->scene, scene_option_help())->required();
     sub->add_option("--seed", opt->seed, "Seed of the objects' start jitter")
         ->check(non_negative_integer())
@@ -92,6 +98,17 @@ std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run) {
     });
   }
   return commands;
+}
+
+std::vector<std::string> take_ros_arguments(std::vector<char*>& args, size_t at) {
+  std::vector<std::string> taken;
+  if (at >= args.size() || (std::strcmp(args[at], kExecutorCommand) != 0 && std::strcmp(args[at], kSimCommand) != 0))
+    return taken;
+  const auto ros = [](const char* a) { return std::strstr(a, ":=") != nullptr; };
+  for (size_t k = at + 1; k < args.size(); ++k)
+    if (ros(args[k])) taken.emplace_back(args[k]);
+  args.erase(std::remove_if(args.begin() + static_cast<std::ptrdiff_t>(at) + 1, args.end(), ros), args.end());
+  return taken;
 }
 
 RosNodeRunners ros_program_runners() {

@@ -182,14 +182,14 @@ void start_mpi() {
   d.started = true;
   speak_again();
   if (started == 2) {
-    say("machine error: this MPI library cannot be used from a program with threads (MPI_THREAD_FUNNELED)");
+    log("machine error: this MPI library cannot be used from a program with threads (MPI_THREAD_FUNNELED)");
     transport.abort(1);
   }
 }
 
 // Rank > 0: an item failed. Its message, as the command would report it, then the job ends.
 [[noreturn]] void abort_job(const Distribution& d, int item, const std::exception_ptr& failure) {
-  say("rank " + std::to_string(d.rank) + " of " + std::to_string(d.size) + " failed" +
+  log("rank " + std::to_string(d.rank) + " of " + std::to_string(d.size) + " failed" +
       (item >= 0 ? " at work item " + std::to_string(item) : std::string()));
   const int code = run_reporting_errors([&]() { std::rethrow_exception(failure); });
   std::cerr << std::flush;

@@ -7,6 +7,9 @@
 
 #include "cli_common.hpp"
 #include "distributed.hpp"
+#ifdef SEQSYNC_WITH_ROS
+#include "ros_nodes.hpp"
+#endif
 #include "seqsync/data/error.hpp"
 #include "seqsync/data/interrupt.hpp"
 #include "seqsync/learn/classifier.hpp"
@@ -57,7 +60,9 @@ int main(int argc, char** argv) {
 #endif
   // `ros executor|sim` take ROS's own arguments (FROM:=TO, __name:=...); seqsync-ros passes them on.
   std::vector<char*> args(argv, argv + argc);
+#ifdef SEQSYNC_WITH_ROS
   if (args.size() > 1 && std::string(args[1]) == "ros") cli::take_ros_arguments(args, 2);
+#endif
   if (const std::optional<int> done = cli::parse_command_line(app, static_cast<int>(args.size()), args.data()))
     return *done;
   const int code = cli::run_reporting_errors([&]() {

@@ -25,6 +25,12 @@ struct RosNodeRunners {
 // was given): a signal ends a node cleanly (exit 130 or 143), a failed task is exit 3.
 std::vector<Runner> add_ros_nodes(CLI::App& group, const RosNodeRunners& run);
 
+// ROS's own arguments on a node's command line, as rosrun and roslaunch give them: every argument
+// with ":=" (a remapping FROM:=TO, __name:=, __ns:=, __log:=, a private parameter _NAME:=VALUE), as
+// ros::init takes them. When args[at] is one of the subcommands above (`executor`, `sim`), they are
+// moved out of the arguments after it and returned in their order; otherwise nothing changes.
+std::vector<std::string> take_ros_arguments(std::vector<char*>& args, size_t at);
+
 // seqsync's runners: replace this process by seqsync-ros (next to the running executable) with
 // the arguments that followed `ros` on this process's command line (/proc/self/cmdline). Throws MachineError when it
 // cannot be started.
