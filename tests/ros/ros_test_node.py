@@ -6,7 +6,8 @@ the topics of a topic map, and records what the executor publishes.
          Publishes sample by sample. --sim-time: /clock = T0 + t before each sample, the sources,
          the trigger source (the map's first non-tf source) last, then waits a little, so an
          executor with --tick-on on that topic steps exactly once per sample (the test of its
-         decisions). --wall-rate: paced at HZ in wall time, no /clock (the stale test). Records
+         decisions). The executor runs with --wait-start: the feeder first brings its clock and
+         inputs to the first sample's time, then publishes /seqsync/start. --wall-rate: paced at HZ in wall time, no /clock (the stale test). Records
          every /seqsync/<flow>/mp (with the sample index being fed), goal and status.
          --shuffle-joints: JointState messages list their joints in an order that changes from
          message to message (as given, reversed, an unknown joint first), as drivers may.
@@ -40,6 +41,7 @@ class Recorder:
         self.rec = {"mp": [], "goal": [], "status": []}
         self.current = {}
         self.last_status = None
+        self.last_tick = None  # the stamp of the latest status, a step's or not
         self.subs = []
         for f in flows:
             self.subs.append(rospy.Subscriber("/seqsync/%s/mp" % f, String, self.on_mp, f, tcp_nodelay=True))
@@ -60,6 +62,7 @@ class Recorder:
             st[flow] = s.message
             stale[flow] = next((kv.value for kv in s.values if kv.key == "stale_input"), "")
         self.rec["status"].append([m.header.stamp.to_sec(), st, stale, time.time()])
+        self.last_tick = m.header.stamp.to_sec()
         # A step's status (the lockstep waits for one): not the status of a trigger that came
         # before the executor started (/seqsync/start not yet received), which steps nothing.
         if any(v != "not_started" for v in st.values()):
@@ -158,6 +161,28 @@ def feed(args):
 
     nan_from, nan_to = (int(v) for v in args.nan.split(":")) if args.nan else (-1, -1)
     first, last = args.from_sample, len(data) if args.to is None else args.to
+    if sim_time:
+        # Before the start, the executor's clock and inputs at the first sample's time. Topics are
+        # separate connections: under load its first /clock can be handled after /seqsync/start or
+        # after the sample's sources, and a start or an input at ROS time 0 would begin the run, or
+        # age the input, a second early. A trigger before the start is answered by a not_started
+        # status stamped with the executor's time (--wait-start): repeat until it shows this time.
+        row = data[first]
+        stamp = rospy.Time.from_sec(args.sim_time + row[0])
+        for attempt in range(40):
+            clock.publish(Clock(clock=stamp))
+            time.sleep(0.003)
+            for i in order:
+                publish_source(i, row, first, stamp)
+            wait_until = time.time() + 0.05
+            while time.time() < wait_until and not (rec.last_tick is not None and abs(rec.last_tick - stamp.to_sec()) < 1e-6):
+                time.sleep(0.0005)
+            if rec.last_tick is not None and abs(rec.last_tick - stamp.to_sec()) < 1e-6:
+                break
+        else:
+            sys.exit("ros_test_node: the executor's time never reached the first sample's")
+        start.publish(Empty())
+        time.sleep(0.05)
     t_wall0 = time.time()
     for k in range(first, last):
         row = data[k]
@@ -167,9 +192,6 @@ def feed(args):
         if sim_time:
             clock.publish(Clock(clock=stamp))
             time.sleep(0.003)
-            if k == first:
-                start.publish(Empty())
-                time.sleep(0.05)
         for i in order[:-1]:
             publish_source(i, row, k, stamp)
         if sim_time:
