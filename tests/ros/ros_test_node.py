@@ -161,6 +161,15 @@ def feed(args):
 
     nan_from, nan_to = (int(v) for v in args.nan.split(":")) if args.nan else (-1, -1)
     first, last = args.from_sample, len(data) if args.to is None else args.to
+    def stamped(latest, stamp, within=0.05):  # whether latest() reaches the stamp within 50 ms
+        until = time.time() + within
+        while True:
+            value = latest()
+            if value is not None and abs(value - stamp.to_sec()) < 1e-6:
+                return True
+            if time.time() >= until:
+                return False
+            time.sleep(0.0005)
     if sim_time:
         # Before the start, the executor's clock and inputs at the first sample's time. Topics are
         # separate connections: under load its first /clock can be handled after /seqsync/start or
@@ -174,10 +183,7 @@ def feed(args):
             time.sleep(0.003)
             for i in order:
                 publish_source(i, row, first, stamp)
-            wait_until = time.time() + 0.05
-            while time.time() < wait_until and not (rec.last_tick is not None and abs(rec.last_tick - stamp.to_sec()) < 1e-6):
-                time.sleep(0.0005)
-            if rec.last_tick is not None and abs(rec.last_tick - stamp.to_sec()) < 1e-6:
+            if stamped(lambda: rec.last_tick, stamp):
                 break
         else:
             sys.exit("ros_test_node: the executor's time never reached the first sample's")
@@ -210,10 +216,7 @@ def feed(args):
                         publish_source(i, row, k, stamp)
                     time.sleep(0.003)
                 publish_source(order[-1], row, k, stamp)
-                wait_until = time.time() + 0.05
-                while time.time() < wait_until and not (rec.last_status is not None and abs(rec.last_status - stamp.to_sec()) < 1e-6):
-                    time.sleep(0.0005)
-                if rec.last_status is not None and abs(rec.last_status - stamp.to_sec()) < 1e-6:
+                if stamped(lambda: rec.last_status, stamp):
                     break
             else:
                 sys.exit("ros_test_node: the executor did not step on sample %d" % k)
